@@ -1,0 +1,234 @@
+//! The `cartonfold` command line: presets, plans and the benchmark.
+
+use std::process::ExitCode;
+
+use cartonfold::rank::parse_criteria;
+use cartonfold::{preset, presets, Carton, CheckMode, Plan, PlanOptions, PresetParams, SearchMode};
+
+mod bench;
+
+const USAGE: &str = "\
+usage:
+  cartonfold presets
+  cartonfold preset NAME [--L MM] [--W MM] [--H MM] [--t MM]
+  cartonfold plan (FILE.json | preset:NAME) [--L MM --W MM --H MM --t MM]
+                  [--rank aerial,maxDim,volume] [--top K] [--max-sequences N]
+                  [--mode memo|tree] [--check continuous|sampled] [--tolerance-angle DEG]
+                  [--contact-tolerance MM] [--max-states N] [--table]
+  cartonfold bench [--quick]
+
+plan prints cartonfold/plan@1 JSON on stdout (--table: a ranked table instead).
+Lengths in mm, angles in degrees. Bad input exits with code 2.";
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    match run(&args) {
+        Ok(out) => {
+            print!("{out}");
+            ExitCode::SUCCESS
+        }
+        Err(message) => {
+            eprintln!("cartonfold: {message}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+/// Command-line flags as `--name value` pairs, plus the bare words.
+struct Flags {
+    words: Vec<String>,
+    pairs: Vec<(String, String)>,
+    switches: Vec<String>,
+}
+
+const SWITCHES: [&str; 2] = ["--table", "--quick"];
+
+impl Flags {
+    fn parse(args: &[String]) -> Result<Self, String> {
+        let mut f = Flags { words: Vec::new(), pairs: Vec::new(), switches: Vec::new() };
+        let mut it = args.iter();
+        while let Some(a) = it.next() {
+            if SWITCHES.contains(&a.as_str()) {
+                f.switches.push(a.clone());
+            } else if let Some(name) = a.strip_prefix("--") {
+                let value = it.next().ok_or_else(|| format!("--{name} needs a value"))?;
+                f.pairs.push((name.to_owned(), value.clone()));
+            } else {
+                f.words.push(a.clone());
+            }
+        }
+        Ok(f)
+    }
+
+    fn take(&mut self, name: &str) -> Option<String> {
+        let i = self.pairs.iter().position(|(n, _)| n == name)?;
+        Some(self.pairs.remove(i).1)
+    }
+
+    fn number<T: std::str::FromStr>(&mut self, name: &str) -> Result<Option<T>, String> {
+        self.take(name)
+            .map(|v| v.parse::<T>().map_err(|_| format!("--{name}: \"{v}\" is not a valid number")))
+            .transpose()
+    }
+
+    fn switch(&mut self, name: &str) -> bool {
+        let had = self.switches.iter().any(|s| s == name);
+        self.switches.retain(|s| s != name);
+        had
+    }
+
+    fn done(self) -> Result<(), String> {
+        if let Some((n, _)) = self.pairs.first() {
+            return Err(format!("unknown option --{n}\n{USAGE}"));
+        }
+        if let Some(s) = self.switches.first() {
+            return Err(format!("option {s} does not apply here\n{USAGE}"));
+        }
+        Ok(())
+    }
+}
+
+fn run(args: &[String]) -> Result<String, String> {
+    let mut flags = Flags::parse(args)?;
+    if flags.words.is_empty() {
+        return Err(USAGE.to_owned());
+    }
+    let command = flags.words.remove(0);
+    match command.as_str() {
+        "presets" => {
+            flags.done()?;
+            let mut out = String::new();
+            for p in presets() {
+                let [l, w, h, t] = p.defaults;
+                out += &format!(
+                    "{:<12} {:>2} creases  L={l} W={w} H={h} t={t}  {}\n",
+                    p.name, p.creases, p.description
+                );
+            }
+            Ok(out)
+        }
+        "preset" => {
+            let name = flags.words.first().cloned().ok_or("preset needs a NAME")?;
+            let params = preset_params(&mut flags)?;
+            flags.done()?;
+            let spec = preset(&name, &params).map_err(|e| e.to_string())?;
+            Ok(serde_json::to_string_pretty(&spec).map_err(|e| e.to_string())? + "\n")
+        }
+        "plan" => {
+            let source = flags.words.first().cloned().ok_or("plan needs FILE.json or preset:NAME")?;
+            let carton = load(&source, &mut flags)?;
+            let table = flags.switch("--table");
+            let options = plan_options(&mut flags)?;
+            flags.done()?;
+            let plan = cartonfold::plan(&carton, &options).map_err(|e| e.to_string())?;
+            Ok(if table { render_table(&plan) } else { plan.to_json() + "\n" })
+        }
+        "bench" => {
+            let quick = flags.switch("--quick");
+            flags.done()?;
+            bench::run(quick)
+        }
+        other => Err(format!("unknown command \"{other}\"\n{USAGE}")),
+    }
+}
+
+fn preset_params(flags: &mut Flags) -> Result<PresetParams, String> {
+    Ok(PresetParams {
+        l: flags.number("L")?,
+        w: flags.number("W")?,
+        h: flags.number("H")?,
+        t: flags.number("t")?,
+    })
+}
+
+fn load(source: &str, flags: &mut Flags) -> Result<Carton, String> {
+    if let Some(name) = source.strip_prefix("preset:") {
+        let params = preset_params(flags)?;
+        let spec = preset(name, &params).map_err(|e| e.to_string())?;
+        return Carton::from_spec(spec).map_err(|e| e.to_string());
+    }
+    let text = std::fs::read_to_string(source).map_err(|e| format!("{source}: {e}"))?;
+    Carton::from_json(&text).map_err(|e| format!("{source}: {e}"))
+}
+
+fn plan_options(flags: &mut Flags) -> Result<PlanOptions, String> {
+    let mut o = PlanOptions::default();
+    if let Some(r) = flags.take("rank") {
+        o.rank = parse_criteria(&r).map_err(|e| format!("--rank: {e}"))?;
+    }
+    if let Some(k) = flags.number("top")? {
+        o.top = k;
+    }
+    if let Some(n) = flags.number("max-sequences")? {
+        o.max_sequences = n;
+    }
+    if let Some(n) = flags.number("max-states")? {
+        o.max_states = n;
+    }
+    if let Some(m) = flags.take("mode") {
+        o.mode = match m.as_str() {
+            "memo" => SearchMode::Memo,
+            "tree" => SearchMode::Tree,
+            _ => return Err(format!("--mode: \"{m}\" is not memo or tree")),
+        };
+    }
+    let angle: Option<f64> = flags.number("tolerance-angle")?;
+    match flags.take("check").as_deref() {
+        None | Some("continuous") => {
+            if angle.is_some() {
+                return Err("--tolerance-angle applies to --check sampled".to_owned());
+            }
+        }
+        Some("sampled") => {
+            o.check.mode = CheckMode::Sampled {
+                step_deg: angle.unwrap_or(cartonfold::collision::DEFAULT_TOLERANCE_ANGLE),
+            }
+        }
+        Some(m) => return Err(format!("--check: \"{m}\" is not continuous or sampled")),
+    }
+    if let Some(t) = flags.number("contact-tolerance")? {
+        o.check.contact_tolerance = t;
+    }
+    Ok(o)
+}
+
+fn render_table(plan: &Plan) -> String {
+    let mut out = format!(
+        "{}: {} valid sequences of creases [{}] ({} listed, ranked by {})\n\n",
+        plan.carton,
+        plan.count.as_deref().unwrap_or("?"),
+        plan.creases.join(", "),
+        plan.sequences.len(),
+        plan.rank_by.join(", ")
+    );
+    out += &format!("{:>5}  {:<40} {:>8} {:>10} {:>16}\n", "rank", "order", "aerial", "maxDim", "volume");
+    for s in &plan.sequences {
+        out += &format!(
+            "{:>5}  {:<40} {:>8} {:>10.1} {:>16.0}\n",
+            s.rank,
+            s.order.join(" "),
+            s.metrics.aerial_folds,
+            s.metrics.max_dim,
+            s.metrics.volume
+        );
+    }
+    if !plan.blocked.is_empty() {
+        out += "\nblocked folds (first contact, smallest folded set):\n";
+        for b in &plan.blocked {
+            out += &format!(
+                "  crease {:<12} after [{}]: {} hits {} at {}° ({} folded sets)\n",
+                b.crease,
+                b.folded.join(", "),
+                b.moving,
+                b.other,
+                b.angle,
+                b.states
+            );
+        }
+    }
+    out += &format!(
+        "\n{} folded sets expanded, {} folds checked, {} collision queries\n",
+        plan.stats.states_expanded, plan.stats.transitions_checked, plan.stats.collision_queries
+    );
+    out
+}

@@ -1,0 +1,715 @@
+//! The collision check CC(S, u) (paper Eq. 8): does folding one crease, from its current to its
+//! final angle with every other crease still, make a moving panel penetrate another panel, the
+//! table or a fixture by more than the contact tolerance?
+//!
+//! **Depth rule.** A collision is a penetration of the nominal bodies deeper than the contact
+//! tolerance τ (default 0.05 mm). Panels and fixtures are tested as their nominal shapes shrunk
+//! by τ/2 on every face: two shrunk bodies overlap exactly when the nominal ones overlap by more
+//! than τ across a face, so touching (a wall against a flap, a 180° fold lying on its parent) is
+//! never a collision. The table is tested analytically on the nominal corners: a corner lower
+//! than −τ is a collision.
+//!
+//! **Separation test.** parry's GJK (f32) proposes a separating direction; the plane is then
+//! verified exactly in f64 on the shrunk corners. GJK alone cannot decide contact at this
+//! scale: its f32 touching band is about 10⁻³ of the shapes' extent (0.3 mm for a 300 mm
+//! panel), wider than the tolerance, so it reports "closest points" for real penetrations. When
+//! GJK's plane does not verify, the separating-axis test over the prisms' face normals and edge
+//! cross products decides, exactly: two convex polyhedra are apart iff one of those axes
+//! separates them.
+//!
+//! **Continuous mode** (the default) is conservative advancement on separating planes: a moving
+//! corner's height above a fixed plane, as it turns about the crease axis, is
+//! K + A cos φ + B sin φ, so the first turn at which any corner reaches the plane is found in
+//! closed form; until then the plane keeps the pair apart, so the sweep jumps there and asks for
+//! a new plane. Nothing is skipped whatever the step. Pairs apart along the axis itself (a flap
+//! sliding past a neighbour's face) are never tested: turning about ω leaves extents along ω
+//! unchanged. A step never goes below the turn that moves a corner 0.001 mm, so a pair grazing
+//! at under that gap for a whole sweep may pass with up to τ + 0.001 mm of penetration; nothing
+//! deeper is missed. The first contact is then bisected to 10⁻⁷ rad.
+//!
+//! **Sampled mode** is the paper's "tolerance angle" check: the state is tested at
+//! `initial + k·step` and at the final angle only, so thin bodies can tunnel between samples.
+
+use glam::{DVec2, DVec3, Vec2, Vec3};
+use parry3d::math::{Pose, Vector};
+use parry3d::query::gjk::{self, CsoPoint, GJKResult, VoronoiSimplex};
+use parry3d::shape::{Cuboid, SupportMap};
+
+use crate::kinematics::{crease_axis, poses, prism_corners, Frame};
+use crate::model::{Carton, CreaseId, PanelId};
+
+/// The default contact tolerance (mm).
+pub const DEFAULT_CONTACT_TOLERANCE: f64 = 0.05;
+/// The default sampling step of the paper's check (degrees).
+pub const DEFAULT_TOLERANCE_ANGLE: f64 = 1.0;
+/// A GJK plane is used when it verifies with at least this gap (mm); closer pairs go to SAT.
+const GJK_TRUSTED_GAP: f64 = 0.01;
+/// A forced step moves no corner further than this (mm).
+const MIN_STEP_TRAVEL: f64 = 0.001;
+
+/// How a fold's sweep is tested.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum CheckMode {
+    /// Conservative advancement: no collision is missed.
+    Continuous,
+    /// The paper's check: states every `step_deg` degrees and the final angle.
+    Sampled {
+        /// The tolerance angle (degrees, > 0).
+        step_deg: f64,
+    },
+}
+
+/// Options of the collision check.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CheckOptions {
+    /// Continuous or sampled.
+    pub mode: CheckMode,
+    /// Penetration (mm) that still counts as touching.
+    pub contact_tolerance: f64,
+}
+
+impl Default for CheckOptions {
+    fn default() -> Self {
+        Self { mode: CheckMode::Continuous, contact_tolerance: DEFAULT_CONTACT_TOLERANCE }
+    }
+}
+
+/// A body the check knows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Body {
+    /// A panel of the carton.
+    Panel(PanelId),
+    /// A fixture of the cell (index into `carton.fixtures`).
+    Fixture(u16),
+    /// The workbench surface z = 0.
+    Table,
+}
+
+impl Body {
+    /// The body's user-facing name: the panel or fixture id, or `table`.
+    #[must_use]
+    pub fn name(self, carton: &Carton) -> String {
+        match self {
+            Body::Panel(p) => carton.panels[p.index()].id.clone(),
+            Body::Fixture(f) => carton.fixtures[usize::from(f)].id.clone(),
+            Body::Table => "table".to_owned(),
+        }
+    }
+}
+
+/// Why a fold fails: the first contact along its sweep.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FoldCollision {
+    /// The crease being folded.
+    pub crease: CreaseId,
+    /// The moving panel that collides.
+    pub moving: PanelId,
+    /// What it collides with.
+    pub other: Body,
+    /// The crease angle (degrees) at which the penetration first exceeds the tolerance.
+    pub angle: f64,
+}
+
+/// The reason a carton cannot be checked with the given options.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ShrinkError {
+    /// The panel or fixture that is too thin.
+    pub body: String,
+}
+
+/// A convex panel prism (outline × [z0, z1]) as a parry support map.
+#[derive(Clone, Debug)]
+struct Prism {
+    outline: Vec<Vec2>,
+    z0: f32,
+    z1: f32,
+}
+
+impl SupportMap for Prism {
+    fn local_support_point(&self, dir: Vector) -> Vector {
+        let mut best = self.outline[0];
+        let mut best_dot = best.x * dir.x + best.y * dir.y;
+        for v in &self.outline[1..] {
+            let d = v.x * dir.x + v.y * dir.y;
+            if d > best_dot {
+                best_dot = d;
+                best = *v;
+            }
+        }
+        Vec3::new(best.x, best.y, if dir.z >= 0.0 { self.z1 } else { self.z0 })
+    }
+}
+
+#[derive(Clone, Debug)]
+enum Support {
+    Prism(Prism),
+    Cuboid(Cuboid),
+}
+
+/// One body, shrunk by τ/2, in its local frame.
+#[derive(Clone, Debug)]
+struct Solid {
+    support: Support,
+    /// Shrunk corners.
+    corners: Vec<DVec3>,
+    /// Nominal corners.
+    nominal: Vec<DVec3>,
+    /// Distinct face normal directions.
+    normals: Vec<DVec3>,
+    /// Distinct edge directions.
+    edges: Vec<DVec3>,
+}
+
+impl Solid {
+    fn prism(outline: &[DVec2], nominal: Vec<DVec3>, z0: f64, z1: f64) -> Self {
+        let n = outline.len();
+        let edges: Vec<DVec3> =
+            (0..n).map(|k| (outline[(k + 1) % n] - outline[k]).normalize().extend(0.0)).collect();
+        let mut normals: Vec<DVec3> = edges.iter().map(|e| DVec3::new(-e.y, e.x, 0.0)).collect();
+        normals.push(DVec3::Z);
+        let mut all_edges = edges;
+        all_edges.push(DVec3::Z);
+        Solid {
+            support: Support::Prism(Prism {
+                outline: outline.iter().map(|v| v.as_vec2()).collect(),
+                z0: z0 as f32,
+                z1: z1 as f32,
+            }),
+            corners: outline
+                .iter()
+                .map(|v| v.extend(z0))
+                .chain(outline.iter().map(|v| v.extend(z1)))
+                .collect(),
+            nominal,
+            normals,
+            edges: all_edges,
+        }
+    }
+
+    fn cuboid(half: DVec3, nominal_half: DVec3) -> Self {
+        let box_corners = |h: DVec3| -> Vec<DVec3> {
+            (0..8)
+                .map(|k| {
+                    let s = |bit: u32| if k & bit == 0 { -1.0 } else { 1.0 };
+                    h * DVec3::new(s(1), s(2), s(4))
+                })
+                .collect()
+        };
+        Solid {
+            support: Support::Cuboid(Cuboid::new(half.as_vec3())),
+            corners: box_corners(half),
+            nominal: box_corners(nominal_half),
+            normals: vec![DVec3::X, DVec3::Y, DVec3::Z],
+            edges: vec![DVec3::X, DVec3::Y, DVec3::Z],
+        }
+    }
+
+    fn support_map(&self) -> &dyn SupportMap {
+        match &self.support {
+            Support::Prism(p) => p,
+            Support::Cuboid(c) => c,
+        }
+    }
+}
+
+/// A plane keeping two bodies apart: every moving corner has `x · normal < level`, every static
+/// corner `x · normal ≥ level`.
+#[derive(Clone, Copy, Debug)]
+struct Plane {
+    normal: DVec3,
+    level: f64,
+}
+
+/// The gap along `n` from the moving corners to the static ones (positive: the plane separates).
+fn gap_along(moving: &[DVec3], fixed: &[DVec3], n: DVec3) -> (f64, f64) {
+    let top = moving.iter().map(|p| p.dot(n)).fold(f64::NEG_INFINITY, f64::max);
+    let level = fixed.iter().map(|p| p.dot(n)).fold(f64::INFINITY, f64::min);
+    (level - top, level)
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Aabb {
+    min: DVec3,
+    max: DVec3,
+}
+
+impl Aabb {
+    fn of(points: impl Iterator<Item = DVec3>) -> Self {
+        let mut a = Aabb { min: DVec3::splat(f64::INFINITY), max: DVec3::splat(f64::NEG_INFINITY) };
+        for p in points {
+            a.min = a.min.min(p);
+            a.max = a.max.max(p);
+        }
+        a
+    }
+    fn overlaps(&self, o: &Aabb, margin: f64) -> bool {
+        (self.min - margin).cmple(o.max).all() && (o.min - margin).cmple(self.max).all()
+    }
+}
+
+fn to_pose(f: &Frame) -> Pose {
+    Pose::from_parts(f.translation.as_vec3(), f.rotation.as_quat())
+}
+
+/// Offsets a counter-clockwise convex outline inwards by `e`; `None` when it vanishes.
+fn shrink_outline(outline: &[DVec2], e: f64) -> Option<Vec<DVec2>> {
+    let n = outline.len();
+    let normal = |k: usize| {
+        let d = (outline[(k + 1) % n] - outline[k]).normalize();
+        DVec2::new(-d.y, d.x)
+    };
+    let out: Vec<DVec2> = (0..n)
+        .map(|k| {
+            let (n1, n2) = (normal((k + n - 1) % n), normal(k));
+            outline[k] + (n1 + n2) * (e / (1.0 + n1.dot(n2)))
+        })
+        .collect();
+    // The offset polygon must keep every edge's direction (no edge flipped by the offset).
+    let ok = (0..n).all(|k| (outline[(k + 1) % n] - outline[k]).dot(out[(k + 1) % n] - out[k]) > 0.0);
+    ok.then_some(out)
+}
+
+/// The collision checker for one carton: shrunk shapes built once, reused for every query.
+#[derive(Debug)]
+pub struct Checker<'a> {
+    carton: &'a Carton,
+    options: CheckOptions,
+    /// Panels first, then fixtures.
+    solids: Vec<Solid>,
+    /// Each fixture's pose (its centre).
+    fixture_frames: Vec<Frame>,
+    simplex: VoronoiSimplex,
+    /// Narrow-phase queries made so far (separation tests and analytic table tests).
+    pub queries: u64,
+}
+
+impl<'a> Checker<'a> {
+    /// Builds the shapes of `carton` for `options`.
+    ///
+    /// # Errors
+    /// Returns the body that is too thin to shrink by half the contact tolerance.
+    pub fn new(carton: &'a Carton, options: CheckOptions) -> Result<Self, ShrinkError> {
+        let e = options.contact_tolerance * 0.5;
+        let t = carton.thickness;
+        if t <= 2.0 * e {
+            return Err(ShrinkError { body: "thickness".to_owned() });
+        }
+        let mut solids = Vec::new();
+        for (i, panel) in carton.panels.iter().enumerate() {
+            let outline =
+                shrink_outline(&panel.outline, e).ok_or_else(|| ShrinkError { body: panel.id.clone() })?;
+            solids.push(Solid::prism(&outline, prism_corners(carton, PanelId(i as u16)), e, t - e));
+        }
+        let mut fixture_frames = Vec::new();
+        for f in &carton.fixtures {
+            let nominal = (f.max - f.min) * 0.5;
+            if nominal.min_element() <= e {
+                return Err(ShrinkError { body: f.id.clone() });
+            }
+            solids.push(Solid::cuboid(nominal - e, nominal));
+            fixture_frames
+                .push(Frame { rotation: glam::DQuat::IDENTITY, translation: (f.max + f.min) * 0.5 });
+        }
+        Ok(Self { carton, options, solids, fixture_frames, simplex: VoronoiSimplex::new(), queries: 0 })
+    }
+
+    /// The options this checker was built with.
+    #[must_use]
+    pub fn options(&self) -> CheckOptions {
+        self.options
+    }
+
+    /// The solid of a body (not the table).
+    fn solid_index(&self, b: Body) -> usize {
+        match b {
+            Body::Panel(p) => p.index(),
+            Body::Fixture(f) => self.carton.panels.len() + usize::from(f),
+            Body::Table => usize::MAX,
+        }
+    }
+
+    fn frame_of(&self, b: Body, frames: &[Frame]) -> Frame {
+        match b {
+            Body::Panel(p) => frames[p.index()],
+            Body::Fixture(f) => self.fixture_frames[usize::from(f)],
+            Body::Table => Frame::IDENTITY,
+        }
+    }
+
+    fn corners_at(&self, solid: usize, f: &Frame) -> Vec<DVec3> {
+        self.solids[solid].corners.iter().map(|c| f.point(*c)).collect()
+    }
+
+    fn nominal_aabb(&self, solid: usize, f: &Frame) -> Aabb {
+        Aabb::of(self.solids[solid].nominal.iter().map(|c| f.point(*c)))
+    }
+
+    /// A plane separating shrunk solid `a` at `fa` (corners `ca`) from solid `b` at `fb`
+    /// (corners `cb`), or `None` when they overlap: a penetration deeper than the tolerance.
+    fn separate(
+        &mut self,
+        a: usize,
+        fa: &Frame,
+        ca: &[DVec3],
+        b: usize,
+        fb: &Frame,
+        cb: &[DVec3],
+    ) -> Option<Plane> {
+        self.queries += 1;
+        let rel = to_pose(&fa.inverse().then_local(fb));
+        let (g1, g2) = (self.solids[a].support_map(), self.solids[b].support_map());
+        let dir = rel.translation.try_normalize().unwrap_or(Vec3::X);
+        self.simplex.reset(CsoPoint::from_shapes(&rel, g1, g2, dir));
+        let mut best: Option<(f64, Plane)> = None;
+        if let GJKResult::ClosestPoints(_, _, n1) =
+            gjk::closest_points(&rel, g1, g2, f32::MAX, true, &mut self.simplex)
+        {
+            let normal = fa.vector(n1.as_dvec3()).normalize_or_zero();
+            let (gap, level) = gap_along(ca, cb, normal);
+            if gap > GJK_TRUSTED_GAP {
+                return Some(Plane { normal, level });
+            }
+            if gap > 0.0 {
+                best = Some((gap, Plane { normal, level }));
+            }
+        }
+        // The separating-axis test: face normals of either body and edge-edge cross products.
+        let (sa, sb) = (&self.solids[a], &self.solids[b]);
+        let na = sa.normals.iter().map(|n| fa.vector(*n));
+        let nb = sb.normals.iter().map(|n| fb.vector(*n));
+        let ea: Vec<DVec3> = sa.edges.iter().map(|e| fa.vector(*e)).collect();
+        let eb: Vec<DVec3> = sb.edges.iter().map(|e| fb.vector(*e)).collect();
+        let crosses = ea.iter().flat_map(|x| eb.iter().map(move |y| x.cross(*y)));
+        for axis in na.chain(nb).chain(crosses) {
+            let Some(axis) = axis.try_normalize() else { continue };
+            for n in [axis, -axis] {
+                let (gap, level) = gap_along(ca, cb, n);
+                if gap > 0.0 && best.is_none_or(|(g, _)| gap > g) {
+                    best = Some((gap, Plane { normal: n, level }));
+                }
+            }
+        }
+        best.map(|(_, p)| p)
+    }
+
+    /// Whether shrunk panel `a` at `fa` overlaps body `other` at `fb` (a penetration deeper than
+    /// the tolerance).
+    fn overlaps(&mut self, a: usize, fa: &Frame, other: Body, fb: &Frame) -> bool {
+        if other == Body::Table {
+            self.queries += 1;
+            let tol = self.options.contact_tolerance;
+            return self.solids[a].nominal.iter().any(|c| fa.point(*c).z < -tol);
+        }
+        let b = self.solid_index(other);
+        let (ca, cb) = (self.corners_at(a, fa), self.corners_at(b, fb));
+        self.separate(a, fa, &ca, b, fb, &cb).is_none()
+    }
+
+    /// The bodies that the moving set of crease `c` can touch: static panels (not the crease's
+    /// own parent for its child: that pair is hinged and limited by |θ| ≤ 180° instead),
+    /// fixtures and the table.
+    fn pairs(&self, c: CreaseId) -> Vec<(PanelId, Body)> {
+        let carton = self.carton;
+        let moved = carton.moved[c.index()];
+        let crease = &carton.creases[c.index()];
+        let mut pairs = Vec::new();
+        for i in 0..carton.panels.len() {
+            if moved & (1u128 << i) == 0 {
+                continue;
+            }
+            let mi = PanelId(i as u16);
+            pairs.push((mi, Body::Table));
+            for j in 0..carton.panels.len() {
+                if moved & (1u128 << j) != 0 || (mi == crease.child && PanelId(j as u16) == crease.parent) {
+                    continue;
+                }
+                pairs.push((mi, Body::Panel(PanelId(j as u16))));
+            }
+            for f in 0..carton.fixtures.len() {
+                pairs.push((mi, Body::Fixture(f as u16)));
+            }
+        }
+        pairs
+    }
+
+    /// CC(S, u): folds crease `c` from the state where the creases in `folded` are folded.
+    ///
+    /// # Errors
+    /// Returns the first contact along the sweep.
+    pub fn check_fold(&mut self, folded: u64, c: CreaseId) -> Result<(), FoldCollision> {
+        match self.options.mode {
+            CheckMode::Continuous => self.check_continuous(folded, c),
+            CheckMode::Sampled { step_deg } => self.check_sampled(folded, c, step_deg),
+        }
+    }
+
+    fn check_sampled(&mut self, folded: u64, c: CreaseId, step: f64) -> Result<(), FoldCollision> {
+        let carton = self.carton;
+        let crease = &carton.creases[c.index()];
+        let (a0, a1) = (crease.initial, crease.final_angle);
+        let pairs = self.pairs(c);
+        let mut angles = carton.angles(folded);
+        let span = (a1 - a0).abs();
+        let dir = (a1 - a0).signum();
+        let mut k = 1u32;
+        loop {
+            let offset = f64::from(k) * step;
+            let a = if offset >= span { a1 } else { a0 + dir * offset };
+            angles[c.index()] = a;
+            let frames = poses(carton, &angles);
+            for &(m, other) in &pairs {
+                let fm = frames[m.index()];
+                let fo = self.frame_of(other, &frames);
+                if other != Body::Table {
+                    let o = self.solid_index(other);
+                    if !self.nominal_aabb(m.index(), &fm).overlaps(&self.nominal_aabb(o, &fo), 0.0) {
+                        continue;
+                    }
+                }
+                if self.overlaps(m.index(), &fm, other, &fo) {
+                    return Err(FoldCollision { crease: c, moving: m, other, angle: a });
+                }
+            }
+            if a == a1 {
+                return Ok(());
+            }
+            k += 1;
+        }
+    }
+
+    fn check_continuous(&mut self, folded: u64, c: CreaseId) -> Result<(), FoldCollision> {
+        let carton = self.carton;
+        let crease = &carton.creases[c.index()];
+        let (a0, a1) = (crease.initial, crease.final_angle);
+        // The pivot changes side at 0°, so a sweep through 0° is two rotations.
+        let pieces: Vec<(f64, f64)> = if a0 * a1 < 0.0 { vec![(a0, 0.0), (0.0, a1)] } else { vec![(a0, a1)] };
+        let pairs = self.pairs(c);
+        let mut angles = carton.angles(folded);
+        for (p0, p1) in pieces {
+            angles[c.index()] = p0;
+            let frames = poses(carton, &angles);
+            let axis = crease_axis(carton, c, if p0 != 0.0 { p0 } else { p1 });
+            let parent = frames[crease.parent.index()];
+            let centre = parent.point(axis.point);
+            let omega = parent.vector(axis.direction) * (p1 - p0).signum();
+            let mut limit = (p1 - p0).abs().to_radians();
+            let mut hit: Option<(PanelId, Body)> = None;
+            for &(m, other) in &pairs {
+                let found = if other == Body::Table {
+                    self.table_contact(&frames[m.index()], m.index(), centre, omega, limit)
+                } else {
+                    self.sweep_pair(&frames, m, other, centre, omega, limit)
+                };
+                if let Some(phi) = found {
+                    if phi < limit || hit.is_none() {
+                        limit = phi;
+                        hit = Some((m, other));
+                    }
+                }
+            }
+            if let Some((moving, other)) = hit {
+                let angle = p0 + (p1 - p0).signum() * limit.to_degrees();
+                return Err(FoldCollision { crease: c, moving, other, angle });
+            }
+        }
+        Ok(())
+    }
+
+    /// The first turn φ ∈ [0, limit] (radians) at which a nominal corner of panel `m` goes below
+    /// −τ, in closed form.
+    fn table_contact(
+        &mut self,
+        f0: &Frame,
+        m: usize,
+        centre: DVec3,
+        omega: DVec3,
+        limit: f64,
+    ) -> Option<f64> {
+        self.queries += 1;
+        let tol = self.options.contact_tolerance;
+        self.solids[m]
+            .nominal
+            .iter()
+            .filter_map(|c| Wave::of(f0.point(*c), centre, omega, -DVec3::Z).first_reach(tol, 0.0, limit))
+            .min_by(f64::total_cmp)
+    }
+
+    /// Conservative advancement of moving panel `m` against static body `other` over turns
+    /// [0, limit] about the axis (`centre`, unit `omega`); the first turn of contact, if any.
+    ///
+    /// Each step takes a separating plane and advances to the first turn at which a moving
+    /// corner reaches it, in closed form; until then the plane keeps the pair apart.
+    fn sweep_pair(
+        &mut self,
+        frames: &[Frame],
+        m: PanelId,
+        other: Body,
+        centre: DVec3,
+        omega: DVec3,
+        limit: f64,
+    ) -> Option<f64> {
+        let f0 = frames[m.index()];
+        let fo = self.frame_of(other, frames);
+        let o = self.solid_index(other);
+        let start = self.corners_at(m.index(), &f0);
+        let fixed = self.corners_at(o, &fo);
+        // Apart along the axis: a rotation about ω never changes a body's extent along ω.
+        let (lo, hi) = extent(&start, omega);
+        let (olo, ohi) = extent(&fixed, omega);
+        if hi < olo || ohi < lo {
+            return None;
+        }
+        // Broad phase: the moving panel stays inside a cylinder about the axis.
+        let r_max =
+            start.iter().map(|p| (*p - centre).reject_from_normalized(omega).length()).fold(0.0, f64::max);
+        let (e0, e1) = (centre + omega * (lo - centre.dot(omega)), centre + omega * (hi - centre.dot(omega)));
+        let spread =
+            DVec3::from((DVec3::ONE - omega * omega).max(DVec3::ZERO).to_array().map(f64::sqrt)) * r_max;
+        let cylinder = Aabb { min: e0.min(e1) - spread, max: e0.max(e1) + spread };
+        if !cylinder.overlaps(&self.nominal_aabb(o, &fo), self.options.contact_tolerance) {
+            return None;
+        }
+        let min_step = MIN_STEP_TRAVEL / r_max.max(1e-9);
+        let (mut phi, mut safe) = (0.0f64, 0.0f64);
+        loop {
+            let turn = Frame::about_axis(centre, omega, phi);
+            let fm = turn.then_local(&f0);
+            let now: Vec<DVec3> = start.iter().map(|p| turn.point(*p)).collect();
+            let Some(plane) = self.separate(m.index(), &fm, &now, o, &fo, &fixed) else {
+                return Some(self.refine(&start, &f0, m, o, &fo, &fixed, centre, omega, safe, phi));
+            };
+            if phi >= limit {
+                return None;
+            }
+            safe = phi;
+            let next = start
+                .iter()
+                .filter_map(|p| {
+                    Wave::of(*p, centre, omega, plane.normal).first_reach(plane.level, phi, limit)
+                })
+                .min_by(f64::total_cmp)?;
+            phi = next.max(phi + min_step).min(limit);
+        }
+    }
+
+    /// Bisects the first overlap between a separated turn `lo` and an overlapping turn `hi`.
+    #[allow(clippy::too_many_arguments)]
+    fn refine(
+        &mut self,
+        start: &[DVec3],
+        f0: &Frame,
+        m: PanelId,
+        o: usize,
+        fo: &Frame,
+        fixed: &[DVec3],
+        centre: DVec3,
+        omega: DVec3,
+        lo: f64,
+        hi: f64,
+    ) -> f64 {
+        let (mut lo, mut hi) = (lo, hi);
+        if hi == 0.0 {
+            return 0.0;
+        }
+        while hi - lo > 1e-7 {
+            let mid = 0.5 * (lo + hi);
+            let turn = Frame::about_axis(centre, omega, mid);
+            let now: Vec<DVec3> = start.iter().map(|p| turn.point(*p)).collect();
+            if self.separate(m.index(), &turn.then_local(f0), &now, o, fo, fixed).is_none() {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        hi
+    }
+
+    /// The pairs of bodies that penetrate deeper than the tolerance in the state `angles_deg`
+    /// (panels joined by a crease are hinged and not tested against each other).
+    pub fn collisions(&mut self, angles_deg: &[f64]) -> Vec<(Body, Body)> {
+        let carton = self.carton;
+        let frames = poses(carton, angles_deg);
+        let hinged = |i: usize, j: usize| {
+            carton.creases.iter().any(|c| {
+                (c.parent.index() == i && c.child.index() == j)
+                    || (c.parent.index() == j && c.child.index() == i)
+            })
+        };
+        let mut out = Vec::new();
+        for i in 0..carton.panels.len() {
+            let fi = frames[i];
+            let others: Vec<Body> = std::iter::once(Body::Table)
+                .chain(
+                    (i + 1..carton.panels.len())
+                        .filter(|&j| !hinged(i, j))
+                        .map(|j| Body::Panel(PanelId(j as u16))),
+                )
+                .chain((0..carton.fixtures.len()).map(|f| Body::Fixture(f as u16)))
+                .collect();
+            for other in others {
+                let fo = self.frame_of(other, &frames);
+                if self.overlaps(i, &fi, other, &fo) {
+                    out.push((Body::Panel(PanelId(i as u16)), other));
+                }
+            }
+        }
+        out
+    }
+}
+
+/// The extent of `points` along unit `d`.
+fn extent(points: &[DVec3], d: DVec3) -> (f64, f64) {
+    points.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| (lo.min(p.dot(d)), hi.max(p.dot(d))))
+}
+
+/// A corner's height above a fixed plane while it turns about an axis: K + A cos φ + B sin φ.
+#[derive(Clone, Copy, Debug)]
+struct Wave {
+    k: f64,
+    a: f64,
+    b: f64,
+}
+
+impl Wave {
+    /// The height along unit `n` of `point` turned by φ about the axis (`centre`, unit `omega`)
+    /// (Rodrigues: r cos φ + (ω × r) sin φ + ω (ω · r)(1 − cos φ)).
+    fn of(point: DVec3, centre: DVec3, omega: DVec3, n: DVec3) -> Self {
+        let r = point - centre;
+        let along = omega.dot(r) * omega.dot(n);
+        Wave { k: centre.dot(n) + along, a: r.dot(n) - along, b: omega.cross(r).dot(n) }
+    }
+
+    /// The first φ in [from, to] at which the height reaches `level`.
+    fn first_reach(self, level: f64, from: f64, to: f64) -> Option<f64> {
+        let amplitude = libm::hypot(self.a, self.b);
+        if self.k + amplitude < level {
+            return None;
+        }
+        if self.k - amplitude >= level {
+            return Some(from);
+        }
+        // The height is at least `level` on the arc [ψ − α, ψ + α] (mod 2π).
+        let psi = libm::atan2(self.b, self.a);
+        let alpha = libm::acos(((level - self.k) / amplitude).clamp(-1.0, 1.0));
+        let into = (from - (psi - alpha)).rem_euclid(std::f64::consts::TAU);
+        if into <= 2.0 * alpha {
+            return Some(from);
+        }
+        let enter = from + (std::f64::consts::TAU - into);
+        (enter <= to).then_some(enter)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shrinking_a_square_moves_every_edge_inwards() {
+        let sq = [DVec2::new(0.0, 0.0), DVec2::new(10.0, 0.0), DVec2::new(10.0, 10.0), DVec2::new(0.0, 10.0)];
+        let s = shrink_outline(&sq, 1.0).unwrap();
+        assert!((s[0] - DVec2::new(1.0, 1.0)).length() < 1e-12);
+        assert!((s[2] - DVec2::new(9.0, 9.0)).length() < 1e-12);
+        assert!(shrink_outline(&sq, 6.0).is_none());
+    }
+}

@@ -1,0 +1,118 @@
+//! An exact, unbounded sequence count: a carton of 64 independent flaps has 64! ≈ 1.3·10⁸⁹
+//! orders, beyond any machine integer, and JSON numbers lose precision past 2⁵³.
+
+use std::fmt;
+
+/// A non-negative integer of any size (little-endian 64-bit limbs).
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Count(Vec<u64>);
+
+impl Count {
+    /// Zero.
+    #[must_use]
+    pub fn zero() -> Self {
+        Self(Vec::new())
+    }
+
+    /// One.
+    #[must_use]
+    pub fn one() -> Self {
+        Self(vec![1])
+    }
+
+    /// Whether the count is zero.
+    #[must_use]
+    pub fn is_zero(&self) -> bool {
+        self.0.iter().all(|&l| l == 0)
+    }
+
+    /// Adds `other` in place.
+    pub fn add(&mut self, other: &Count) {
+        if self.0.len() < other.0.len() {
+            self.0.resize(other.0.len(), 0);
+        }
+        let mut carry = 0u64;
+        for (i, limb) in self.0.iter_mut().enumerate() {
+            let (s1, c1) = limb.overflowing_add(other.0.get(i).copied().unwrap_or(0));
+            let (s2, c2) = s1.overflowing_add(carry);
+            *limb = s2;
+            carry = u64::from(c1) + u64::from(c2);
+            if carry == 0 && i >= other.0.len() {
+                break;
+            }
+        }
+        if carry > 0 {
+            self.0.push(carry);
+        }
+    }
+
+    /// The value if it fits in a `u64`.
+    #[must_use]
+    pub fn to_u64(&self) -> Option<u64> {
+        match self.0.iter().rposition(|&l| l != 0) {
+            None => Some(0),
+            Some(0) => Some(self.0[0]),
+            Some(_) => None,
+        }
+    }
+
+    /// The value as a float (rounded), for ratios and sorting.
+    #[must_use]
+    pub fn to_f64(&self) -> f64 {
+        self.0.iter().rev().fold(0.0, |acc, &l| acc * 18_446_744_073_709_551_616.0 + l as f64)
+    }
+}
+
+impl From<u64> for Count {
+    fn from(v: u64) -> Self {
+        Self(vec![v])
+    }
+}
+
+impl fmt::Display for Count {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        const CHUNK: u64 = 10_000_000_000_000_000_000; // 10^19 < 2^64
+        let mut limbs = self.0.clone();
+        let mut chunks = Vec::new();
+        while limbs.iter().any(|&l| l != 0) {
+            let mut rem: u128 = 0;
+            for limb in limbs.iter_mut().rev() {
+                let cur = (rem << 64) | u128::from(*limb);
+                *limb = (cur / u128::from(CHUNK)) as u64;
+                rem = cur % u128::from(CHUNK);
+            }
+            chunks.push(rem as u64);
+        }
+        match chunks.split_last() {
+            None => write!(f, "0"),
+            Some((top, rest)) => {
+                write!(f, "{top}")?;
+                for c in rest.iter().rev() {
+                    write!(f, "{c:019}")?;
+                }
+                Ok(())
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn factorial_of_30_is_exact() {
+        // n! by repeated addition: k·(k-1)! = (k-1)! added k times.
+        let mut f = Count::one();
+        for k in 2..=30u32 {
+            let step = f.clone();
+            for _ in 1..k {
+                f.add(&step);
+            }
+        }
+        assert_eq!(f.to_string(), "265252859812191058636308480000000");
+        assert_eq!(f.to_u64(), None);
+        assert_eq!(Count::zero().to_string(), "0");
+        assert_eq!(Count::from(u64::MAX).to_string(), u64::MAX.to_string());
+    }
+}

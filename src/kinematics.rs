@@ -1,0 +1,178 @@
+//! Kinematics: the pose of every panel for a joint angle vector θ, and the paper's C, D and P.
+//!
+//! Every panel's local frame is the flat layout's frame (mm, z up, the blank in z ∈ [0, t]), so
+//! a panel's pose maps its flat-layout coordinates to the workbench. A crease rotates its child
+//! about the crease line lifted to the *inner* surface for the fold's direction: z = t for a
+//! valley (positive) angle, z = 0 for a mountain (negative) one. With that pivot a 180° fold lays
+//! the child flat on its parent, touching, and no angle makes the pair interpenetrate.
+
+use glam::{DQuat, DVec2, DVec3};
+
+use crate::model::{centroid, Carton, CreaseId, PanelId};
+
+/// A rigid transform: rotate, then translate.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Frame {
+    /// The rotation.
+    pub rotation: DQuat,
+    /// The translation (mm).
+    pub translation: DVec3,
+}
+
+impl Frame {
+    /// The identity transform.
+    pub const IDENTITY: Self = Self { rotation: DQuat::IDENTITY, translation: DVec3::ZERO };
+
+    /// The rotation by `angle` radians about the line through `point` along unit `axis`.
+    #[must_use]
+    pub fn about_axis(point: DVec3, axis: DVec3, angle: f64) -> Self {
+        // libm's sin/cos keep native and wasm32 results bit-identical.
+        let (s, c) = (libm::sin(angle * 0.5), libm::cos(angle * 0.5));
+        let rotation = DQuat::from_xyzw(axis.x * s, axis.y * s, axis.z * s, c);
+        Self { rotation, translation: point - rotation * point }
+    }
+
+    /// Applies the transform to a point.
+    #[must_use]
+    pub fn point(&self, p: DVec3) -> DVec3 {
+        self.rotation * p + self.translation
+    }
+
+    /// Applies the rotation to a direction.
+    #[must_use]
+    pub fn vector(&self, v: DVec3) -> DVec3 {
+        self.rotation * v
+    }
+
+    /// `self ∘ other`: applies `other` first.
+    #[must_use]
+    pub fn then_local(&self, other: &Frame) -> Frame {
+        Frame { rotation: self.rotation * other.rotation, translation: self.point(other.translation) }
+    }
+
+    /// The inverse transform.
+    #[must_use]
+    pub fn inverse(&self) -> Frame {
+        let rotation = self.rotation.inverse();
+        Frame { rotation, translation: -(rotation * self.translation) }
+    }
+
+    /// The 4×4 matrix, column-major (three.js `Matrix4.fromArray` order).
+    #[must_use]
+    pub fn to_cols_array(&self) -> [f64; 16] {
+        glam::DMat4::from_rotation_translation(self.rotation, self.translation).to_cols_array()
+    }
+}
+
+/// A crease's rotation axis in its parent's local frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Axis {
+    /// A point on the axis (mm).
+    pub point: DVec3,
+    /// The unit direction; a positive angle is a right-handed turn about it.
+    pub direction: DVec3,
+}
+
+/// The axis crease `c` turns about when its angle has the sign of `angle_sign` (0 counts as
+/// valley: both pivots give the same pose at 0°).
+#[must_use]
+pub fn crease_axis(carton: &Carton, c: CreaseId, angle_sign: f64) -> Axis {
+    let crease = &carton.creases[c.index()];
+    let z = if angle_sign >= 0.0 { carton.thickness } else { 0.0 };
+    let d: DVec2 = (crease.end - crease.start).normalize();
+    Axis { point: crease.start.extend(z), direction: d.extend(0.0) }
+}
+
+/// The child's pose relative to its parent at `angle_deg`.
+#[must_use]
+pub fn crease_frame(carton: &Carton, c: CreaseId, angle_deg: f64) -> Frame {
+    if angle_deg == 0.0 {
+        return Frame::IDENTITY;
+    }
+    let axis = crease_axis(carton, c, angle_deg);
+    Frame::about_axis(axis.point, axis.direction, angle_deg.to_radians())
+}
+
+/// The pose of every panel (indexed like `carton.panels`) for crease angles `angles_deg`
+/// (indexed like `carton.creases`).
+#[must_use]
+pub fn poses(carton: &Carton, angles_deg: &[f64]) -> Vec<Frame> {
+    let mut out = vec![Frame::IDENTITY; carton.panels.len()];
+    for &p in &carton.order {
+        if let Some(c) = carton.panels[p.index()].parent_crease {
+            let crease = &carton.creases[c.index()];
+            let angle = angles_deg.get(c.index()).copied().unwrap_or(crease.initial);
+            out[p.index()] = out[crease.parent.index()].then_local(&crease_frame(carton, c, angle));
+        }
+    }
+    out
+}
+
+/// The corners of panel `p`'s prism in its local frame: the outline at z = 0, then at z = t.
+#[must_use]
+pub fn prism_corners(carton: &Carton, p: PanelId) -> Vec<DVec3> {
+    let outline = &carton.panels[p.index()].outline;
+    let t = carton.thickness;
+    outline.iter().map(|v| v.extend(0.0)).chain(outline.iter().map(|v| v.extend(t))).collect()
+}
+
+/// The paper's connectivity matrix C: `c[i][j]` is 1 when panel i's motion moves panel j
+/// (j lies in i's subtree, j ≠ i). The base's row marks every other panel: it carries them all.
+#[must_use]
+pub fn connectivity(carton: &Carton) -> Vec<Vec<u8>> {
+    let n = carton.panels.len();
+    let mut c = vec![vec![0u8; n]; n];
+    for (j, panel) in carton.panels.iter().enumerate() {
+        let mut at = panel.parent_crease;
+        while let Some(k) = at {
+            let parent = carton.creases[k.index()].parent;
+            c[parent.index()][j] = 1;
+            at = carton.panels[parent.index()].parent_crease;
+        }
+    }
+    c
+}
+
+/// The paper's D: `[h, w, t]` per panel (mm). `w` is the panel's extent along the crease that
+/// joins it to its parent and `h` its extent across it (how far it reaches from the crease); for
+/// the base they are the outline's extents along y and x.
+#[must_use]
+pub fn dimensions(carton: &Carton) -> Vec<[f64; 3]> {
+    carton
+        .panels
+        .iter()
+        .map(|panel| {
+            let along = match panel.parent_crease {
+                Some(c) => {
+                    let cr = &carton.creases[c.index()];
+                    (cr.end - cr.start).normalize()
+                }
+                None => DVec2::X,
+            };
+            let across = along.perp();
+            let extent = |d: DVec2| {
+                let (lo, hi) =
+                    panel.outline.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                        (lo.min(v.dot(d)), hi.max(v.dot(d)))
+                    });
+                hi - lo
+            };
+            [extent(across), extent(along), carton.thickness]
+        })
+        .collect()
+}
+
+/// The paper's P: the geometric centre of every panel's prism in the workbench frame (mm).
+#[must_use]
+pub fn centres(carton: &Carton, angles_deg: &[f64]) -> Vec<[f64; 3]> {
+    let frames = poses(carton, angles_deg);
+    carton
+        .panels
+        .iter()
+        .zip(&frames)
+        .map(|(panel, f)| {
+            let c = centroid(&panel.outline).extend(carton.thickness * 0.5);
+            f.point(c).to_array()
+        })
+        .collect()
+}

@@ -1,0 +1,35 @@
+//! cartonfold plans how a robot folds a flat carton blank into a box.
+//!
+//! The pipeline follows *Automating Box Folding: Sequence Extraction and Ranking Methodologies*
+//! (Preziosa et al.): [`model`] (panels, creases, the tree) → [`kinematics`] (poses for any
+//! joint angle vector) → [`collision`] (the fold check CC(S, u), continuous by default) →
+//! [`search`] (every valid fold order, counted exactly, the best listed) → [`metrics`] and
+//! [`rank`] (the paper's costs, lexicographic ranking).
+//!
+//! Units at every interface: millimetres and degrees; positive angles are valley folds.
+//!
+//! ```
+//! use cartonfold::{plan, preset, Carton, PlanOptions, PresetParams};
+//! let carton = Carton::from_spec(preset("tray", &PresetParams::default()).unwrap()).unwrap();
+//! let plan = plan(&carton, &PlanOptions::default()).unwrap();
+//! assert!(plan.sequences.len() > 10);
+//! ```
+#![warn(missing_docs)]
+
+pub mod collision;
+pub mod count;
+pub mod kinematics;
+pub mod metrics;
+pub mod model;
+pub mod presets;
+pub mod rank;
+pub mod search;
+
+pub use collision::{Body, CheckMode, CheckOptions, Checker, FoldCollision};
+pub use model::{Carton, CartonSpec, CreaseId, PanelId, SpecError, SpecErrorCode};
+pub use presets::{preset, presets, PresetParams};
+pub use rank::Criterion;
+pub use search::{plan, plan_with_progress, Plan, PlanError, PlanOptions, SearchMode};
+
+/// The planner's version.
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");

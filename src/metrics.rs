@@ -1,0 +1,54 @@
+//! The paper's per-state and per-fold costs (Eq. 10–15).
+
+use crate::kinematics::{poses, prism_corners, Frame};
+use crate::model::{Carton, CreaseId, PanelId};
+
+/// A corner within this height (mm) of the table rests on it.
+pub const ON_TABLE: f64 = 0.01;
+
+/// The bounding-box figures of one state S_t.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StateMetrics {
+    /// V(S_t): volume of the workbench-axis-aligned box around all panels, thickness included
+    /// (mm³, Eq. 10).
+    pub volume: f64,
+    /// MaxDim(S_t): the box's longest side (mm, Eq. 12).
+    pub max_dim: f64,
+}
+
+/// The bounding-box figures of the state where the creases in `folded` are folded.
+#[must_use]
+pub fn state_metrics(carton: &Carton, folded: u64) -> StateMetrics {
+    metrics_of(carton, &poses(carton, &carton.angles(folded)))
+}
+
+/// The bounding-box figures of the state whose panel poses are `frames`.
+#[must_use]
+pub fn metrics_of(carton: &Carton, frames: &[Frame]) -> StateMetrics {
+    let mut lo = glam::DVec3::splat(f64::INFINITY);
+    let mut hi = glam::DVec3::splat(f64::NEG_INFINITY);
+    for (i, f) in frames.iter().enumerate() {
+        for c in prism_corners(carton, PanelId(i as u16)) {
+            let p = f.point(c);
+            lo = lo.min(p);
+            hi = hi.max(p);
+        }
+    }
+    let size = hi - lo;
+    StateMetrics { volume: size.x * size.y * size.z, max_dim: size.max_element() }
+}
+
+/// a(S_t, u_t) (Eq. 14): whether folding `c` from the state `folded` is an aerial fold, i.e. the
+/// crease's child panel (not its subtree) does not lie with its whole outside face on the table.
+#[must_use]
+pub fn is_aerial(carton: &Carton, folded: u64, c: CreaseId) -> bool {
+    is_aerial_in(carton, &poses(carton, &carton.angles(folded)), c)
+}
+
+/// Whether folding `c` is aerial in the state whose panel poses are `frames`.
+#[must_use]
+pub fn is_aerial_in(carton: &Carton, frames: &[Frame], c: CreaseId) -> bool {
+    let child = carton.creases[c.index()].child;
+    let frame = frames[child.index()];
+    carton.panels[child.index()].outline.iter().any(|v| frame.point(v.extend(0.0)).z.abs() > ON_TABLE)
+}

@@ -1,0 +1,705 @@
+//! The carton model: the `cartonfold/carton@1` spec, its validation, and the validated [`Carton`].
+//!
+//! A carton is a tree of rigid panels (convex prisms of the board thickness) joined by creases
+//! (revolute joints), rooted at the base panel that stays on the workbench (paper Section 3.1).
+
+use std::collections::HashMap;
+use std::fmt;
+
+use glam::DVec2;
+use serde::{Deserialize, Serialize};
+
+/// The format tag every carton spec carries.
+pub const CARTON_FORMAT: &str = "cartonfold/carton@1";
+/// The largest number of creases a carton may have (folded sets are 64-bit masks).
+pub const MAX_CREASES: usize = 64;
+/// How far (mm) a crease end may lie from a panel outline and still be on it.
+pub const ON_OUTLINE_TOLERANCE: f64 = 0.01;
+/// The largest accepted length or thickness (mm): a 100 m blank is a typo, not a carton.
+pub const MAX_LENGTH: f64 = 100_000.0;
+
+/// A carton as written in JSON (`cartonfold/carton@1`): lengths in mm, angles in degrees.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "camelCase")]
+pub struct CartonSpec {
+    /// Always [`CARTON_FORMAT`].
+    pub format: String,
+    /// A human name for the carton.
+    #[serde(default)]
+    pub name: String,
+    /// Board thickness in mm.
+    pub thickness: f64,
+    /// The id of the panel that stays on the workbench.
+    pub base: String,
+    /// The panels in the flat layout.
+    pub panels: Vec<PanelSpec>,
+    /// The creases joining the panels.
+    pub creases: Vec<CreaseSpec>,
+    /// The workbench around the carton.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cell: Option<CellSpec>,
+}
+
+/// One panel: a convex outline in the flat layout's xy plane (mm).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "camelCase")]
+pub struct PanelSpec {
+    /// The panel's id, unique among panels and fixtures.
+    pub id: String,
+    /// Outline vertices, counter-clockwise (clockwise outlines are reoriented).
+    pub outline: Vec<[f64; 2]>,
+}
+
+/// One crease: a segment on the common boundary of its parent and child panels.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "camelCase")]
+pub struct CreaseSpec {
+    /// The crease's id, unique among creases.
+    pub id: String,
+    /// The panel nearer the base.
+    pub parent: String,
+    /// The panel the fold turns.
+    pub child: String,
+    /// The crease segment in the flat layout, either direction.
+    pub line: [[f64; 2]; 2],
+    /// The angle in the flat blank (degrees, positive = valley).
+    #[serde(default)]
+    pub initial: f64,
+    /// The angle in the folded carton (degrees, positive = valley).
+    #[serde(rename = "final")]
+    pub final_angle: f64,
+}
+
+/// The workbench around the carton.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "camelCase")]
+pub struct CellSpec {
+    /// Fixed obstacles on the workbench.
+    #[serde(default)]
+    pub fixtures: Vec<FixtureSpec>,
+}
+
+/// A fixed obstacle: an axis-aligned box in the workbench frame (mm).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "camelCase")]
+pub struct FixtureSpec {
+    /// The fixture's id, unique among panels and fixtures.
+    pub id: String,
+    /// The box's lowest corner.
+    pub min: [f64; 3],
+    /// The box's highest corner.
+    pub max: [f64; 3],
+}
+
+/// What kind of mistake a [`SpecError`] reports (the JS API exposes it as `.code`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum SpecErrorCode {
+    /// The text is not JSON, or a field has the wrong type, is missing or unknown.
+    Syntax,
+    /// The `format` tag is not `cartonfold/carton@1`.
+    Format,
+    /// A number is NaN or infinite.
+    NotFinite,
+    /// A number is outside its allowed range.
+    OutOfRange,
+    /// An outline or crease has no extent.
+    Degenerate,
+    /// An outline is not convex, or crosses itself.
+    NotConvex,
+    /// An id is empty or used twice.
+    BadId,
+    /// A reference names no panel.
+    UnknownId,
+    /// A crease segment does not lie on its panel's outline.
+    NotOnOutline,
+    /// The creases do not form a tree rooted at the base.
+    NotATree,
+    /// More creases than [`MAX_CREASES`].
+    TooMany,
+}
+
+impl SpecErrorCode {
+    /// The code's stable kebab-case name.
+    #[must_use]
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Syntax => "syntax",
+            Self::Format => "format",
+            Self::NotFinite => "not-finite",
+            Self::OutOfRange => "out-of-range",
+            Self::Degenerate => "degenerate",
+            Self::NotConvex => "not-convex",
+            Self::BadId => "bad-id",
+            Self::UnknownId => "unknown-id",
+            Self::NotOnOutline => "not-on-outline",
+            Self::NotATree => "not-a-tree",
+            Self::TooMany => "too-many",
+        }
+    }
+}
+
+/// A carton spec that cannot be used, with the path of the offending field.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SpecError {
+    /// What kind of mistake it is.
+    pub code: SpecErrorCode,
+    /// The field's path, e.g. `creases[3].parent`; empty for the whole document.
+    pub path: String,
+    /// What is wrong, in words.
+    pub message: String,
+}
+
+impl SpecError {
+    pub(crate) fn new(code: SpecErrorCode, path: impl Into<String>, message: impl Into<String>) -> Self {
+        Self { code, path: path.into(), message: message.into() }
+    }
+}
+
+impl fmt::Display for SpecError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.path.is_empty() {
+            write!(f, "{}", self.message)
+        } else {
+            write!(f, "{}: {}", self.path, self.message)
+        }
+    }
+}
+
+impl std::error::Error for SpecError {}
+
+/// Index of a panel in [`Carton::panels`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct PanelId(pub u16);
+
+/// Index of a crease in [`Carton::creases`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct CreaseId(pub u8);
+
+impl PanelId {
+    /// The index as `usize`.
+    #[must_use]
+    pub fn index(self) -> usize {
+        usize::from(self.0)
+    }
+}
+
+impl CreaseId {
+    /// The index as `usize`.
+    #[must_use]
+    pub fn index(self) -> usize {
+        usize::from(self.0)
+    }
+    /// The crease's bit in a folded-set mask.
+    #[must_use]
+    pub fn bit(self) -> u64 {
+        1u64 << self.0
+    }
+}
+
+/// A validated panel.
+#[derive(Clone, Debug)]
+pub struct Panel {
+    /// The user's id.
+    pub id: String,
+    /// Counter-clockwise convex outline (mm), without repeated or collinear vertices.
+    pub outline: Vec<DVec2>,
+    /// The crease joining this panel to its parent; `None` for the base.
+    pub parent_crease: Option<CreaseId>,
+}
+
+/// A validated crease.
+#[derive(Clone, Debug)]
+pub struct Crease {
+    /// The user's id.
+    pub id: String,
+    /// The panel nearer the base.
+    pub parent: PanelId,
+    /// The panel this crease turns.
+    pub child: PanelId,
+    /// Start of the crease segment, oriented so that a positive rotation about `start → end`
+    /// lifts the child off the table (valley).
+    pub start: DVec2,
+    /// End of the oriented crease segment.
+    pub end: DVec2,
+    /// Angle in the flat blank (degrees).
+    pub initial: f64,
+    /// Angle in the folded carton (degrees).
+    pub final_angle: f64,
+}
+
+impl Crease {
+    /// Whether the crease takes part in the sequence (it moves: `initial != final`).
+    #[must_use]
+    pub fn is_folded(&self) -> bool {
+        self.initial != self.final_angle
+    }
+}
+
+/// A validated fixture box.
+#[derive(Clone, Debug)]
+pub struct Fixture {
+    /// The user's id.
+    pub id: String,
+    /// Lowest corner (mm).
+    pub min: glam::DVec3,
+    /// Highest corner (mm).
+    pub max: glam::DVec3,
+}
+
+/// A validated carton: every reference resolved, outlines normalised, the tree ordered.
+#[derive(Clone, Debug)]
+pub struct Carton {
+    /// The carton's name.
+    pub name: String,
+    /// Board thickness (mm).
+    pub thickness: f64,
+    /// The base panel.
+    pub base: PanelId,
+    /// Panels, in spec order.
+    pub panels: Vec<Panel>,
+    /// Creases, in spec order.
+    pub creases: Vec<Crease>,
+    /// Fixtures from the cell.
+    pub fixtures: Vec<Fixture>,
+    /// Panels parent-first (the base first).
+    pub order: Vec<PanelId>,
+    /// For each crease, the panels its fold moves (the child's subtree), as a bit mask over panels.
+    pub moved: Vec<u128>,
+    /// The spec this carton was built from (outlines as given).
+    pub spec: CartonSpec,
+}
+
+impl Carton {
+    /// Parses and validates a `cartonfold/carton@1` JSON text.
+    ///
+    /// # Errors
+    /// Returns a [`SpecError`] naming the first offending field.
+    pub fn from_json(text: &str) -> Result<Self, SpecError> {
+        let de = &mut serde_json::Deserializer::from_str(text);
+        let spec: CartonSpec = serde_path_to_error::deserialize(de).map_err(|e| {
+            let path = e.path().to_string();
+            syntax_error(if path == "." { "" } else { &path }, &e.into_inner().to_string())
+        })?;
+        Self::from_spec(spec)
+    }
+
+    /// Validates a parsed spec.
+    ///
+    /// # Errors
+    /// Returns a [`SpecError`] naming the first offending field.
+    pub fn from_spec(spec: CartonSpec) -> Result<Self, SpecError> {
+        validate(spec)
+    }
+
+    /// Looks a panel up by its user id.
+    #[must_use]
+    pub fn panel_by_id(&self, id: &str) -> Option<PanelId> {
+        self.panels.iter().position(|p| p.id == id).map(|i| PanelId(i as u16))
+    }
+
+    /// Looks a crease up by its user id.
+    #[must_use]
+    pub fn crease_by_id(&self, id: &str) -> Option<CreaseId> {
+        self.creases.iter().position(|c| c.id == id).map(|i| CreaseId(i as u8))
+    }
+
+    /// The creases that take part in the sequence, in spec order.
+    pub fn folded_creases(&self) -> impl Iterator<Item = CreaseId> + '_ {
+        self.creases.iter().enumerate().filter(|(_, c)| c.is_folded()).map(|(i, _)| CreaseId(i as u8))
+    }
+
+    /// The mask of every crease that takes part in the sequence.
+    #[must_use]
+    pub fn full_mask(&self) -> u64 {
+        self.folded_creases().fold(0, |m, c| m | c.bit())
+    }
+
+    /// The joint angle vector θ (degrees, per crease) of the state where `folded` are folded.
+    #[must_use]
+    pub fn angles(&self, folded: u64) -> Vec<f64> {
+        self.creases
+            .iter()
+            .enumerate()
+            .map(|(i, c)| if folded & (1 << i) != 0 { c.final_angle } else { c.initial })
+            .collect()
+    }
+}
+
+/// A deserialisation error at `path`; a missing field is named in the path itself.
+pub(crate) fn syntax_error(path: &str, message: &str) -> SpecError {
+    let missing = message.strip_prefix("missing field `").and_then(|m| m.split('`').next());
+    let path = match missing {
+        Some(field) if path.is_empty() => field.to_owned(),
+        Some(field) => format!("{path}.{field}"),
+        None => path.to_owned(),
+    };
+    SpecError::new(SpecErrorCode::Syntax, path, message)
+}
+
+fn err(code: SpecErrorCode, path: impl Into<String>, message: impl Into<String>) -> SpecError {
+    SpecError::new(code, path, message)
+}
+
+fn check_finite(value: f64, path: &str) -> Result<(), SpecError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(err(SpecErrorCode::NotFinite, path, format!("{value} is not a finite number")))
+    }
+}
+
+fn check_length(value: f64, path: &str) -> Result<(), SpecError> {
+    check_finite(value, path)?;
+    if value.abs() > MAX_LENGTH {
+        return Err(err(SpecErrorCode::OutOfRange, path, format!("{value} mm is beyond ±{MAX_LENGTH} mm")));
+    }
+    Ok(())
+}
+
+fn check_id(id: &str, path: &str, seen: &mut HashMap<String, String>) -> Result<(), SpecError> {
+    if id.is_empty() {
+        return Err(err(SpecErrorCode::BadId, path, "an id must not be empty"));
+    }
+    if let Some(first) = seen.get(id) {
+        return Err(err(SpecErrorCode::BadId, path, format!("id \"{id}\" is already used by {first}")));
+    }
+    seen.insert(id.to_owned(), path.to_owned());
+    Ok(())
+}
+
+fn cross(a: DVec2, b: DVec2) -> f64 {
+    a.x * b.y - a.y * b.x
+}
+
+/// Normalises a convex outline: finite, counter-clockwise, no repeated or collinear vertices.
+fn normalise_outline(points: &[[f64; 2]], path: &str) -> Result<Vec<DVec2>, SpecError> {
+    for (k, p) in points.iter().enumerate() {
+        check_length(p[0], &format!("{path}[{k}][0]"))?;
+        check_length(p[1], &format!("{path}[{k}][1]"))?;
+    }
+    let mut pts: Vec<DVec2> = Vec::with_capacity(points.len());
+    for p in points {
+        let p = DVec2::new(p[0], p[1]);
+        if pts.last().is_none_or(|q: &DVec2| q.distance(p) > 1e-9) {
+            pts.push(p);
+        }
+    }
+    while pts.len() > 1 && pts[0].distance(pts[pts.len() - 1]) <= 1e-9 {
+        pts.pop();
+    }
+    if pts.len() < 3 {
+        return Err(err(SpecErrorCode::Degenerate, path, "an outline needs at least 3 distinct vertices"));
+    }
+    let area2: f64 = (0..pts.len()).map(|i| cross(pts[i], pts[(i + 1) % pts.len()])).sum();
+    let extent = pts.iter().fold(0.0f64, |m, p| m.max(p.distance(pts[0])));
+    if area2.abs() <= 1e-6 * extent.max(1.0) {
+        return Err(err(SpecErrorCode::Degenerate, path, "the outline has no area"));
+    }
+    if area2 < 0.0 {
+        pts.reverse();
+    }
+    // Drop collinear vertices, then require every turn to be a left turn and the turns to add up
+    // to one revolution (a star polygon turns left everywhere but twice around).
+    let mut k = 0;
+    while k < pts.len() && pts.len() > 3 {
+        let n = pts.len();
+        let (a, b, c) = (pts[(k + n - 1) % n], pts[k], pts[(k + 1) % n]);
+        let turn = cross(b - a, c - b) / ((b - a).length() * (c - b).length());
+        if turn.abs() < 1e-9 && (b - a).dot(c - b) > 0.0 {
+            pts.remove(k);
+        } else {
+            k += 1;
+        }
+    }
+    let n = pts.len();
+    let mut total = 0.0;
+    for k in 0..n {
+        let (a, b, c) = (pts[(k + n - 1) % n], pts[k], pts[(k + 1) % n]);
+        let (u, v) = (b - a, c - b);
+        if cross(u, v) <= 0.0 {
+            return Err(err(
+                SpecErrorCode::NotConvex,
+                path,
+                format!("the outline is not convex at vertex ({}, {})", b.x, b.y),
+            ));
+        }
+        total += libm::atan2(cross(u, v), u.dot(v));
+    }
+    if (total - std::f64::consts::TAU).abs() > 1e-6 {
+        return Err(err(SpecErrorCode::NotConvex, path, "the outline crosses itself"));
+    }
+    Ok(pts)
+}
+
+fn distance_to_segment(p: DVec2, a: DVec2, b: DVec2) -> f64 {
+    let ab = b - a;
+    let t = ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0);
+    p.distance(a + ab * t)
+}
+
+/// Whether segment `a`–`b` lies on one edge of the outline.
+fn on_outline(outline: &[DVec2], a: DVec2, b: DVec2) -> bool {
+    let n = outline.len();
+    (0..n).any(|k| {
+        let (p, q) = (outline[k], outline[(k + 1) % n]);
+        distance_to_segment(a, p, q) <= ON_OUTLINE_TOLERANCE
+            && distance_to_segment(b, p, q) <= ON_OUTLINE_TOLERANCE
+    })
+}
+
+pub(crate) fn centroid(outline: &[DVec2]) -> DVec2 {
+    let n = outline.len();
+    let (mut c, mut a) = (DVec2::ZERO, 0.0);
+    for k in 0..n {
+        let (p, q) = (outline[k], outline[(k + 1) % n]);
+        let w = cross(p, q);
+        a += w;
+        c += (p + q) * w;
+    }
+    c / (3.0 * a)
+}
+
+fn validate(spec: CartonSpec) -> Result<Carton, SpecError> {
+    use SpecErrorCode as C;
+    if spec.format != CARTON_FORMAT {
+        return Err(err(
+            C::Format,
+            "format",
+            format!("expected \"{CARTON_FORMAT}\", found \"{}\"", spec.format),
+        ));
+    }
+    check_finite(spec.thickness, "thickness")?;
+    if spec.thickness <= 0.0 || spec.thickness > 1000.0 {
+        return Err(err(C::OutOfRange, "thickness", format!("{} mm must be in (0, 1000]", spec.thickness)));
+    }
+    if spec.panels.is_empty() {
+        return Err(err(C::Degenerate, "panels", "a carton needs at least one panel"));
+    }
+    if spec.panels.len() > MAX_CREASES + 1 {
+        return Err(err(
+            C::TooMany,
+            "panels",
+            format!("{} panels; at most {} are supported", spec.panels.len(), MAX_CREASES + 1),
+        ));
+    }
+    if spec.creases.len() > MAX_CREASES {
+        return Err(err(
+            C::TooMany,
+            "creases",
+            format!("{} creases; at most {MAX_CREASES} are supported", spec.creases.len()),
+        ));
+    }
+
+    let mut ids = HashMap::new();
+    let mut panels = Vec::with_capacity(spec.panels.len());
+    for (i, p) in spec.panels.iter().enumerate() {
+        check_id(&p.id, &format!("panels[{i}].id"), &mut ids)?;
+        let outline = normalise_outline(&p.outline, &format!("panels[{i}].outline"))?;
+        panels.push(Panel { id: p.id.clone(), outline, parent_crease: None });
+    }
+    let panel_index: HashMap<&str, PanelId> =
+        spec.panels.iter().enumerate().map(|(i, p)| (p.id.as_str(), PanelId(i as u16))).collect();
+    let base = *panel_index
+        .get(spec.base.as_str())
+        .ok_or_else(|| err(C::UnknownId, "base", format!("unknown panel \"{}\"", spec.base)))?;
+
+    let mut crease_ids = HashMap::new();
+    let mut creases = Vec::with_capacity(spec.creases.len());
+    for (i, c) in spec.creases.iter().enumerate() {
+        let at = |field: &str| format!("creases[{i}].{field}");
+        check_id(&c.id, &at("id"), &mut crease_ids)?;
+        let parent = *panel_index
+            .get(c.parent.as_str())
+            .ok_or_else(|| err(C::UnknownId, at("parent"), format!("unknown panel \"{}\"", c.parent)))?;
+        let child = *panel_index
+            .get(c.child.as_str())
+            .ok_or_else(|| err(C::UnknownId, at("child"), format!("unknown panel \"{}\"", c.child)))?;
+        if parent == child {
+            return Err(err(
+                C::NotATree,
+                at("child"),
+                format!("panel \"{}\" cannot be its own parent", c.child),
+            ));
+        }
+        for (k, p) in c.line.iter().enumerate() {
+            check_length(p[0], &format!("{}[{k}][0]", at("line")))?;
+            check_length(p[1], &format!("{}[{k}][1]", at("line")))?;
+        }
+        let (a, b) = (DVec2::from(c.line[0]), DVec2::from(c.line[1]));
+        if a.distance(b) <= ON_OUTLINE_TOLERANCE {
+            return Err(err(C::Degenerate, at("line"), "the crease has no length"));
+        }
+        for (who, panel) in [("parent", parent), ("child", child)] {
+            let pp = &panels[panel.index()];
+            if !on_outline(&pp.outline, a, b) {
+                return Err(err(
+                    C::NotOnOutline,
+                    at("line"),
+                    format!("the crease is not on the outline of its {who} \"{}\"", pp.id),
+                ));
+            }
+        }
+        for (field, value) in [("initial", c.initial), ("final", c.final_angle)] {
+            check_finite(value, &at(field))?;
+            if value.abs() > 180.0 {
+                return Err(err(C::OutOfRange, at(field), format!("{value}° is beyond ±180°")));
+            }
+        }
+        // Orient the axis so that a positive angle lifts the child: direction = n × z, with n the
+        // in-plane normal pointing from the crease into the child.
+        let dir = b - a;
+        let to_child = centroid(&panels[child.index()].outline) - a;
+        let (start, end) = if cross(dir, to_child) > 0.0 { (a, b) } else { (b, a) };
+        if child == base {
+            return Err(err(
+                C::NotATree,
+                at("child"),
+                format!("the base \"{}\" cannot be a child", spec.base),
+            ));
+        }
+        if let Some(other) = panels[child.index()].parent_crease {
+            return Err(err(
+                C::NotATree,
+                at("child"),
+                format!(
+                    "panel \"{}\" already hangs from crease \"{}\"",
+                    c.child,
+                    spec.creases[other.index()].id
+                ),
+            ));
+        }
+        panels[child.index()].parent_crease = Some(CreaseId(i as u8));
+        creases.push(Crease {
+            id: c.id.clone(),
+            parent,
+            child,
+            start,
+            end,
+            initial: c.initial,
+            final_angle: c.final_angle,
+        });
+    }
+
+    // Every panel but the base has one parent crease; walking up must reach the base.
+    for (i, p) in panels.iter().enumerate() {
+        if PanelId(i as u16) == base {
+            continue;
+        }
+        let Some(first) = p.parent_crease else {
+            return Err(err(
+                C::NotATree,
+                format!("panels[{i}].id"),
+                format!("panel \"{}\" is not joined to the base by any crease", p.id),
+            ));
+        };
+        let mut at = PanelId(i as u16);
+        let mut steps = 0;
+        while at != base {
+            let Some(c) = panels[at.index()].parent_crease else {
+                return Err(err(
+                    C::NotATree,
+                    format!("panels[{i}].id"),
+                    format!("panel \"{}\" is not joined to the base by creases", p.id),
+                ));
+            };
+            at = creases[c.index()].parent;
+            steps += 1;
+            if steps > panels.len() {
+                return Err(err(
+                    C::NotATree,
+                    format!("creases[{}]", first.index()),
+                    format!("creases form a cycle through panel \"{}\"", p.id),
+                ));
+            }
+        }
+    }
+
+    let mut fixtures = Vec::new();
+    if let Some(cell) = &spec.cell {
+        for (i, f) in cell.fixtures.iter().enumerate() {
+            let at = |field: &str| format!("cell.fixtures[{i}].{field}");
+            check_id(&f.id, &at("id"), &mut ids)?;
+            for k in 0..3 {
+                check_length(f.min[k], &format!("{}[{k}]", at("min")))?;
+                check_length(f.max[k], &format!("{}[{k}]", at("max")))?;
+                if f.max[k] - f.min[k] <= 0.0 {
+                    return Err(err(
+                        C::Degenerate,
+                        format!("{}[{k}]", at("max")),
+                        "max must exceed min on every axis",
+                    ));
+                }
+            }
+            fixtures.push(Fixture { id: f.id.clone(), min: f.min.into(), max: f.max.into() });
+        }
+    }
+
+    // Parent-first order and the subtree each crease moves.
+    let mut order = vec![base];
+    let mut k = 0;
+    while k < order.len() {
+        let p = order[k];
+        for c in &creases {
+            if c.parent == p {
+                order.push(c.child);
+            }
+        }
+        k += 1;
+    }
+    let mut moved = vec![0u128; creases.len()];
+    for (ci, c) in creases.iter().enumerate() {
+        for (pi, _) in panels.iter().enumerate() {
+            let mut at = PanelId(pi as u16);
+            loop {
+                if at == c.child {
+                    moved[ci] |= 1u128 << pi;
+                    break;
+                }
+                match panels[at.index()].parent_crease {
+                    Some(pc) => at = creases[pc.index()].parent,
+                    None => break,
+                }
+            }
+        }
+    }
+
+    Ok(Carton {
+        name: spec.name.clone(),
+        thickness: spec.thickness,
+        base,
+        panels,
+        creases,
+        fixtures,
+        order,
+        moved,
+        spec,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn clockwise_outline_is_reoriented_and_collinear_points_dropped() {
+        let pts = normalise_outline(&[[0.0, 0.0], [0.0, 10.0], [10.0, 10.0], [10.0, 5.0], [10.0, 0.0]], "o")
+            .unwrap();
+        assert_eq!(pts.len(), 4);
+        let area2: f64 = (0..4).map(|i| cross(pts[i], pts[(i + 1) % 4])).sum();
+        assert!(area2 > 0.0);
+    }
+
+    #[test]
+    fn star_outline_is_refused() {
+        // A pentagram turns left at every vertex but winds twice.
+        let star: Vec<[f64; 2]> = (0..5)
+            .map(|k| {
+                let a = std::f64::consts::TAU * (2 * k) as f64 / 5.0;
+                [libm::cos(a), libm::sin(a)]
+            })
+            .collect();
+        let e = normalise_outline(&star, "o").unwrap_err();
+        assert_eq!(e.code, SpecErrorCode::NotConvex);
+    }
+}

@@ -1,0 +1,657 @@
+//! The sequence search (paper Section 3.2, Eq. 6–9) and the ranked plan.
+//!
+//! A state is the set of creases already folded (a 64-bit mask): the action model moves each
+//! crease once, in full, so the angle vector θ is a function of that set. Two searches:
+//!
+//! - **`tree`**, the paper's baseline: depth-first backtracking over the decision tree of
+//!   sequences; every node checks every remaining crease again.
+//! - **`memo`**, the default: a fold's validity depends only on the folded set, so each distinct
+//!   (folded set, crease) transition is checked once. The reachable sets form a DAG; the number
+//!   of valid sequences is counted over it exactly (dynamic programming, unbounded integers), and
+//!   the best sequences are listed in exact rank order by a best-first search whose heuristic is
+//!   the exact lexicographic cost-to-go, so the top K are exact however many sequences exist.
+//!
+//! Both give the same plan: the same count, the same ranked list, the same blocked folds.
+
+use std::cmp::{Ordering, Reverse};
+use std::collections::{BinaryHeap, HashMap, HashSet};
+
+use serde::Serialize;
+
+use crate::collision::{CheckMode, CheckOptions, Checker, FoldCollision, DEFAULT_TOLERANCE_ANGLE};
+use crate::count::Count;
+use crate::kinematics::poses;
+use crate::metrics::{is_aerial_in, metrics_of};
+use crate::model::{Carton, CreaseId};
+use crate::rank::{quantize, Criterion, Terms};
+
+/// The plan format tag.
+pub const PLAN_FORMAT: &str = "cartonfold/plan@1";
+
+/// Which search runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SearchMode {
+    /// Memoised transitions over folded sets (default).
+    Memo,
+    /// The paper's depth-first backtracking over sequences.
+    Tree,
+}
+
+impl SearchMode {
+    /// The mode's name on the wire.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Memo => "memo",
+            Self::Tree => "tree",
+        }
+    }
+}
+
+/// Options of [`plan`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlanOptions {
+    /// Ranking criteria, most important first.
+    pub rank: Vec<Criterion>,
+    /// How many ranked sequences to list (the top K).
+    pub top: usize,
+    /// The most sequences a plan ever lists, whatever `top` asks for.
+    pub max_sequences: usize,
+    /// Memo or tree search.
+    pub mode: SearchMode,
+    /// The collision check.
+    pub check: CheckOptions,
+    /// The most folded sets the memo search may hold.
+    pub max_states: usize,
+}
+
+impl Default for PlanOptions {
+    fn default() -> Self {
+        Self {
+            rank: Criterion::paper_default(),
+            top: 100,
+            max_sequences: 10_000,
+            mode: SearchMode::Memo,
+            check: CheckOptions::default(),
+            max_states: 1 << 21,
+        }
+    }
+}
+
+/// A plan's input that cannot be used.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlanError {
+    /// The option's path, e.g. `options.contactTolerance`.
+    pub path: String,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl std::fmt::Display for PlanError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}: {}", self.path, self.message)
+    }
+}
+
+impl std::error::Error for PlanError {}
+
+/// What a running search reports.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct Progress {
+    /// States (folded sets, or tree nodes) expanded so far.
+    pub states_done: u64,
+    /// States known so far (expanded or waiting).
+    pub states_total: u64,
+    /// Complete sequences found so far (memo: known once the search ends).
+    pub sequences_found: u64,
+}
+
+/// A ranked sequence's costs.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct Metrics {
+    /// C_vol (mm³).
+    pub volume: f64,
+    /// C_dim (mm).
+    pub max_dim: f64,
+    /// C_aerial.
+    pub aerial_folds: u32,
+}
+
+/// One listed sequence.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct RankedSequence {
+    /// 1 for the best.
+    pub rank: usize,
+    /// Crease ids in folding order.
+    pub order: Vec<String>,
+    /// Its costs.
+    pub metrics: Metrics,
+}
+
+/// A fold that fails in some reachable state.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct BlockedFold {
+    /// The crease.
+    pub crease: String,
+    /// In how many reachable folded sets it fails.
+    pub states: u64,
+    /// An example: the folded set (crease ids, spec order) — the smallest such set.
+    pub folded: Vec<String>,
+    /// The moving panel that collides there.
+    pub moving: String,
+    /// What it collides with (a panel or fixture id, or `table`).
+    pub other: String,
+    /// The crease angle (degrees) of first contact.
+    pub angle: f64,
+}
+
+/// Search statistics.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct Stats {
+    /// Folded sets (memo) or tree nodes (tree) expanded.
+    pub states_expanded: u64,
+    /// Fold checks CC(S, u) made.
+    pub transitions_checked: u64,
+    /// Narrow-phase collision queries made.
+    pub collision_queries: u64,
+}
+
+/// The check a plan used.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct CheckUsed {
+    /// `continuous` or `sampled`.
+    pub mode: &'static str,
+    /// The sampling step (degrees) when sampled.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tolerance_angle: Option<f64>,
+    /// The contact tolerance (mm).
+    pub contact_tolerance: f64,
+}
+
+/// The result of [`plan`] (`cartonfold/plan@1`).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct Plan {
+    /// [`PLAN_FORMAT`].
+    pub format: &'static str,
+    /// The carton's name.
+    pub carton: String,
+    /// The creases in the sequence (spec order).
+    pub creases: Vec<String>,
+    /// The exact number of valid sequences, as decimal digits; `None` when cancelled.
+    pub count: Option<String>,
+    /// Whether `sequences` lists every valid sequence.
+    pub complete: bool,
+    /// Whether the search was cancelled (the rest is partial).
+    pub cancelled: bool,
+    /// The ranking criteria, most important first.
+    pub rank_by: Vec<&'static str>,
+    /// `memo` or `tree`.
+    pub mode: &'static str,
+    /// The collision check used.
+    pub check: CheckUsed,
+    /// The best sequences, in rank order.
+    pub sequences: Vec<RankedSequence>,
+    /// Folds that fail somewhere, by crease (spec order).
+    pub blocked: Vec<BlockedFold>,
+    /// Work done.
+    pub stats: Stats,
+}
+
+impl Plan {
+    /// The plan as canonical JSON (keys in declaration order, no extra spaces).
+    #[must_use]
+    pub fn to_json(&self) -> String {
+        serde_json::to_string(self).unwrap_or_default()
+    }
+}
+
+/// Plans `carton`: every valid sequence counted, the best listed.
+///
+/// # Errors
+/// Returns a [`PlanError`] for unusable options.
+pub fn plan(carton: &Carton, options: &PlanOptions) -> Result<Plan, PlanError> {
+    plan_with_progress(carton, options, &mut |_| true)
+}
+
+/// Like [`plan`], calling `progress` regularly; when it returns `false` the search stops and the
+/// plan comes back with `cancelled: true`.
+///
+/// # Errors
+/// Returns a [`PlanError`] for unusable options.
+pub fn plan_with_progress(
+    carton: &Carton,
+    options: &PlanOptions,
+    progress: &mut dyn FnMut(Progress) -> bool,
+) -> Result<Plan, PlanError> {
+    let bad = |path: &str, message: String| PlanError { path: format!("options.{path}"), message };
+    let tol = options.check.contact_tolerance;
+    if !tol.is_finite() || tol <= 0.0 {
+        return Err(bad("contactTolerance", format!("{tol} mm must be a positive number")));
+    }
+    if let CheckMode::Sampled { step_deg } = options.check.mode {
+        if !step_deg.is_finite() || step_deg <= 0.0 || step_deg > 360.0 {
+            return Err(bad("toleranceAngle", format!("{step_deg}° must be in (0, 360]")));
+        }
+    }
+    if options.rank.is_empty() {
+        return Err(bad("rank", "at least one criterion is needed".to_owned()));
+    }
+    let checker = Checker::new(carton, options.check).map_err(|e| {
+        bad(
+            "contactTolerance",
+            format!("{tol} mm is too large for \"{}\": it must be under half the smallest size", e.body),
+        )
+    })?;
+    let mut search = Search::new(carton, options, checker, progress);
+    let outcome = match options.mode {
+        SearchMode::Memo => search.memo(),
+        SearchMode::Tree => search.tree(),
+    };
+    let (count, listed) = match outcome {
+        Outcome::Done { count, listed } => (Some(count), listed),
+        Outcome::Cancelled { listed } => (None, listed),
+        Outcome::TooManyStates => {
+            return Err(bad(
+                "maxStates",
+                format!("the search needs more than {} folded sets; raise maxStates", options.max_states),
+            ))
+        }
+    };
+    Ok(search.finish(count, listed))
+}
+
+enum Outcome {
+    Done { count: Count, listed: Vec<(Terms, Vec<CreaseId>)> },
+    Cancelled { listed: Vec<(Terms, Vec<CreaseId>)> },
+    TooManyStates,
+}
+
+/// The smallest failing example of one crease, and how many folded sets it fails in.
+struct Blocked {
+    example: u64,
+    collision: FoldCollision,
+    states: u64,
+}
+
+struct Search<'a, 'p> {
+    carton: &'a Carton,
+    options: &'a PlanOptions,
+    checker: Checker<'a>,
+    progress: &'p mut dyn FnMut(Progress) -> bool,
+    active: Vec<CreaseId>,
+    full: u64,
+    /// Position of each crease id in string order, for tie-breaking keys.
+    id_rank: Vec<u8>,
+    blocked: HashMap<CreaseId, Blocked>,
+    failed: HashSet<(CreaseId, u64)>,
+    stats: Stats,
+    limit: usize,
+    stop: bool,
+}
+
+/// The folded set's order key: states with fewer folds first, then by mask.
+fn example_key(mask: u64) -> (u32, u64) {
+    (mask.count_ones(), mask)
+}
+
+impl<'a, 'p> Search<'a, 'p> {
+    fn new(
+        carton: &'a Carton,
+        options: &'a PlanOptions,
+        checker: Checker<'a>,
+        progress: &'p mut dyn FnMut(Progress) -> bool,
+    ) -> Self {
+        let active: Vec<CreaseId> = carton.folded_creases().collect();
+        let mut by_id: Vec<usize> = (0..carton.creases.len()).collect();
+        by_id.sort_by(|&a, &b| carton.creases[a].id.cmp(&carton.creases[b].id));
+        let mut id_rank = vec![0u8; carton.creases.len()];
+        for (r, &i) in by_id.iter().enumerate() {
+            id_rank[i] = r as u8;
+        }
+        Self {
+            carton,
+            options,
+            checker,
+            progress,
+            full: carton.full_mask(),
+            active,
+            id_rank,
+            blocked: HashMap::new(),
+            failed: HashSet::new(),
+            stats: Stats::default(),
+            limit: options.top.min(options.max_sequences),
+            stop: false,
+        }
+    }
+
+    /// CC(S, u) with bookkeeping.
+    fn check(&mut self, mask: u64, c: CreaseId) -> bool {
+        self.stats.transitions_checked += 1;
+        match self.checker.check_fold(mask, c) {
+            Ok(()) => true,
+            Err(collision) => {
+                let entry = self.blocked.entry(c).or_insert(Blocked { example: mask, collision, states: 0 });
+                // The tree search meets the same folded set once per prefix reaching it.
+                if self.failed.insert((c, mask)) {
+                    entry.states += 1;
+                }
+                if example_key(mask) < example_key(entry.example) {
+                    entry.example = mask;
+                    entry.collision = collision;
+                }
+                false
+            }
+        }
+    }
+
+    /// The per-fold cost terms of every fold from state `mask`, and the state's figures.
+    fn terms(&self, mask: u64) -> (Terms, Vec<bool>) {
+        let frames = poses(self.carton, &self.carton.angles(mask));
+        let m = metrics_of(self.carton, &frames);
+        let aerial = self
+            .carton
+            .creases
+            .iter()
+            .enumerate()
+            .map(|(i, _)| is_aerial_in(self.carton, &frames, CreaseId(i as u8)))
+            .collect();
+        (Terms([quantize(m.volume), quantize(m.max_dim), 0]), aerial)
+    }
+
+    fn key(&self, order: &[CreaseId]) -> Vec<u8> {
+        order.iter().map(|c| self.id_rank[c.index()]).collect()
+    }
+
+    fn report(&mut self, done: u64, total: u64, found: u64) {
+        if !(self.progress)(Progress { states_done: done, states_total: total, sequences_found: found }) {
+            self.stop = true;
+        }
+    }
+
+    fn memo(&mut self) -> Outcome {
+        let mut index: HashMap<u64, usize> = HashMap::new();
+        let mut states: Vec<u64> = vec![0];
+        index.insert(0, 0);
+        // Each state's valid folds: (crease, child state, fold terms).
+        let mut edges: Vec<Vec<(CreaseId, usize, Terms)>> = Vec::new();
+        let mut next = 0;
+        while next < states.len() {
+            let mask = states[next];
+            let (state_terms, aerial) = self.terms(mask);
+            let mut out = Vec::new();
+            for k in 0..self.active.len() {
+                let c = self.active[k];
+                if mask & c.bit() != 0 || !self.check(mask, c) {
+                    continue;
+                }
+                let child = mask | c.bit();
+                let id = *index.entry(child).or_insert_with(|| {
+                    states.push(child);
+                    states.len() - 1
+                });
+                let mut t = state_terms;
+                t.0[2] = i128::from(aerial[c.index()]);
+                out.push((c, id, t));
+            }
+            edges.push(out);
+            next += 1;
+            self.stats.states_expanded += 1;
+            if states.len() > self.options.max_states {
+                return Outcome::TooManyStates;
+            }
+            if next % 16 == 0 || next == states.len() {
+                self.report(next as u64, states.len() as u64, 0);
+                if self.stop {
+                    return Outcome::Cancelled { listed: Vec::new() };
+                }
+            }
+        }
+        // Every fold adds a bit, so states with more folds come first in the backward pass.
+        let mut by_depth: Vec<usize> = (0..states.len()).collect();
+        by_depth.sort_by_key(|&i| Reverse(example_key(states[i])));
+        let mut ways = vec![Count::zero(); states.len()];
+        let mut best: Vec<Option<Terms>> = vec![None; states.len()];
+        for &i in &by_depth {
+            if states[i] == self.full {
+                ways[i] = Count::one();
+                best[i] = Some(Terms::default());
+                continue;
+            }
+            let mut w = Count::zero();
+            let mut b: Option<Terms> = None;
+            for &(_, j, t) in &edges[i] {
+                w.add(&ways[j]);
+                if let Some(h) = best[j] {
+                    let cand = t.plus(h);
+                    if b.is_none_or(|b| cand.cmp_by(b, &self.options.rank) == Ordering::Less) {
+                        b = Some(cand);
+                    }
+                }
+            }
+            ways[i] = w;
+            best[i] = b;
+        }
+        let count = ways[0].clone();
+        let listed = self.best_first(&edges, &best);
+        Outcome::Done { count, listed }
+    }
+
+    /// Lists the best `limit` sequences in exact rank order: A* over the state DAG with the exact
+    /// cost-to-go as heuristic pops complete sequences in (cost, id order) order.
+    fn best_first(
+        &self,
+        edges: &[Vec<(CreaseId, usize, Terms)>],
+        best: &[Option<Terms>],
+    ) -> Vec<(Terms, Vec<CreaseId>)> {
+        struct Entry<'r> {
+            f: Terms,
+            key: Vec<u8>,
+            g: Terms,
+            state: usize,
+            order: Vec<CreaseId>,
+            rank: &'r [Criterion],
+        }
+        impl PartialEq for Entry<'_> {
+            fn eq(&self, o: &Self) -> bool {
+                self.cmp(o) == Ordering::Equal
+            }
+        }
+        impl Eq for Entry<'_> {}
+        impl PartialOrd for Entry<'_> {
+            fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+                Some(self.cmp(o))
+            }
+        }
+        impl Ord for Entry<'_> {
+            fn cmp(&self, o: &Self) -> Ordering {
+                self.f.cmp_by(o.f, self.rank).then_with(|| self.key.cmp(&o.key))
+            }
+        }
+        let rank = &self.options.rank[..];
+        let mut out = Vec::new();
+        let Some(h0) = best[0] else { return out };
+        let mut heap = BinaryHeap::new();
+        heap.push(Reverse(Entry {
+            f: h0,
+            key: Vec::new(),
+            g: Terms::default(),
+            state: 0,
+            order: Vec::new(),
+            rank,
+        }));
+        while let Some(Reverse(e)) = heap.pop() {
+            if out.len() >= self.limit {
+                break;
+            }
+            if e.order.len() == self.active.len() {
+                out.push((e.g, e.order));
+                continue;
+            }
+            for &(c, j, t) in &edges[e.state] {
+                let Some(h) = best[j] else { continue };
+                let g = e.g.plus(t);
+                let mut order = e.order.clone();
+                order.push(c);
+                heap.push(Reverse(Entry { f: g.plus(h), key: self.key(&order), g, state: j, order, rank }));
+            }
+        }
+        out
+    }
+
+    fn tree(&mut self) -> Outcome {
+        let mut top: BinaryHeap<(TopKey<'a>, Vec<CreaseId>)> = BinaryHeap::new();
+        let mut count = 0u64;
+        let mut order = Vec::new();
+        self.dfs(0, Terms::default(), &mut order, &mut top, &mut count);
+        let mut listed: Vec<(TopKey<'a>, Vec<CreaseId>)> = top.into_vec();
+        listed.sort();
+        let listed = listed.into_iter().map(|(k, o)| (k.g, o)).collect();
+        if self.stop {
+            Outcome::Cancelled { listed }
+        } else {
+            Outcome::Done { count: Count::from(count), listed }
+        }
+    }
+
+    fn dfs(
+        &mut self,
+        mask: u64,
+        g: Terms,
+        order: &mut Vec<CreaseId>,
+        top: &mut BinaryHeap<(TopKey<'a>, Vec<CreaseId>)>,
+        count: &mut u64,
+    ) {
+        if self.stop {
+            return;
+        }
+        if mask == self.full {
+            *count += 1;
+            let options: &'a PlanOptions = self.options;
+            let key = TopKey { g, key: self.key(order), rank: &options.rank };
+            if top.len() < self.limit {
+                top.push((key, order.clone()));
+            } else if top.peek().is_some_and(|(worst, _)| key < *worst) {
+                top.pop();
+                top.push((key, order.clone()));
+            }
+            return;
+        }
+        self.stats.states_expanded += 1;
+        if self.stats.states_expanded % 64 == 0 {
+            let n = self.stats.states_expanded;
+            self.report(n, n, *count);
+            if self.stop {
+                return;
+            }
+        }
+        let (state_terms, aerial) = self.terms(mask);
+        for k in 0..self.active.len() {
+            let c = self.active[k];
+            if mask & c.bit() != 0 || !self.check(mask, c) {
+                continue;
+            }
+            let mut t = state_terms;
+            t.0[2] = i128::from(aerial[c.index()]);
+            order.push(c);
+            self.dfs(mask | c.bit(), g.plus(t), order, top, count);
+            order.pop();
+        }
+    }
+
+    fn finish(mut self, count: Option<Count>, listed: Vec<(Terms, Vec<CreaseId>)>) -> Plan {
+        let carton = self.carton;
+        let ids = |mask: u64| -> Vec<String> {
+            (0..carton.creases.len())
+                .filter(|i| mask & (1 << i) != 0)
+                .map(|i| carton.creases[i].id.clone())
+                .collect()
+        };
+        let complete = count.as_ref().is_some_and(|c| c.to_u64() == Some(listed.len() as u64));
+        let sequences = listed
+            .into_iter()
+            .enumerate()
+            .map(|(i, (g, order))| RankedSequence {
+                rank: i + 1,
+                order: order.iter().map(|c| carton.creases[c.index()].id.clone()).collect(),
+                metrics: Metrics {
+                    volume: g.0[0] as f64 / 1e6,
+                    max_dim: g.0[1] as f64 / 1e6,
+                    aerial_folds: g.0[2] as u32,
+                },
+            })
+            .collect();
+        let mut blocked: Vec<(CreaseId, Blocked)> = self.blocked.drain().collect();
+        blocked.sort_by_key(|(c, _)| *c);
+        let blocked = blocked
+            .into_iter()
+            .map(|(c, b)| BlockedFold {
+                crease: carton.creases[c.index()].id.clone(),
+                states: b.states,
+                folded: ids(b.example),
+                moving: carton.panels[b.collision.moving.index()].id.clone(),
+                other: b.collision.other.name(carton),
+                angle: libm::round(b.collision.angle * 1000.0) / 1000.0,
+            })
+            .collect();
+        self.stats.collision_queries = self.checker.queries;
+        let check = match self.options.check.mode {
+            CheckMode::Continuous => CheckUsed {
+                mode: "continuous",
+                tolerance_angle: None,
+                contact_tolerance: self.options.check.contact_tolerance,
+            },
+            CheckMode::Sampled { step_deg } => CheckUsed {
+                mode: "sampled",
+                tolerance_angle: Some(step_deg),
+                contact_tolerance: self.options.check.contact_tolerance,
+            },
+        };
+        Plan {
+            format: PLAN_FORMAT,
+            carton: carton.name.clone(),
+            creases: self.active.iter().map(|c| carton.creases[c.index()].id.clone()).collect(),
+            cancelled: count.is_none(),
+            count: count.map(|c| c.to_string()),
+            complete,
+            rank_by: self.options.rank.iter().map(|c| c.name()).collect(),
+            mode: self.options.mode.name(),
+            check,
+            sequences,
+            blocked,
+            stats: self.stats,
+        }
+    }
+}
+
+/// A complete sequence's place in the tree search's bounded top-K heap (max-heap: worst on top).
+#[derive(Clone, Debug, PartialEq, Eq)]
+struct TopKey<'r> {
+    g: Terms,
+    key: Vec<u8>,
+    rank: &'r [Criterion],
+}
+
+impl PartialOrd for TopKey<'_> {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+
+impl Ord for TopKey<'_> {
+    fn cmp(&self, o: &Self) -> Ordering {
+        self.g.cmp_by(o.g, self.rank).then_with(|| self.key.cmp(&o.key))
+    }
+}
+
+/// The sampled check at the paper's default tolerance angle.
+#[must_use]
+pub fn sampled_check() -> CheckOptions {
+    CheckOptions { mode: CheckMode::Sampled { step_deg: DEFAULT_TOLERANCE_ANGLE }, ..CheckOptions::default() }
+}
