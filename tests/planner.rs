@@ -340,6 +340,11 @@ fn bad_input_names_the_field_and_never_panics() {
         (
             patch(&good, |v| v["panels"][1]["outline"] = json!([[0, -80], [300, -80], [0, 0], [300, 0]])),
             "panels[1].outline",
+            SpecErrorCode::Degenerate,
+        ),
+        (
+            patch(&good, |v| v["panels"][1]["outline"] = json!([[0, -80], [300, -80], [0, 0], [200, 30]])),
+            "panels[1].outline",
             SpecErrorCode::NotConvex,
         ),
         (
