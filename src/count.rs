@@ -46,6 +46,22 @@ impl Count {
         }
     }
 
+    /// The product with a small factor.
+    #[must_use]
+    pub fn times(&self, k: u64) -> Count {
+        let mut out = Vec::with_capacity(self.0.len() + 1);
+        let mut carry = 0u128;
+        for &limb in &self.0 {
+            let p = u128::from(limb) * u128::from(k) + carry;
+            out.push(p as u64);
+            carry = p >> 64;
+        }
+        if carry > 0 {
+            out.push(carry as u64);
+        }
+        Count(out)
+    }
+
     /// The value if it fits in a `u64`.
     #[must_use]
     pub fn to_u64(&self) -> Option<u64> {
@@ -111,6 +127,7 @@ mod tests {
             }
         }
         assert_eq!(f.to_string(), "265252859812191058636308480000000");
+        assert_eq!(f.times(31).to_string(), "8222838654177922817725562880000000");
         assert_eq!(f.to_u64(), None);
         assert_eq!(Count::zero().to_string(), "0");
         assert_eq!(Count::from(u64::MAX).to_string(), u64::MAX.to_string());

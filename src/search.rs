@@ -87,6 +87,12 @@ pub struct PlanError {
     pub message: String,
 }
 
+impl PlanError {
+    fn new(path: &str, message: String) -> Self {
+        Self { path: path.to_owned(), message }
+    }
+}
+
 impl std::fmt::Display for PlanError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(f, "{}: {}", self.path, self.message)
@@ -230,6 +236,27 @@ pub fn plan_with_progress(
     options: &PlanOptions,
     progress: &mut dyn FnMut(Progress) -> bool,
 ) -> Result<Plan, PlanError> {
+    let checker = checker_for(carton, options)?;
+    let mut search = Search::new(carton, options, checker, progress);
+    let outcome = match options.mode {
+        SearchMode::Memo => search.memo(),
+        SearchMode::Tree => search.tree(),
+    };
+    let (count, listed) = match outcome {
+        Outcome::Done { count, listed } => (Some(count), listed),
+        Outcome::Cancelled { listed } => (None, listed),
+        Outcome::TooManyStates => {
+            return Err(PlanError::new(
+                "options.maxStates",
+                format!("the search needs more than {} folded sets; raise maxStates", options.max_states),
+            ))
+        }
+    };
+    Ok(search.finish(count, listed))
+}
+
+/// Validates `options` and builds the collision checker.
+fn checker_for<'a>(carton: &'a Carton, options: &PlanOptions) -> Result<Checker<'a>, PlanError> {
     let bad = |path: &str, message: String| PlanError { path: format!("options.{path}"), message };
     let tol = options.check.contact_tolerance;
     if !tol.is_finite() || tol <= 0.0 {
@@ -243,28 +270,70 @@ pub fn plan_with_progress(
     if options.rank.is_empty() {
         return Err(bad("rank", "at least one criterion is needed".to_owned()));
     }
-    let checker = Checker::new(carton, options.check).map_err(|e| {
+    Checker::new(carton, options.check).map_err(|e| {
         bad(
             "contactTolerance",
             format!("{tol} mm is too large for \"{}\": it must be under half the smallest size", e.body),
         )
+    })
+}
+
+/// What the paper's tree search does on a carton, counted exactly over the folded-set graph
+/// (for a benchmark where running it would take too long).
+#[derive(Clone, Debug, PartialEq)]
+pub struct TreeWork {
+    /// Tree nodes the search expands: collision-free prefixes that are not complete sequences.
+    pub nodes: Count,
+    /// Fold checks it makes: every such prefix times the creases it tries next.
+    pub checks: Count,
+    /// The fold checks the memo search makes: (folded set, crease), each once.
+    pub transitions: Vec<(u64, CreaseId)>,
+}
+
+/// Counts the tree search's work and lists the memo search's transitions.
+///
+/// # Errors
+/// Returns a [`PlanError`] for unusable options or too many folded sets.
+pub fn tree_work(carton: &Carton, options: &PlanOptions) -> Result<TreeWork, PlanError> {
+    let checker = checker_for(carton, options)?;
+    let mut keep_going = |_| true;
+    let mut search = Search::new(carton, options, checker, &mut keep_going);
+    let graph = search.explore().map_err(|_| {
+        PlanError::new(
+            "options.maxStates",
+            format!("the search needs more than {} folded sets", options.max_states),
+        )
     })?;
-    let mut search = Search::new(carton, options, checker, progress);
-    let outcome = match options.mode {
-        SearchMode::Memo => search.memo(),
-        SearchMode::Tree => search.tree(),
-    };
-    let (count, listed) = match outcome {
-        Outcome::Done { count, listed } => (Some(count), listed),
-        Outcome::Cancelled { listed } => (None, listed),
-        Outcome::TooManyStates => {
-            return Err(bad(
-                "maxStates",
-                format!("the search needs more than {} folded sets; raise maxStates", options.max_states),
-            ))
+    let n = search.active.len() as u64;
+    let mut paths = vec![Count::zero(); graph.states.len()];
+    paths[0] = Count::one();
+    let (mut nodes, mut checks) = (Count::zero(), Count::zero());
+    let mut transitions = Vec::new();
+    for (i, &mask) in graph.states.iter().enumerate() {
+        if mask == search.full {
+            continue;
         }
-    };
-    Ok(search.finish(count, listed))
+        let here = paths[i].clone();
+        nodes.add(&here);
+        checks.add(&here.times(n - u64::from(mask.count_ones())));
+        transitions.extend(search.active.iter().filter(|c| mask & c.bit() == 0).map(|&c| (mask, c)));
+        for &(_, j, _) in &graph.edges[i] {
+            paths[j].add(&here);
+        }
+    }
+    Ok(TreeWork { nodes, checks, transitions })
+}
+
+/// The reachable folded sets (`states`, breadth first) and each one's valid folds: (crease,
+/// index of the set it leads to, the fold's cost terms).
+struct Graph {
+    states: Vec<u64>,
+    edges: Vec<Vec<(CreaseId, usize, Terms)>>,
+}
+
+enum Stop {
+    Cancelled,
+    TooManyStates,
 }
 
 enum Outcome {
@@ -375,11 +444,12 @@ impl<'a, 'p> Search<'a, 'p> {
         }
     }
 
-    fn memo(&mut self) -> Outcome {
+    /// Every folded set reachable from the flat blank, breadth first: a fold adds one crease,
+    /// so sets appear in order of size and every fold leads to a later index.
+    fn explore(&mut self) -> Result<Graph, Stop> {
         let mut index: HashMap<u64, usize> = HashMap::new();
         let mut states: Vec<u64> = vec![0];
         index.insert(0, 0);
-        // Each state's valid folds: (crease, child state, fold terms).
         let mut edges: Vec<Vec<(CreaseId, usize, Terms)>> = Vec::new();
         let mut next = 0;
         while next < states.len() {
@@ -404,21 +474,29 @@ impl<'a, 'p> Search<'a, 'p> {
             next += 1;
             self.stats.states_expanded += 1;
             if states.len() > self.options.max_states {
-                return Outcome::TooManyStates;
+                return Err(Stop::TooManyStates);
             }
             if next % 16 == 0 || next == states.len() {
                 self.report(next as u64, states.len() as u64, 0);
                 if self.stop {
-                    return Outcome::Cancelled { listed: Vec::new() };
+                    return Err(Stop::Cancelled);
                 }
             }
         }
-        // Every fold adds a bit, so states with more folds come first in the backward pass.
-        let mut by_depth: Vec<usize> = (0..states.len()).collect();
-        by_depth.sort_by_key(|&i| Reverse(example_key(states[i])));
+        Ok(Graph { states, edges })
+    }
+
+    fn memo(&mut self) -> Outcome {
+        let Graph { states, edges } = match self.explore() {
+            Ok(g) => g,
+            Err(Stop::Cancelled) => return Outcome::Cancelled { listed: Vec::new() },
+            Err(Stop::TooManyStates) => return Outcome::TooManyStates,
+        };
+        // Backward over the DAG: the number of completions (Eq. 9's valid sequences) and the
+        // lexicographically cheapest completion of every folded set.
         let mut ways = vec![Count::zero(); states.len()];
         let mut best: Vec<Option<Terms>> = vec![None; states.len()];
-        for &i in &by_depth {
+        for i in (0..states.len()).rev() {
             if states[i] == self.full {
                 ways[i] = Count::one();
                 best[i] = Some(Terms::default());

@@ -1,5 +1,146 @@
-//! `cartonfold bench`: side-by-side measurements in one run.
+//! `cartonfold bench`: memo vs tree search and continuous vs sampled checks, measured side by
+//! side in one run on the presets. Ratios, not absolute times, are the result: this machine is
+//! shared, so every figure is the median of several runs taken back to back.
 
-pub fn run(_quick: bool) -> Result<String, String> {
-    Ok(String::new())
+use std::collections::HashSet;
+use std::time::{Duration, Instant};
+
+use cartonfold::collision::{CheckMode, CheckOptions, Checker};
+use cartonfold::search::{tree_work, PlanOptions, SearchMode};
+use cartonfold::{plan, preset, Carton, CreaseId, PresetParams};
+
+/// The tree search is run (not only counted) when it makes at most this many fold checks.
+const TREE_RUN_LIMIT: u64 = 400_000;
+/// The reference check: sampled finer than a 2 mm board's thickness at 1 m radius (0.11°).
+const REFERENCE_STEP: f64 = 0.05;
+/// A folding-boxboard thickness (mm) for the thin-board rows.
+const THIN_BOARD: f64 = 0.4;
+
+fn median(mut runs: Vec<Duration>) -> Duration {
+    runs.sort();
+    runs[runs.len() / 2]
+}
+
+fn timed<T>(reps: usize, mut f: impl FnMut() -> T) -> (Duration, T) {
+    let mut out = None;
+    let runs = (0..reps)
+        .map(|_| {
+            let start = Instant::now();
+            out = Some(f());
+            start.elapsed()
+        })
+        .collect();
+    (median(runs), out.expect("reps > 0"))
+}
+
+fn ms(d: Duration) -> String {
+    format!("{:.1} ms", d.as_secs_f64() * 1e3)
+}
+
+/// The transitions among `transitions` that `check` finds blocked, and the time it took.
+fn blocked_by(
+    carton: &Carton,
+    check: CheckOptions,
+    transitions: &[(u64, CreaseId)],
+    reps: usize,
+) -> (Duration, HashSet<usize>) {
+    timed(reps, || {
+        let mut checker = Checker::new(carton, check).expect("presets suit the default tolerance");
+        transitions
+            .iter()
+            .enumerate()
+            .filter(|(_, &(mask, c))| checker.check_fold(mask, c).is_err())
+            .map(|(i, _)| i)
+            .collect()
+    })
+}
+
+pub fn run(quick: bool) -> Result<String, String> {
+    let reps = if quick { 1 } else { 5 };
+    let mut search = String::from(
+        "search on the presets (continuous check): memo vs the paper's tree\n\
+         preset        creases  sets  sequences     memo checks  tree checks          checks ratio  memo time   tree time   time ratio\n",
+    );
+    let mut checks = format!(
+        "\nthe fold check on every transition the memo search makes: continuous vs sampled at 1°,\n\
+         blocked transitions against a reference sampled every {REFERENCE_STEP}°\n\
+         preset              transitions  continuous  sampled 1°  sampled/cont.  blocked: cont. / 1° / ref.  missed by 1°  missed by cont.  extra in cont.\n"
+    );
+    for name in ["paper-tray", "tray", "lidded-tray"] {
+        let carton = preset_carton(name, None)?;
+        let options = PlanOptions::default();
+        let work = tree_work(&carton, &options).map_err(|e| e.to_string())?;
+        let (memo_time, memo) = timed(reps, || plan(&carton, &options));
+        let memo = memo.map_err(|e| e.to_string())?;
+        let counted = work.checks.to_u64();
+        let tree_options = PlanOptions { mode: SearchMode::Tree, ..options.clone() };
+        let (tree_checks, tree_time) = match counted {
+            Some(n) if n <= TREE_RUN_LIMIT => {
+                let (t, tree) = timed(reps.min(3), || plan(&carton, &tree_options));
+                let tree = tree.map_err(|e| e.to_string())?;
+                if tree.stats.transitions_checked != n || tree.count != memo.count {
+                    return Err(format!("{name}: the tree search disagrees with its count"));
+                }
+                (format!("{n} measured"), Some(t))
+            }
+            _ => (format!("{} counted", work.checks), None),
+        };
+        let ratio = work.checks.to_f64() / memo.stats.transitions_checked as f64;
+        let (tree_ms, time_ratio) = match tree_time {
+            Some(t) => (ms(t), format!("{:.0}×", t.as_secs_f64() / memo_time.as_secs_f64())),
+            None => ("not run".to_owned(), "—".to_owned()),
+        };
+        search += &format!(
+            "{name:<13} {:>7} {:>5} {:>10}  {:>14}  {:<20} {:>11.0}×  {:>9}  {:>10}  {:>10}\n",
+            carton.creases.len(),
+            memo.stats.states_expanded,
+            memo.count.as_deref().unwrap_or("?"),
+            memo.stats.transitions_checked,
+            tree_checks,
+            ratio,
+            ms(memo_time),
+            tree_ms,
+            time_ratio,
+        );
+
+        checks += &compare_checks(name, &carton, &work.transitions, reps);
+        // Folding boxboard is 0.3–0.6 mm: thin boards are where sampling tunnels.
+        let thin = preset_carton(name, Some(THIN_BOARD))?;
+        let thin_work = tree_work(&thin, &options).map_err(|e| e.to_string())?;
+        checks += &compare_checks(&format!("{name} t={THIN_BOARD}"), &thin, &thin_work.transitions, reps);
+    }
+    Ok(format!(
+        "{search}{checks}\n\
+         'measured' tree checks come from running the tree search; 'counted' ones are exact counts of\n\
+         what it would do (every collision-free prefix times the creases it tries next), summed over\n\
+         the folded-set graph. Times are medians of {reps} back-to-back runs on this machine.\n"
+    ))
+}
+
+fn preset_carton(name: &str, t: Option<f64>) -> Result<Carton, String> {
+    let spec = preset(name, &PresetParams { t, ..PresetParams::default() }).map_err(|e| e.to_string())?;
+    Carton::from_spec(spec).map_err(|e| e.to_string())
+}
+
+/// One row of the check table: the three checks on the same transitions.
+fn compare_checks(name: &str, carton: &Carton, t: &[(u64, CreaseId)], reps: usize) -> String {
+    let sampled = CheckOptions { mode: CheckMode::Sampled { step_deg: 1.0 }, ..CheckOptions::default() };
+    let reference =
+        CheckOptions { mode: CheckMode::Sampled { step_deg: REFERENCE_STEP }, ..CheckOptions::default() };
+    let (cont_time, cont) = blocked_by(carton, CheckOptions::default(), t, reps);
+    let (samp_time, samp) = blocked_by(carton, sampled, t, reps);
+    let (_, refr) = blocked_by(carton, reference, t, 1);
+    format!(
+        "{name:<19} {:>11}  {:>10}  {:>10}  {:>12.2}×  {:>10} / {} / {}  {:>12}  {:>15}  {:>14}\n",
+        t.len(),
+        ms(cont_time),
+        ms(samp_time),
+        samp_time.as_secs_f64() / cont_time.as_secs_f64(),
+        cont.len(),
+        samp.len(),
+        refr.len(),
+        refr.difference(&samp).count(),
+        refr.difference(&cont).count(),
+        cont.difference(&refr).count(),
+    )
 }
