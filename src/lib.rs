@@ -24,6 +24,8 @@ pub mod model;
 pub mod presets;
 pub mod rank;
 pub mod search;
+#[cfg(target_arch = "wasm32")]
+mod wasm;
 
 pub use collision::{Body, CheckMode, CheckOptions, Checker, FoldCollision};
 pub use model::{Carton, CartonSpec, CreaseId, PanelId, SpecError, SpecErrorCode};

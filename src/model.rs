@@ -279,7 +279,7 @@ impl Carton {
         let de = &mut serde_json::Deserializer::from_str(text);
         let spec: CartonSpec = serde_path_to_error::deserialize(de).map_err(|e| {
             let path = e.path().to_string();
-            syntax_error(if path == "." { "" } else { &path }, &e.into_inner().to_string())
+            syntax_error(&path, &e.into_inner().to_string())
         })?;
         Self::from_spec(spec)
     }
@@ -328,6 +328,8 @@ impl Carton {
 
 /// A deserialisation error at `path`; a missing field is named in the path itself.
 pub(crate) fn syntax_error(path: &str, message: &str) -> SpecError {
+    // serde_path_to_error writes "." for the document itself and "?" where it has no position.
+    let path = if path == "." || path == "?" { "" } else { path };
     let missing = message.strip_prefix("missing field `").and_then(|m| m.split('`').next());
     let path = match missing {
         Some(field) if path.is_empty() => field.to_owned(),
@@ -352,7 +354,7 @@ fn check_finite(value: f64, path: &str) -> Result<(), SpecError> {
 fn check_length(value: f64, path: &str) -> Result<(), SpecError> {
     check_finite(value, path)?;
     if value.abs() > MAX_LENGTH {
-        return Err(err(SpecErrorCode::OutOfRange, path, format!("{value} mm is beyond ±{MAX_LENGTH} mm")));
+        return Err(err(SpecErrorCode::OutOfRange, path, format!("{value:e} mm is beyond ±{MAX_LENGTH} mm")));
     }
     Ok(())
 }

@@ -73,8 +73,82 @@ impl Default for PlanOptions {
             max_sequences: 10_000,
             mode: SearchMode::Memo,
             check: CheckOptions::default(),
-            max_states: 1 << 21,
+            max_states: 1 << 18,
         }
+    }
+}
+
+/// Plan options as written in JSON or passed from JavaScript (every field optional).
+#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "camelCase")]
+pub struct PlanOptionsSpec {
+    /// Criteria, most important first: a list, or one comma-separated string.
+    pub rank: Option<RankSpec>,
+    /// How many ranked sequences to list.
+    pub top: Option<usize>,
+    /// The most sequences ever listed.
+    pub max_sequences: Option<usize>,
+    /// `memo` or `tree`.
+    pub mode: Option<String>,
+    /// `continuous` or `sampled`.
+    pub check: Option<String>,
+    /// The sampled check's step (degrees).
+    pub tolerance_angle: Option<f64>,
+    /// Penetration that still counts as touching (mm).
+    pub contact_tolerance: Option<f64>,
+    /// The most folded sets the memo search may hold.
+    pub max_states: Option<usize>,
+}
+
+/// Ranking criteria as a list or a comma-separated string.
+#[derive(Clone, Debug, PartialEq, serde::Deserialize)]
+#[serde(untagged)]
+pub enum RankSpec {
+    /// `["aerial", "maxDim"]`
+    List(Vec<String>),
+    /// `"aerial,maxDim"`
+    Text(String),
+}
+
+impl PlanOptionsSpec {
+    /// The options, defaults filled in.
+    ///
+    /// # Errors
+    /// Names the first option that cannot be used.
+    pub fn to_options(&self) -> Result<PlanOptions, PlanError> {
+        let mut o = PlanOptions::default();
+        if let Some(rank) = &self.rank {
+            let text = match rank {
+                RankSpec::List(names) => names.join(","),
+                RankSpec::Text(t) => t.clone(),
+            };
+            o.rank = crate::rank::parse_criteria(&text).map_err(|m| PlanError::new("options.rank", m))?;
+        }
+        o.top = self.top.unwrap_or(o.top);
+        o.max_sequences = self.max_sequences.unwrap_or(o.max_sequences);
+        o.max_states = self.max_states.unwrap_or(o.max_states);
+        o.mode = match self.mode.as_deref() {
+            None | Some("memo") => SearchMode::Memo,
+            Some("tree") => SearchMode::Tree,
+            Some(m) => return Err(PlanError::new("options.mode", format!("\"{m}\" is not memo or tree"))),
+        };
+        o.check.mode = match (self.check.as_deref(), self.tolerance_angle) {
+            (None | Some("continuous"), None) => CheckMode::Continuous,
+            (None | Some("continuous"), Some(_)) => {
+                return Err(PlanError::new(
+                    "options.toleranceAngle",
+                    "applies to the sampled check only".to_owned(),
+                ))
+            }
+            (Some("sampled"), step) => {
+                CheckMode::Sampled { step_deg: step.unwrap_or(DEFAULT_TOLERANCE_ANGLE) }
+            }
+            (Some(m), _) => {
+                return Err(PlanError::new("options.check", format!("\"{m}\" is not continuous or sampled")))
+            }
+        };
+        o.check.contact_tolerance = self.contact_tolerance.unwrap_or(o.check.contact_tolerance);
+        Ok(o)
     }
 }
 
@@ -88,7 +162,7 @@ pub struct PlanError {
 }
 
 impl PlanError {
-    fn new(path: &str, message: String) -> Self {
+    pub(crate) fn new(path: &str, message: String) -> Self {
         Self { path: path.to_owned(), message }
     }
 }
@@ -317,18 +391,37 @@ pub fn tree_work(carton: &Carton, options: &PlanOptions) -> Result<TreeWork, Pla
         nodes.add(&here);
         checks.add(&here.times(n - u64::from(mask.count_ones())));
         transitions.extend(search.active.iter().filter(|c| mask & c.bit() == 0).map(|&c| (mask, c)));
-        for &(_, j, _) in &graph.edges[i] {
-            paths[j].add(&here);
+        for f in &graph.edges[i] {
+            paths[f.next as usize].add(&here);
         }
     }
     Ok(TreeWork { nodes, checks, transitions })
 }
 
-/// The reachable folded sets (`states`, breadth first) and each one's valid folds: (crease,
-/// index of the set it leads to, the fold's cost terms).
+/// The reachable folded sets (`states`, breadth first), each one's bounding-box cost terms and
+/// its valid folds.
 struct Graph {
     states: Vec<u64>,
-    edges: Vec<Vec<(CreaseId, usize, Terms)>>,
+    terms: Vec<Terms>,
+    edges: Vec<Vec<Fold>>,
+}
+
+/// A valid fold out of a folded set.
+#[derive(Clone, Copy, Debug)]
+struct Fold {
+    crease: CreaseId,
+    aerial: bool,
+    /// The index of the folded set it leads to.
+    next: u32,
+}
+
+impl Graph {
+    /// The cost terms of fold `f` out of state `i`.
+    fn fold_terms(&self, i: usize, f: Fold) -> Terms {
+        let mut t = self.terms[i];
+        t.0[2] = i128::from(f.aerial);
+        t
+    }
 }
 
 enum Stop {
@@ -450,7 +543,8 @@ impl<'a, 'p> Search<'a, 'p> {
         let mut index: HashMap<u64, usize> = HashMap::new();
         let mut states: Vec<u64> = vec![0];
         index.insert(0, 0);
-        let mut edges: Vec<Vec<(CreaseId, usize, Terms)>> = Vec::new();
+        let mut edges: Vec<Vec<Fold>> = Vec::new();
+        let mut terms = Vec::new();
         let mut next = 0;
         while next < states.len() {
             let mask = states[next];
@@ -466,11 +560,10 @@ impl<'a, 'p> Search<'a, 'p> {
                     states.push(child);
                     states.len() - 1
                 });
-                let mut t = state_terms;
-                t.0[2] = i128::from(aerial[c.index()]);
-                out.push((c, id, t));
+                out.push(Fold { crease: c, aerial: aerial[c.index()], next: id as u32 });
             }
             edges.push(out);
+            terms.push(state_terms);
             next += 1;
             self.stats.states_expanded += 1;
             if states.len() > self.options.max_states {
@@ -483,31 +576,33 @@ impl<'a, 'p> Search<'a, 'p> {
                 }
             }
         }
-        Ok(Graph { states, edges })
+        Ok(Graph { states, terms, edges })
     }
 
     fn memo(&mut self) -> Outcome {
-        let Graph { states, edges } = match self.explore() {
+        let graph = match self.explore() {
             Ok(g) => g,
             Err(Stop::Cancelled) => return Outcome::Cancelled { listed: Vec::new() },
             Err(Stop::TooManyStates) => return Outcome::TooManyStates,
         };
         // Backward over the DAG: the number of completions (Eq. 9's valid sequences) and the
         // lexicographically cheapest completion of every folded set.
-        let mut ways = vec![Count::zero(); states.len()];
-        let mut best: Vec<Option<Terms>> = vec![None; states.len()];
-        for i in (0..states.len()).rev() {
-            if states[i] == self.full {
+        let n = graph.states.len();
+        let mut ways = vec![Count::zero(); n];
+        let mut best: Vec<Option<Terms>> = vec![None; n];
+        for i in (0..n).rev() {
+            if graph.states[i] == self.full {
                 ways[i] = Count::one();
                 best[i] = Some(Terms::default());
                 continue;
             }
             let mut w = Count::zero();
             let mut b: Option<Terms> = None;
-            for &(_, j, t) in &edges[i] {
+            for &f in &graph.edges[i] {
+                let j = f.next as usize;
                 w.add(&ways[j]);
                 if let Some(h) = best[j] {
-                    let cand = t.plus(h);
+                    let cand = graph.fold_terms(i, f).plus(h);
                     if b.is_none_or(|b| cand.cmp_by(b, &self.options.rank) == Ordering::Less) {
                         b = Some(cand);
                     }
@@ -517,17 +612,13 @@ impl<'a, 'p> Search<'a, 'p> {
             best[i] = b;
         }
         let count = ways[0].clone();
-        let listed = self.best_first(&edges, &best);
+        let listed = self.best_first(&graph, &best);
         Outcome::Done { count, listed }
     }
 
     /// Lists the best `limit` sequences in exact rank order: A* over the state DAG with the exact
     /// cost-to-go as heuristic pops complete sequences in (cost, id order) order.
-    fn best_first(
-        &self,
-        edges: &[Vec<(CreaseId, usize, Terms)>],
-        best: &[Option<Terms>],
-    ) -> Vec<(Terms, Vec<CreaseId>)> {
+    fn best_first(&self, graph: &Graph, best: &[Option<Terms>]) -> Vec<(Terms, Vec<CreaseId>)> {
         struct Entry<'r> {
             f: Terms,
             key: Vec<u8>,
@@ -572,11 +663,12 @@ impl<'a, 'p> Search<'a, 'p> {
                 out.push((e.g, e.order));
                 continue;
             }
-            for &(c, j, t) in &edges[e.state] {
+            for &f in &graph.edges[e.state] {
+                let j = f.next as usize;
                 let Some(h) = best[j] else { continue };
-                let g = e.g.plus(t);
+                let g = e.g.plus(graph.fold_terms(e.state, f));
                 let mut order = e.order.clone();
-                order.push(c);
+                order.push(f.crease);
                 heap.push(Reverse(Entry { f: g.plus(h), key: self.key(&order), g, state: j, order, rank }));
             }
         }

@@ -66,12 +66,14 @@ pub fn run(quick: bool) -> Result<String, String> {
          blocked transitions against a reference sampled every {REFERENCE_STEP}°\n\
          preset              transitions  continuous  sampled 1°  sampled/cont.  blocked: cont. / 1° / ref.  missed by 1°  missed by cont.  extra in cont.\n"
     );
+    let mut native = Vec::new();
     for name in ["paper-tray", "tray", "lidded-tray"] {
         let carton = preset_carton(name, None)?;
         let options = PlanOptions::default();
         let work = tree_work(&carton, &options).map_err(|e| e.to_string())?;
         let (memo_time, memo) = timed(reps, || plan(&carton, &options));
         let memo = memo.map_err(|e| e.to_string())?;
+        native.push((name, memo_time));
         let counted = work.checks.to_u64();
         let tree_options = PlanOptions { mode: SearchMode::Tree, ..options.clone() };
         let (tree_checks, tree_time) = match counted {
@@ -109,8 +111,9 @@ pub fn run(quick: bool) -> Result<String, String> {
         let thin_work = tree_work(&thin, &options).map_err(|e| e.to_string())?;
         checks += &compare_checks(&format!("{name} t={THIN_BOARD}"), &thin, &thin_work.transitions, reps);
     }
+    let wasm = wasm_table(&native, reps);
     Ok(format!(
-        "{search}{checks}\n\
+        "{search}{checks}{wasm}\n\
          'measured' tree checks come from running the tree search; 'counted' ones are exact counts of\n\
          what it would do (every collision-free prefix times the creases it tries next), summed over\n\
          the folded-set graph. Times are medians of {reps} back-to-back runs on this machine.\n"
@@ -142,5 +145,37 @@ fn compare_checks(name: &str, carton: &Carton, t: &[(u64, CreaseId)], reps: usiz
         refr.difference(&samp).count(),
         refr.difference(&cont).count(),
         cont.difference(&refr).count(),
+    )
+}
+
+/// The same plans in WebAssembly under node (`scripts/bench-wasm.mjs`), beside the native times
+/// measured moments before, and the module's size.
+fn wasm_table(native: &[(&str, Duration)], reps: usize) -> String {
+    let mut out = String::from("\nthe same memo plans in WebAssembly under node vs native\n");
+    let run = std::process::Command::new("node").arg("scripts/bench-wasm.mjs").arg(reps.to_string()).output();
+    let parsed = match run {
+        Ok(o) if o.status.success() => serde_json::from_slice::<serde_json::Value>(&o.stdout).ok(),
+        _ => None,
+    };
+    let Some(v) = parsed else {
+        return out
+            + "  (skipped: build the package with scripts/build-wasm and run from the repository root)\n";
+    };
+    out += "preset        native      wasm (node)  wasm/native\n";
+    for (name, t) in native {
+        let wasm_ms = v["plans"]
+            .as_array()
+            .and_then(|p| p.iter().find(|p| p["name"] == *name))
+            .and_then(|p| p["ms"].as_f64());
+        if let Some(w) = wasm_ms {
+            let n = t.as_secs_f64() * 1e3;
+            out += &format!("{name:<13} {:>9.1} ms {:>9.1} ms {:>10.2}×\n", n, w, w / n);
+        }
+    }
+    let kb = |key: &str| v[key].as_f64().unwrap_or(0.0) / 1024.0;
+    out + &format!(
+        "wasm module: {:.0} KB raw after wasm-opt, {:.0} KB gzipped\n",
+        kb("wasmBytes"),
+        kb("gzipBytes")
     )
 }

@@ -2,8 +2,8 @@
 
 use std::process::ExitCode;
 
-use cartonfold::rank::parse_criteria;
-use cartonfold::{preset, presets, Carton, CheckMode, Plan, PlanOptions, PresetParams, SearchMode};
+use cartonfold::search::{PlanOptionsSpec, RankSpec};
+use cartonfold::{preset, presets, Carton, Plan, PlanOptions, PresetParams};
 
 mod bench;
 
@@ -152,44 +152,17 @@ fn load(source: &str, flags: &mut Flags) -> Result<Carton, String> {
 }
 
 fn plan_options(flags: &mut Flags) -> Result<PlanOptions, String> {
-    let mut o = PlanOptions::default();
-    if let Some(r) = flags.take("rank") {
-        o.rank = parse_criteria(&r).map_err(|e| format!("--rank: {e}"))?;
-    }
-    if let Some(k) = flags.number("top")? {
-        o.top = k;
-    }
-    if let Some(n) = flags.number("max-sequences")? {
-        o.max_sequences = n;
-    }
-    if let Some(n) = flags.number("max-states")? {
-        o.max_states = n;
-    }
-    if let Some(m) = flags.take("mode") {
-        o.mode = match m.as_str() {
-            "memo" => SearchMode::Memo,
-            "tree" => SearchMode::Tree,
-            _ => return Err(format!("--mode: \"{m}\" is not memo or tree")),
-        };
-    }
-    let angle: Option<f64> = flags.number("tolerance-angle")?;
-    match flags.take("check").as_deref() {
-        None | Some("continuous") => {
-            if angle.is_some() {
-                return Err("--tolerance-angle applies to --check sampled".to_owned());
-            }
-        }
-        Some("sampled") => {
-            o.check.mode = CheckMode::Sampled {
-                step_deg: angle.unwrap_or(cartonfold::collision::DEFAULT_TOLERANCE_ANGLE),
-            }
-        }
-        Some(m) => return Err(format!("--check: \"{m}\" is not continuous or sampled")),
-    }
-    if let Some(t) = flags.number("contact-tolerance")? {
-        o.check.contact_tolerance = t;
-    }
-    Ok(o)
+    let spec = PlanOptionsSpec {
+        rank: flags.take("rank").map(RankSpec::Text),
+        top: flags.number("top")?,
+        max_sequences: flags.number("max-sequences")?,
+        mode: flags.take("mode"),
+        check: flags.take("check"),
+        tolerance_angle: flags.number("tolerance-angle")?,
+        contact_tolerance: flags.number("contact-tolerance")?,
+        max_states: flags.number("max-states")?,
+    };
+    spec.to_options().map_err(|e| e.to_string())
 }
 
 fn render_table(plan: &Plan) -> String {

@@ -1,0 +1,404 @@
+//! The JavaScript API (wasm32 only): the one module that touches wasm-bindgen, js-sys and
+//! serde-wasm-bindgen. Everything crosses as plain data: results go through the JSON-compatible
+//! serializer (plain objects, `null`, no `Map`), so `JSON.stringify` is lossless and equals the
+//! CLI's JSON. Errors are real `Error` objects carrying `.code` and `.path`.
+
+use js_sys::{Array, Float32Array, Function, Object, Reflect};
+use serde::de::DeserializeOwned;
+use serde::Serialize;
+use wasm_bindgen::prelude::*;
+
+use crate::collision::{CheckOptions, Checker};
+use crate::kinematics::{centres, connectivity, dimensions, poses};
+use crate::model::{self, SpecError};
+use crate::presets::{self, PresetParams};
+use crate::search::{self, PlanOptionsSpec, Progress};
+
+#[wasm_bindgen(typescript_custom_section)]
+const TYPES: &'static str = r#"
+/** A carton blank: `cartonfold/carton@1`. Lengths in mm, angles in degrees, positive = valley. */
+export interface CartonSpec {
+  format: "cartonfold/carton@1";
+  name?: string;
+  thickness: number;
+  base: string;
+  panels: PanelSpec[];
+  creases: CreaseSpec[];
+  cell?: CellSpec;
+}
+export interface PanelSpec { id: string; outline: [number, number][]; }
+export interface CreaseSpec {
+  id: string; parent: string; child: string;
+  line: [[number, number], [number, number]];
+  initial?: number; final: number;
+}
+export interface CellSpec { fixtures?: FixtureSpec[]; }
+export interface FixtureSpec { id: string; min: [number, number, number]; max: [number, number, number]; }
+
+/** Crease angles (degrees): one per crease in `carton.creaseIds` order, or by crease id. */
+export type Angles = number[] | Float64Array | Record<string, number>;
+
+export type Criterion = "volume" | "maxDim" | "aerial" | "aerialFolds";
+export interface PlanOptions {
+  rank?: Criterion[] | string;
+  top?: number;
+  maxSequences?: number;
+  mode?: "memo" | "tree";
+  check?: "continuous" | "sampled";
+  toleranceAngle?: number;
+  contactTolerance?: number;
+  maxStates?: number;
+}
+export interface Progress { statesDone: number; statesTotal: number; sequencesFound: number; }
+/** Return `false` to cancel the search. */
+export type ProgressCallback = (progress: Progress) => boolean | void;
+
+export interface SequenceMetrics { volume: number; maxDim: number; aerialFolds: number; }
+export interface RankedSequence { rank: number; order: string[]; metrics: SequenceMetrics; }
+export interface BlockedFold {
+  crease: string; states: number; folded: string[];
+  moving: string; other: string; angle: number;
+}
+export interface PlanStats { statesExpanded: number; transitionsChecked: number; collisionQueries: number; }
+/** `cartonfold/plan@1`, equal to the CLI's JSON. */
+export interface Plan {
+  format: "cartonfold/plan@1";
+  carton: string;
+  creases: string[];
+  /** The exact number of valid sequences, as decimal digits; null when cancelled. */
+  count: string | null;
+  complete: boolean;
+  cancelled: boolean;
+  rankBy: string[];
+  mode: "memo" | "tree";
+  check: { mode: "continuous" | "sampled"; toleranceAngle?: number; contactTolerance: number };
+  sequences: RankedSequence[];
+  blocked: BlockedFold[];
+  stats: PlanStats;
+}
+export interface PanelOutline { id: string; outline: [number, number][]; }
+export interface PresetInfo { name: string; description: string; creases: number; defaults: [number, number, number, number]; }
+export interface PresetParams { L?: number; W?: number; H?: number; t?: number; }
+/** Methods whose arguments are optional (merged into the class declaration). */
+export interface Carton {
+  /** Each panel's centre (mm) at `angles` (omitted: the flat blank). */
+  centres(angles?: Angles): [number, number, number][];
+  /** 16 numbers per panel, column-major: `Matrix4.fromArray(poses, 16 * i)`. */
+  poses(angles?: Angles): Float32Array;
+  /** Pairs of body ids that penetrate deeper than the contact tolerance at `angles`. */
+  collisions(angles?: Angles, contactTolerance?: number): [string, string][];
+  /** Plans the carton; `onProgress` returning `false` cancels (the plan says `cancelled: true`). */
+  plan(options?: PlanOptions, onProgress?: ProgressCallback): Plan;
+}
+/** Every error thrown by this module is an `Error` with these fields. */
+export interface CartonfoldError extends Error { code: string; path: string; }
+"#;
+
+/// An `Error` with `.code` and `.path`.
+fn error(code: &str, path: &str, message: &str) -> JsValue {
+    let text = if path.is_empty() { message.to_owned() } else { format!("{path}: {message}") };
+    let e = js_sys::Error::new(&text);
+    let _ = Reflect::set(&e, &"code".into(), &code.into());
+    let _ = Reflect::set(&e, &"path".into(), &path.into());
+    e.into()
+}
+
+fn spec_error(e: &SpecError) -> JsValue {
+    error(e.code.as_str(), &e.path, &e.message)
+}
+
+fn to_js<T: Serialize + ?Sized>(value: &T) -> Result<JsValue, JsValue> {
+    value
+        .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
+        .map_err(|e| error("internal", "", &e.to_string()))
+}
+
+/// Deserializes `value` with field paths; `prefix` names the argument (`options`, `params`).
+///
+/// serde-wasm-bindgen reads only the fields a struct declares, so unknown fields would pass
+/// silently; the value goes through a JSON value instead, which sees every key and reports the
+/// same paths and messages as the CLI. JSON has no NaN or Infinity, so those are found first.
+fn from_js<T: DeserializeOwned>(value: JsValue, prefix: &str) -> Result<T, JsValue> {
+    let join = |inner: &str| match (prefix.is_empty(), matches!(inner, "" | "." | "?")) {
+        (_, true) => prefix.to_owned(),
+        (true, false) => inner.to_owned(),
+        (false, false) if inner.starts_with('[') => format!("{prefix}{inner}"),
+        (false, false) => format!("{prefix}.{inner}"),
+    };
+    let mut at = String::new();
+    if let Some(x) = first_non_finite(&value, &mut at, 0) {
+        return Err(error("not-finite", &join(&at), &format!("{x} is not a finite number")));
+    }
+    let json: serde_json::Value = serde_wasm_bindgen::from_value(value).map_err(|e| {
+        let text = e.to_string();
+        error("syntax", prefix, text.strip_prefix("Error: ").unwrap_or(&text))
+    })?;
+    serde_path_to_error::deserialize(json).map_err(|e| {
+        let path = join(&e.path().to_string());
+        spec_error(&model::syntax_error(&path, &e.into_inner().to_string()))
+    })
+}
+
+/// The path of the first NaN or infinite number inside a JS value, and the number.
+fn first_non_finite(v: &JsValue, path: &mut String, depth: u32) -> Option<f64> {
+    if let Some(x) = v.as_f64() {
+        return (!x.is_finite()).then_some(x);
+    }
+    if depth > 32 {
+        return None;
+    }
+    let len = path.len();
+    if Array::is_array(v) {
+        for (i, item) in Array::from(v).iter().enumerate() {
+            path.push_str(&format!("[{i}]"));
+            if let Some(x) = first_non_finite(&item, path, depth + 1) {
+                return Some(x);
+            }
+            path.truncate(len);
+        }
+    } else if v.is_object() {
+        for entry in Object::entries(v.unchecked_ref::<Object>()).iter() {
+            let entry = Array::from(&entry);
+            let key = entry.get(0).as_string().unwrap_or_default();
+            if len > 0 {
+                path.push('.');
+            }
+            path.push_str(&key);
+            if let Some(x) = first_non_finite(&entry.get(1), path, depth + 1) {
+                return Some(x);
+            }
+            path.truncate(len);
+        }
+    }
+    None
+}
+
+/// A validated carton, kept on the Rust side so the page can scrub angles cheaply.
+#[wasm_bindgen(js_name = Carton)]
+pub struct JsCarton {
+    carton: model::Carton,
+}
+
+#[wasm_bindgen(js_class = Carton)]
+impl JsCarton {
+    /// Validates a `cartonfold/carton@1` object (or its JSON text).
+    #[wasm_bindgen(constructor)]
+    pub fn new(
+        #[wasm_bindgen(unchecked_param_type = "CartonSpec | string")] spec: JsValue,
+    ) -> Result<JsCarton, JsValue> {
+        let carton = match spec.as_string() {
+            Some(text) => model::Carton::from_json(&text),
+            None => model::Carton::from_spec(from_js(spec, "")?),
+        }
+        .map_err(|e| spec_error(&e))?;
+        Ok(JsCarton { carton })
+    }
+
+    /// The carton's name.
+    #[wasm_bindgen(getter)]
+    pub fn name(&self) -> String {
+        self.carton.name.clone()
+    }
+
+    /// Board thickness (mm).
+    #[wasm_bindgen(getter)]
+    pub fn thickness(&self) -> f64 {
+        self.carton.thickness
+    }
+
+    /// Panel ids, in spec order (the order of poses, centres, dimensions).
+    #[wasm_bindgen(getter, js_name = panelIds)]
+    pub fn panel_ids(&self) -> Vec<String> {
+        self.carton.panels.iter().map(|p| p.id.clone()).collect()
+    }
+
+    /// Crease ids, in spec order (the order of an angle array).
+    #[wasm_bindgen(getter, js_name = creaseIds)]
+    pub fn crease_ids(&self) -> Vec<String> {
+        self.carton.creases.iter().map(|c| c.id.clone()).collect()
+    }
+
+    /// The validated spec (outlines as given).
+    #[wasm_bindgen(unchecked_return_type = "CartonSpec")]
+    pub fn spec(&self) -> Result<JsValue, JsValue> {
+        to_js(&self.carton.spec)
+    }
+
+    /// Each panel's normalised outline (counter-clockwise, mm), for meshing.
+    #[wasm_bindgen(unchecked_return_type = "PanelOutline[]")]
+    pub fn outlines(&self) -> Result<JsValue, JsValue> {
+        #[derive(Serialize)]
+        struct Outline<'a> {
+            id: &'a str,
+            outline: Vec<[f64; 2]>,
+        }
+        let list: Vec<Outline> = self
+            .carton
+            .panels
+            .iter()
+            .map(|p| Outline { id: &p.id, outline: p.outline.iter().map(|v| [v.x, v.y]).collect() })
+            .collect();
+        to_js(&list)
+    }
+
+    /// The paper's connectivity matrix C: `c[i][j]` is 1 when panel i's motion moves panel j.
+    #[wasm_bindgen(unchecked_return_type = "number[][]")]
+    pub fn connectivity(&self) -> Result<JsValue, JsValue> {
+        to_js(&connectivity(&self.carton))
+    }
+
+    /// The paper's D: `[h, w, t]` per panel (mm).
+    #[wasm_bindgen(unchecked_return_type = "[number, number, number][]")]
+    pub fn dimensions(&self) -> Result<JsValue, JsValue> {
+        to_js(&dimensions(&self.carton))
+    }
+
+    /// The paper's P: each panel's centre in the workbench frame (mm) at `angles`.
+    #[wasm_bindgen(skip_typescript)]
+    pub fn centres(&self, angles: JsValue) -> Result<JsValue, JsValue> {
+        to_js(&centres(&self.carton, &self.angles(angles)?))
+    }
+
+    /// Every panel's pose at `angles` (omitted: the flat blank): 16 numbers per panel,
+    /// column-major, for three.js `Matrix4.fromArray(poses, 16 * i)`.
+    #[wasm_bindgen(skip_typescript)]
+    pub fn poses(&self, angles: JsValue) -> Result<Float32Array, JsValue> {
+        let frames = poses(&self.carton, &self.angles(angles)?);
+        let flat: Vec<f32> = frames.iter().flat_map(|f| f.to_cols_array().map(|x| x as f32)).collect();
+        Ok(Float32Array::from(&flat[..]))
+    }
+
+    /// The pairs of bodies (panel, fixture or `table` ids) that penetrate deeper than the contact
+    /// tolerance at `angles`.
+    #[wasm_bindgen(skip_typescript)]
+    pub fn collisions(&self, angles: JsValue, contact_tolerance: Option<f64>) -> Result<JsValue, JsValue> {
+        let angles = self.angles(angles)?;
+        let options = CheckOptions {
+            contact_tolerance: contact_tolerance.unwrap_or(CheckOptions::default().contact_tolerance),
+            ..CheckOptions::default()
+        };
+        let tol = options.contact_tolerance;
+        if !tol.is_finite() || tol <= 0.0 {
+            return Err(error(
+                "out-of-range",
+                "contactTolerance",
+                &format!("{tol} mm must be a positive number"),
+            ));
+        }
+        let mut checker = Checker::new(&self.carton, options).map_err(|e| {
+            error("out-of-range", "contactTolerance", &format!("too large for \"{}\"", e.body))
+        })?;
+        let pairs: Vec<[String; 2]> = checker
+            .collisions(&angles)
+            .into_iter()
+            .map(|(a, b)| [a.name(&self.carton), b.name(&self.carton)])
+            .collect();
+        to_js(&pairs)
+    }
+
+    /// Plans the carton: the same `cartonfold/plan@1` content as the CLI. `onProgress` is called
+    /// regularly; returning `false` cancels and the plan comes back with `cancelled: true`.
+    #[wasm_bindgen(skip_typescript)]
+    pub fn plan(&self, options: JsValue, on_progress: Option<Function>) -> Result<JsValue, JsValue> {
+        let spec: PlanOptionsSpec = if options.is_undefined() || options.is_null() {
+            PlanOptionsSpec::default()
+        } else {
+            from_js(options, "options")?
+        };
+        let options = spec.to_options().map_err(|e| error("bad-option", &e.path, &e.message))?;
+        let mut thrown: Option<JsValue> = None;
+        let mut progress = |p: Progress| -> bool {
+            let Some(f) = &on_progress else { return true };
+            let Ok(arg) = to_js(&p) else { return true };
+            match f.call1(&JsValue::NULL, &arg) {
+                Ok(v) => v.as_bool() != Some(false),
+                Err(e) => {
+                    thrown = Some(e);
+                    false
+                }
+            }
+        };
+        let plan = search::plan_with_progress(&self.carton, &options, &mut progress)
+            .map_err(|e| error("bad-option", &e.path, &e.message))?;
+        if let Some(e) = thrown {
+            return Err(e);
+        }
+        to_js(&plan)
+    }
+
+    /// Reads an angle argument: undefined or null (the flat blank), an array or typed array in
+    /// crease order, or an object keyed by crease id (missing creases stay at their initial angle).
+    fn angles(&self, value: JsValue) -> Result<Vec<f64>, JsValue> {
+        let creases = &self.carton.creases;
+        let mut out: Vec<f64> = creases.iter().map(|c| c.initial).collect();
+        if value.is_undefined() || value.is_null() {
+            return Ok(out);
+        }
+        let given: Vec<(usize, f64)> = if Array::is_array(&value)
+            || value.is_instance_of::<js_sys::Float64Array>()
+            || value.is_instance_of::<Float32Array>()
+        {
+            let list = Array::from(&value);
+            if list.length() as usize != creases.len() {
+                return Err(error(
+                    "out-of-range",
+                    "angles",
+                    &format!("{} angles for {} creases", list.length(), creases.len()),
+                ));
+            }
+            list.iter().enumerate().map(|(i, v)| (i, v.as_f64().unwrap_or(f64::NAN))).collect()
+        } else if value.is_object() {
+            let mut pairs = Vec::new();
+            for entry in Object::entries(value.unchecked_ref::<Object>()).iter() {
+                let entry = Array::from(&entry);
+                let id = entry.get(0).as_string().unwrap_or_default();
+                let i = self.carton.crease_by_id(&id).ok_or_else(|| {
+                    error("unknown-id", &format!("angles.{id}"), &format!("unknown crease \"{id}\""))
+                })?;
+                pairs.push((i.index(), entry.get(1).as_f64().unwrap_or(f64::NAN)));
+            }
+            pairs
+        } else {
+            return Err(error(
+                "syntax",
+                "angles",
+                "expected an array of angles or an object keyed by crease id",
+            ));
+        };
+        for (i, a) in given {
+            if !a.is_finite() || a.abs() > 180.0 {
+                let path = format!("angles[{i}]");
+                return Err(error("out-of-range", &path, &format!("{a} is not an angle in [-180, 180]")));
+            }
+            out[i] = a;
+        }
+        Ok(out)
+    }
+}
+
+/// Every preset: name, description, crease count, default L, W, H, t.
+#[wasm_bindgen(unchecked_return_type = "PresetInfo[]")]
+pub fn presets() -> Result<JsValue, JsValue> {
+    to_js(&presets::presets())
+}
+
+/// Builds preset `name` (`paper-tray`, `tray`, `lidded-tray`) with optional sizes.
+#[wasm_bindgen(unchecked_return_type = "CartonSpec")]
+pub fn preset(
+    name: &str,
+    #[wasm_bindgen(unchecked_param_type = "PresetParams")] params: JsValue,
+) -> Result<JsValue, JsValue> {
+    let params: PresetParams = if params.is_undefined() || params.is_null() {
+        PresetParams::default()
+    } else {
+        from_js(params, "params")?
+    };
+    let spec = presets::preset(name, &params).map_err(|e| error("bad-preset", &e.path, &e.message))?;
+    to_js(&spec)
+}
+
+/// The planner's version.
+#[wasm_bindgen]
+pub fn version() -> String {
+    crate::VERSION.to_owned()
+}

@@ -1,0 +1,26 @@
+// Compiled with `tsc --noEmit --strict` by the node test step: the package's declarations must
+// type real uses of the API, and reject wrong ones (the @ts-expect-error lines).
+import init, { Carton, preset, presets, version, type CartonSpec, type Plan, type Progress, type CartonfoldError } from '../../www/pkg/cartonfold.js';
+
+export async function demo(): Promise<string> {
+  await init({ module_or_path: new URL('../../www/pkg/cartonfold_bg.wasm', import.meta.url) });
+  const spec: CartonSpec = preset('paper-tray', { L: 330, t: 2 });
+  const carton = new Carton(spec);
+  const plan: Plan = carton.plan({ rank: ['aerial', 'maxDim'], top: 10 }, (p: Progress) => p.statesDone < 1e6);
+  const first: string[] = plan.sequences[0].order;
+  const count: string | null = plan.count;
+  const poses: Float32Array = carton.poses({ '1': 90 });
+  const flat: Float32Array = carton.poses();
+  const pairs: [string, string][] = carton.collisions([0, 0, 0, 0, 0, 0, 0]);
+  // @ts-expect-error: a crease angle list is numbers
+  carton.poses(['90']);
+  // @ts-expect-error: unknown search mode
+  carton.plan({ mode: 'fast' });
+  try {
+    new Carton({ ...spec, thickness: -1 });
+  } catch (e) {
+    const err = e as CartonfoldError;
+    return `${err.code} ${err.path}`;
+  }
+  return `${version()} ${presets().length} ${first.join(' ')} ${count} ${poses.length} ${flat.length} ${pairs.length}`;
+}
