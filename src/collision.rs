@@ -212,6 +212,22 @@ impl Solid {
     }
 }
 
+/// A body that moves with a fold: a panel of the moving subtree, or the tool holding one.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Mover {
+    Panel(PanelId),
+    Tool { holder: PanelId, attach: Frame },
+}
+
+impl Mover {
+    fn frame(self, frames: &[Frame]) -> Frame {
+        match self {
+            Mover::Panel(p) => frames[p.index()],
+            Mover::Tool { holder, attach } => frames[holder.index()].then_local(&attach),
+        }
+    }
+}
+
 /// A plane keeping two bodies apart: every moving corner has `x · normal < level`, every static
 /// corner `x · normal ≥ level`.
 #[derive(Clone, Copy, Debug)]
@@ -278,6 +294,8 @@ pub struct Checker<'a> {
     solids: Vec<Solid>,
     /// Each fixture's pose (its centre).
     fixture_frames: Vec<Frame>,
+    /// The tool body's solid (after the fixtures), centred on its own frame.
+    tool_solid: usize,
     simplex: VoronoiSimplex,
     /// Narrow-phase queries made so far (separation tests and analytic table tests).
     pub queries: u64,
@@ -310,7 +328,19 @@ impl<'a> Checker<'a> {
             fixture_frames
                 .push(Frame { rotation: glam::DQuat::IDENTITY, translation: (f.max + f.min) * 0.5 });
         }
-        Ok(Self { carton, options, solids, fixture_frames, simplex: VoronoiSimplex::new(), queries: 0 })
+        let tool = carton.cell.as_ref().map(|c| c.tool.clone()).unwrap_or_default();
+        let half = DVec3::from(tool.body_size) * 0.5;
+        let tool_solid = solids.len();
+        solids.push(Solid::cuboid(half - e, half));
+        Ok(Self {
+            carton,
+            options,
+            solids,
+            fixture_frames,
+            tool_solid,
+            simplex: VoronoiSimplex::new(),
+            queries: 0,
+        })
     }
 
     /// The options this checker was built with.
@@ -478,12 +508,27 @@ impl<'a> Checker<'a> {
     }
 
     fn check_continuous(&mut self, folded: u64, c: CreaseId) -> Result<(), FoldCollision> {
+        let pairs: Vec<(Mover, Body)> =
+            self.pairs(c).into_iter().map(|(m, b)| (Mover::Panel(m), b)).collect();
+        match self.sweep(folded, c, &pairs) {
+            None => Ok(()),
+            Some((Mover::Panel(moving), other, angle)) => {
+                Err(FoldCollision { crease: c, moving, other, angle })
+            }
+            Some((Mover::Tool { holder, .. }, other, angle)) => {
+                Err(FoldCollision { crease: c, moving: holder, other, angle })
+            }
+        }
+    }
+
+    /// Sweeps every (mover, static body) pair through the fold of `c` from the state `folded`;
+    /// the first contact along the sweep (the crease angle in degrees).
+    fn sweep(&mut self, folded: u64, c: CreaseId, pairs: &[(Mover, Body)]) -> Option<(Mover, Body, f64)> {
         let carton = self.carton;
         let crease = &carton.creases[c.index()];
         let (a0, a1) = (crease.initial, crease.final_angle);
         // The pivot changes side at 0°, so a sweep through 0° is two rotations.
         let pieces: Vec<(f64, f64)> = if a0 * a1 < 0.0 { vec![(a0, 0.0), (0.0, a1)] } else { vec![(a0, a1)] };
-        let pairs = self.pairs(c);
         let mut angles = carton.angles(folded);
         for (p0, p1) in pieces {
             angles[c.index()] = p0;
@@ -493,12 +538,13 @@ impl<'a> Checker<'a> {
             let centre = parent.point(axis.point);
             let omega = parent.vector(axis.direction) * (p1 - p0).signum();
             let mut limit = (p1 - p0).abs().to_radians();
-            let mut hit: Option<(PanelId, Body)> = None;
-            for &(m, other) in &pairs {
+            let mut hit: Option<(Mover, Body)> = None;
+            for &(m, other) in pairs {
+                let (solid, f0) = (self.mover_solid(m), m.frame(&frames));
                 let found = if other == Body::Table {
-                    self.table_contact(&frames[m.index()], m.index(), centre, omega, limit)
+                    self.table_contact(&f0, solid, centre, omega, limit)
                 } else {
-                    self.sweep_pair(&frames, m, other, centre, omega, limit)
+                    self.sweep_pair(&frames, solid, &f0, other, centre, omega, limit)
                 };
                 if let Some(phi) = found {
                     if phi < limit || hit.is_none() {
@@ -507,12 +553,56 @@ impl<'a> Checker<'a> {
                     }
                 }
             }
-            if let Some((moving, other)) = hit {
-                let angle = p0 + (p1 - p0).signum() * limit.to_degrees();
-                return Err(FoldCollision { crease: c, moving, other, angle });
+            if let Some((m, other)) = hit {
+                return Some((m, other, p0 + (p1 - p0).signum() * limit.to_degrees()));
             }
         }
-        Ok(())
+        None
+    }
+
+    fn mover_solid(&self, m: Mover) -> usize {
+        match m {
+            Mover::Panel(p) => p.index(),
+            Mover::Tool { .. } => self.tool_solid,
+        }
+    }
+
+    /// Whether the tool body, held at `attach` (the body box's centre frame in panel `holder`'s
+    /// local frame), stays clear of every body while crease `c` folds from the state `folded`.
+    /// Bodies moving with the holder keep their place relative to the tool, so they are tested
+    /// once, at the start.
+    ///
+    /// # Errors
+    /// Returns the body the tool hits and the crease angle (degrees).
+    pub fn check_tool(
+        &mut self,
+        folded: u64,
+        c: CreaseId,
+        holder: PanelId,
+        attach: Frame,
+    ) -> Result<(), (Body, f64)> {
+        let carton = self.carton;
+        let moved = carton.moved[c.index()];
+        let tool = Mover::Tool { holder, attach };
+        let frames = poses(carton, &carton.angles(folded));
+        let at_start = tool.frame(&frames);
+        let mut pairs = vec![(tool, Body::Table)];
+        for (j, fo) in frames.iter().copied().enumerate() {
+            let other = Body::Panel(PanelId(j as u16));
+            if moved & (1u128 << j) == 0 {
+                pairs.push((tool, other));
+            } else if j != holder.index() {
+                let (ca, cb) = (self.corners_at(self.tool_solid, &at_start), self.corners_at(j, &fo));
+                if self.separate(self.tool_solid, &at_start, &ca, j, &fo, &cb).is_none() {
+                    return Err((other, carton.creases[c.index()].initial));
+                }
+            }
+        }
+        pairs.extend((0..carton.fixtures.len()).map(|f| (tool, Body::Fixture(f as u16))));
+        match self.sweep(folded, c, &pairs) {
+            None => Ok(()),
+            Some((_, other, angle)) => Err((other, angle)),
+        }
     }
 
     /// The first turn φ ∈ [0, limit] (radians) at which a nominal corner of panel `m` goes below
@@ -539,19 +629,21 @@ impl<'a> Checker<'a> {
     ///
     /// Each step takes a separating plane and advances to the first turn at which a moving
     /// corner reaches it, in closed form; until then the plane keeps the pair apart.
+    #[allow(clippy::too_many_arguments)]
     fn sweep_pair(
         &mut self,
         frames: &[Frame],
-        m: PanelId,
+        m: usize,
+        f0: &Frame,
         other: Body,
         centre: DVec3,
         omega: DVec3,
         limit: f64,
     ) -> Option<f64> {
-        let f0 = frames[m.index()];
+        let f0 = *f0;
         let fo = self.frame_of(other, frames);
         let o = self.solid_index(other);
-        let start = self.corners_at(m.index(), &f0);
+        let start = self.corners_at(m, &f0);
         let fixed = self.corners_at(o, &fo);
         // Apart along the axis: a rotation about ω never changes a body's extent along ω.
         let (lo, hi) = extent(&start, omega);
@@ -575,7 +667,7 @@ impl<'a> Checker<'a> {
             let turn = Frame::about_axis(centre, omega, phi);
             let fm = turn.then_local(&f0);
             let now: Vec<DVec3> = start.iter().map(|p| turn.point(*p)).collect();
-            let Some(plane) = self.separate(m.index(), &fm, &now, o, &fo, &fixed) else {
+            let Some(plane) = self.separate(m, &fm, &now, o, &fo, &fixed) else {
                 return Some(self.refine(&start, &f0, m, o, &fo, &fixed, centre, omega, safe, phi));
             };
             if phi >= limit {
@@ -598,7 +690,7 @@ impl<'a> Checker<'a> {
         &mut self,
         start: &[DVec3],
         f0: &Frame,
-        m: PanelId,
+        m: usize,
         o: usize,
         fo: &Frame,
         fixed: &[DVec3],
@@ -615,7 +707,7 @@ impl<'a> Checker<'a> {
             let mid = 0.5 * (lo + hi);
             let turn = Frame::about_axis(centre, omega, mid);
             let now: Vec<DVec3> = start.iter().map(|p| turn.point(*p)).collect();
-            if self.separate(m.index(), &turn.then_local(f0), &now, o, fo, fixed).is_none() {
+            if self.separate(m, &turn.then_local(f0), &now, o, fo, fixed).is_none() {
                 hi = mid;
             } else {
                 lo = mid;

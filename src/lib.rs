@@ -16,13 +16,16 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod cell;
 pub mod collision;
 pub mod count;
+pub mod export;
 pub mod kinematics;
 pub mod metrics;
 pub mod model;
 pub mod presets;
 pub mod rank;
+pub mod reach;
 pub mod search;
 #[cfg(target_arch = "wasm32")]
 mod wasm;

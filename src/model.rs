@@ -9,6 +9,8 @@ use std::fmt;
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
+use crate::cell::{Cell, CellSpec};
+
 /// The format tag every carton spec carries.
 pub const CARTON_FORMAT: &str = "cartonfold/carton@1";
 /// The largest number of creases a carton may have (folded sets are 64-bit masks).
@@ -68,15 +70,6 @@ pub struct CreaseSpec {
     /// The angle in the folded carton (degrees, positive = valley).
     #[serde(rename = "final")]
     pub final_angle: f64,
-}
-
-/// The workbench around the carton.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, rename_all = "camelCase")]
-pub struct CellSpec {
-    /// Fixed obstacles on the workbench.
-    #[serde(default)]
-    pub fixtures: Vec<FixtureSpec>,
 }
 
 /// A fixed obstacle: an axis-aligned box in the workbench frame (mm).
@@ -262,6 +255,8 @@ pub struct Carton {
     pub creases: Vec<Crease>,
     /// Fixtures from the cell.
     pub fixtures: Vec<Fixture>,
+    /// The robot cell, when the spec has one.
+    pub cell: Option<Cell>,
     /// Panels parent-first (the base first).
     pub order: Vec<PanelId>,
     /// For each crease, the panels its fold moves (the child's subtree), as a bit mask over panels.
@@ -309,6 +304,22 @@ impl Carton {
         self.creases.iter().enumerate().filter(|(_, c)| c.is_folded()).map(|(i, _)| CreaseId(i as u8))
     }
 
+    /// This carton with `cell` in place of its cell (fixtures included).
+    ///
+    /// # Errors
+    /// Returns the cell's first offending field.
+    pub fn with_cell(&self, cell: CellSpec) -> Result<Carton, SpecError> {
+        let mut spec = self.spec.clone();
+        spec.cell = Some(cell);
+        Carton::from_spec(spec)
+    }
+
+    /// The blank's outline extents in the flat layout: (lowest corner, highest corner).
+    #[must_use]
+    pub fn extents(&self) -> (DVec2, DVec2) {
+        outline_extents(&self.panels)
+    }
+
     /// The mask of every crease that takes part in the sequence.
     #[must_use]
     pub fn full_mask(&self) -> u64 {
@@ -337,6 +348,15 @@ pub(crate) fn syntax_error(path: &str, message: &str) -> SpecError {
         None => path.to_owned(),
     };
     SpecError::new(SpecErrorCode::Syntax, path, message)
+}
+
+fn outline_extents(panels: &[Panel]) -> (DVec2, DVec2) {
+    panels
+        .iter()
+        .flat_map(|p| p.outline.iter())
+        .fold((DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)), |(lo, hi), v| {
+            (lo.min(*v), hi.max(*v))
+        })
 }
 
 fn err(code: SpecErrorCode, path: impl Into<String>, message: impl Into<String>) -> SpecError {
@@ -666,6 +686,11 @@ fn validate(spec: CartonSpec) -> Result<Carton, SpecError> {
         }
     }
 
+    let cell = match &spec.cell {
+        Some(c) => Some(c.validate("cell", Some(outline_extents(&panels)))?),
+        None => None,
+    };
+
     Ok(Carton {
         name: spec.name.clone(),
         thickness: spec.thickness,
@@ -673,6 +698,7 @@ fn validate(spec: CartonSpec) -> Result<Carton, SpecError> {
         panels,
         creases,
         fixtures,
+        cell,
         order,
         moved,
         spec,

@@ -18,19 +18,24 @@ pub enum Criterion {
     MaxDim,
     /// C_aerial: the number of aerial folds (Eq. 15).
     AerialFolds,
+    /// Ours: the number of folds the cell's robot cannot execute (a tool body collision, or a
+    /// TCP outside the wrist-centre envelope on the arc or at its approach and retreat).
+    OutOfReach,
 }
 
 impl Criterion {
     /// Every criterion, in the order metrics are reported.
-    pub const ALL: [Criterion; 3] = [Criterion::Volume, Criterion::MaxDim, Criterion::AerialFolds];
+    pub const ALL: [Criterion; 4] =
+        [Criterion::Volume, Criterion::MaxDim, Criterion::AerialFolds, Criterion::OutOfReach];
 
-    /// The criterion's name on the wire (`volume`, `maxDim`, `aerialFolds`).
+    /// The criterion's name on the wire (`volume`, `maxDim`, `aerialFolds`, `outOfReach`).
     #[must_use]
     pub fn name(self) -> &'static str {
         match self {
             Self::Volume => "volume",
             Self::MaxDim => "maxDim",
             Self::AerialFolds => "aerialFolds",
+            Self::OutOfReach => "outOfReach",
         }
     }
 
@@ -41,6 +46,7 @@ impl Criterion {
             "volume" => Some(Self::Volume),
             "maxDim" => Some(Self::MaxDim),
             "aerial" | "aerialFolds" => Some(Self::AerialFolds),
+            "outOfReach" => Some(Self::OutOfReach),
             _ => None,
         }
     }
@@ -65,8 +71,9 @@ impl fmt::Display for Criterion {
 pub fn parse_criteria(list: &str) -> Result<Vec<Criterion>, String> {
     let mut out = Vec::new();
     for name in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
-        let c = Criterion::parse(name)
-            .ok_or_else(|| format!("unknown criterion \"{name}\" (expected volume, maxDim or aerial)"))?;
+        let c = Criterion::parse(name).ok_or_else(|| {
+            format!("unknown criterion \"{name}\" (expected volume, maxDim, aerial or outOfReach)")
+        })?;
         if out.contains(&c) {
             return Err(format!("criterion \"{name}\" is listed twice"));
         }
@@ -84,15 +91,16 @@ pub fn quantize(value: f64) -> i128 {
     libm::round(value * 1e6) as i128
 }
 
-/// The figures of one fold, each already quantized: [volume, maxDim, aerial].
+/// The figures of one fold or a sum of them: [volume, maxDim] quantized, [aerial, outOfReach]
+/// counted.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct Terms(pub [i128; 3]);
+pub struct Terms(pub [i128; 4]);
 
 impl Terms {
     /// The sum of two term vectors.
     #[must_use]
     pub fn plus(self, o: Terms) -> Terms {
-        Terms([self.0[0] + o.0[0], self.0[1] + o.0[1], self.0[2] + o.0[2]])
+        Terms([self.0[0] + o.0[0], self.0[1] + o.0[1], self.0[2] + o.0[2], self.0[3] + o.0[3]])
     }
 
     /// The value of `c`.
@@ -102,6 +110,7 @@ impl Terms {
             Criterion::Volume => self.0[0],
             Criterion::MaxDim => self.0[1],
             Criterion::AerialFolds => self.0[2],
+            Criterion::OutOfReach => self.0[3],
         }
     }
 
@@ -110,10 +119,4 @@ impl Terms {
     pub fn cmp_by(self, o: Terms, criteria: &[Criterion]) -> Ordering {
         criteria.iter().map(|&c| self.get(c).cmp(&o.get(c))).find(|o| o.is_ne()).unwrap_or(Ordering::Equal)
     }
-}
-
-/// Compares two crease-id lists element by element as strings.
-#[must_use]
-pub fn cmp_orders(a: &[&str], b: &[&str]) -> Ordering {
-    a.cmp(b)
 }

@@ -24,6 +24,7 @@ use crate::kinematics::poses;
 use crate::metrics::{is_aerial_in, metrics_of};
 use crate::model::{Carton, CreaseId};
 use crate::rank::{quantize, Criterion, Terms};
+use crate::reach::fold_reach;
 
 /// The plan format tag.
 pub const PLAN_FORMAT: &str = "cartonfold/plan@1";
@@ -197,6 +198,9 @@ pub struct Metrics {
     pub max_dim: f64,
     /// C_aerial.
     pub aerial_folds: u32,
+    /// Folds the cell's robot cannot execute (only with a robot in the cell).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub out_of_reach: Option<u32>,
 }
 
 /// One listed sequence.
@@ -344,6 +348,13 @@ fn checker_for<'a>(carton: &'a Carton, options: &PlanOptions) -> Result<Checker<
     if options.rank.is_empty() {
         return Err(bad("rank", "at least one criterion is needed".to_owned()));
     }
+    let has_robot = carton.cell.as_ref().is_some_and(|c| c.robot.is_some());
+    if options.rank.contains(&Criterion::OutOfReach) && !has_robot {
+        return Err(bad(
+            "rank",
+            "outOfReach needs a robot: add cell.robot to the carton (or a cell)".to_owned(),
+        ));
+    }
     Checker::new(carton, options.check).map_err(|e| {
         bad(
             "contactTolerance",
@@ -411,6 +422,7 @@ struct Graph {
 struct Fold {
     crease: CreaseId,
     aerial: bool,
+    out_of_reach: bool,
     /// The index of the folded set it leads to.
     next: u32,
 }
@@ -420,6 +432,7 @@ impl Graph {
     fn fold_terms(&self, i: usize, f: Fold) -> Terms {
         let mut t = self.terms[i];
         t.0[2] = i128::from(f.aerial);
+        t.0[3] = i128::from(f.out_of_reach);
         t
     }
 }
@@ -524,7 +537,18 @@ impl<'a, 'p> Search<'a, 'p> {
             .enumerate()
             .map(|(i, _)| is_aerial_in(self.carton, &frames, CreaseId(i as u8)))
             .collect();
-        (Terms([quantize(m.volume), quantize(m.max_dim), 0]), aerial)
+        (Terms([quantize(m.volume), quantize(m.max_dim), 0, 0]), aerial)
+    }
+
+    /// Whether the cell's robot cannot execute folding `c` from `mask` (false without a robot).
+    fn out_of_reach(&mut self, mask: u64, c: CreaseId) -> bool {
+        let carton = self.carton;
+        let Some((cell, robot)) =
+            carton.cell.as_ref().and_then(|cell| cell.robot.as_ref().map(|r| (cell, r)))
+        else {
+            return false;
+        };
+        !fold_reach(&mut self.checker, carton, cell, robot, mask, c).ok()
     }
 
     fn key(&self, order: &[CreaseId]) -> Vec<u8> {
@@ -560,7 +584,8 @@ impl<'a, 'p> Search<'a, 'p> {
                     states.push(child);
                     states.len() - 1
                 });
-                out.push(Fold { crease: c, aerial: aerial[c.index()], next: id as u32 });
+                let out_of_reach = self.out_of_reach(mask, c);
+                out.push(Fold { crease: c, aerial: aerial[c.index()], out_of_reach, next: id as u32 });
             }
             edges.push(out);
             terms.push(state_terms);
@@ -729,6 +754,7 @@ impl<'a, 'p> Search<'a, 'p> {
             }
             let mut t = state_terms;
             t.0[2] = i128::from(aerial[c.index()]);
+            t.0[3] = i128::from(self.out_of_reach(mask, c));
             order.push(c);
             self.dfs(mask | c.bit(), g.plus(t), order, top, count);
             order.pop();
@@ -744,6 +770,7 @@ impl<'a, 'p> Search<'a, 'p> {
                 .collect()
         };
         let complete = count.as_ref().is_some_and(|c| c.to_u64() == Some(listed.len() as u64));
+        let has_robot = carton.cell.as_ref().is_some_and(|c| c.robot.is_some());
         let sequences = listed
             .into_iter()
             .enumerate()
@@ -754,6 +781,7 @@ impl<'a, 'p> Search<'a, 'p> {
                     volume: g.0[0] as f64 / 1e6,
                     max_dim: g.0[1] as f64 / 1e6,
                     aerial_folds: g.0[2] as u32,
+                    out_of_reach: has_robot.then_some(g.0[3] as u32),
                 },
             })
             .collect();

@@ -8,7 +8,9 @@ use serde::de::DeserializeOwned;
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
+use crate::cell::{paper_cell, CellSpec};
 use crate::collision::{CheckOptions, Checker};
+use crate::export;
 use crate::kinematics::{centres, connectivity, dimensions, poses};
 use crate::model::{self, SpecError};
 use crate::presets::{self, PresetParams};
@@ -32,13 +34,23 @@ export interface CreaseSpec {
   line: [[number, number], [number, number]];
   initial?: number; final: number;
 }
-export interface CellSpec { fixtures?: FixtureSpec[]; }
+/** The robot cell (`cell` in a carton, or a standalone `cartonfold/cell@1` with `format`). */
+export interface CellSpec {
+  format?: "cartonfold/cell@1";
+  fixtures?: FixtureSpec[];
+  robot?: { variant?: "CRB 15000-5/0.95" | "CRB 15000-10/1.52" | "CRB 15000-12/1.27"; position: [number, number, number]; yaw?: number; home?: [number, number, number, number, number, number] };
+  tool?: { tcpLength: number; mass: number; cupRows: [[number, number][], [number, number][]]; bodySize: [number, number, number]; bodyStandoff: number };
+  workObject?: { datum: [number, number] };
+  stabilizers?: { id: string; position: [number, number, number] }[];
+  dispenser?: { position: [number, number, number] };
+  motion?: Partial<{ approach: number; travelSpeed: number; foldSpeed: number; orientationSpeed: number; travelZone: string; foldZone: string; dwell: number; vacuumSignal: string; vacuumOkSignal: string; stabilizerSignal: string }>;
+}
 export interface FixtureSpec { id: string; min: [number, number, number]; max: [number, number, number]; }
 
 /** Crease angles (degrees): one per crease in `carton.creaseIds` order, or by crease id. */
 export type Angles = number[] | Float64Array | Record<string, number>;
 
-export type Criterion = "volume" | "maxDim" | "aerial" | "aerialFolds";
+export type Criterion = "volume" | "maxDim" | "aerial" | "aerialFolds" | "outOfReach";
 export interface PlanOptions {
   rank?: Criterion[] | string;
   top?: number;
@@ -53,7 +65,7 @@ export interface Progress { statesDone: number; statesTotal: number; sequencesFo
 /** Return `false` to cancel the search. */
 export type ProgressCallback = (progress: Progress) => boolean | void;
 
-export interface SequenceMetrics { volume: number; maxDim: number; aerialFolds: number; }
+export interface SequenceMetrics { volume: number; maxDim: number; aerialFolds: number; outOfReach?: number; }
 export interface RankedSequence { rank: number; order: string[]; metrics: SequenceMetrics; }
 export interface BlockedFold {
   crease: string; states: number; folded: string[];
@@ -89,6 +101,39 @@ export interface Carton {
   collisions(angles?: Angles, contactTolerance?: number): [string, string][];
   /** Plans the carton; `onProgress` returning `false` cancels (the plan says `cancelled: true`). */
   plan(options?: PlanOptions, onProgress?: ProgressCallback): Plan;
+  /** The `cartonfold/gofa-program@1` for `order` with `cell` (omitted: the carton's own cell, or
+   *  the paper's cell placed for this blank). */
+  gofaProgram(order: string[], cell?: CellSpec): GofaProgram;
+  /** The same program as a RAPID module. */
+  rapid(order: string[], cell?: CellSpec): string;
+}
+export interface GofaPose { position: [number, number, number]; orientation: [number, number, number, number]; reachable: boolean; }
+export interface GofaPlacement { position: [number, number, number]; orientation: [number, number, number, number]; }
+export type GofaPrimitive =
+  | { type: "home"; joints: number[] }
+  | { type: "stabilizer"; on: boolean; cups: string[] }
+  | { type: "approach" | "retreat"; crease: string; pose: GofaPose }
+  | { type: "grasp"; crease: string; panel: string; face: "inside" | "outside"; pose: GofaPose; cupRows: number[]; dwell: number }
+  | { type: "fold"; crease: string; panel: string; axis: { origin: [number, number, number]; direction: [number, number, number] }; angle: number; fromAngle: number;
+      segments: { toAngle: number; sweep: number; circlePoint: GofaPose; end: GofaPose }[]; toolClear: boolean; toolHit?: string }
+  | { type: "release"; crease: string; dwell: number }
+  | { type: "place_support"; crease: string; pickApproach: GofaPose; pick: GofaPose; placeApproach: GofaPose; place: GofaPose; cup: [number, number] }
+  | { type: "wait"; seconds: number };
+/** `cartonfold/gofa-program@1` (schema/gofa-program.schema.json). */
+export interface GofaProgram {
+  format: "cartonfold/gofa-program@1";
+  header: {
+    units: { length: "mm"; angle: "deg"; time: "s" };
+    quaternionOrder: "w,x,y,z";
+    robot: { variant: string; base: GofaPlacement; home: number[] };
+    workObject: { name: string; userFrame: GofaPlacement; objectFrame: GofaPlacement };
+    tool: { name: string; tcp: GofaPlacement; mass: number; cupRows: [number, number][][]; bodySize: [number, number, number]; bodyStandoff: number };
+    signals: { vacuum: string; vacuumOk: string; stabilizers: string };
+    speeds: { travel: { tcp: number; orientation: number }; fold: { tcp: number; orientation: number } };
+    zones: { travel: string; fold: string };
+    provenance: { carton: string; sequence: string[]; rank: number | null; rankBy: string[]; metrics: SequenceMetrics; planner: string; cell: "carton" | "paper default" };
+  };
+  primitives: GofaPrimitive[];
 }
 /** Every error thrown by this module is an `Error` with these fields. */
 export interface CartonfoldError extends Error { code: string; path: string; }
@@ -324,6 +369,49 @@ impl JsCarton {
             return Err(e);
         }
         to_js(&plan)
+    }
+
+    /// The GoFa program for `order` (crease ids) with `cell` (omitted: the carton's own cell,
+    /// or the paper's cell placed for this blank).
+    #[wasm_bindgen(js_name = gofaProgram, skip_typescript)]
+    pub fn gofa_program(&self, order: JsValue, cell: JsValue) -> Result<JsValue, JsValue> {
+        to_js(&self.program(order, cell)?)
+    }
+
+    /// The same program as a RAPID module.
+    #[wasm_bindgen(skip_typescript)]
+    pub fn rapid(&self, order: JsValue, cell: JsValue) -> Result<String, JsValue> {
+        Ok(export::rapid(&self.program(order, cell)?))
+    }
+
+    /// The paper's cell placed for this blank (see the README).
+    #[wasm_bindgen(js_name = paperCell, unchecked_return_type = "CellSpec")]
+    pub fn paper_cell(&self) -> Result<JsValue, JsValue> {
+        to_js(&paper_cell(&self.carton))
+    }
+
+    /// This carton with `cell` as its cell: plans then rank by `outOfReach`.
+    #[wasm_bindgen(js_name = withCell)]
+    pub fn with_cell(
+        &self,
+        #[wasm_bindgen(unchecked_param_type = "CellSpec")] cell: JsValue,
+    ) -> Result<JsCarton, JsValue> {
+        let spec: CellSpec = from_js(cell, "cell")?;
+        let carton = self.carton.with_cell(spec).map_err(|e| spec_error(&e))?;
+        Ok(JsCarton { carton })
+    }
+
+    fn program(&self, order: JsValue, cell: JsValue) -> Result<export::Program, JsValue> {
+        let order: Vec<String> = from_js(order, "order")?;
+        let with;
+        let carton = if cell.is_undefined() || cell.is_null() {
+            &self.carton
+        } else {
+            let spec: CellSpec = from_js(cell, "cell")?;
+            with = self.carton.with_cell(spec).map_err(|e| spec_error(&e))?;
+            &with
+        };
+        export::gofa_program(carton, &order, None, &[]).map_err(|e| error("bad-order", &e.path, &e.message))
     }
 
     /// Reads an angle argument: undefined or null (the flat blank), an array or typed array in

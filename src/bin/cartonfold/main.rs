@@ -2,6 +2,7 @@
 
 use std::process::ExitCode;
 
+use cartonfold::cell::{paper_cell, CellSpec, CELL_FORMAT};
 use cartonfold::search::{PlanOptionsSpec, RankSpec};
 use cartonfold::{preset, presets, Carton, Plan, PlanOptions, PresetParams};
 
@@ -15,9 +16,12 @@ usage:
                   [--rank aerial,maxDim,volume] [--top K] [--max-sequences N]
                   [--mode memo|tree] [--check continuous|sampled] [--tolerance-angle DEG]
                   [--contact-tolerance MM] [--max-states N] [--table]
+                  [--cell (paper | cell.json)] [--gofa out.json] [--rapid out.mod] [--pick RANK]
   cartonfold bench [--quick]
 
 plan prints cartonfold/plan@1 JSON on stdout (--table: a ranked table instead).
+--cell replaces the carton's cell (paper: the paper's cell placed for this blank);
+--gofa/--rapid write the sequence ranked --pick (default 1) as a GoFa program.
 Lengths in mm, angles in degrees. Bad input exits with code 2.";
 
 fn main() -> ExitCode {
@@ -116,11 +120,20 @@ fn run(args: &[String]) -> Result<String, String> {
         }
         "plan" => {
             let source = flags.words.first().cloned().ok_or("plan needs FILE.json or preset:NAME")?;
-            let carton = load(&source, &mut flags)?;
+            let mut carton = load(&source, &mut flags)?;
+            if let Some(cell) = flags.take("cell") {
+                carton = with_cell(&carton, &cell)?;
+            }
             let table = flags.switch("--table");
+            let gofa = flags.take("gofa");
+            let rapid = flags.take("rapid");
+            let pick: usize = flags.number("pick")?.unwrap_or(1);
             let options = plan_options(&mut flags)?;
             flags.done()?;
             let plan = cartonfold::plan(&carton, &options).map_err(|e| e.to_string())?;
+            if gofa.is_some() || rapid.is_some() {
+                export(&carton, &plan, pick, gofa.as_deref(), rapid.as_deref())?;
+            }
             Ok(if table { render_table(&plan) } else { plan.to_json() + "\n" })
         }
         "bench" => {
@@ -151,6 +164,47 @@ fn load(source: &str, flags: &mut Flags) -> Result<Carton, String> {
     Carton::from_json(&text).map_err(|e| format!("{source}: {e}"))
 }
 
+/// Writes the program for the sequence ranked `pick` as JSON and/or RAPID.
+fn export(
+    carton: &Carton,
+    plan: &Plan,
+    pick: usize,
+    gofa: Option<&str>,
+    rapid: Option<&str>,
+) -> Result<(), String> {
+    let chosen = plan.sequences.iter().find(|s| s.rank == pick).ok_or_else(|| {
+        format!("--pick: rank {pick} is not among the {} listed sequences", plan.sequences.len())
+    })?;
+    let rank_by: Vec<String> = plan.rank_by.iter().map(|s| (*s).to_owned()).collect();
+    let program = cartonfold::export::gofa_program(carton, &chosen.order, Some(pick), &rank_by)
+        .map_err(|e| e.to_string())?;
+    if let Some(path) = gofa {
+        let text = serde_json::to_string_pretty(&program).map_err(|e| e.to_string())? + "\n";
+        std::fs::write(path, text).map_err(|e| format!("{path}: {e}"))?;
+    }
+    if let Some(path) = rapid {
+        std::fs::write(path, cartonfold::export::rapid(&program)).map_err(|e| format!("{path}: {e}"))?;
+    }
+    Ok(())
+}
+
+/// `--cell paper` (the paper's cell, placed for this blank) or a `cartonfold/cell@1` file.
+fn with_cell(carton: &Carton, source: &str) -> Result<Carton, String> {
+    let spec = if source == "paper" {
+        paper_cell(carton)
+    } else {
+        let text = std::fs::read_to_string(source).map_err(|e| format!("{source}: {e}"))?;
+        let de = &mut serde_json::Deserializer::from_str(&text);
+        let spec: CellSpec = serde_path_to_error::deserialize(de)
+            .map_err(|e| format!("{source}: {}: {}", e.path(), e.inner()))?;
+        if spec.format.as_deref() != Some(CELL_FORMAT) {
+            return Err(format!("{source}: format: expected \"{CELL_FORMAT}\""));
+        }
+        spec
+    };
+    carton.with_cell(spec).map_err(|e| format!("{source}: {e}"))
+}
+
 fn plan_options(flags: &mut Flags) -> Result<PlanOptions, String> {
     let spec = PlanOptionsSpec {
         rank: flags.take("rank").map(RankSpec::Text),
@@ -174,15 +228,20 @@ fn render_table(plan: &Plan) -> String {
         plan.sequences.len(),
         plan.rank_by.join(", ")
     );
-    out += &format!("{:>5}  {:<40} {:>8} {:>10} {:>16}\n", "rank", "order", "aerial", "maxDim", "volume");
+    out += &format!(
+        "{:>5}  {:<40} {:>8} {:>10} {:>16} {:>10}\n",
+        "rank", "order", "aerial", "maxDim", "volume", "outOfReach"
+    );
     for s in &plan.sequences {
+        let reach = s.metrics.out_of_reach.map_or("-".to_owned(), |n| n.to_string());
         out += &format!(
-            "{:>5}  {:<40} {:>8} {:>10.1} {:>16.0}\n",
+            "{:>5}  {:<40} {:>8} {:>10.1} {:>16.0} {:>10}\n",
             s.rank,
             s.order.join(" "),
             s.metrics.aerial_folds,
             s.metrics.max_dim,
-            s.metrics.volume
+            s.metrics.volume,
+            reach
         );
     }
     if !plan.blocked.is_empty() {

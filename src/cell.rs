@@ -1,0 +1,465 @@
+//! The robot cell: an ABB GoFa CRB 15000 beside the workbench, its suction tool, the work
+//! object, stabilizer cups, the L-support dispenser, motion defaults (`cell` in the carton spec,
+//! or a `cartonfold/cell@1` file).
+//!
+//! Frames: everything is given in the workbench frame (mm, z up, table at z = 0, the blank in
+//! its flat-layout coordinates). The robot's base frame is placed by `robot.position` and
+//! `robot.yaw` (a turn about z). The tool frame follows RAPID: its z axis points out of the
+//! flange towards the work, the TCP is at the suction cups' lips.
+
+use glam::{DQuat, DVec2, DVec3};
+use serde::{Deserialize, Serialize};
+
+use crate::kinematics::Frame;
+use crate::model::{FixtureSpec, SpecError, SpecErrorCode};
+
+/// The format tag of a standalone cell file.
+pub const CELL_FORMAT: &str = "cartonfold/cell@1";
+
+/// The robot variants cartonfold knows.
+pub const VARIANTS: [Variant; 3] = [
+    Variant {
+        name: "CRB 15000-5/0.95",
+        payload_kg: 5.0,
+        wrist_reach: 950.0,
+        shoulder: 265.0,
+        dead_zone: 173.0,
+    },
+    Variant {
+        name: "CRB 15000-10/1.52",
+        payload_kg: 10.0,
+        wrist_reach: 1520.0,
+        shoulder: 399.0,
+        dead_zone: 277.0,
+    },
+    Variant {
+        name: "CRB 15000-12/1.27",
+        payload_kg: 12.0,
+        wrist_reach: 1270.0,
+        shoulder: 399.0,
+        dead_zone: 231.0,
+    },
+];
+
+/// A GoFa variant's wrist-centre envelope (mm): a sphere of `wrist_reach` about the shoulder
+/// (J2 at `shoulder` above the base), minus a cylinder of `dead_zone` about the J1 axis, over a
+/// height band from `-0.4 · wrist_reach` to `shoulder + wrist_reach` (base frame). The 5/0.95
+/// figures are ABB's published reach and ROS-Industrial's joint origins; the other two scale the
+/// dead zone with the reach and take J1–J2 from their larger frame.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct Variant {
+    /// ABB's name.
+    pub name: &'static str,
+    /// Rated payload (kg).
+    pub payload_kg: f64,
+    /// Wrist-centre reach from the shoulder (mm).
+    pub wrist_reach: f64,
+    /// Height of the shoulder (J2) above the base (mm).
+    pub shoulder: f64,
+    /// Radius of the unreachable cylinder about J1 (mm).
+    pub dead_zone: f64,
+}
+
+impl Variant {
+    /// Whether a wrist centre at `p` (robot base frame, mm) is inside the envelope.
+    #[must_use]
+    pub fn reaches(&self, p: DVec3) -> bool {
+        let from_shoulder = p - DVec3::new(0.0, 0.0, self.shoulder);
+        from_shoulder.length() <= self.wrist_reach
+            && p.truncate().length() >= self.dead_zone
+            && p.z >= -0.4 * self.wrist_reach
+            && p.z <= self.shoulder + self.wrist_reach
+    }
+}
+
+/// The cell as written in JSON (all but the fixtures optional; defaults documented per field).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "camelCase")]
+pub struct CellSpec {
+    /// `cartonfold/cell@1` in a standalone file; absent inside a carton.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub format: Option<String>,
+    /// Fixed obstacles on the workbench.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub fixtures: Vec<FixtureSpec>,
+    /// The robot; without one nothing is checked for reach.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub robot: Option<RobotSpec>,
+    /// The suction tool (default: [`ToolSpec::default`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tool: Option<ToolSpec>,
+    /// The work object (default: datum at the workbench origin).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub work_object: Option<WorkObjectSpec>,
+    /// Stabilizer suction cups on the bench, switched on while the robot folds.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub stabilizers: Vec<StabilizerSpec>,
+    /// The L-support dispenser.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dispenser: Option<DispenserSpec>,
+    /// Speeds, zones, offsets, signals.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub motion: Option<MotionSpec>,
+}
+
+/// Where the robot stands.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "camelCase")]
+pub struct RobotSpec {
+    /// One of [`VARIANTS`] (default `CRB 15000-5/0.95`).
+    #[serde(default = "default_variant")]
+    pub variant: String,
+    /// The base origin in the workbench frame (mm).
+    pub position: [f64; 3],
+    /// The base's turn about z (degrees): the direction of the robot's +x on the bench.
+    #[serde(default)]
+    pub yaw: f64,
+    /// The home joint angles (degrees).
+    #[serde(default = "default_home")]
+    pub home: [f64; 6],
+}
+
+fn default_variant() -> String {
+    VARIANTS[0].name.to_owned()
+}
+
+fn default_home() -> [f64; 6] {
+    [0.0, -20.0, 20.0, 0.0, 90.0, 0.0]
+}
+
+/// The suction tool.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "camelCase")]
+pub struct ToolSpec {
+    /// The TCP's distance from the flange along the tool axis (mm).
+    pub tcp_length: f64,
+    /// The tool's mass (kg).
+    pub mass: f64,
+    /// Two rows of cup centres in the tool's xy plane (mm).
+    pub cup_rows: [Vec<[f64; 2]>; 2],
+    /// The tool body for collisions: a box of this size (mm, along tool x, y, z) ...
+    pub body_size: [f64; 3],
+    /// ... whose face nearest the work is this far behind the TCP (the cups' length, mm).
+    pub body_standoff: f64,
+}
+
+impl Default for ToolSpec {
+    fn default() -> Self {
+        // Two rows of four 16 mm cups, 30 mm apart, on a 120 × 60 × 100 mm body, cups 15 mm long.
+        let row = |y: f64| vec![[-45.0, y], [-15.0, y], [15.0, y], [45.0, y]];
+        Self {
+            tcp_length: 130.0,
+            mass: 1.0,
+            cup_rows: [row(-18.0), row(18.0)],
+            body_size: [120.0, 60.0, 100.0],
+            body_standoff: 15.0,
+        }
+    }
+}
+
+/// The work object: the bench frame and the blank datum (the corner of the two positioning
+/// profiles the blank is pushed against).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "camelCase")]
+pub struct WorkObjectSpec {
+    /// The datum in the workbench frame (mm).
+    pub datum: [f64; 2],
+}
+
+/// A stabilizer suction cup on the bench.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "camelCase")]
+pub struct StabilizerSpec {
+    /// Its id (also its output signal's suffix).
+    pub id: String,
+    /// The cup's lip in the workbench frame (mm).
+    pub position: [f64; 3],
+}
+
+/// The L-support dispenser.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "camelCase")]
+pub struct DispenserSpec {
+    /// The top support's pick point in the workbench frame (mm).
+    pub position: [f64; 3],
+}
+
+/// Motion defaults.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "camelCase", default)]
+pub struct MotionSpec {
+    /// Approach and retreat distance along the tool axis (mm).
+    pub approach: f64,
+    /// TCP speed in free moves (mm/s).
+    pub travel_speed: f64,
+    /// TCP speed while folding (mm/s).
+    pub fold_speed: f64,
+    /// Reorientation speed (°/s).
+    pub orientation_speed: f64,
+    /// Zone of free moves (`fine` or `z1` … `z200`).
+    pub travel_zone: String,
+    /// Zone of grasps and folds.
+    pub fold_zone: String,
+    /// Dwell after switching vacuum (s).
+    pub dwell: f64,
+    /// Output signal of the tool's vacuum.
+    pub vacuum_signal: String,
+    /// Input signal confirming vacuum.
+    pub vacuum_ok_signal: String,
+    /// Output signal of the stabilizer cups.
+    pub stabilizer_signal: String,
+}
+
+impl Default for MotionSpec {
+    fn default() -> Self {
+        Self {
+            approach: 60.0,
+            travel_speed: 250.0,
+            fold_speed: 100.0,
+            orientation_speed: 90.0,
+            travel_zone: "z10".to_owned(),
+            fold_zone: "fine".to_owned(),
+            dwell: 0.3,
+            vacuum_signal: "doToolVacuum".to_owned(),
+            vacuum_ok_signal: "diToolVacuumOk".to_owned(),
+            stabilizer_signal: "doStabilizers".to_owned(),
+        }
+    }
+}
+
+/// A validated robot placement.
+#[derive(Clone, Debug)]
+pub struct Robot {
+    /// The variant.
+    pub variant: Variant,
+    /// The base frame in the workbench frame.
+    pub base: Frame,
+    /// Home joint angles (degrees).
+    pub home: [f64; 6],
+}
+
+/// A validated cell (the fixtures live on the carton).
+#[derive(Clone, Debug)]
+pub struct Cell {
+    /// The robot, when reach is to be checked.
+    pub robot: Option<Robot>,
+    /// The tool.
+    pub tool: ToolSpec,
+    /// The blank datum (mm).
+    pub datum: DVec2,
+    /// Stabilizer cups.
+    pub stabilizers: Vec<StabilizerSpec>,
+    /// The dispenser's pick point.
+    pub dispenser: Option<DVec3>,
+    /// Motion defaults.
+    pub motion: MotionSpec,
+}
+
+fn bad(code: SpecErrorCode, path: String, message: String) -> SpecError {
+    SpecError::new(code, path, message)
+}
+
+fn finite(v: f64, path: &str) -> Result<f64, SpecError> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(bad(SpecErrorCode::NotFinite, path.to_owned(), format!("{v} is not a finite number")))
+    }
+}
+
+fn within(v: f64, lo: f64, hi: f64, path: &str, unit: &str) -> Result<f64, SpecError> {
+    finite(v, path)?;
+    if v < lo || v > hi {
+        return Err(bad(
+            SpecErrorCode::OutOfRange,
+            path.to_owned(),
+            format!("{v} {unit} must be in [{lo}, {hi}]"),
+        ));
+    }
+    Ok(v)
+}
+
+fn point3(p: [f64; 3], path: &str) -> Result<DVec3, SpecError> {
+    for (k, v) in p.iter().enumerate() {
+        within(*v, -100_000.0, 100_000.0, &format!("{path}[{k}]"), "mm")?;
+    }
+    Ok(DVec3::from(p))
+}
+
+fn zone(z: &str, path: &str) -> Result<(), SpecError> {
+    let ok = z == "fine" || z.strip_prefix('z').and_then(|n| n.parse::<u32>().ok()).is_some_and(|n| n <= 200);
+    if ok {
+        Ok(())
+    } else {
+        Err(bad(
+            SpecErrorCode::OutOfRange,
+            path.to_owned(),
+            format!("\"{z}\" is not a zone (fine, z0 … z200)"),
+        ))
+    }
+}
+
+fn signal(s: &str, path: &str) -> Result<(), SpecError> {
+    let ok = !s.is_empty()
+        && s.len() <= 32
+        && s.chars().next().is_some_and(|c| c.is_ascii_alphabetic())
+        && s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+    if ok {
+        Ok(())
+    } else {
+        Err(bad(SpecErrorCode::BadId, path.to_owned(), format!("\"{s}\" is not a RAPID signal name")))
+    }
+}
+
+impl CellSpec {
+    /// Validates the cell (paths start with `prefix`, e.g. `cell`). `base_top` is the height of
+    /// the base panel's top face: a robot standing inside the carton's footprint is refused.
+    ///
+    /// # Errors
+    /// Names the first offending field.
+    pub fn validate(&self, prefix: &str, blank: Option<(DVec2, DVec2)>) -> Result<Cell, SpecError> {
+        let at = |f: &str| format!("{prefix}.{f}");
+        if let Some(f) = &self.format {
+            if f != CELL_FORMAT {
+                return Err(bad(
+                    SpecErrorCode::Format,
+                    at("format"),
+                    format!("expected \"{CELL_FORMAT}\", found \"{f}\""),
+                ));
+            }
+        }
+        let robot = match &self.robot {
+            None => None,
+            Some(r) => {
+                let variant = *VARIANTS.iter().find(|v| v.name == r.variant).ok_or_else(|| {
+                    let names: Vec<&str> = VARIANTS.iter().map(|v| v.name).collect();
+                    bad(
+                        SpecErrorCode::UnknownId,
+                        at("robot.variant"),
+                        format!("unknown variant \"{}\" (expected one of {})", r.variant, names.join(", ")),
+                    )
+                })?;
+                let position = point3(r.position, &at("robot.position"))?;
+                let yaw = within(r.yaw, -360.0, 360.0, &at("robot.yaw"), "°")?;
+                for (k, j) in r.home.iter().enumerate() {
+                    within(*j, -360.0, 360.0, &at(&format!("robot.home[{k}]")), "°")?;
+                }
+                if let Some((lo, hi)) = blank {
+                    let inside =
+                        position.x > lo.x && position.x < hi.x && position.y > lo.y && position.y < hi.y;
+                    if inside && position.z < 50.0 {
+                        return Err(bad(
+                            SpecErrorCode::OutOfRange,
+                            at("robot.position"),
+                            "the robot's base stands inside the blank on the table".to_owned(),
+                        ));
+                    }
+                }
+                let rotation = DQuat::from_rotation_z(yaw.to_radians());
+                Some(Robot { variant, base: Frame { rotation, translation: position }, home: r.home })
+            }
+        };
+        let tool = self.tool.clone().unwrap_or_default();
+        within(tool.tcp_length, 0.0, 1000.0, &at("tool.tcpLength"), "mm")?;
+        within(tool.mass, 0.0, 12.0, &at("tool.mass"), "kg")?;
+        within(tool.body_standoff, 0.0, 500.0, &at("tool.bodyStandoff"), "mm")?;
+        for (k, v) in tool.body_size.iter().enumerate() {
+            within(*v, 1.0, 1000.0, &at(&format!("tool.bodySize[{k}]")), "mm")?;
+        }
+        for (r, row) in tool.cup_rows.iter().enumerate() {
+            if row.is_empty() {
+                return Err(bad(
+                    SpecErrorCode::Degenerate,
+                    at(&format!("tool.cupRows[{r}]")),
+                    "a row needs a cup".to_owned(),
+                ));
+            }
+            for (k, c) in row.iter().enumerate() {
+                for (i, v) in c.iter().enumerate() {
+                    within(*v, -500.0, 500.0, &at(&format!("tool.cupRows[{r}][{k}][{i}]")), "mm")?;
+                }
+            }
+        }
+        let datum = match &self.work_object {
+            Some(w) => {
+                let d = point3([w.datum[0], w.datum[1], 0.0], &at("workObject.datum"))?;
+                d.truncate()
+            }
+            None => DVec2::ZERO,
+        };
+        let mut seen = std::collections::HashSet::new();
+        for (i, s) in self.stabilizers.iter().enumerate() {
+            signal(&s.id, &at(&format!("stabilizers[{i}].id")))?;
+            if !seen.insert(s.id.clone()) {
+                return Err(bad(
+                    SpecErrorCode::BadId,
+                    at(&format!("stabilizers[{i}].id")),
+                    format!("id \"{}\" is used twice", s.id),
+                ));
+            }
+            point3(s.position, &at(&format!("stabilizers[{i}].position")))?;
+        }
+        let dispenser = match &self.dispenser {
+            Some(d) => Some(point3(d.position, &at("dispenser.position"))?),
+            None => None,
+        };
+        let motion = self.motion.clone().unwrap_or_default();
+        within(motion.approach, 0.0, 500.0, &at("motion.approach"), "mm")?;
+        within(motion.travel_speed, 1.0, 2200.0, &at("motion.travelSpeed"), "mm/s")?;
+        within(motion.fold_speed, 1.0, 2200.0, &at("motion.foldSpeed"), "mm/s")?;
+        within(motion.orientation_speed, 1.0, 500.0, &at("motion.orientationSpeed"), "°/s")?;
+        within(motion.dwell, 0.0, 60.0, &at("motion.dwell"), "s")?;
+        zone(&motion.travel_zone, &at("motion.travelZone"))?;
+        zone(&motion.fold_zone, &at("motion.foldZone"))?;
+        signal(&motion.vacuum_signal, &at("motion.vacuumSignal"))?;
+        signal(&motion.vacuum_ok_signal, &at("motion.vacuumOkSignal"))?;
+        signal(&motion.stabilizer_signal, &at("motion.stabilizerSignal"))?;
+        Ok(Cell { robot, tool, datum, stabilizers: self.stabilizers.clone(), dispenser, motion })
+    }
+}
+
+/// The paper's cell for a carton's blank (spanning `lo`–`hi`, mm): two 20 mm aluminium
+/// profiles along the blank's low-x and low-y edges meeting at the datum, a row of three
+/// stabilizer cups above the low-x profile, the L-support dispenser beside the blank's high-x
+/// edge, and a CRB 15000-5/0.95 on the bench behind the blank's high-y edge, 250 mm clear of
+/// it, centred on the base panel's x, facing the blank (−y).
+#[must_use]
+pub fn paper_cell(carton: &crate::model::Carton) -> CellSpec {
+    let (lo, hi) = carton.extents();
+    let base_centre = crate::model::centroid(&carton.panels[carton.base.index()].outline);
+    let profile = 20.0;
+    let fixtures = vec![
+        FixtureSpec {
+            id: "profile-x".to_owned(),
+            min: [lo.x - profile, lo.y - profile, 0.0],
+            max: [hi.x, lo.y - 0.5, profile],
+        },
+        FixtureSpec {
+            id: "profile-y".to_owned(),
+            min: [lo.x - profile, lo.y - profile, 0.0],
+            max: [lo.x - 0.5, hi.y, profile],
+        },
+    ];
+    let stabilizers = (0..3)
+        .map(|k| {
+            let x = lo.x + (hi.x - lo.x) * (0.25 + 0.25 * f64::from(k));
+            StabilizerSpec { id: format!("stab{}", k + 1), position: [x, lo.y - profile * 0.5, profile] }
+        })
+        .collect();
+    CellSpec {
+        format: None,
+        fixtures,
+        robot: Some(RobotSpec {
+            variant: default_variant(),
+            position: [base_centre.x, hi.y + 250.0, 0.0],
+            yaw: -90.0,
+            home: default_home(),
+        }),
+        tool: Some(ToolSpec::default()),
+        work_object: Some(WorkObjectSpec { datum: [lo.x, lo.y] }),
+        stabilizers,
+        dispenser: Some(DispenserSpec { position: [hi.x + 120.0, (lo.y + hi.y) * 0.5, 40.0] }),
+        motion: Some(MotionSpec::default()),
+    }
+}

@@ -1,0 +1,745 @@
+//! The chosen sequence as a program for the GoFa cell: `cartonfold/gofa-program@1` JSON (schema
+//! in `schema/gofa-program.schema.json`) and the same program as a RAPID module.
+//!
+//! Per fold: approach (the grasp pose backed off along the tool axis), grasp (both cup rows,
+//! vacuum, dwell), fold (the TCP's arc about the crease axis in ≤ 90° circular segments, each a
+//! RAPID `MoveC` with its circle point and end pose), release, retreat, and — for folds that end
+//! between 60° and 120°, where an L-support fits the corner — `place_support`: an L-support
+//! picked from the dispenser with one cup and pressed into the inner corner at the crease's
+//! midpoint, as in the paper's cell. The stabilizer cups hold the blank from the first fold to
+//! the last. Positions are in the workbench frame (mm); quaternions are w, x, y, z (RAPID's
+//! q1..q4) with w ≥ 0. Every pose carries its reach verdict.
+
+use std::fmt::Write as _;
+
+use glam::{DMat3, DQuat, DVec3};
+use serde::Serialize;
+
+use crate::cell::{paper_cell, Cell, Robot};
+use crate::collision::{CheckOptions, Checker};
+use crate::kinematics::{crease_axis, poses, Frame};
+use crate::metrics::{is_aerial_in, metrics_of};
+use crate::model::{Carton, CreaseId};
+use crate::reach::{backed_off, fold_reach, grasp_local, reaches, tcp_at, Face};
+use crate::search::Metrics;
+
+/// The program format tag.
+pub const PROGRAM_FORMAT: &str = "cartonfold/gofa-program@1";
+/// The widest circular segment of a fold (degrees): RAPID's `MoveC` needs well-conditioned arcs.
+pub const MAX_SEGMENT: f64 = 90.0;
+
+/// A program that cannot be made.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ExportError {
+    /// `order`, `order[3]`, `cell.robot`, ...
+    pub path: String,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl std::fmt::Display for ExportError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}: {}", self.path, self.message)
+    }
+}
+
+impl std::error::Error for ExportError {}
+
+fn fail(path: impl Into<String>, message: impl Into<String>) -> ExportError {
+    ExportError { path: path.into(), message: message.into() }
+}
+
+/// A TCP pose with its reach verdict.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct Pose {
+    /// Position in the workbench frame (mm).
+    pub position: [f64; 3],
+    /// Orientation quaternion w, x, y, z.
+    pub orientation: [f64; 4],
+    /// Whether the wrist centre is inside the robot's envelope.
+    pub reachable: bool,
+}
+
+/// A rigid frame without a verdict (robot base, work object, tool).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct Placement {
+    /// Position (mm).
+    pub position: [f64; 3],
+    /// Orientation quaternion w, x, y, z.
+    pub orientation: [f64; 4],
+}
+
+/// One circular segment of a fold.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct Segment {
+    /// The crease angle the segment ends at (degrees).
+    pub to_angle: f64,
+    /// The turn it makes (degrees, ≤ 90 in size).
+    pub sweep: f64,
+    /// The TCP at the segment's middle angle (RAPID's CirPoint).
+    pub circle_point: Pose,
+    /// The TCP at its end (RAPID's ToPoint).
+    pub end: Pose,
+}
+
+/// The crease axis in the workbench frame at the fold's start.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct AxisOut {
+    /// A point on the axis (mm).
+    pub origin: [f64; 3],
+    /// Unit direction; the fold turns positively about it.
+    pub direction: [f64; 3],
+}
+
+/// A step of the program.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "type", rename_all = "snake_case", rename_all_fields = "camelCase")]
+pub enum Primitive {
+    /// Joint move to the home position (degrees).
+    Home {
+        /// J1..J6.
+        joints: [f64; 6],
+    },
+    /// Switch the stabilizer cups.
+    Stabilizer {
+        /// On or off.
+        on: bool,
+        /// The cups switched.
+        cups: Vec<String>,
+    },
+    /// Move to the pose in front of the grasp.
+    Approach {
+        /// The crease about to be folded.
+        crease: String,
+        /// The pose.
+        pose: Pose,
+    },
+    /// Move onto the panel and switch the vacuum on.
+    Grasp {
+        /// The crease.
+        crease: String,
+        /// The moved panel.
+        panel: String,
+        /// `inside` or `outside`.
+        face: Face,
+        /// The grasp pose.
+        pose: Pose,
+        /// The cup rows switched on (0, 1).
+        cup_rows: Vec<usize>,
+        /// Dwell after switching (s).
+        dwell: f64,
+    },
+    /// Turn the panel about its crease.
+    Fold {
+        /// The crease.
+        crease: String,
+        /// The moved panel.
+        panel: String,
+        /// The crease axis.
+        axis: AxisOut,
+        /// The signed turn (degrees): final − initial.
+        angle: f64,
+        /// The crease's initial angle (degrees).
+        from_angle: f64,
+        /// The TCP's arc in ≤ 90° segments.
+        segments: Vec<Segment>,
+        /// Whether the tool body stays clear of panels, table and fixtures.
+        tool_clear: bool,
+        /// What the tool body hits, when it does.
+        #[serde(skip_serializing_if = "Option::is_none")]
+        tool_hit: Option<String>,
+    },
+    /// Switch the vacuum off.
+    Release {
+        /// The crease.
+        crease: String,
+        /// Dwell after switching (s).
+        dwell: f64,
+    },
+    /// Back off along the tool axis.
+    Retreat {
+        /// The crease.
+        crease: String,
+        /// The pose.
+        pose: Pose,
+    },
+    /// Pick an L-support from the dispenser and press it into the crease just folded.
+    PlaceSupport {
+        /// The crease.
+        crease: String,
+        /// Above the dispenser.
+        pick_approach: Pose,
+        /// At the dispenser.
+        pick: Pose,
+        /// In front of the corner.
+        place_approach: Pose,
+        /// In the corner.
+        place: Pose,
+        /// The cup used (row, index).
+        cup: [usize; 2],
+    },
+    /// Wait.
+    Wait {
+        /// Seconds.
+        seconds: f64,
+    },
+}
+
+/// Where the program came from.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct Provenance {
+    /// The carton's name.
+    pub carton: String,
+    /// Crease ids in folding order.
+    pub sequence: Vec<String>,
+    /// The sequence's rank in the plan it was picked from, when known.
+    pub rank: Option<usize>,
+    /// The plan's criteria, when known.
+    pub rank_by: Vec<String>,
+    /// The sequence's costs.
+    pub metrics: Metrics,
+    /// `cartonfold x.y.z`.
+    pub planner: String,
+    /// `carton` (the carton's own cell) or `paper default`.
+    pub cell: String,
+}
+
+/// Program header.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct Header {
+    /// mm, deg, s.
+    pub units: Units,
+    /// `w,x,y,z`.
+    pub quaternion_order: &'static str,
+    /// The robot.
+    pub robot: RobotOut,
+    /// The work object: user frame (the workbench in the robot's base frame) and object frame
+    /// (the blank datum in the workbench).
+    pub work_object: WorkObjectOut,
+    /// The tool.
+    pub tool: ToolOut,
+    /// I/O signal names.
+    pub signals: Signals,
+    /// Speeds.
+    pub speeds: Speeds,
+    /// Zones.
+    pub zones: Zones,
+    /// Provenance.
+    pub provenance: Provenance,
+}
+
+#[allow(missing_docs)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Units {
+    pub length: &'static str,
+    pub angle: &'static str,
+    pub time: &'static str,
+}
+
+#[allow(missing_docs)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct RobotOut {
+    pub variant: String,
+    pub base: Placement,
+    pub home: [f64; 6],
+}
+
+#[allow(missing_docs)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct WorkObjectOut {
+    pub name: &'static str,
+    pub user_frame: Placement,
+    pub object_frame: Placement,
+}
+
+#[allow(missing_docs)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct ToolOut {
+    pub name: &'static str,
+    pub tcp: Placement,
+    pub mass: f64,
+    pub cup_rows: Vec<Vec<[f64; 2]>>,
+    pub body_size: [f64; 3],
+    pub body_standoff: f64,
+}
+
+#[allow(missing_docs)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct Signals {
+    pub vacuum: String,
+    pub vacuum_ok: String,
+    pub stabilizers: String,
+}
+
+#[allow(missing_docs)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct Speed {
+    pub tcp: f64,
+    pub orientation: f64,
+}
+
+#[allow(missing_docs)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct Speeds {
+    pub travel: Speed,
+    pub fold: Speed,
+}
+
+#[allow(missing_docs)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct Zones {
+    pub travel: String,
+    pub fold: String,
+}
+
+/// `cartonfold/gofa-program@1`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct Program {
+    /// [`PROGRAM_FORMAT`].
+    pub format: &'static str,
+    /// The header.
+    pub header: Header,
+    /// The steps, in order.
+    pub primitives: Vec<Primitive>,
+}
+
+fn round(v: f64, digits: i32) -> f64 {
+    let k = 10f64.powi(digits);
+    let r = libm::round(v * k) / k;
+    if r == 0.0 {
+        0.0
+    } else {
+        r
+    }
+}
+
+fn quat(q: DQuat) -> [f64; 4] {
+    let q = q.normalize();
+    let q = if q.w < 0.0 { -q } else { q };
+    [round(q.w, 6), round(q.x, 6), round(q.y, 6), round(q.z, 6)]
+}
+
+fn placement(f: &Frame) -> Placement {
+    Placement { position: f.translation.to_array().map(|v| round(v, 3)), orientation: quat(f.rotation) }
+}
+
+fn pose(cell: &Cell, robot: &Robot, f: &Frame) -> Pose {
+    Pose {
+        position: f.translation.to_array().map(|v| round(v, 3)),
+        orientation: quat(f.rotation),
+        reachable: reaches(cell, robot, f),
+    }
+}
+
+/// A tool frame with its z axis along `axis` and x as close to `x_hint` as it allows.
+fn facing(at: DVec3, axis: DVec3, x_hint: DVec3) -> Frame {
+    let z = axis.normalize();
+    let x = (x_hint - z * x_hint.dot(z)).try_normalize().unwrap_or_else(|| z.any_orthonormal_vector());
+    Frame { rotation: DQuat::from_mat3(&DMat3::from_cols(x, z.cross(x), z)), translation: at }
+}
+
+/// Reads crease ids into a valid folding order of every folded crease.
+///
+/// # Errors
+/// Names the offending entry of `order`.
+pub fn parse_order(carton: &Carton, order: &[String]) -> Result<Vec<CreaseId>, ExportError> {
+    let mut out = Vec::with_capacity(order.len());
+    let mut seen = 0u64;
+    for (i, id) in order.iter().enumerate() {
+        let c = carton
+            .crease_by_id(id)
+            .ok_or_else(|| fail(format!("order[{i}]"), format!("unknown crease \"{id}\"")))?;
+        if !carton.creases[c.index()].is_folded() {
+            return Err(fail(
+                format!("order[{i}]"),
+                format!("crease \"{id}\" does not move (initial = final)"),
+            ));
+        }
+        if seen & c.bit() != 0 {
+            return Err(fail(format!("order[{i}]"), format!("crease \"{id}\" is listed twice")));
+        }
+        seen |= c.bit();
+        out.push(c);
+    }
+    if seen != carton.full_mask() {
+        let missing: Vec<&str> = carton
+            .folded_creases()
+            .filter(|c| seen & c.bit() == 0)
+            .map(|c| carton.creases[c.index()].id.as_str())
+            .collect();
+        return Err(fail("order", format!("missing creases: {}", missing.join(", "))));
+    }
+    Ok(out)
+}
+
+/// Builds the program for folding `order` (crease ids) with the carton's cell, or the paper's
+/// cell placed for this blank when the carton has no robot. `rank` and `rank_by` say where the
+/// sequence came from, for the header.
+///
+/// # Errors
+/// Names an invalid order, or the fold that collides.
+pub fn gofa_program(
+    carton: &Carton,
+    order: &[String],
+    rank: Option<usize>,
+    rank_by: &[String],
+) -> Result<Program, ExportError> {
+    let own = carton.cell.as_ref().is_some_and(|c| c.robot.is_some());
+    let with_paper;
+    let carton = if own {
+        carton
+    } else {
+        with_paper = carton.with_cell(paper_cell(carton)).map_err(|e| fail(e.path, e.message))?;
+        &with_paper
+    };
+    let sequence = parse_order(carton, order)?;
+    let Some((cell, robot)) = carton.cell.as_ref().and_then(|c| c.robot.as_ref().map(|r| (c, r))) else {
+        return Err(fail("cell.robot", "the program needs a robot"));
+    };
+    let mut checker = Checker::new(carton, CheckOptions::default())
+        .map_err(|e| fail("cell", format!("\"{}\" is too thin", e.body)))?;
+    let m = &cell.motion;
+    let mut primitives = vec![Primitive::Home { joints: robot.home }];
+    let cups: Vec<String> = cell.stabilizers.iter().map(|s| s.id.clone()).collect();
+    if !cups.is_empty() {
+        primitives.push(Primitive::Stabilizer { on: true, cups: cups.clone() });
+    }
+    let (mut volume, mut max_dim, mut aerial, mut unreachable) = (0i128, 0i128, 0u32, 0u32);
+    let mut folded = 0u64;
+    for (i, &c) in sequence.iter().enumerate() {
+        let crease = &carton.creases[c.index()];
+        if let Err(hit) = checker.check_fold(folded, c) {
+            return Err(fail(
+                format!("order[{i}]"),
+                format!(
+                    "folding \"{}\" collides: {} hits {} at {:.3}°",
+                    crease.id,
+                    carton.panels[hit.moving.index()].id,
+                    hit.other.name(carton),
+                    hit.angle
+                ),
+            ));
+        }
+        let frames = poses(carton, &carton.angles(folded));
+        let state = metrics_of(carton, &frames);
+        volume += crate::rank::quantize(state.volume);
+        max_dim += crate::rank::quantize(state.max_dim);
+        aerial += u32::from(is_aerial_in(carton, &frames, c));
+        let verdict = fold_reach(&mut checker, carton, cell, robot, folded, c);
+        unreachable += u32::from(!verdict.ok());
+        let grasp = grasp_local(carton, c, verdict.face);
+        let (a0, a1) = (crease.initial, crease.final_angle);
+        let start = tcp_at(carton, folded, c, &grasp, a0);
+        let id = crease.id.clone();
+        let panel = carton.panels[crease.child.index()].id.clone();
+        primitives.push(Primitive::Approach {
+            crease: id.clone(),
+            pose: pose(cell, robot, &backed_off(&start, m.approach)),
+        });
+        primitives.push(Primitive::Grasp {
+            crease: id.clone(),
+            panel: panel.clone(),
+            face: verdict.face,
+            pose: pose(cell, robot, &start),
+            cup_rows: vec![0, 1],
+            dwell: m.dwell,
+        });
+        let axis = crease_axis(carton, c, if a0 != 0.0 { a0 } else { a1 });
+        let parent = frames[crease.parent.index()];
+        let pieces = ((a1 - a0).abs() / MAX_SEGMENT).ceil().max(1.0) as usize;
+        let segments = (0..pieces)
+            .map(|k| {
+                let (s0, s1) = (
+                    a0 + (a1 - a0) * k as f64 / pieces as f64,
+                    a0 + (a1 - a0) * (k + 1) as f64 / pieces as f64,
+                );
+                Segment {
+                    to_angle: round(s1, 6),
+                    sweep: round(s1 - s0, 6),
+                    circle_point: pose(cell, robot, &tcp_at(carton, folded, c, &grasp, 0.5 * (s0 + s1))),
+                    end: pose(cell, robot, &tcp_at(carton, folded, c, &grasp, s1)),
+                }
+            })
+            .collect();
+        primitives.push(Primitive::Fold {
+            crease: id.clone(),
+            panel,
+            axis: AxisOut {
+                origin: parent.point(axis.point).to_array().map(|v| round(v, 3)),
+                direction: parent.vector(axis.direction).to_array().map(|v| round(v, 6)),
+            },
+            angle: round(a1 - a0, 6),
+            from_angle: a0,
+            segments,
+            tool_clear: verdict.tool_hit.is_none(),
+            tool_hit: verdict.tool_hit.map(|(b, a)| format!("{} at {:.3}°", b.name(carton), a)),
+        });
+        primitives.push(Primitive::Release { crease: id.clone(), dwell: m.dwell });
+        let end = tcp_at(carton, folded, c, &grasp, a1);
+        primitives.push(Primitive::Retreat {
+            crease: id.clone(),
+            pose: pose(cell, robot, &backed_off(&end, m.approach)),
+        });
+        folded |= c.bit();
+        if let Some(dispenser) = cell.dispenser {
+            if (60.0..=120.0).contains(&a1.abs()) {
+                primitives.push(support(carton, cell, robot, folded, c, dispenser));
+                primitives.push(Primitive::Wait { seconds: 0.5 });
+            }
+        }
+    }
+    if !cups.is_empty() {
+        primitives.push(Primitive::Stabilizer { on: false, cups });
+    }
+    primitives.push(Primitive::Home { joints: robot.home });
+    let header = Header {
+        units: Units { length: "mm", angle: "deg", time: "s" },
+        quaternion_order: "w,x,y,z",
+        robot: RobotOut {
+            variant: robot.variant.name.to_owned(),
+            base: placement(&robot.base),
+            home: robot.home,
+        },
+        work_object: WorkObjectOut {
+            name: "wobjBench",
+            user_frame: placement(&robot.base.inverse()),
+            object_frame: placement(&Frame {
+                rotation: DQuat::IDENTITY,
+                translation: cell.datum.extend(0.0),
+            }),
+        },
+        tool: ToolOut {
+            name: "tSuction",
+            tcp: placement(&Frame {
+                rotation: DQuat::IDENTITY,
+                translation: DVec3::new(0.0, 0.0, cell.tool.tcp_length),
+            }),
+            mass: cell.tool.mass,
+            cup_rows: cell.tool.cup_rows.to_vec(),
+            body_size: cell.tool.body_size,
+            body_standoff: cell.tool.body_standoff,
+        },
+        signals: Signals {
+            vacuum: m.vacuum_signal.clone(),
+            vacuum_ok: m.vacuum_ok_signal.clone(),
+            stabilizers: m.stabilizer_signal.clone(),
+        },
+        speeds: Speeds {
+            travel: Speed { tcp: m.travel_speed, orientation: m.orientation_speed },
+            fold: Speed { tcp: m.fold_speed, orientation: m.orientation_speed },
+        },
+        zones: Zones { travel: m.travel_zone.clone(), fold: m.fold_zone.clone() },
+        provenance: Provenance {
+            carton: carton.name.clone(),
+            sequence: order.to_vec(),
+            rank,
+            rank_by: rank_by.to_vec(),
+            metrics: Metrics {
+                volume: volume as f64 / 1e6,
+                max_dim: max_dim as f64 / 1e6,
+                aerial_folds: aerial,
+                out_of_reach: Some(unreachable),
+            },
+            planner: format!("cartonfold {}", crate::VERSION),
+            cell: if own { "carton" } else { "paper default" }.to_owned(),
+        },
+    };
+    Ok(Program { format: PROGRAM_FORMAT, header, primitives })
+}
+
+/// An L-support into the inner corner of crease `c` (folded in `folded`).
+fn support(
+    carton: &Carton,
+    cell: &Cell,
+    robot: &Robot,
+    folded: u64,
+    c: CreaseId,
+    dispenser: DVec3,
+) -> Primitive {
+    let crease = &carton.creases[c.index()];
+    let frames = poses(carton, &carton.angles(folded));
+    let (parent, child) = (frames[crease.parent.index()], frames[crease.child.index()]);
+    let mid = ((crease.start + crease.end) * 0.5).extend(carton.thickness);
+    let corner = parent.point(mid);
+    // Into the corner: against both inner faces' normals (the bisector).
+    let into = -(parent.vector(DVec3::Z) + child.vector(DVec3::Z)).normalize_or(parent.vector(DVec3::Z));
+    let along = parent.vector((crease.end - crease.start).normalize().extend(0.0));
+    let place = facing(corner - into * 10.0, into, along);
+    let pick = facing(dispenser, -DVec3::Z, DVec3::X);
+    let approach = cell.motion.approach;
+    Primitive::PlaceSupport {
+        crease: crease.id.clone(),
+        pick_approach: pose(cell, robot, &backed_off(&pick, approach)),
+        pick: pose(cell, robot, &pick),
+        place_approach: pose(cell, robot, &backed_off(&place, approach)),
+        place: pose(cell, robot, &place),
+        cup: [0, 0],
+    }
+}
+
+fn num(v: f64) -> String {
+    let s = format!("{:.3}", round(v, 3));
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" {
+        "0".to_owned()
+    } else {
+        s.to_owned()
+    }
+}
+
+fn q(o: &[f64; 4]) -> String {
+    o.iter().map(|v| format!("{v:.6}")).collect::<Vec<_>>().join(",")
+}
+
+fn xyz(p: &[f64; 3]) -> String {
+    p.iter().map(|v| num(*v)).collect::<Vec<_>>().join(",")
+}
+
+/// The program as a RAPID module: `MODULE CartonFold` with `PROC main()`.
+#[must_use]
+pub fn rapid(program: &Program) -> String {
+    let h = &program.header;
+    let datum = h.work_object.object_frame.position;
+    let mut targets: Vec<(String, String)> = Vec::new();
+    let mut body = String::new();
+    let target = |p: &Pose, targets: &mut Vec<(String, String)>| -> String {
+        let name = format!("p{}", targets.len() + 1);
+        let rel = [p.position[0] - datum[0], p.position[1] - datum[1], p.position[2] - datum[2]];
+        let value = format!("[[{}],[{}],[0,0,0,0],[9E9,9E9,9E9,9E9,9E9,9E9]]", xyz(&rel), q(&p.orientation));
+        let verdict = if p.reachable { "" } else { " ! outside the wrist-centre envelope" };
+        targets.push((name.clone(), format!("{value};{verdict}")));
+        name
+    };
+    let wobj = "tSuction \\WObj:=wobjBench";
+    let s = &h.signals;
+    let (tz, fz) = (&h.zones.travel, &h.zones.fold);
+    for p in &program.primitives {
+        match p {
+            Primitive::Home { .. } => {
+                let _ = writeln!(body, "    MoveAbsJ jHome, vTravel, fine, tSuction;");
+            }
+            Primitive::Stabilizer { on, cups } => {
+                let _ = writeln!(body, "    ! stabilizer cups {}", cups.join(", "));
+                let _ = writeln!(body, "    SetDO {}, {};", s.stabilizers, u8::from(*on));
+            }
+            Primitive::Approach { crease, pose } => {
+                let t = target(pose, &mut targets);
+                let _ = writeln!(body, "    ! crease {crease}");
+                let _ = writeln!(body, "    MoveJ {t}, vTravel, {tz}, {wobj};");
+            }
+            Primitive::Grasp { pose, dwell, panel, face, .. } => {
+                let t = target(pose, &mut targets);
+                let _ = writeln!(
+                    body,
+                    "    ! grasp panel {panel} on its {} face",
+                    if *face == Face::Inside { "inside" } else { "outside" }
+                );
+                let _ = writeln!(body, "    MoveL {t}, vFold, fine, {wobj};");
+                let _ = writeln!(body, "    SetDO {}, 1;", s.vacuum);
+                let _ = writeln!(body, "    WaitDI {}, 1 \\MaxTime:=2;", s.vacuum_ok);
+                let _ = writeln!(body, "    WaitTime {};", num(*dwell));
+            }
+            Primitive::Fold { segments, angle, .. } => {
+                let _ = writeln!(body, "    ! fold {}° in {} arc(s)", num(*angle), segments.len());
+                let _ = writeln!(body, "    CirPathMode \\PathFrame;");
+                for seg in segments {
+                    let (c, e) = (target(&seg.circle_point, &mut targets), target(&seg.end, &mut targets));
+                    let _ = writeln!(body, "    MoveC {c}, {e}, vFold, {fz}, {wobj};");
+                }
+            }
+            Primitive::Release { dwell, .. } => {
+                let _ = writeln!(body, "    SetDO {}, 0;", s.vacuum);
+                let _ = writeln!(body, "    WaitTime {};", num(*dwell));
+            }
+            Primitive::Retreat { pose, .. } => {
+                let t = target(pose, &mut targets);
+                let _ = writeln!(body, "    MoveL {t}, vTravel, {tz}, {wobj};");
+            }
+            Primitive::PlaceSupport { crease, pick_approach, pick, place_approach, place, .. } => {
+                let (a, b, c, d) = (
+                    target(pick_approach, &mut targets),
+                    target(pick, &mut targets),
+                    target(place_approach, &mut targets),
+                    target(place, &mut targets),
+                );
+                let _ = writeln!(body, "    ! L-support into crease {crease}");
+                let _ = writeln!(body, "    MoveJ {a}, vTravel, {tz}, {wobj};");
+                let _ = writeln!(body, "    MoveL {b}, vFold, fine, {wobj};");
+                let _ = writeln!(body, "    SetDO {}, 1;", s.vacuum);
+                let _ = writeln!(body, "    WaitTime 0.3;");
+                let _ = writeln!(body, "    MoveL {a}, vTravel, {tz}, {wobj};");
+                let _ = writeln!(body, "    MoveJ {c}, vTravel, {tz}, {wobj};");
+                let _ = writeln!(body, "    MoveL {d}, vFold, fine, {wobj};");
+                let _ = writeln!(body, "    SetDO {}, 0;", s.vacuum);
+                let _ = writeln!(body, "    WaitTime 0.3;");
+                let _ = writeln!(body, "    MoveL {c}, vTravel, {tz}, {wobj};");
+            }
+            Primitive::Wait { seconds } => {
+                let _ = writeln!(body, "    WaitTime {};", num(*seconds));
+            }
+        }
+    }
+    let p = &h.provenance;
+    let uf = &h.work_object.user_frame;
+    let of = &h.work_object.object_frame;
+    let mut out = String::new();
+    let _ = writeln!(out, "MODULE CartonFold");
+    let _ = writeln!(
+        out,
+        "  ! {} — carton \"{}\", sequence {}",
+        p.planner,
+        p.carton.replace('"', "'"),
+        p.sequence.join(" ")
+    );
+    let _ = writeln!(
+        out,
+        "  ! {} ({}); lengths mm, angles deg; targets relative to wobjBench",
+        PROGRAM_FORMAT, h.robot.variant
+    );
+    let _ = writeln!(
+        out,
+        "  PERS tooldata tSuction := [TRUE,[[{}],[{}]],[{},[0,0,{}],[1,0,0,0],0,0,0]];",
+        xyz(&h.tool.tcp.position),
+        q(&h.tool.tcp.orientation),
+        num(h.tool.mass),
+        num(h.tool.tcp.position[2] * 0.5)
+    );
+    let _ = writeln!(
+        out,
+        "  TASK PERS wobjdata wobjBench := [FALSE,TRUE,\"\",[[{}],[{}]],[[{}],[{}]]];",
+        xyz(&uf.position),
+        q(&uf.orientation),
+        xyz(&of.position),
+        q(&of.orientation)
+    );
+    let j = h.robot.home.map(num).join(",");
+    let _ = writeln!(out, "  CONST jointtarget jHome := [[{j}],[9E9,9E9,9E9,9E9,9E9,9E9]];");
+    let v = |sp: &Speed| format!("[{},{},5000,1000]", num(sp.tcp), num(sp.orientation));
+    let _ = writeln!(out, "  CONST speeddata vTravel := {};", v(&h.speeds.travel));
+    let _ = writeln!(out, "  CONST speeddata vFold := {};", v(&h.speeds.fold));
+    for (name, value) in &targets {
+        let _ = writeln!(out, "  CONST robtarget {name} := {value}");
+    }
+    let _ = writeln!(out);
+    let _ = writeln!(out, "  PROC main()");
+    let _ = writeln!(out, "    ConfJ \\Off;");
+    let _ = writeln!(out, "    ConfL \\Off;");
+    out += &body;
+    let _ = writeln!(out, "  ENDPROC");
+    let _ = writeln!(out, "ENDMODULE");
+    out
+}

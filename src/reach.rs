@@ -1,0 +1,174 @@
+//! Where the suction tool grasps each fold's panel, the TCP's arc about the crease, and whether
+//! the robot can follow it: the tool body must stay clear of panels, table and fixtures along
+//! the fold, and every wrist centre on the arc (sampled every 2° at most) and at the approach
+//! and retreat points must lie in the variant's wrist-centre envelope.
+//!
+//! The grasp point sits on the moved panel (the crease's child) at the crease's midpoint, 40 mm
+//! short of the panel's far edge (and at least halfway across it): far from the crease, where
+//! the lever is long. The tool grasps the inside face when its body stays clear there for the
+//! whole fold, else the outside face (the paper's choice between the two). Tool axes: z into
+//! the face, x along the crease, y = z × x.
+
+use glam::{DMat3, DQuat, DVec2, DVec3};
+use serde::Serialize;
+
+use crate::cell::{Cell, Robot};
+use crate::collision::{Body, Checker};
+use crate::kinematics::{poses, Frame};
+use crate::model::{Carton, CreaseId};
+
+/// J6's origin to the wrist centre (J5) along the flange axis (mm, ROS-Industrial's
+/// CRB 15000-5/0.95); the wrist's 80 mm side offset is not modelled by the envelope.
+pub const FLANGE_TO_WRIST: f64 = 101.0;
+/// The largest angle between two reach samples on an arc (degrees).
+pub const ARC_STEP: f64 = 2.0;
+/// How far the grasp point stays from the panel's far edge (mm).
+pub const EDGE_MARGIN: f64 = 40.0;
+
+/// The face the tool grasps.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub enum Face {
+    /// The inside face (z = t in the panel's frame; up on the flat blank).
+    Inside,
+    /// The outside face (z = 0; down on the flat blank).
+    Outside,
+}
+
+/// The TCP frame at the grasp, in the crease child's local frame.
+#[must_use]
+pub fn grasp_local(carton: &Carton, c: CreaseId, face: Face) -> Frame {
+    let crease = &carton.creases[c.index()];
+    let outline = &carton.panels[crease.child.index()].outline;
+    let along = (crease.end - crease.start).normalize();
+    let into = DVec2::new(-along.y, along.x);
+    let reach = outline.iter().map(|v| (*v - crease.start).dot(into)).fold(0.0, f64::max);
+    let depth = (reach - EDGE_MARGIN).max(0.5 * reach);
+    let mut point = (crease.start + crease.end) * 0.5 + into * depth;
+    if !contains(outline, point) {
+        point = crate::model::centroid(outline);
+    }
+    let (z, axis) = match face {
+        Face::Inside => (carton.thickness, -DVec3::Z),
+        Face::Outside => (0.0, DVec3::Z),
+    };
+    let x = along.extend(0.0);
+    let rotation = DQuat::from_mat3(&DMat3::from_cols(x, axis.cross(x), axis));
+    Frame { rotation, translation: point.extend(z) }
+}
+
+fn contains(outline: &[DVec2], p: DVec2) -> bool {
+    let n = outline.len();
+    (0..n).all(|k| {
+        let (a, b) = (outline[k], outline[(k + 1) % n]);
+        (b - a).perp_dot(p - a) >= 0.0
+    })
+}
+
+/// The TCP frame when crease `c` is at `angle` (degrees) from the state `folded`.
+#[must_use]
+pub fn tcp_at(carton: &Carton, folded: u64, c: CreaseId, grasp: &Frame, angle: f64) -> Frame {
+    let mut angles = carton.angles(folded);
+    angles[c.index()] = angle;
+    poses(carton, &angles)[carton.creases[c.index()].child.index()].then_local(grasp)
+}
+
+/// `frame` moved `distance` back along its own z axis (away from the work).
+#[must_use]
+pub fn backed_off(frame: &Frame, distance: f64) -> Frame {
+    Frame { rotation: frame.rotation, translation: frame.point(DVec3::new(0.0, 0.0, -distance)) }
+}
+
+/// Whether the robot's wrist centre reaches a TCP frame.
+#[must_use]
+pub fn reaches(cell: &Cell, robot: &Robot, tcp: &Frame) -> bool {
+    let wrist = tcp.point(DVec3::new(0.0, 0.0, -(cell.tool.tcp_length + FLANGE_TO_WRIST)));
+    robot.variant.reaches(robot.base.inverse().point(wrist))
+}
+
+/// The crease angles (degrees) at which a fold's arc is sampled: both ends and at most
+/// [`ARC_STEP`] apart.
+#[must_use]
+pub fn arc_angles(a0: f64, a1: f64) -> Vec<f64> {
+    let pieces = ((a1 - a0).abs() / ARC_STEP).ceil().max(1.0) as usize;
+    (0..=pieces).map(|k| a0 + (a1 - a0) * k as f64 / pieces as f64).collect()
+}
+
+/// How one fold fares with the robot.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FoldReach {
+    /// The face grasped.
+    pub face: Face,
+    /// The body the tool hits along the fold, and the crease angle.
+    pub tool_hit: Option<(Body, f64)>,
+    /// The first crease angle whose TCP the robot cannot reach (approach: the initial angle;
+    /// retreat: the final one).
+    pub unreachable: Option<f64>,
+}
+
+impl FoldReach {
+    /// Whether the robot can execute the fold.
+    #[must_use]
+    pub fn ok(&self) -> bool {
+        self.tool_hit.is_none() && self.unreachable.is_none()
+    }
+}
+
+/// The tool body's centre frame in the child's local frame, for the grasp `grasp`.
+#[must_use]
+pub fn tool_body(cell: &Cell, grasp: &Frame) -> Frame {
+    let drop = cell.tool.body_standoff + cell.tool.body_size[2] * 0.5;
+    grasp.then_local(&Frame { rotation: DQuat::IDENTITY, translation: DVec3::new(0.0, 0.0, -drop) })
+}
+
+/// Judges folding `c` from the state `folded` with the cell's robot: the inside face first,
+/// then the outside; the first face that works, else the one that fails least (a clear tool
+/// before a reachable arc).
+#[must_use]
+pub fn fold_reach(
+    checker: &mut Checker<'_>,
+    carton: &Carton,
+    cell: &Cell,
+    robot: &Robot,
+    folded: u64,
+    c: CreaseId,
+) -> FoldReach {
+    let crease = &carton.creases[c.index()];
+    let mut fallback: Option<FoldReach> = None;
+    for face in [Face::Inside, Face::Outside] {
+        let grasp = grasp_local(carton, c, face);
+        let tool_hit = checker.check_tool(folded, c, crease.child, tool_body(cell, &grasp)).err();
+        let approach = cell.motion.approach;
+        let unreachable = arc_angles(crease.initial, crease.final_angle).into_iter().find(|&a| {
+            let tcp = tcp_at(carton, folded, c, &grasp, a);
+            let ends = a == crease.initial || a == crease.final_angle;
+            !reaches(cell, robot, &tcp) || (ends && !reaches(cell, robot, &backed_off(&tcp, approach)))
+        });
+        let verdict = FoldReach { face, tool_hit, unreachable };
+        if verdict.ok() {
+            return verdict;
+        }
+        let better = match &fallback {
+            None => true,
+            Some(f) => f.tool_hit.is_some() && verdict.tool_hit.is_none(),
+        };
+        if better {
+            fallback = Some(verdict);
+        }
+    }
+    fallback.unwrap_or(FoldReach { face: Face::Inside, tool_hit: None, unreachable: None })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn arcs_are_sampled_at_most_two_degrees_apart() {
+        let a = arc_angles(0.0, 90.0);
+        assert_eq!(a.len(), 46);
+        assert_eq!((a[0], a[45]), (0.0, 90.0));
+        assert_eq!(arc_angles(10.0, 10.5).len(), 2);
+        assert_eq!(arc_angles(0.0, -180.0).len(), 91);
+    }
+}

@@ -1,0 +1,99 @@
+// GoFa exports: every preset's program validates against the committed JSON Schema (ajv), from
+// the CLI and from the JS API, and the JS API gives the CLI's results.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { readFileSync, mkdtempSync, rmSync } from 'node:fs';
+import { execFileSync } from 'node:child_process';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import Ajv2020 from 'ajv/dist/2020.js';
+import { initSync, Carton, preset } from '../../www/pkg/cartonfold.js';
+
+const root = new URL('../../', import.meta.url);
+initSync({ module: readFileSync(new URL('www/pkg/cartonfold_bg.wasm', root)) });
+const cliPath = fileURLToPath(new URL('target/release/cartonfold', root));
+const cli = (...args) => execFileSync(cliPath, args, { encoding: 'utf8', maxBuffer: 1 << 28 });
+const schema = JSON.parse(readFileSync(new URL('schema/gofa-program.schema.json', root)));
+const validate = new Ajv2020({ allErrors: true, strict: true }).compile(schema);
+const canonical = (v) => JSON.stringify(JSON.parse(JSON.stringify(v)));
+const presets = ['paper-tray', 'tray', 'lidded-tray'];
+
+function assertValid(program, what) {
+  const ok = validate(program);
+  assert.ok(ok, `${what}: ${JSON.stringify(validate.errors?.slice(0, 3))}`);
+}
+
+test('every CLI export of every preset validates against the schema', () => {
+  const dir = mkdtempSync(join(tmpdir(), 'cartonfold-'));
+  try {
+    for (const name of presets) {
+      for (const [rank, pick] of [['aerial,maxDim', '1'], ['outOfReach,aerial,maxDim', '1'], ['volume', '3']]) {
+        const out = join(dir, `${name}.json`);
+        const mod = join(dir, `${name}.mod`);
+        cli('plan', `preset:${name}`, '--cell', 'paper', '--rank', rank, '--top', '3', '--pick', pick, '--gofa', out, '--rapid', mod);
+        const program = JSON.parse(readFileSync(out, 'utf8'));
+        assertValid(program, `${name} ${rank}`);
+        assert.equal(program.header.provenance.rank, Number(pick));
+        const text = readFileSync(mod, 'utf8');
+        assert.match(text, /^MODULE CartonFold\n[\s\S]*\n {2}PROC main\(\)\n[\s\S]*\n {2}ENDPROC\nENDMODULE\n$/);
+      }
+    }
+    // A broken program is refused by the schema: the validator is real.
+    const program = JSON.parse(readFileSync(join(dir, 'tray.json'), 'utf8'));
+    program.primitives.find((p) => p.type === 'fold').segments[0].sweep = 120;
+    assert.equal(validate(program), false);
+  } finally {
+    rmSync(dir, { recursive: true, force: true });
+  }
+});
+
+test('the JS API exports the same programs and plans by reach like the CLI', () => {
+  for (const name of presets) {
+    const plain = new Carton(preset(name));
+    const carton = plain.withCell(plain.paperCell());
+    const plan = carton.plan({ rank: ['outOfReach', 'aerial', 'maxDim'], top: 5 });
+    const native = JSON.parse(cli('plan', `preset:${name}`, '--cell', 'paper', '--rank', 'outOfReach,aerial,maxDim', '--top', '5'));
+    assert.equal(canonical(plan), canonical(native), name);
+    const order = plan.sequences[0].order;
+    const program = carton.gofaProgram(order);
+    assertValid(program, `${name} via JS`);
+    assert.deepEqual(program.header.provenance.sequence, order);
+    assert.equal(program.header.provenance.metrics.outOfReach, plan.sequences[0].metrics.outOfReach);
+    // Without a robot of its own the carton exports with the paper's cell and says so.
+    const fallback = plain.gofaProgram(order);
+    assertValid(fallback, `${name} default cell`);
+    assert.equal(fallback.header.provenance.cell, 'paper default');
+    // With an explicit cell argument.
+    const explicit = plain.gofaProgram(order, plain.paperCell());
+    assert.deepEqual(explicit.primitives, program.primitives);
+    const text = carton.rapid(order);
+    assert.ok(text.startsWith('MODULE CartonFold'));
+    assert.equal(text.match(/MoveC /g).length, program.primitives.filter((p) => p.type === 'fold').reduce((n, f) => n + f.segments.length, 0));
+    plain.free();
+    carton.free();
+  }
+});
+
+test('bad orders and cells throw Errors naming the field', () => {
+  const c = new Carton(preset('paper-tray'));
+  const cases = [
+    [() => c.gofaProgram(['1', '2']), 'order'],
+    [() => c.gofaProgram(['1', '1', '2', '3', '4', '5', '6']), 'order[1]'],
+    [() => c.gofaProgram(['x', '2', '3', '4', '5', '6', '7']), 'order[0]'],
+    [() => c.gofaProgram('1234567'), 'order'],
+    [() => c.gofaProgram(['1', '2', '5', '4', '6', '3', '7'], { robot: { variant: 'CRB 15000-3/0.5', position: [0, 800, 0] } }), 'cell.robot.variant'],
+    [() => c.gofaProgram(['1', '2', '5', '4', '6', '3', '7'], { robot: { position: [NaN, 800, 0] } }), 'cell.robot.position[0]'],
+    [() => c.withCell({ robot: { position: [100, 100, 0] } }), 'cell.robot.position'],
+    [() => c.withCell({ robots: [] }), 'cell.robots'],
+    [() => c.plan({ rank: 'outOfReach' }), 'options.rank'],
+  ];
+  for (const [fn, path] of cases) {
+    assert.throws(fn, (e) => {
+      assert.ok(e instanceof Error && !(e instanceof WebAssembly.RuntimeError), String(e));
+      assert.equal(e.path, path, e.message);
+      return true;
+    });
+  }
+  c.free();
+});

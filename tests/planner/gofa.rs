@@ -1,0 +1,213 @@
+//! The robot cell and the GoFa export.
+
+use cartonfold::cell::paper_cell;
+use cartonfold::export::{gofa_program, rapid, Primitive, Program};
+use cartonfold::kinematics::poses;
+use cartonfold::reach::grasp_local;
+use cartonfold::search::PlanOptions;
+use cartonfold::{plan, preset, Carton, Criterion, PresetParams, SpecErrorCode};
+use serde_json::Value;
+
+fn with_paper_cell(name: &str) -> Carton {
+    let c = Carton::from_spec(preset(name, &PresetParams::default()).unwrap()).unwrap();
+    c.with_cell(paper_cell(&c)).unwrap()
+}
+
+fn best_program(c: &Carton, rank: Vec<Criterion>) -> Program {
+    let p = plan(c, &PlanOptions { rank, top: 1, ..PlanOptions::default() }).unwrap();
+    gofa_program(
+        c,
+        &p.sequences[0].order,
+        Some(1),
+        &p.rank_by.iter().map(|s| s.to_string()).collect::<Vec<_>>(),
+    )
+    .unwrap()
+}
+
+#[test]
+fn the_papers_ranking_puts_unexecutable_sequences_first_and_out_of_reach_first_fixes_it() {
+    let c = with_paper_cell("paper-tray");
+    let paper = plan(&c, &PlanOptions { top: 6, ..PlanOptions::default() }).unwrap();
+    let bad: Vec<u32> = paper.sequences.iter().map(|s| s.metrics.out_of_reach.unwrap()).collect();
+    assert_eq!(bad.len(), 6);
+    assert!(bad.iter().all(|&n| n > 0), "the paper-ranked top six cannot all be executed: {bad:?}");
+    let ours = plan(
+        &c,
+        &PlanOptions {
+            rank: vec![Criterion::OutOfReach, Criterion::AerialFolds, Criterion::MaxDim],
+            top: 6,
+            ..PlanOptions::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(ours.sequences[0].metrics.out_of_reach, Some(0), "an executable sequence comes first");
+    assert!(ours.sequences[0].metrics.aerial_folds >= paper.sequences[0].metrics.aerial_folds);
+    assert_eq!(ours.count, paper.count);
+}
+
+#[test]
+fn arc_end_points_are_the_grasp_point_moved_by_the_kinematics() {
+    for name in ["paper-tray", "tray", "lidded-tray"] {
+        let c = with_paper_cell(name);
+        let program = best_program(&c, vec![Criterion::OutOfReach, Criterion::AerialFolds]);
+        let mut folded = 0u64;
+        let mut grasp_at = None;
+        for p in &program.primitives {
+            match p {
+                Primitive::Grasp { crease, pose, face, .. } => {
+                    let k = c.crease_by_id(crease).unwrap();
+                    let g = grasp_local(&c, k, *face);
+                    let start =
+                        poses(&c, &c.angles(folded))[c.creases[k.index()].child.index()].then_local(&g);
+                    assert!(
+                        (start.translation - glam::DVec3::from(pose.position)).length() < 0.01,
+                        "{name} {crease}: grasp"
+                    );
+                    grasp_at = Some(g);
+                }
+                Primitive::Fold { crease, segments, angle, .. } => {
+                    let k = c.crease_by_id(crease).unwrap();
+                    let child = c.creases[k.index()].child.index();
+                    folded |= k.bit();
+                    let end = poses(&c, &c.angles(folded))[child].then_local(&grasp_at.unwrap());
+                    let last = &segments.last().unwrap().end;
+                    assert!(
+                        (end.translation - glam::DVec3::from(last.position)).length() < 0.01,
+                        "{name} {crease}: arc end"
+                    );
+                    let total: f64 = segments.iter().map(|s| s.sweep).sum();
+                    assert!((total - angle).abs() < 1e-6);
+                    for s in segments {
+                        assert!(s.sweep.abs() <= 90.0 + 1e-9, "{name} {crease}: a MoveC of {}°", s.sweep);
+                    }
+                }
+                _ => {}
+            }
+        }
+        assert_eq!(folded, c.full_mask());
+    }
+}
+
+fn quaternions(v: &Value, out: &mut Vec<Vec<f64>>) {
+    match v {
+        Value::Object(m) => {
+            for (k, x) in m {
+                if let (true, Some(q)) = (k == "orientation", x.as_array()) {
+                    out.push(q.iter().map(|q| q.as_f64().unwrap()).collect());
+                } else {
+                    quaternions(x, out);
+                }
+            }
+        }
+        Value::Array(a) => a.iter().for_each(|x| quaternions(x, out)),
+        _ => {}
+    }
+}
+
+#[test]
+fn every_quaternion_is_unit_and_rapid_declares_before_use() {
+    for name in ["paper-tray", "tray", "lidded-tray"] {
+        let c = with_paper_cell(name);
+        let program = best_program(&c, vec![Criterion::AerialFolds, Criterion::MaxDim]);
+        let json = serde_json::to_value(&program).unwrap();
+        let mut qs = Vec::new();
+        quaternions(&json, &mut qs);
+        assert!(qs.len() > 20);
+        for q in &qs {
+            let n: f64 = q.iter().map(|x| x * x).sum::<f64>().sqrt();
+            assert!((n - 1.0).abs() < 1e-5, "{name}: |q| = {n} for {q:?}");
+            assert!(q[0] >= 0.0, "w first and non-negative");
+        }
+        let text = rapid(&program);
+        assert_eq!(text, rapid(&program), "deterministic");
+        let lines: Vec<&str> = text.lines().map(str::trim).collect();
+        assert_eq!(lines.first(), Some(&"MODULE CartonFold"));
+        assert_eq!(lines.last(), Some(&"ENDMODULE"));
+        assert_eq!(lines.iter().filter(|l| l.starts_with("PROC ")).count(), 1);
+        assert_eq!(lines.iter().filter(|l| **l == "ENDPROC").count(), 1);
+        let mut declared = std::collections::HashSet::new();
+        let mut moves = 0;
+        for l in &lines {
+            if let Some(rest) = l.strip_prefix("CONST robtarget ") {
+                declared.insert(rest.split(' ').next().unwrap().to_owned());
+            }
+            for mv in ["MoveJ ", "MoveL ", "MoveC "] {
+                if let Some(args) = l.strip_prefix(mv) {
+                    moves += 1;
+                    let n = if mv == "MoveC " { 2 } else { 1 };
+                    for t in args.split(", ").take(n) {
+                        assert!(declared.contains(t), "{name}: {t} used before its declaration");
+                    }
+                }
+            }
+        }
+        assert!(moves > 10);
+        let arcs = lines.iter().filter(|l| l.starts_with("MoveC ")).count();
+        let segments: usize = program
+            .primitives
+            .iter()
+            .map(|p| if let Primitive::Fold { segments, .. } = p { segments.len() } else { 0 })
+            .sum();
+        assert_eq!(arcs, segments);
+        assert!(lines.iter().any(|l| l.starts_with("CirPathMode \\PathFrame")));
+        assert!(lines.iter().any(|l| l.starts_with("MoveAbsJ jHome")));
+    }
+}
+
+#[test]
+fn a_180_fold_is_two_arcs() {
+    let c = with_paper_cell("paper-tray");
+    let order: Vec<String> = ["1", "2", "5", "4", "6", "3", "7"].iter().map(|s| s.to_string()).collect();
+    let program = gofa_program(&c, &order, None, &[]).unwrap();
+    let liner = program.primitives.iter().find_map(|p| match p {
+        Primitive::Fold { crease, segments, .. } if crease == "7" => Some(segments.len()),
+        _ => None,
+    });
+    assert_eq!(liner, Some(2));
+    // An order that collides is refused, naming the step.
+    let bad: Vec<String> = ["2", "3", "5", "1", "4", "6", "7"].iter().map(|s| s.to_string()).collect();
+    let e = gofa_program(&c, &bad, None, &[]).unwrap_err();
+    assert_eq!(e.path, "order[2]");
+    let e = gofa_program(&c, &order[..6], None, &[]).unwrap_err();
+    assert_eq!(e.path, "order");
+}
+
+#[test]
+fn bad_cells_name_the_field() {
+    let c = Carton::from_spec(preset("tray", &PresetParams::default()).unwrap()).unwrap();
+    let cell = || paper_cell(&c);
+    let mut inside = cell();
+    inside.robot.as_mut().unwrap().position = [150.0, 100.0, 0.0];
+    let mut nan = cell();
+    nan.robot.as_mut().unwrap().position[0] = f64::NAN;
+    let mut variant = cell();
+    variant.robot.as_mut().unwrap().variant = "CRB 15000-3/0.5".to_owned();
+    let mut zone = cell();
+    zone.motion.as_mut().unwrap().travel_zone = "z999".to_owned();
+    let mut signal = cell();
+    signal.motion.as_mut().unwrap().vacuum_signal = "do vacuum".to_owned();
+    for (spec, path, code) in [
+        (inside, "cell.robot.position", SpecErrorCode::OutOfRange),
+        (nan, "cell.robot.position[0]", SpecErrorCode::NotFinite),
+        (variant, "cell.robot.variant", SpecErrorCode::UnknownId),
+        (zone, "cell.motion.travelZone", SpecErrorCode::OutOfRange),
+        (signal, "cell.motion.vacuumSignal", SpecErrorCode::BadId),
+    ] {
+        let e = c.with_cell(spec).unwrap_err();
+        assert_eq!((e.path.as_str(), e.code), (path, code), "{e}");
+    }
+    // Ranking by reach needs a robot.
+    let e =
+        plan(&c, &PlanOptions { rank: vec![Criterion::OutOfReach], ..PlanOptions::default() }).unwrap_err();
+    assert_eq!(e.path, "options.rank");
+}
+
+#[test]
+fn without_a_robot_the_export_uses_the_papers_cell_and_says_so() {
+    let c = Carton::from_spec(preset("paper-tray", &PresetParams::default()).unwrap()).unwrap();
+    let p = plan(&c, &PlanOptions { top: 1, ..PlanOptions::default() }).unwrap();
+    assert_eq!(p.sequences[0].metrics.out_of_reach, None, "no robot, no reach figure");
+    let program = gofa_program(&c, &p.sequences[0].order, Some(1), &[]).unwrap();
+    assert_eq!(program.header.provenance.cell, "paper default");
+    assert_eq!(program.header.robot.variant, "CRB 15000-5/0.95");
+}
