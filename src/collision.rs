@@ -236,13 +236,6 @@ struct Plane {
     level: f64,
 }
 
-/// The gap along `n` from the moving corners to the static ones (positive: the plane separates).
-fn gap_along(moving: &[DVec3], fixed: &[DVec3], n: DVec3) -> (f64, f64) {
-    let top = moving.iter().map(|p| p.dot(n)).fold(f64::NEG_INFINITY, f64::max);
-    let level = fixed.iter().map(|p| p.dot(n)).fold(f64::INFINITY, f64::min);
-    (level - top, level)
-}
-
 #[derive(Clone, Copy, Debug)]
 struct Aabb {
     min: DVec3,
@@ -388,35 +381,43 @@ impl<'a> Checker<'a> {
         self.queries += 1;
         let rel = to_pose(&fa.inverse().then_local(fb));
         let (g1, g2) = (self.solids[a].support_map(), self.solids[b].support_map());
-        let dir = rel.translation.try_normalize().unwrap_or(Vec3::X);
+        // Start GJK from the direction between the bodies' corner centroids (in a's frame).
+        let mean = |c: &[DVec3]| c.iter().copied().sum::<DVec3>() / c.len().max(1) as f64;
+        let dir = fa.rotation.inverse() * (mean(cb) - mean(ca));
+        let dir = dir.as_vec3().try_normalize().unwrap_or(Vec3::X);
         self.simplex.reset(CsoPoint::from_shapes(&rel, g1, g2, dir));
         let mut best: Option<(f64, Plane)> = None;
+        let consider = |axis: DVec3, best: &mut Option<(f64, Plane)>| {
+            let Some(axis) = axis.try_normalize() else { return };
+            // One pass gives both directions: b beyond a along +axis, or along −axis.
+            let ((alo, ahi), (blo, bhi)) = (extent(ca, axis), extent(cb, axis));
+            for (gap, normal, level) in [(blo - ahi, axis, blo), (alo - bhi, -axis, -bhi)] {
+                if gap > 0.0 && best.is_none_or(|(g, _)| gap > g) {
+                    *best = Some((gap, Plane { normal, level }));
+                }
+            }
+        };
+        // GJK's direction is only a proposal (its sign convention is not relied on either).
         if let GJKResult::ClosestPoints(_, _, n1) =
             gjk::closest_points(&rel, g1, g2, f32::MAX, true, &mut self.simplex)
         {
-            let normal = fa.vector(n1.as_dvec3()).normalize_or_zero();
-            let (gap, level) = gap_along(ca, cb, normal);
-            if gap > GJK_TRUSTED_GAP {
-                return Some(Plane { normal, level });
-            }
-            if gap > 0.0 {
-                best = Some((gap, Plane { normal, level }));
+            consider(fa.vector(n1.as_dvec3()), &mut best);
+            if best.is_some_and(|(g, _)| g > GJK_TRUSTED_GAP) {
+                return best.map(|(_, p)| p);
             }
         }
-        // The separating-axis test: face normals of either body and edge-edge cross products.
+        // The separating-axis test: face normals of either body, then (only when no face
+        // separates them clearly) edge-edge cross products.
         let (sa, sb) = (&self.solids[a], &self.solids[b]);
-        let na = sa.normals.iter().map(|n| fa.vector(*n));
-        let nb = sb.normals.iter().map(|n| fb.vector(*n));
-        let ea: Vec<DVec3> = sa.edges.iter().map(|e| fa.vector(*e)).collect();
-        let eb: Vec<DVec3> = sb.edges.iter().map(|e| fb.vector(*e)).collect();
-        let crosses = ea.iter().flat_map(|x| eb.iter().map(move |y| x.cross(*y)));
-        for axis in na.chain(nb).chain(crosses) {
-            let Some(axis) = axis.try_normalize() else { continue };
-            for n in [axis, -axis] {
-                let (gap, level) = gap_along(ca, cb, n);
-                if gap > 0.0 && best.is_none_or(|(g, _)| gap > g) {
-                    best = Some((gap, Plane { normal: n, level }));
-                }
+        for n in sa.normals.iter().map(|n| fa.vector(*n)).chain(sb.normals.iter().map(|n| fb.vector(*n))) {
+            consider(n, &mut best);
+        }
+        if best.is_some_and(|(g, _)| g > GJK_TRUSTED_GAP) {
+            return best.map(|(_, p)| p);
+        }
+        for x in sa.edges.iter().map(|e| fa.vector(*e)) {
+            for y in sb.edges.iter().map(|e| fb.vector(*e)) {
+                consider(x.cross(y), &mut best);
             }
         }
         best.map(|(_, p)| p)
@@ -663,10 +664,12 @@ impl<'a> Checker<'a> {
         }
         let min_step = MIN_STEP_TRAVEL / r_max.max(1e-9);
         let (mut phi, mut safe) = (0.0f64, 0.0f64);
+        let mut now = Vec::with_capacity(start.len());
         loop {
             let turn = Frame::about_axis(centre, omega, phi);
             let fm = turn.then_local(&f0);
-            let now: Vec<DVec3> = start.iter().map(|p| turn.point(*p)).collect();
+            now.clear();
+            now.extend(start.iter().map(|p| turn.point(*p)));
             let Some(plane) = self.separate(m, &fm, &now, o, &fo, &fixed) else {
                 return Some(self.refine(&start, &f0, m, o, &fo, &fixed, centre, omega, safe, phi));
             };
@@ -703,10 +706,12 @@ impl<'a> Checker<'a> {
         if hi == 0.0 {
             return 0.0;
         }
+        let mut now = Vec::with_capacity(start.len());
         while hi - lo > 1e-7 {
             let mid = 0.5 * (lo + hi);
             let turn = Frame::about_axis(centre, omega, mid);
-            let now: Vec<DVec3> = start.iter().map(|p| turn.point(*p)).collect();
+            now.clear();
+            now.extend(start.iter().map(|p| turn.point(*p)));
             if self.separate(m, &turn.then_local(f0), &now, o, fo, fixed).is_none() {
                 hi = mid;
             } else {

@@ -161,8 +161,9 @@ fn to_js<T: Serialize + ?Sized>(value: &T) -> Result<JsValue, JsValue> {
 /// Deserializes `value` with field paths; `prefix` names the argument (`options`, `params`).
 ///
 /// serde-wasm-bindgen reads only the fields a struct declares, so unknown fields would pass
-/// silently; the value goes through a JSON value instead, which sees every key and reports the
-/// same paths and messages as the CLI. JSON has no NaN or Infinity, so those are found first.
+/// silently; the value goes through its JSON text instead, parsed by the same code as the CLI's
+/// files, which sees every key and reports the same paths and messages. JSON has no NaN or
+/// Infinity (`JSON.stringify` writes them as null), so those are found first.
 fn from_js<T: DeserializeOwned>(value: JsValue, prefix: &str) -> Result<T, JsValue> {
     let join = |inner: &str| match (prefix.is_empty(), matches!(inner, "" | "." | "?")) {
         (_, true) => prefix.to_owned(),
@@ -174,11 +175,11 @@ fn from_js<T: DeserializeOwned>(value: JsValue, prefix: &str) -> Result<T, JsVal
     if let Some(x) = first_non_finite(&value, &mut at, 0) {
         return Err(error("not-finite", &join(&at), &format!("{x} is not a finite number")));
     }
-    let json: serde_json::Value = serde_wasm_bindgen::from_value(value).map_err(|e| {
-        let text = e.to_string();
-        error("syntax", prefix, text.strip_prefix("Error: ").unwrap_or(&text))
-    })?;
-    serde_path_to_error::deserialize(json).map_err(|e| {
+    let Some(text) = js_sys::JSON::stringify(&value).ok().and_then(|t| t.as_string()) else {
+        return Err(error("syntax", prefix, "expected a JSON value (no functions, cycles or undefined)"));
+    };
+    let de = &mut serde_json::Deserializer::from_str(&text);
+    serde_path_to_error::deserialize(de).map_err(|e| {
         let path = join(&e.path().to_string());
         spec_error(&model::syntax_error(&path, &e.into_inner().to_string()))
     })
