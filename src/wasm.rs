@@ -135,6 +135,7 @@ export interface GofaProgram {
   };
   primitives: GofaPrimitive[];
 }
+export interface RobotVariant { name: string; payloadKg: number; wristReach: number; shoulder: number; deadZone: number; }
 /** Every error thrown by this module is an `Error` with these fields. */
 export interface CartonfoldError extends Error { code: string; path: string; }
 "#;
@@ -181,7 +182,10 @@ fn from_js<T: DeserializeOwned>(value: JsValue, prefix: &str) -> Result<T, JsVal
     let de = &mut serde_json::Deserializer::from_str(&text);
     serde_path_to_error::deserialize(de).map_err(|e| {
         let path = join(&e.path().to_string());
-        spec_error(&model::syntax_error(&path, &e.into_inner().to_string()))
+        // Positions in our own re-serialised text would only mislead.
+        let message = e.into_inner().to_string();
+        let message = message.split(" at line ").next().unwrap_or(&message);
+        spec_error(&model::syntax_error(&path, message))
     })
 }
 
@@ -484,6 +488,12 @@ pub fn preset(
     };
     let spec = presets::preset(name, &params).map_err(|e| error("bad-preset", &e.path, &e.message))?;
     to_js(&spec)
+}
+
+/// The GoFa variants and their wrist-centre envelopes (mm).
+#[wasm_bindgen(js_name = robotVariants, unchecked_return_type = "RobotVariant[]")]
+pub fn robot_variants() -> Result<JsValue, JsValue> {
+    to_js(&crate::cell::VARIANTS)
 }
 
 /// The planner's version.

@@ -1,0 +1,174 @@
+// The planner page in a real Chromium (Debian's, driven by playwright-core). Screenshots go to
+// artifacts/ (not committed).
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { mkdirSync, readFileSync } from 'node:fs';
+import { chromium } from 'playwright-core';
+import Ajv2020 from 'ajv/dist/2020.js';
+import { start } from '../../scripts/serve.mjs';
+import { initSync, Carton, preset } from '../../www/pkg/cartonfold.js';
+
+const root = new URL('../../', import.meta.url);
+const artifacts = new URL('artifacts/', root);
+mkdirSync(artifacts, { recursive: true });
+initSync({ module: readFileSync(new URL('www/pkg/cartonfold_bg.wasm', root)) });
+const validate = new Ajv2020({ allErrors: true, strict: true }).compile(JSON.parse(readFileSync(new URL('schema/gofa-program.schema.json', root))));
+
+const FLAGS = ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+  '--disable-background-networking', '--disable-component-update', '--disable-sync'];
+let server, browser, origin;
+const requests = [];
+
+before(async () => {
+  server = await start(0);
+  origin = `http://127.0.0.1:${server.address().port}`;
+  browser = await chromium.launch({ executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium', args: FLAGS });
+});
+after(async () => {
+  await browser?.close();
+  server?.close();
+});
+
+async function open(viewport = { width: 1280, height: 800 }) {
+  const context = await browser.newContext({ viewport, acceptDownloads: true });
+  const page = await context.newPage();
+  const errors = [];
+  page.on('request', (r) => requests.push(r.url()));
+  page.on('pageerror', (e) => errors.push(e.message));
+  await page.goto(`${origin}/`);
+  await page.waitForSelector('body[data-ready="true"]', { timeout: 20000 });
+  return { page, errors, context };
+}
+
+const shot = (page, name) => page.screenshot({ path: new URL(`${name}.png`, artifacts).pathname });
+
+async function run(page) {
+  await page.click('#run');
+  await page.waitForSelector('body[data-state="done"]', { timeout: 60000 });
+}
+
+test('the default carton renders, plans with more than 100 rows, plays and exports', async () => {
+  const { page, errors, context } = await open();
+  assert.equal(await page.evaluate(() => document.body.dataset.state), 'idle');
+  const painted = await page.evaluate(() => {
+    const c = document.querySelector('#view canvas');
+    const g = Object.assign(document.createElement('canvas'), { width: c.width, height: c.height }).getContext('2d');
+    g.drawImage(c, 0, 0);
+    const d = g.getImageData(0, 0, c.width, c.height).data;
+    let n = 0;
+    for (let i = 0; i < d.length; i += 4) if (Math.abs(d[i] - 0xe9) + Math.abs(d[i + 1] - 0xed) + Math.abs(d[i + 2] - 0xf2) > 24) n++;
+    return n / (d.length / 4);
+  });
+  assert.ok(painted > 0.1, `${(painted * 100).toFixed(1)} % of the canvas is drawn`);
+  await shot(page, 'default');
+
+  await run(page);
+  const rows = await page.locator('#table tbody tr').count();
+  assert.ok(rows > 100, `${rows} rows`);
+  const ms = await page.evaluate(() => window.cartonfold.firstRowMs());
+  console.log(`# Run to first result row (paper-tray, Chromium): ${ms.toFixed(0)} ms`);
+  assert.match(await page.textContent('#count'), /^2352 valid/);
+
+  // The 6th ranked sequence, played to the end, is the folded box the core computes.
+  await page.click('#table tbody tr:nth-child(6)');
+  const order = await page.evaluate(() => document.querySelector('#table tbody tr.selected td:nth-child(2)').textContent.split(' '));
+  await page.click('#play');
+  await page.waitForSelector('body[data-played="true"]', { timeout: 30000 });
+  const shown = await page.evaluate(() => window.cartonfold.poses());
+  const core = new Carton(preset('paper-tray'));
+  const finals = Object.fromEntries(core.spec().creases.map((c) => [c.id, c.final]));
+  const expected = Array.from(core.poses(finals));
+  assert.equal(order.length, 7);
+  expected.forEach((v, i) => assert.ok(Math.abs(v - shown[i]) < 1e-3, `pose number ${i}: ${shown[i]} vs ${v}`));
+  assert.deepEqual(core.collisions(finals), []);
+  core.free();
+  await shot(page, 'folded');
+
+  // Downloads: the GoFa program validates against the schema; RAPID and the plan come too.
+  const [gofa] = await Promise.all([page.waitForEvent('download'), page.click('#dl-gofa')]);
+  const program = JSON.parse(readFileSync(await gofa.path(), 'utf8'));
+  assert.ok(validate(program), JSON.stringify(validate.errors?.slice(0, 3)));
+  assert.deepEqual(program.header.provenance.sequence, order);
+  const [mod] = await Promise.all([page.waitForEvent('download'), page.click('#dl-rapid')]);
+  assert.match(readFileSync(await mod.path(), 'utf8'), /^MODULE CartonFold/);
+  const [planFile] = await Promise.all([page.waitForEvent('download'), page.click('#dl-plan')]);
+  assert.equal(JSON.parse(readFileSync(await planFile.path(), 'utf8')).count, '2352');
+
+  // A blocked fold is shown at its colliding angle with both bodies highlighted.
+  await page.click('#blocked li:first-child');
+  assert.match(await page.textContent('#fold-label'), /blocked: back-left hits left/);
+  await shot(page, 'blocked');
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
+test('with the robot cell the table ranks by reach and shows the envelope', async () => {
+  const { page, errors, context } = await open();
+  await page.check('#cell');
+  await page.selectOption('#rank-0', 'outOfReach');
+  await page.selectOption('#rank-1', 'aerial');
+  await page.selectOption('#rank-2', 'maxDim');
+  await run(page);
+  const first = await page.evaluate(() => document.querySelector('#table tbody tr:first-child td:last-child').textContent);
+  assert.equal(first, '0', 'an executable sequence comes first');
+  await page.click('#table tbody tr:first-child');
+  await page.fill('#scrub', '3.5');
+  await shot(page, 'cell');
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
+test('a bad file shows a readable error in the page', async () => {
+  const { page, context } = await open();
+  await page.setInputFiles('#file', { name: 'broken.json', mimeType: 'application/json', buffer: Buffer.from('{"format": "cartonfold/carton@1", "thickness": -1}') });
+  await page.waitForSelector('body[data-state="error"]');
+  assert.match(await page.textContent('#message'), /broken\.json: .*(thickness|base)/);
+  await page.setInputFiles('#file', { name: 'garbage.json', mimeType: 'application/json', buffer: Buffer.from('not json at all') });
+  await page.waitForFunction(() => document.getElementById('message').textContent.startsWith('garbage.json'));
+  assert.match(await page.textContent('#message'), /garbage\.json: not JSON/);
+  await shot(page, 'error');
+  // A good file after a bad one works.
+  await page.setInputFiles('#file', { name: 'tray.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(preset('tray'))) });
+  await page.waitForSelector('body[data-state="idle"]');
+  await context.close();
+});
+
+test('cancel stops a long search within a second and the page stays usable', async () => {
+  const { page, context } = await open();
+  await page.selectOption('#preset', 'lidded-tray');
+  await page.click('#load-preset');
+  await page.selectOption('#mode', 'tree');
+  await page.focus('#run');
+  await page.keyboard.press('Enter');
+  await page.waitForSelector('body[data-state="planning"]');
+  await page.waitForTimeout(400);
+  const elapsed = await page.evaluate(() => new Promise((ok) => {
+    const t0 = performance.now();
+    new MutationObserver(() => { if (document.body.dataset.state === 'idle') ok(performance.now() - t0); })
+      .observe(document.body, { attributes: true, attributeFilter: ['data-state'] });
+    document.getElementById('cancel').click();
+  }));
+  console.log(`# Cancel answered in ${elapsed.toFixed(0)} ms`);
+  assert.ok(elapsed < 1000, `${elapsed} ms`);
+  assert.equal(await page.textContent('#progress-text'), 'cancelled');
+  // Usable: a memo search on the same carton completes.
+  await page.selectOption('#mode', 'memo');
+  await page.fill('#top', '50');
+  await run(page);
+  assert.equal(await page.locator('#table tbody tr').count(), 50);
+  await context.close();
+});
+
+test('the layout works in a narrow window', async () => {
+  const { page, context } = await open({ width: 420, height: 900 });
+  const overflow = await page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
+  assert.ok(overflow <= 1, `${overflow} px of horizontal overflow`);
+  await shot(page, 'narrow');
+  await context.close();
+});
+
+test('no request leaves the page origin', () => {
+  assert.ok(requests.length > 5);
+  const foreign = requests.filter((u) => !u.startsWith(origin) && !u.startsWith('blob:') && !u.startsWith('data:'));
+  assert.deepEqual(foreign, []);
+});

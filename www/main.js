@@ -1,0 +1,476 @@
+// The planner page: state, controls, the worker client, results, animation, downloads.
+import init, { Carton, preset, presets, robotVariants } from './pkg/cartonfold.js';
+import { Viewer } from './viewer.js';
+
+const $ = (id) => document.getElementById(id);
+const CRITERIA = [['aerial', 'aerial folds'], ['maxDim', 'max dimension'], ['volume', 'volume'], ['outOfReach', 'out of reach']];
+const METRICS = [['maxDim', 'maxDim (mm)'], ['volume', 'volume (mm³)'], ['aerialFolds', 'aerial folds'], ['outOfReach', 'out of reach']];
+const AERIAL_COLOURS = ['#1f9d55', '#d4a72c', '#e5484d', '#8e4ec6', '#444'];
+
+const state = {
+  spec: null, carton: null, planCarton: null, cell: null, variant: null,
+  plan: null, rows: [], sort: { key: 'rank', dir: 1 }, selected: null, program: null,
+  t: 0, playing: false, worker: null, flag: null, runStarted: 0, firstRowMs: null,
+};
+
+function setState(s) {
+  document.body.dataset.state = s;
+  $('run').disabled = s === 'planning';
+  $('cancel').disabled = s !== 'planning';
+}
+
+function say(text, isError = false) {
+  $('message').textContent = text;
+  if (isError) setState('error');
+}
+
+await init({ module_or_path: new URL('./pkg/cartonfold_bg.wasm', import.meta.url) });
+const viewer = new Viewer($('view'));
+const variants = robotVariants();
+
+// ---- controls -------------------------------------------------------------------------------
+for (const p of presets()) $('preset').add(new Option(`${p.name} (${p.creases} creases)`, p.name));
+const fillParams = () => {
+  const info = presets().find((p) => p.name === $('preset').value);
+  ['L', 'W', 'H', 't'].forEach((k, i) => { $(`p-${k}`).value = info.defaults[i]; });
+};
+$('preset').addEventListener('change', fillParams);
+for (let i = 0; i < 3; i++) {
+  const sel = $(`rank-${i}`);
+  if (i > 0) sel.add(new Option('—', ''));
+  for (const [v, label] of CRITERIA) sel.add(new Option(label, v));
+}
+$('rank-0').value = 'aerial';
+$('rank-1').value = 'maxDim';
+$('rank-2').value = '';
+for (const axis of ['plot-x', 'plot-y']) for (const [v, label] of METRICS) $(axis).add(new Option(label, v));
+$('plot-x').value = 'maxDim';
+$('plot-y').value = 'volume';
+$('check').addEventListener('change', () => { $('tol-angle').disabled = $('check').value !== 'sampled'; });
+
+function loadSpec(spec, source) {
+  let carton;
+  try {
+    carton = new Carton(spec);
+  } catch (e) {
+    say(`${source}: ${e.message}`, true);
+    return false;
+  }
+  state.carton?.free();
+  state.spec = spec;
+  state.carton = carton;
+  $('carton-name').textContent = carton.name || source;
+  const ids = carton.panelIds;
+  const creases = carton.spec().creases.map((c) => ({ child: ids.indexOf(c.child), line: c.line }));
+  viewer.setCarton(carton.outlines(), creases, carton.thickness);
+  applyCell();
+  clearResults();
+  showState(0);
+  say('');
+  setState('idle');
+  return true;
+}
+
+function applyCell() {
+  state.planCarton?.free();
+  state.planCarton = null;
+  state.cell = null;
+  const on = $('cell').checked;
+  document.body.classList.toggle('with-cell', on);
+  if (on) {
+    state.cell = state.carton.paperCell();
+    state.planCarton = state.carton.withCell(state.cell);
+    state.variant = variants.find((v) => v.name === state.cell.robot.variant);
+  } else if (state.spec.cell) {
+    state.cell = state.spec.cell;
+    state.variant = state.cell.robot ? variants.find((v) => v.name === (state.cell.robot.variant ?? variants[0].name)) : null;
+  }
+  viewer.setCell(state.cell, state.variant);
+}
+
+$('load-preset').addEventListener('click', () => {
+  const params = {};
+  for (const k of ['L', 'W', 'H', 't']) {
+    const v = Number($(`p-${k}`).value);
+    if ($(`p-${k}`).value !== '') params[k] = v;
+  }
+  try {
+    loadSpec(preset($('preset').value, params), $('preset').value);
+  } catch (e) {
+    say(`preset: ${e.message}`, true);
+  }
+});
+$('cell').addEventListener('change', () => { applyCell(); clearResults(); });
+
+async function openFile(file) {
+  let spec;
+  try {
+    spec = JSON.parse(await file.text());
+  } catch (e) {
+    say(`${file.name}: not JSON (${e.message})`, true);
+    return;
+  }
+  loadSpec(spec, file.name);
+}
+$('file').addEventListener('change', (e) => { if (e.target.files[0]) openFile(e.target.files[0]); });
+const view = $('view');
+view.addEventListener('dragover', (e) => { e.preventDefault(); view.classList.add('drop'); });
+view.addEventListener('dragleave', () => view.classList.remove('drop'));
+view.addEventListener('drop', (e) => {
+  e.preventDefault();
+  view.classList.remove('drop');
+  if (e.dataTransfer.files[0]) openFile(e.dataTransfer.files[0]);
+});
+
+// ---- search in the worker -------------------------------------------------------------------
+function newWorker() {
+  state.worker?.terminate();
+  state.worker = new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });
+  state.worker.onmessage = onWorker;
+  state.worker.onerror = (e) => { say(`search failed: ${e.message}`, true); newWorker(); };
+}
+newWorker();
+
+function options() {
+  const rank = [0, 1, 2].map((i) => $(`rank-${i}`).value).filter((v, i, a) => v && a.indexOf(v) === i);
+  const o = { rank, top: Number($('top').value) || 100, mode: $('mode').value, check: $('check').value };
+  if (o.check === 'sampled') o.toleranceAngle = Number($('tol-angle').value);
+  return o;
+}
+
+function run() {
+  if (document.body.dataset.state === 'planning' || !state.carton) return;
+  clearResults();
+  state.flag = typeof SharedArrayBuffer === 'function' && crossOriginIsolated ? new SharedArrayBuffer(4) : null;
+  state.runStarted = performance.now();
+  state.firstRowMs = null;
+  setState('planning');
+  say('');
+  $('progress').removeAttribute('value');
+  $('progress-text').textContent = 'starting…';
+  state.worker.postMessage({ spec: state.spec, cell: $('cell').checked ? state.cell : null, options: options(), flag: state.flag });
+}
+
+function cancel() {
+  if (document.body.dataset.state !== 'planning') return;
+  if (state.flag) {
+    Atomics.store(new Int32Array(state.flag), 0, 1);
+    // The worker answers at its next progress call; if it does not, replace it.
+    setTimeout(() => { if (document.body.dataset.state === 'planning') { newWorker(); cancelled(); } }, 300);
+  } else {
+    newWorker();
+    cancelled();
+  }
+}
+
+function cancelled() {
+  setState('idle');
+  $('progress').value = 0;
+  $('progress-text').textContent = 'cancelled';
+}
+
+function onWorker({ data }) {
+  if (data.type === 'progress') {
+    $('progress').max = Math.max(1, data.statesTotal);
+    $('progress').value = data.statesDone;
+    $('progress-text').textContent = `${data.statesDone} / ${data.statesTotal} states, ${data.sequencesFound} sequences`;
+  } else if (data.type === 'error') {
+    say(`${data.path ? '' : 'search: '}${data.message}`, true);
+  } else if (data.type === 'done') {
+    if (data.plan.cancelled) {
+      cancelled();
+      return;
+    }
+    showPlan(data.plan);
+  }
+}
+
+$('run').addEventListener('click', run);
+$('cancel').addEventListener('click', cancel);
+document.addEventListener('keydown', (e) => {
+  if (e.target.matches('input, select, textarea')) return;
+  if (e.key === 'Escape') cancel();
+  if (e.key === 'Enter' && (e.ctrlKey || e.metaKey)) run();
+  if (e.key === ' ' && !e.target.matches('button')) { e.preventDefault(); togglePlay(); }
+});
+
+// ---- results --------------------------------------------------------------------------------
+function clearResults() {
+  state.plan = null;
+  state.rows = [];
+  state.selected = null;
+  state.program = null;
+  $('count').textContent = '';
+  $('table').tBodies[0].replaceChildren();
+  $('blocked').replaceChildren();
+  for (const id of ['dl-gofa', 'dl-rapid', 'dl-plan', 'play', 'step-back', 'step-fwd', 'scrub']) $(id).disabled = true;
+  $('progress').value = 0;
+  $('progress-text').textContent = '';
+  viewer.setTool(null);
+  viewer.highlight([]);
+  drawPlot();
+}
+
+function showPlan(plan) {
+  state.plan = plan;
+  state.rows = plan.sequences.map((s) => ({ ...s.metrics, rank: s.rank, order: s.order }));
+  const listed = plan.complete ? 'all listed' : `best ${plan.sequences.length} listed`;
+  $('count').textContent = `${plan.count} valid (${listed})`;
+  $('progress').max = 1;
+  $('progress').value = 1;
+  $('progress-text').textContent = `${plan.stats.statesExpanded} states, ${plan.stats.transitionsChecked} folds checked in ${Math.round(performance.now() - state.runStarted)} ms`;
+  renderTable();
+  state.firstRowMs = performance.now() - state.runStarted;
+  const blocked = $('blocked');
+  for (const b of plan.blocked) {
+    const li = document.createElement('li');
+    li.tabIndex = 0;
+    li.textContent = `${b.crease}: ${b.moving} hits ${b.other} at ${b.angle}° after [${b.folded.join(', ')}] (${b.states} sets)`;
+    const show = () => showBlocked(b);
+    li.addEventListener('click', show);
+    li.addEventListener('keydown', (e) => { if (e.key === 'Enter') show(); });
+    blocked.appendChild(li);
+  }
+  $('dl-plan').disabled = false;
+  drawPlot();
+  setState('done');
+  if (state.rows.length) select(state.rows[0]);
+}
+
+function renderTable() {
+  const { key, dir } = state.sort;
+  const rows = [...state.rows].sort((a, b) => {
+    const [x, y] = key === 'order' ? [a.order.join(' '), b.order.join(' ')] : [a[key] ?? 0, b[key] ?? 0];
+    return (x < y ? -1 : x > y ? 1 : a.rank - b.rank) * dir;
+  });
+  const body = document.createElement('tbody');
+  for (const r of rows) {
+    const tr = document.createElement('tr');
+    tr.dataset.rank = r.rank;
+    tr.tabIndex = 0;
+    if (state.selected === r) tr.classList.add('selected');
+    const cells = [r.rank, r.order.join(' '), Math.round(r.volume).toLocaleString('en'), r.maxDim.toFixed(1), r.aerialFolds, r.outOfReach ?? ''];
+    cells.forEach((v, i) => {
+      const td = document.createElement('td');
+      td.textContent = v;
+      if (i === 5) td.className = 'reach';
+      tr.appendChild(td);
+    });
+    tr.addEventListener('click', () => select(r));
+    tr.addEventListener('keydown', (e) => { if (e.key === 'Enter') select(r); });
+    body.appendChild(tr);
+  }
+  $('table').tBodies[0].replaceWith(body);
+  for (const th of $('table').tHead.rows[0].cells) th.removeAttribute('aria-sort');
+  $('table').querySelector(`th[data-key="${key}"]`).setAttribute('aria-sort', dir > 0 ? 'ascending' : 'descending');
+}
+
+for (const th of $('table').tHead.rows[0].cells) {
+  const sortBy = () => {
+    const key = th.dataset.key;
+    state.sort = { key, dir: state.sort.key === key ? -state.sort.dir : 1 };
+    renderTable();
+  };
+  th.addEventListener('click', sortBy);
+  th.addEventListener('keydown', (e) => { if (e.key === 'Enter') sortBy(); });
+}
+
+// ---- the scatter plot -----------------------------------------------------------------------
+const plot = $('plot');
+let plotPoints = [];
+function drawPlot() {
+  const dpr = window.devicePixelRatio || 1;
+  const w = plot.clientWidth || 420, h = plot.clientHeight || 220;
+  plot.width = w * dpr;
+  plot.height = h * dpr;
+  const g = plot.getContext('2d');
+  g.setTransform(dpr, 0, 0, dpr, 0, 0);
+  g.clearRect(0, 0, w, h);
+  plotPoints = [];
+  if (!state.rows.length) return;
+  const [kx, ky] = [$('plot-x').value, $('plot-y').value];
+  const xs = state.rows.map((r) => r[kx] ?? 0), ys = state.rows.map((r) => r[ky] ?? 0);
+  const range = (v) => { const lo = Math.min(...v), hi = Math.max(...v); return [lo, hi > lo ? hi : lo + 1]; };
+  const [[x0, x1], [y0, y1]] = [range(xs), range(ys)];
+  const m = { l: 46, r: 10, t: 10, b: 28 };
+  const px = (x) => m.l + ((x - x0) / (x1 - x0)) * (w - m.l - m.r);
+  const py = (y) => h - m.b - ((y - y0) / (y1 - y0)) * (h - m.t - m.b);
+  g.strokeStyle = '#aab2bd';
+  g.strokeRect(m.l, m.t, w - m.l - m.r, h - m.t - m.b);
+  g.fillStyle = '#56606c';
+  g.font = '10px system-ui';
+  g.fillText(`${x0.toPrecision(4)}`, m.l, h - 14);
+  g.fillText(`${x1.toPrecision(4)}`, w - m.r - 40, h - 14);
+  g.fillText(kx, w / 2 - 20, h - 3);
+  g.save(); g.translate(10, h / 2 + 20); g.rotate(-Math.PI / 2); g.fillText(ky, 0, 0); g.restore();
+  g.fillText(`${y1.toPrecision(4)}`, 2, m.t + 8);
+  g.fillText(`${y0.toPrecision(4)}`, 2, h - m.b);
+  state.rows.forEach((r, i) => {
+    const p = { x: px(xs[i]), y: py(ys[i]), row: r };
+    plotPoints.push(p);
+    g.fillStyle = AERIAL_COLOURS[Math.min(r.aerialFolds, AERIAL_COLOURS.length - 1)];
+    g.globalAlpha = 0.7;
+    g.beginPath(); g.arc(p.x, p.y, 3, 0, 2 * Math.PI); g.fill();
+  });
+  g.globalAlpha = 1;
+  if (state.selected) {
+    const p = plotPoints.find((q) => q.row === state.selected);
+    if (p) { g.strokeStyle = '#000'; g.lineWidth = 2; g.beginPath(); g.arc(p.x, p.y, 6, 0, 2 * Math.PI); g.stroke(); g.lineWidth = 1; }
+  }
+}
+plot.addEventListener('click', (e) => {
+  const r = plot.getBoundingClientRect();
+  const [x, y] = [e.clientX - r.left, e.clientY - r.top];
+  let best = null, d = 64;
+  for (const p of plotPoints) {
+    const dd = (p.x - x) ** 2 + (p.y - y) ** 2;
+    if (dd < d) { d = dd; best = p; }
+  }
+  if (best) select(best.row);
+});
+for (const id of ['plot-x', 'plot-y']) $(id).addEventListener('change', drawPlot);
+new ResizeObserver(drawPlot).observe(plot);
+
+// ---- the selected sequence ------------------------------------------------------------------
+function select(row) {
+  state.selected = row;
+  state.playing = false;
+  try {
+    const exporter = state.planCarton ?? state.carton;
+    state.program = exporter.gofaProgram(row.order);
+  } catch (e) {
+    state.program = null;
+    say(`export: ${e.message}`);
+  }
+  for (const tr of $('table').tBodies[0].rows) tr.classList.toggle('selected', Number(tr.dataset.rank) === row.rank);
+  $('table').tBodies[0].querySelector('tr.selected')?.scrollIntoView({ block: 'nearest' });
+  for (const id of ['dl-gofa', 'dl-rapid', 'play', 'step-back', 'step-fwd', 'scrub']) $(id).disabled = !state.program && id.startsWith('dl');
+  $('scrub').max = row.order.length;
+  showState(0);
+  drawPlot();
+}
+
+/** The crease angles at time t (fold k runs from t = k to k + 1). */
+function anglesAt(t) {
+  const spec = state.carton.spec();
+  const order = state.selected?.order ?? [];
+  const angles = Object.fromEntries(spec.creases.map((c) => [c.id, c.initial ?? 0]));
+  order.forEach((id, k) => {
+    const c = spec.creases.find((x) => x.id === id);
+    const f = Math.min(1, Math.max(0, t - k));
+    angles[id] = (c.initial ?? 0) + f * (c.final - (c.initial ?? 0));
+  });
+  return angles;
+}
+
+function showState(t) {
+  if (!state.carton) return;
+  state.t = t;
+  state.angles = anglesAt(t);
+  viewer.setPoses(state.carton.poses(state.angles));
+  viewer.highlight([]);
+  $('scrub').value = t;
+  const order = state.selected?.order ?? [];
+  const k = Math.min(order.length - 1, Math.floor(t));
+  $('fold-label').textContent = order.length ? `fold ${Math.min(order.length, k + 1)}/${order.length}: crease ${order[Math.max(0, k)]}` : '';
+  viewer.setTool(toolAt(t), state.program?.header.tool.bodySize, state.program?.header.tool.bodyStandoff);
+}
+
+/** The TCP during fold ⌊t⌋, turned about the fold's axis from its grasp pose. */
+function toolAt(t) {
+  const p = state.program;
+  const order = state.selected?.order;
+  if (!p || !order || t <= 0 || t >= order.length) return null;
+  const k = Math.floor(t);
+  const folds = p.primitives.filter((x) => x.type === 'fold');
+  const grasps = p.primitives.filter((x) => x.type === 'grasp');
+  const fold = folds[k], grasp = grasps[k];
+  if (!fold || !grasp) return null;
+  const turn = ((t - k) * fold.angle * Math.PI) / 180;
+  const [ax, ay, az] = fold.axis.direction;
+  const s = Math.sin(turn / 2), c = Math.cos(turn / 2);
+  const qr = [c, ax * s, ay * s, az * s];
+  const mul = (a, b) => [
+    a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
+    a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
+    a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
+    a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0],
+  ];
+  const rotate = (q, v) => mul(mul(q, [0, ...v]), [q[0], -q[1], -q[2], -q[3]]).slice(1);
+  const rel = grasp.pose.position.map((v, i) => v - fold.axis.origin[i]);
+  const position = rotate(qr, rel).map((v, i) => v + fold.axis.origin[i]);
+  return { position, orientation: mul(qr, grasp.pose.orientation) };
+}
+
+function showBlocked(b) {
+  const spec = state.carton.spec();
+  const angles = Object.fromEntries(spec.creases.map((c) => [c.id, b.folded.includes(c.id) ? c.final : c.initial ?? 0]));
+  angles[b.crease] = b.angle;
+  state.playing = false;
+  viewer.setTool(null);
+  viewer.setPoses(state.carton.poses(angles));
+  viewer.highlight([b.moving, b.other]);
+  $('fold-label').textContent = `blocked: ${b.moving} hits ${b.other} at ${b.angle}°`;
+}
+
+function togglePlay() {
+  if (!state.selected) return;
+  if (state.t >= state.selected.order.length) showState(0);
+  state.playing = !state.playing;
+  $('play').textContent = state.playing ? 'Pause' : 'Play';
+  let last = performance.now();
+  const tick = (now) => {
+    if (!state.playing) return;
+    const t = Math.min(state.selected.order.length, state.t + (now - last) / 700);
+    last = now;
+    showState(t);
+    if (t >= state.selected.order.length) {
+      state.playing = false;
+      $('play').textContent = 'Play';
+      document.body.dataset.played = 'true';
+      return;
+    }
+    requestAnimationFrame(tick);
+  };
+  requestAnimationFrame(tick);
+}
+$('play').addEventListener('click', togglePlay);
+$('step-fwd').addEventListener('click', () => state.selected && showState(Math.min(state.selected.order.length, Math.floor(state.t) + 1)));
+$('step-back').addEventListener('click', () => state.selected && showState(Math.max(0, Math.ceil(state.t) - 1)));
+$('scrub').addEventListener('input', (e) => { state.playing = false; showState(Number(e.target.value)); });
+
+// ---- downloads ------------------------------------------------------------------------------
+function download(name, text, type) {
+  const a = document.createElement('a');
+  a.href = URL.createObjectURL(new Blob([text], { type }));
+  a.download = name;
+  document.body.appendChild(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(a.href), 1000);
+}
+const baseName = () => (state.carton?.name || 'carton').replace(/[^A-Za-z0-9_-]+/g, '-');
+$('dl-gofa').addEventListener('click', () => state.program && download(`${baseName()}.gofa.json`, JSON.stringify(state.program, null, 2), 'application/json'));
+$('dl-rapid').addEventListener('click', () => {
+  if (!state.selected) return;
+  try {
+    download(`${baseName()}.mod`, (state.planCarton ?? state.carton).rapid(state.selected.order), 'text/plain');
+  } catch (e) {
+    say(`export: ${e.message}`, true);
+  }
+});
+$('dl-plan').addEventListener('click', () => state.plan && download(`${baseName()}.plan.json`, JSON.stringify(state.plan, null, 2), 'application/json'));
+
+// ---- start ----------------------------------------------------------------------------------
+$('preset').value = 'paper-tray';
+fillParams();
+loadSpec(preset('paper-tray'), 'paper-tray');
+
+// Test hooks: what the page shows, as data.
+window.cartonfold = {
+  angles: () => state.angles,
+  poses: () => Array.from(state.carton.poses(state.angles)),
+  firstRowMs: () => state.firstRowMs,
+  rows: () => state.rows.length,
+};
+document.body.dataset.ready = 'true';

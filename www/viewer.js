@@ -1,0 +1,175 @@
+// The 3D view (three.js only): panels as extruded outlines posed by the planner, crease lines,
+// the workbench, fixtures, the robot's base and reach envelope, the tool during a fold.
+import * as THREE from 'three';
+import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+import { CSS2DRenderer, CSS2DObject } from 'three/addons/renderers/CSS2DRenderer.js';
+
+const HIGHLIGHT = new THREE.Color(0xe5484d);
+
+export class Viewer {
+  constructor(container) {
+    this.container = container;
+    this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+    this.renderer.setPixelRatio(window.devicePixelRatio);
+    this.renderer.setClearColor(0xe9edf2);
+    container.appendChild(this.renderer.domElement);
+    this.labels = new CSS2DRenderer();
+    Object.assign(this.labels.domElement.style, { position: 'absolute', top: '0', left: '0', pointerEvents: 'none' });
+    container.appendChild(this.labels.domElement);
+
+    this.scene = new THREE.Scene();
+    this.camera = new THREE.PerspectiveCamera(40, 1, 1, 20000);
+    this.camera.up.set(0, 0, 1);
+    this.controls = new OrbitControls(this.camera, this.renderer.domElement);
+    this.controls.enableDamping = true;
+    this.scene.add(new THREE.HemisphereLight(0xffffff, 0x8090a0, 2.2));
+    const sun = new THREE.DirectionalLight(0xffffff, 1.6);
+    sun.position.set(-600, -900, 1500);
+    this.scene.add(sun);
+
+    this.table = new THREE.Mesh(new THREE.BoxGeometry(1, 1, 1), new THREE.MeshStandardMaterial({ color: 0xc8ced6, roughness: 0.9 }));
+    this.scene.add(this.table);
+    this.cellGroup = new THREE.Group();
+    this.scene.add(this.cellGroup);
+    this.cartonGroup = new THREE.Group();
+    this.scene.add(this.cartonGroup);
+    this.tool = new THREE.Mesh(new THREE.BoxGeometry(1, 1, 1), new THREE.MeshStandardMaterial({ color: 0x3a4757, transparent: true, opacity: 0.85 }));
+    this.tool.matrixAutoUpdate = false;
+    this.tool.visible = false;
+    this.scene.add(this.tool);
+    this.panels = [];
+
+    new ResizeObserver(() => this.resize()).observe(container);
+    this.resize();
+    const loop = () => {
+      this.controls.update();
+      this.renderer.render(this.scene, this.camera);
+      this.labels.render(this.scene, this.camera);
+      requestAnimationFrame(loop);
+    };
+    requestAnimationFrame(loop);
+  }
+
+  resize() {
+    const { clientWidth: w, clientHeight: h } = this.container;
+    if (!w || !h) return;
+    this.renderer.setSize(w, h);
+    this.labels.setSize(w, h);
+    this.camera.aspect = w / h;
+    this.camera.updateProjectionMatrix();
+  }
+
+  /** Builds the panels: `outlines` [{id, outline}], `creases` [{child index, line}], thickness. */
+  setCarton(outlines, creases, thickness) {
+    this.cartonGroup.clear();
+    this.panels = outlines.map(({ id, outline }, i) => {
+      const shape = new THREE.Shape(outline.map(([x, y]) => new THREE.Vector2(x, y)));
+      const geometry = new THREE.ExtrudeGeometry(shape, { depth: thickness, bevelEnabled: false });
+      const color = new THREE.Color().setHSL((i * 0.137) % 1, 0.45, 0.62);
+      const mesh = new THREE.Mesh(geometry, new THREE.MeshStandardMaterial({ color, roughness: 0.8, side: THREE.DoubleSide }));
+      mesh.matrixAutoUpdate = false;
+      mesh.userData = { id, color };
+      const edges = new THREE.LineSegments(new THREE.EdgesGeometry(geometry), new THREE.LineBasicMaterial({ color: 0x5b4a35 }));
+      mesh.add(edges);
+      const [cx, cy] = outline.reduce(([a, b], [x, y]) => [a + x / outline.length, b + y / outline.length], [0, 0]);
+      const tag = document.createElement('div');
+      tag.className = 'label3d';
+      tag.textContent = id;
+      const label = new CSS2DObject(tag);
+      label.position.set(cx, cy, thickness + 1);
+      mesh.add(label);
+      this.cartonGroup.add(mesh);
+      return mesh;
+    });
+    for (const { child, line } of creases) {
+      const g = new THREE.BufferGeometry().setFromPoints(line.map(([x, y]) => new THREE.Vector3(x, y, thickness + 0.3)));
+      this.panels[child].add(new THREE.Line(g, new THREE.LineDashedMaterial({ color: 0x1f6feb, dashSize: 6, gapSize: 4 })).computeLineDistances());
+    }
+    const box = new THREE.Box3();
+    outlines.forEach(({ outline }) => outline.forEach(([x, y]) => box.expandByPoint(new THREE.Vector3(x, y, 0))));
+    this.extent = box;
+    this.layoutTable();
+    this.frame();
+  }
+
+  layoutTable() {
+    const box = this.extent.clone();
+    for (const m of this.cellGroup.children) if (m.userData.bench) box.union(new THREE.Box3().setFromObject(m));
+    const size = box.getSize(new THREE.Vector3());
+    const centre = box.getCenter(new THREE.Vector3());
+    this.table.scale.set(size.x + 300, size.y + 300, 20);
+    this.table.position.set(centre.x, centre.y, -10.2);
+  }
+
+  frame() {
+    const centre = this.extent.getCenter(new THREE.Vector3());
+    const r = this.extent.getSize(new THREE.Vector3()).length();
+    this.controls.target.copy(centre);
+    this.camera.position.set(centre.x - 0.35 * r, centre.y - 1.1 * r, centre.z + 0.9 * r);
+  }
+
+  /** Poses every panel: 16 numbers per panel, column-major. */
+  setPoses(poses) {
+    this.panels.forEach((mesh, i) => {
+      mesh.matrix.fromArray(poses, 16 * i);
+      mesh.matrixWorldNeedsUpdate = true;
+    });
+  }
+
+  /** Colours the named bodies red (others back to their own colours). */
+  highlight(ids) {
+    const set = new Set(ids);
+    for (const mesh of this.panels) mesh.material.color.copy(set.has(mesh.userData.id) ? HIGHLIGHT : mesh.userData.color);
+    for (const m of this.cellGroup.children) if (m.userData.fixture) m.material.color.set(set.has(m.userData.fixture) ? HIGHLIGHT : 0x8d99a6);
+  }
+
+  /** Shows the cell (fixtures, robot base, reach envelope), or nothing for `null`. */
+  setCell(cell, variant) {
+    this.cellGroup.clear();
+    for (const f of cell?.fixtures ?? []) {
+      const size = f.max.map((v, k) => v - f.min[k]);
+      const m = new THREE.Mesh(new THREE.BoxGeometry(...size), new THREE.MeshStandardMaterial({ color: 0x8d99a6 }));
+      m.position.set(...f.min.map((v, k) => v + size[k] / 2));
+      m.userData = { fixture: f.id, bench: true };
+      this.cellGroup.add(m);
+    }
+    if (cell?.robot && variant) {
+      const [x, y, z] = cell.robot.position;
+      const base = new THREE.Mesh(new THREE.CylinderGeometry(90, 100, variant.shoulder, 32), new THREE.MeshStandardMaterial({ color: 0xf2f2f2 }));
+      base.rotation.x = Math.PI / 2;
+      base.position.set(x, y, z + variant.shoulder / 2);
+      base.userData = { bench: true };
+      this.cellGroup.add(base);
+      const envelope = new THREE.Mesh(
+        new THREE.SphereGeometry(variant.wristReach, 48, 24),
+        new THREE.MeshBasicMaterial({ color: 0x1f6feb, transparent: true, opacity: 0.07, depthWrite: false }),
+      );
+      envelope.position.set(x, y, z + variant.shoulder);
+      this.cellGroup.add(envelope);
+      const rim = new THREE.LineSegments(new THREE.EdgesGeometry(new THREE.SphereGeometry(variant.wristReach, 24, 12)), new THREE.LineBasicMaterial({ color: 0x1f6feb, transparent: true, opacity: 0.15 }));
+      rim.position.copy(envelope.position);
+      this.cellGroup.add(rim);
+    }
+    for (const s of cell?.stabilizers ?? []) {
+      const cup = new THREE.Mesh(new THREE.CylinderGeometry(10, 10, 8, 16), new THREE.MeshStandardMaterial({ color: 0x2b2f36 }));
+      cup.rotation.x = Math.PI / 2;
+      cup.position.set(...s.position);
+      this.cellGroup.add(cup);
+    }
+    this.layoutTable();
+  }
+
+  /** Places the tool body (a box `size` whose near face is `standoff` behind the TCP). */
+  setTool(tcp, size, standoff) {
+    if (!tcp) {
+      this.tool.visible = false;
+      return;
+    }
+    const [w, x, y, z] = tcp.orientation;
+    const m = new THREE.Matrix4().compose(new THREE.Vector3(...tcp.position), new THREE.Quaternion(x, y, z, w), new THREE.Vector3(1, 1, 1));
+    const offset = new THREE.Matrix4().makeTranslation(0, 0, -(standoff + size[2] / 2));
+    this.tool.matrix.copy(m.multiply(offset).multiply(new THREE.Matrix4().makeScale(...size)));
+    this.tool.matrixWorldNeedsUpdate = true;
+    this.tool.visible = true;
+  }
+}
