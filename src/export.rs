@@ -21,6 +21,7 @@ use crate::kinematics::{crease_axis, poses, Frame};
 use crate::metrics::{is_aerial_in, metrics_of};
 use crate::model::{Carton, CreaseId};
 use crate::reach::{backed_off, fold_reach, grasp_local, reaches, tcp_at, Face};
+use crate::robot;
 use crate::search::Metrics;
 
 /// The program format tag.
@@ -57,8 +58,12 @@ pub struct Pose {
     pub position: [f64; 3],
     /// Orientation quaternion w, x, y, z.
     pub orientation: [f64; 4],
-    /// Whether the wrist centre is inside the robot's envelope.
+    /// Whether the robot reaches it: the wrist centre inside the envelope and, for the
+    /// CRB 15000-5/0.95 (whose arm is modelled), an inverse-kinematics solution within the limits.
     pub reachable: bool,
+    /// That solution (J1..J6, degrees), continuing from the previous pose's.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub joints: Option<[f64; 6]>,
 }
 
 /// A rigid frame without a verdict (robot base, work object, tool).
@@ -96,6 +101,8 @@ pub struct AxisOut {
 }
 
 /// A step of the program.
+// A program has a few hundred steps: boxing the pose-heavy variants would buy nothing.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(tag = "type", rename_all = "snake_case", rename_all_fields = "camelCase")]
 pub enum Primitive {
@@ -337,11 +344,34 @@ fn placement(f: &Frame) -> Placement {
     Placement { position: f.translation.to_array().map(|v| round(v, 3)), orientation: quat(f.rotation) }
 }
 
-fn pose(cell: &Cell, robot: &Robot, f: &Frame) -> Pose {
-    Pose {
-        position: f.translation.to_array().map(|v| round(v, 3)),
-        orientation: quat(f.rotation),
-        reachable: reaches(cell, robot, f),
+/// Makes poses with their reach verdicts, solving the arm's joints along the program so each
+/// solution starts from the one before (the path the robot actually takes).
+struct Poser<'c> {
+    cell: &'c Cell,
+    robot: &'c Robot,
+    seed: [f64; 6],
+}
+
+impl Poser<'_> {
+    fn pose(&mut self, f: &Frame) -> Pose {
+        let envelope = reaches(self.cell, self.robot, f);
+        let modelled = self.robot.variant.name == crate::cell::VARIANTS[0].name;
+        let joints = if modelled && envelope {
+            let target = self.robot.base.inverse().then_local(f);
+            let tcp = self.cell.tool.tcp_length;
+            robot::solve(&target, tcp, &self.seed, &self.robot.home)
+        } else {
+            None
+        };
+        if let Some(q) = joints {
+            self.seed = q;
+        }
+        Pose {
+            position: f.translation.to_array().map(|v| round(v, 3)),
+            orientation: quat(f.rotation),
+            reachable: envelope && (joints.is_some() || !modelled),
+            joints: joints.map(|q| q.map(|a| round(a, 3))),
+        }
     }
 }
 
@@ -413,6 +443,7 @@ pub fn gofa_program(
     let mut checker = Checker::new(carton, CheckOptions::default())
         .map_err(|e| fail("cell", format!("\"{}\" is too thin", e.body)))?;
     let m = &cell.motion;
+    let mut poser = Poser { cell, robot, seed: robot.home };
     let mut primitives = vec![Primitive::Home { joints: robot.home }];
     let cups: Vec<String> = cell.stabilizers.iter().map(|s| s.id.clone()).collect();
     if !cups.is_empty() {
@@ -448,13 +479,13 @@ pub fn gofa_program(
         let panel = carton.panels[crease.child.index()].id.clone();
         primitives.push(Primitive::Approach {
             crease: id.clone(),
-            pose: pose(cell, robot, &backed_off(&start, m.approach)),
+            pose: poser.pose(&backed_off(&start, m.approach)),
         });
         primitives.push(Primitive::Grasp {
             crease: id.clone(),
             panel: panel.clone(),
             face: verdict.face,
-            pose: pose(cell, robot, &start),
+            pose: poser.pose(&start),
             cup_rows: vec![0, 1],
             dwell: m.dwell,
         });
@@ -470,8 +501,8 @@ pub fn gofa_program(
                 Segment {
                     to_angle: round(s1, 6),
                     sweep: round(s1 - s0, 6),
-                    circle_point: pose(cell, robot, &tcp_at(carton, folded, c, &grasp, 0.5 * (s0 + s1))),
-                    end: pose(cell, robot, &tcp_at(carton, folded, c, &grasp, s1)),
+                    circle_point: poser.pose(&tcp_at(carton, folded, c, &grasp, 0.5 * (s0 + s1))),
+                    end: poser.pose(&tcp_at(carton, folded, c, &grasp, s1)),
                 }
             })
             .collect();
@@ -490,14 +521,12 @@ pub fn gofa_program(
         });
         primitives.push(Primitive::Release { crease: id.clone(), dwell: m.dwell });
         let end = tcp_at(carton, folded, c, &grasp, a1);
-        primitives.push(Primitive::Retreat {
-            crease: id.clone(),
-            pose: pose(cell, robot, &backed_off(&end, m.approach)),
-        });
+        primitives
+            .push(Primitive::Retreat { crease: id.clone(), pose: poser.pose(&backed_off(&end, m.approach)) });
         folded |= c.bit();
         if let Some(dispenser) = cell.dispenser {
             if (60.0..=120.0).contains(&a1.abs()) {
-                primitives.push(support(carton, cell, robot, folded, c, dispenser));
+                primitives.push(support(carton, cell, &mut poser, folded, c, dispenser));
                 primitives.push(Primitive::Wait { seconds: 0.5 });
             }
         }
@@ -565,7 +594,7 @@ pub fn gofa_program(
 fn support(
     carton: &Carton,
     cell: &Cell,
-    robot: &Robot,
+    poser: &mut Poser<'_>,
     folded: u64,
     c: CreaseId,
     dispenser: DVec3,
@@ -583,10 +612,10 @@ fn support(
     let approach = cell.motion.approach;
     Primitive::PlaceSupport {
         crease: crease.id.clone(),
-        pick_approach: pose(cell, robot, &backed_off(&pick, approach)),
-        pick: pose(cell, robot, &pick),
-        place_approach: pose(cell, robot, &backed_off(&place, approach)),
-        place: pose(cell, robot, &place),
+        pick_approach: poser.pose(&backed_off(&pick, approach)),
+        pick: poser.pose(&pick),
+        place_approach: poser.pose(&backed_off(&place, approach)),
+        place: poser.pose(&place),
         cup: [0, 0],
     }
 }
@@ -619,7 +648,8 @@ pub fn rapid(program: &Program) -> String {
     let target = |p: &Pose, targets: &mut Vec<(String, String)>| -> String {
         let name = format!("p{}", targets.len() + 1);
         let rel = [p.position[0] - datum[0], p.position[1] - datum[1], p.position[2] - datum[2]];
-        let value = format!("[[{}],[{}],[0,0,0,0],[9E9,9E9,9E9,9E9,9E9,9E9]]", xyz(&rel), q(&p.orientation));
+        let conf = p.joints.map_or([0; 4], |j| robot::confdata(&j)).map(|c| c.to_string()).join(",");
+        let value = format!("[[{}],[{}],[{conf}],[9E9,9E9,9E9,9E9,9E9,9E9]]", xyz(&rel), q(&p.orientation));
         let verdict = if p.reachable { "" } else { " ! outside the wrist-centre envelope" };
         targets.push((name.clone(), format!("{value};{verdict}")));
         name

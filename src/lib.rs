@@ -26,6 +26,7 @@ pub mod model;
 pub mod presets;
 pub mod rank;
 pub mod reach;
+pub mod robot;
 pub mod search;
 #[cfg(target_arch = "wasm32")]
 mod wasm;

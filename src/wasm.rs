@@ -107,7 +107,7 @@ export interface Carton {
   /** The same program as a RAPID module. */
   rapid(order: string[], cell?: CellSpec): string;
 }
-export interface GofaPose { position: [number, number, number]; orientation: [number, number, number, number]; reachable: boolean; }
+export interface GofaPose { position: [number, number, number]; orientation: [number, number, number, number]; reachable: boolean; joints?: [number, number, number, number, number, number]; }
 export interface GofaPlacement { position: [number, number, number]; orientation: [number, number, number, number]; }
 export type GofaPrimitive =
   | { type: "home"; joints: number[] }

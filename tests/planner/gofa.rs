@@ -43,6 +43,25 @@ fn the_papers_ranking_puts_unexecutable_sequences_first_and_out_of_reach_first_f
     assert_eq!(ours.sequences[0].metrics.out_of_reach, Some(0), "an executable sequence comes first");
     assert!(ours.sequences[0].metrics.aerial_folds >= paper.sequences[0].metrics.aerial_folds);
     assert_eq!(ours.count, paper.count);
+    // The arm model agrees: every pose of the executable sequence has a joint solution.
+    let rank_by: Vec<String> = ours.rank_by.iter().map(|s| s.to_string()).collect();
+    let program = gofa_program(&c, &ours.sequences[0].order, Some(1), &rank_by).unwrap();
+    let json = serde_json::to_value(&program).unwrap();
+    let mut verdicts = Vec::new();
+    poses_in(&json, &mut verdicts);
+    assert!(verdicts.len() > 40);
+    assert!(verdicts
+        .iter()
+        .all(|v| v["reachable"] == true && v["joints"].as_array().is_some_and(|j| j.len() == 6)));
+}
+
+fn poses_in(v: &Value, out: &mut Vec<Value>) {
+    match v {
+        Value::Object(m) if m.contains_key("reachable") => out.push(v.clone()),
+        Value::Object(m) => m.values().for_each(|x| poses_in(x, out)),
+        Value::Array(a) => a.iter().for_each(|x| poses_in(x, out)),
+        _ => {}
+    }
 }
 
 #[test]
