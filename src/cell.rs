@@ -356,7 +356,8 @@ impl CellSpec {
                         ));
                     }
                 }
-                let rotation = DQuat::from_rotation_z(yaw.to_radians());
+                let half = yaw.to_radians() * 0.5;
+                let rotation = DQuat::from_xyzw(0.0, 0.0, libm::sin(half), libm::cos(half));
                 Some(Robot { variant, base: Frame { rotation, translation: position }, home: r.home })
             }
         };

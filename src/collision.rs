@@ -246,8 +246,8 @@ impl Aabb {
     fn of(points: impl Iterator<Item = DVec3>) -> Self {
         let mut a = Aabb { min: DVec3::splat(f64::INFINITY), max: DVec3::splat(f64::NEG_INFINITY) };
         for p in points {
-            a.min = a.min.min(p);
-            a.max = a.max.max(p);
+            a.min = DVec3::select(p.cmplt(a.min), p, a.min);
+            a.max = DVec3::select(p.cmpgt(a.max), p, a.max);
         }
         a
     }
@@ -653,8 +653,10 @@ impl<'a> Checker<'a> {
             return None;
         }
         // Broad phase: the moving panel stays inside a cylinder about the axis.
-        let r_max =
-            start.iter().map(|p| (*p - centre).reject_from_normalized(omega).length()).fold(0.0, f64::max);
+        let r_max = start
+            .iter()
+            .map(|p| (*p - centre).reject_from_normalized(omega).length())
+            .fold(0.0, |m, r| if r > m { r } else { m });
         let (e0, e1) = (centre + omega * (lo - centre.dot(omega)), centre + omega * (hi - centre.dot(omega)));
         let spread =
             DVec3::from((DVec3::ONE - omega * omega).max(DVec3::ZERO).to_array().map(f64::sqrt)) * r_max;
@@ -756,7 +758,18 @@ impl<'a> Checker<'a> {
 
 /// The extent of `points` along unit `d`.
 fn extent(points: &[DVec3], d: DVec3) -> (f64, f64) {
-    points.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| (lo.min(p.dot(d)), hi.max(p.dot(d))))
+    // Plain comparisons: f64::min/max are libm calls on wasm32 (NaN rules), and these run hot.
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for p in points {
+        let x = p.dot(d);
+        if x < lo {
+            lo = x;
+        }
+        if x > hi {
+            hi = x;
+        }
+    }
+    (lo, hi)
 }
 
 /// A corner's height above a fixed plane while it turns about an axis: K + A cos φ + B sin φ.
@@ -778,7 +791,7 @@ impl Wave {
 
     /// The first φ in [from, to] at which the height reaches `level`.
     fn first_reach(self, level: f64, from: f64, to: f64) -> Option<f64> {
-        let amplitude = libm::hypot(self.a, self.b);
+        let amplitude = (self.a * self.a + self.b * self.b).sqrt();
         if self.k + amplitude < level {
             return None;
         }
@@ -788,7 +801,15 @@ impl Wave {
         // The height is at least `level` on the arc [ψ − α, ψ + α] (mod 2π).
         let psi = libm::atan2(self.b, self.a);
         let alpha = libm::acos(((level - self.k) / amplitude).clamp(-1.0, 1.0));
-        let into = (from - (psi - alpha)).rem_euclid(std::f64::consts::TAU);
+        // from ∈ [0, 2π], ψ ∈ [−π, π], α ∈ [0, π]: a few turns at most, and no fmod (which is a
+        // slow software routine on wasm32).
+        let mut into = from - (psi - alpha);
+        while into < 0.0 {
+            into += std::f64::consts::TAU;
+        }
+        while into >= std::f64::consts::TAU {
+            into -= std::f64::consts::TAU;
+        }
         if into <= 2.0 * alpha {
             return Some(from);
         }

@@ -64,8 +64,10 @@ pub fn inverse(target: &Frame, tcp_length: f64, seed: &[f64; 6]) -> Option<[f64;
         let dp = target.translation - tcp.translation;
         let dr = target.rotation * tcp.rotation.inverse();
         let dr = if dr.w < 0.0 { -dr } else { dr };
-        let (axis, angle) = dr.to_axis_angle();
-        let dw = axis * angle;
+        // The rotation vector of dr (libm's atan2 keeps native and wasm32 identical).
+        let v = DVec3::new(dr.x, dr.y, dr.z);
+        let angle = 2.0 * libm::atan2(v.length(), dr.w);
+        let dw = v.normalize_or_zero() * angle;
         if dp.length() < 0.05 && angle < 0.05f64.to_radians() {
             return Some(q.map(f64::to_degrees));
         }

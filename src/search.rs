@@ -28,6 +28,12 @@ use crate::reach::fold_reach;
 
 /// The plan format tag.
 pub const PLAN_FORMAT: &str = "cartonfold/plan@1";
+/// The finest sampling step accepted (degrees).
+pub const MIN_TOLERANCE_ANGLE: f64 = 0.001;
+/// The most sequences a plan may list.
+pub const MAX_LISTED: usize = 1_000_000;
+/// The most folded sets a memo search may hold.
+pub const MAX_STATES: usize = 1 << 22;
 
 /// Which search runs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -341,9 +347,19 @@ fn checker_for<'a>(carton: &'a Carton, options: &PlanOptions) -> Result<Checker<
         return Err(bad("contactTolerance", format!("{tol} mm must be a positive number")));
     }
     if let CheckMode::Sampled { step_deg } = options.check.mode {
-        if !step_deg.is_finite() || step_deg <= 0.0 || step_deg > 360.0 {
-            return Err(bad("toleranceAngle", format!("{step_deg}° must be in (0, 360]")));
+        if !step_deg.is_finite() || !(MIN_TOLERANCE_ANGLE..=360.0).contains(&step_deg) {
+            return Err(bad(
+                "toleranceAngle",
+                format!("{step_deg}° must be in [{MIN_TOLERANCE_ANGLE}, 360]"),
+            ));
         }
+    }
+    // Listing and state budgets bound memory: a wasm instance that runs out of it traps.
+    if options.max_sequences > MAX_LISTED {
+        return Err(bad("maxSequences", format!("{} is beyond {MAX_LISTED}", options.max_sequences)));
+    }
+    if options.max_states > MAX_STATES {
+        return Err(bad("maxStates", format!("{} is beyond {MAX_STATES}", options.max_states)));
     }
     if options.rank.is_empty() {
         return Err(bad("rank", "at least one criterion is needed".to_owned()));

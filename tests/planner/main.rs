@@ -453,6 +453,15 @@ fn bad_options_name_the_option() {
     assert_eq!(plan(&c, &o).unwrap_err().path, "options.toleranceAngle");
     let o = PlanOptions { rank: vec![], ..PlanOptions::default() };
     assert_eq!(plan(&c, &o).unwrap_err().path, "options.rank");
+    let o = PlanOptions {
+        check: CheckOptions { mode: CheckMode::Sampled { step_deg: 1e-9 }, ..CheckOptions::default() },
+        ..PlanOptions::default()
+    };
+    assert_eq!(plan(&c, &o).unwrap_err().path, "options.toleranceAngle");
+    let o = PlanOptions { max_sequences: usize::MAX, ..PlanOptions::default() };
+    assert_eq!(plan(&c, &o).unwrap_err().path, "options.maxSequences");
+    let o = PlanOptions { max_states: usize::MAX, ..PlanOptions::default() };
+    assert_eq!(plan(&c, &o).unwrap_err().path, "options.maxStates");
     let lidded = preset_carton("lidded-tray");
     let o = PlanOptions { max_states: 100, ..PlanOptions::default() };
     assert_eq!(plan(&lidded, &o).unwrap_err().path, "options.maxStates");
