@@ -58,6 +58,17 @@ test('the JS API exports the same programs and plans by reach like the CLI', () 
     const order = plan.sequences[0].order;
     const program = carton.gofaProgram(order);
     assertValid(program, `${name} via JS`);
+    // Native and wasm give the same program, joint solutions included.
+    const dir = mkdtempSync(join(tmpdir(), 'cartonfold-'));
+    try {
+      const out = join(dir, 'p.json');
+      cli('plan', `preset:${name}`, '--cell', 'paper', '--rank', 'outOfReach,aerial,maxDim', '--top', '1', '--gofa', out);
+      const native = JSON.parse(readFileSync(out, 'utf8'));
+      assert.equal(canonical(program.primitives), canonical(native.primitives), `${name}: primitives`);
+      assert.equal(canonical(program.header.robot), canonical(native.header.robot));
+    } finally {
+      rmSync(dir, { recursive: true, force: true });
+    }
     assert.deepEqual(program.header.provenance.sequence, order);
     assert.equal(program.header.provenance.metrics.outOfReach, plan.sequences[0].metrics.outOfReach);
     // Without a robot of its own the carton exports with the paper's cell and says so.
