@@ -18,11 +18,12 @@ use serde::Serialize;
 use crate::cell::{paper_cell, Cell, Robot};
 use crate::collision::{CheckOptions, Checker};
 use crate::kinematics::{crease_axis, poses, Frame};
-use crate::metrics::{is_aerial_in, metrics_of};
+use crate::metrics::is_aerial_in;
 use crate::model::{Carton, CreaseId};
+use crate::rank::Terms;
 use crate::reach::{backed_off, fold_reach, grasp_local, reaches, tcp_at, Face};
 use crate::robot;
-use crate::search::Metrics;
+use crate::search::{state_terms, Metrics};
 
 /// The program format tag.
 pub const PROGRAM_FORMAT: &str = "cartonfold/gofa-program@1";
@@ -449,7 +450,7 @@ pub fn gofa_program(
     if !cups.is_empty() {
         primitives.push(Primitive::Stabilizer { on: true, cups: cups.clone() });
     }
-    let (mut volume, mut max_dim, mut aerial, mut unreachable) = (0i128, 0i128, 0u32, 0u32);
+    let mut total = Terms::default();
     let mut folded = 0u64;
     for (i, &c) in sequence.iter().enumerate() {
         let crease = &carton.creases[c.index()];
@@ -466,12 +467,11 @@ pub fn gofa_program(
             ));
         }
         let frames = poses(carton, &carton.angles(folded));
-        let state = metrics_of(carton, &frames);
-        volume += crate::rank::quantize(state.volume);
-        max_dim += crate::rank::quantize(state.max_dim);
-        aerial += u32::from(is_aerial_in(carton, &frames, c));
         let verdict = fold_reach(&mut checker, carton, cell, robot, folded, c);
-        unreachable += u32::from(!verdict.ok());
+        let mut terms = state_terms(carton, &frames);
+        terms.0[2] = i128::from(is_aerial_in(carton, &frames, c));
+        terms.0[3] = i128::from(!verdict.ok());
+        total = total.plus(terms);
         let grasp = grasp_local(carton, c, verdict.face);
         let (a0, a1) = (crease.initial, crease.final_angle);
         let start = tcp_at(carton, folded, c, &grasp, a0);
@@ -577,12 +577,7 @@ pub fn gofa_program(
             sequence: order.to_vec(),
             rank,
             rank_by: rank_by.to_vec(),
-            metrics: Metrics {
-                volume: volume as f64 / 1e6,
-                max_dim: max_dim as f64 / 1e6,
-                aerial_folds: aerial,
-                out_of_reach: Some(unreachable),
-            },
+            metrics: Metrics::of(total, true),
             planner: format!("cartonfold {}", crate::VERSION),
             cell: if own { "carton" } else { "paper default" }.to_owned(),
         },

@@ -209,6 +209,27 @@ pub struct Metrics {
     pub out_of_reach: Option<u32>,
 }
 
+impl Metrics {
+    /// The reported figures of a sequence's summed terms.
+    #[must_use]
+    pub fn of(sum: Terms, with_reach: bool) -> Self {
+        Metrics {
+            volume: sum.0[0] as f64 / 1e6,
+            max_dim: sum.0[1] as f64 / 1e6,
+            aerial_folds: sum.0[2] as u32,
+            out_of_reach: with_reach.then_some(sum.0[3] as u32),
+        }
+    }
+}
+
+/// The bounding-box terms (V, MaxDim) of the state whose panel poses are `frames`; the fold's
+/// own terms (aerial, out of reach) are left at 0.
+#[must_use]
+pub fn state_terms(carton: &Carton, frames: &[crate::kinematics::Frame]) -> Terms {
+    let m = metrics_of(carton, frames);
+    Terms([quantize(m.volume), quantize(m.max_dim), 0, 0])
+}
+
 /// One listed sequence.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(rename_all = "camelCase")]
@@ -545,7 +566,6 @@ impl<'a, 'p> Search<'a, 'p> {
     /// The per-fold cost terms of every fold from state `mask`, and the state's figures.
     fn terms(&self, mask: u64) -> (Terms, Vec<bool>) {
         let frames = poses(self.carton, &self.carton.angles(mask));
-        let m = metrics_of(self.carton, &frames);
         let aerial = self
             .carton
             .creases
@@ -553,7 +573,7 @@ impl<'a, 'p> Search<'a, 'p> {
             .enumerate()
             .map(|(i, _)| is_aerial_in(self.carton, &frames, CreaseId(i as u8)))
             .collect();
-        (Terms([quantize(m.volume), quantize(m.max_dim), 0, 0]), aerial)
+        (state_terms(self.carton, &frames), aerial)
     }
 
     /// Whether the cell's robot cannot execute folding `c` from `mask` (false without a robot).
@@ -793,12 +813,7 @@ impl<'a, 'p> Search<'a, 'p> {
             .map(|(i, (g, order))| RankedSequence {
                 rank: i + 1,
                 order: order.iter().map(|c| carton.creases[c.index()].id.clone()).collect(),
-                metrics: Metrics {
-                    volume: g.0[0] as f64 / 1e6,
-                    max_dim: g.0[1] as f64 / 1e6,
-                    aerial_folds: g.0[2] as u32,
-                    out_of_reach: has_robot.then_some(g.0[3] as u32),
-                },
+                metrics: Metrics::of(g, has_robot),
             })
             .collect();
         let mut blocked: Vec<(CreaseId, Blocked)> = self.blocked.drain().collect();
