@@ -108,3 +108,41 @@ test('bad orders and cells throw Errors naming the field', () => {
   }
   c.free();
 });
+
+test('300 random mutations of a cell return or throw cleanly, never trap', () => {
+  let seed = 0x1234567;
+  const rnd = (n) => { seed ^= seed << 13; seed ^= seed >>> 17; seed ^= seed << 5; return (seed >>> 0) % n; };
+  const weird = [NaN, Infinity, -1, 0, 1e308, -1e308, '12', '', null, true, [], {}, [1, 2], 'CRB 15000-10/1.52', 'z999', 'fine'];
+  const carton = new Carton(preset('paper-tray'));
+  const base = carton.paperCell();
+  const order = ['1', '2', '5', '4', '6', '3', '7'];
+  const paths = [];
+  const walk = (v, path) => {
+    paths.push(path);
+    if (v && typeof v === 'object') for (const k of Object.keys(v)) walk(v[k], [...path, Array.isArray(v) ? Number(k) : k]);
+  };
+  walk(base, []);
+  let threw = 0, built = 0;
+  for (let i = 0; i < 300; i++) {
+    const cell = structuredClone(base);
+    const path = paths[1 + rnd(paths.length - 1)];
+    let parent = cell;
+    for (const k of path.slice(0, -1)) parent = parent?.[k];
+    if (!parent || typeof parent !== 'object') continue;
+    const key = path[path.length - 1];
+    if (rnd(3) === 0) delete parent[key]; else parent[key] = weird[rnd(weird.length)];
+    try {
+      const withCell = carton.withCell(cell);
+      built++;
+      if (i % 10 === 0) withCell.gofaProgram(order);
+      withCell.free();
+    } catch (e) {
+      assert.ok(e instanceof Error && !(e instanceof WebAssembly.RuntimeError), `clean error: ${e}`);
+      assert.equal(typeof e.path, 'string');
+      threw++;
+    }
+  }
+  assert.ok(threw > 50 && built > 20, `${threw} refused, ${built} built`);
+  assert.equal(carton.withCell(base).gofaProgram(order).format, 'cartonfold/gofa-program@1');
+  carton.free();
+});
