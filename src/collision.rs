@@ -336,12 +336,6 @@ impl<'a> Checker<'a> {
         })
     }
 
-    /// The options this checker was built with.
-    #[must_use]
-    pub fn options(&self) -> CheckOptions {
-        self.options
-    }
-
     /// The solid of a body (not the table).
     fn solid_index(&self, b: Body) -> usize {
         match b {

@@ -474,7 +474,8 @@ pub fn gofa_program(
         total = total.plus(terms);
         let grasp = grasp_local(carton, c, verdict.face);
         let (a0, a1) = (crease.initial, crease.final_angle);
-        let start = tcp_at(carton, folded, c, &grasp, a0);
+        let parent = frames[crease.parent.index()];
+        let start = tcp_at(carton, &parent, c, &grasp, a0);
         let id = crease.id.clone();
         let panel = carton.panels[crease.child.index()].id.clone();
         primitives.push(Primitive::Approach {
@@ -490,7 +491,6 @@ pub fn gofa_program(
             dwell: m.dwell,
         });
         let axis = crease_axis(carton, c, if a0 != 0.0 { a0 } else { a1 });
-        let parent = frames[crease.parent.index()];
         let pieces = ((a1 - a0).abs() / MAX_SEGMENT).ceil().max(1.0) as usize;
         let segments = (0..pieces)
             .map(|k| {
@@ -501,8 +501,8 @@ pub fn gofa_program(
                 Segment {
                     to_angle: round(s1, 6),
                     sweep: round(s1 - s0, 6),
-                    circle_point: poser.pose(&tcp_at(carton, folded, c, &grasp, 0.5 * (s0 + s1))),
-                    end: poser.pose(&tcp_at(carton, folded, c, &grasp, s1)),
+                    circle_point: poser.pose(&tcp_at(carton, &parent, c, &grasp, 0.5 * (s0 + s1))),
+                    end: poser.pose(&tcp_at(carton, &parent, c, &grasp, s1)),
                 }
             })
             .collect();
@@ -520,7 +520,7 @@ pub fn gofa_program(
             tool_hit: verdict.tool_hit.map(|(b, a)| format!("{} at {:.3}°", b.name(carton), a)),
         });
         primitives.push(Primitive::Release { crease: id.clone(), dwell: m.dwell });
-        let end = tcp_at(carton, folded, c, &grasp, a1);
+        let end = tcp_at(carton, &parent, c, &grasp, a1);
         primitives
             .push(Primitive::Retreat { crease: id.clone(), pose: poser.pose(&backed_off(&end, m.approach)) });
         folded |= c.bit();

@@ -1,6 +1,6 @@
 //! The paper's per-state and per-fold costs (Eq. 10–15).
 
-use crate::kinematics::{poses, prism_corners, Frame};
+use crate::kinematics::{prism_corners, Frame};
 use crate::model::{Carton, CreaseId, PanelId};
 
 /// A corner within this height (mm) of the table rests on it.
@@ -14,12 +14,6 @@ pub struct StateMetrics {
     pub volume: f64,
     /// MaxDim(S_t): the box's longest side (mm, Eq. 12).
     pub max_dim: f64,
-}
-
-/// The bounding-box figures of the state where the creases in `folded` are folded.
-#[must_use]
-pub fn state_metrics(carton: &Carton, folded: u64) -> StateMetrics {
-    metrics_of(carton, &poses(carton, &carton.angles(folded)))
 }
 
 /// The bounding-box figures of the state whose panel poses are `frames`.
@@ -38,14 +32,9 @@ pub fn metrics_of(carton: &Carton, frames: &[Frame]) -> StateMetrics {
     StateMetrics { volume: size.x * size.y * size.z, max_dim: size.max_element() }
 }
 
-/// a(S_t, u_t) (Eq. 14): whether folding `c` from the state `folded` is an aerial fold, i.e. the
-/// crease's child panel (not its subtree) does not lie with its whole outside face on the table.
-#[must_use]
-pub fn is_aerial(carton: &Carton, folded: u64, c: CreaseId) -> bool {
-    is_aerial_in(carton, &poses(carton, &carton.angles(folded)), c)
-}
-
-/// Whether folding `c` is aerial in the state whose panel poses are `frames`.
+/// a(S_t, u_t) (Eq. 14): whether folding `c` from the state whose panel poses are `frames` is an
+/// aerial fold, i.e. the crease's child panel (not its subtree) does not lie with its whole
+/// outside face on the table.
 #[must_use]
 pub fn is_aerial_in(carton: &Carton, frames: &[Frame], c: CreaseId) -> bool {
     let child = carton.creases[c.index()].child;

@@ -14,7 +14,7 @@ use serde::Serialize;
 
 use crate::cell::{Cell, Robot};
 use crate::collision::{Body, Checker};
-use crate::kinematics::{poses, Frame};
+use crate::kinematics::{crease_frame, poses, Frame};
 use crate::model::{Carton, CreaseId};
 
 /// J6's origin to the wrist centre (J5) along the flange axis (mm, ROS-Industrial's
@@ -65,12 +65,11 @@ fn contains(outline: &[DVec2], p: DVec2) -> bool {
     })
 }
 
-/// The TCP frame when crease `c` is at `angle` (degrees) from the state `folded`.
+/// The TCP frame when crease `c` is at `angle` (degrees), its parent panel posed at `parent`
+/// (which no angle of `c` moves, so one pose of the state serves the whole arc).
 #[must_use]
-pub fn tcp_at(carton: &Carton, folded: u64, c: CreaseId, grasp: &Frame, angle: f64) -> Frame {
-    let mut angles = carton.angles(folded);
-    angles[c.index()] = angle;
-    poses(carton, &angles)[carton.creases[c.index()].child.index()].then_local(grasp)
+pub fn tcp_at(carton: &Carton, parent: &Frame, c: CreaseId, grasp: &Frame, angle: f64) -> Frame {
+    parent.then_local(&crease_frame(carton, c, angle)).then_local(grasp)
 }
 
 /// `frame` moved `distance` back along its own z axis (away from the work).
@@ -134,13 +133,14 @@ pub fn fold_reach(
     c: CreaseId,
 ) -> FoldReach {
     let crease = &carton.creases[c.index()];
+    let parent = poses(carton, &carton.angles(folded))[crease.parent.index()];
     let mut fallback: Option<FoldReach> = None;
     for face in [Face::Inside, Face::Outside] {
         let grasp = grasp_local(carton, c, face);
         let tool_hit = checker.check_tool(folded, c, crease.child, tool_body(cell, &grasp)).err();
         let approach = cell.motion.approach;
         let unreachable = arc_angles(crease.initial, crease.final_angle).into_iter().find(|&a| {
-            let tcp = tcp_at(carton, folded, c, &grasp, a);
+            let tcp = tcp_at(carton, &parent, c, &grasp, a);
             let ends = a == crease.initial || a == crease.final_angle;
             !reaches(cell, robot, &tcp) || (ends && !reaches(cell, robot, &backed_off(&tcp, approach)))
         });

@@ -878,9 +878,3 @@ impl Ord for TopKey<'_> {
         self.g.cmp_by(o.g, self.rank).then_with(|| self.key.cmp(&o.key))
     }
 }
-
-/// The sampled check at the paper's default tolerance angle.
-#[must_use]
-pub fn sampled_check() -> CheckOptions {
-    CheckOptions { mode: CheckMode::Sampled { step_deg: DEFAULT_TOLERANCE_ANGLE }, ..CheckOptions::default() }
-}

@@ -21,16 +21,17 @@ fn median(mut runs: Vec<Duration>) -> Duration {
     runs[runs.len() / 2]
 }
 
+/// Runs `f` `reps` times (at least once): the median time and the last result.
 fn timed<T>(reps: usize, mut f: impl FnMut() -> T) -> (Duration, T) {
-    let mut out = None;
-    let runs = (0..reps)
-        .map(|_| {
-            let start = Instant::now();
-            out = Some(f());
-            start.elapsed()
-        })
-        .collect();
-    (median(runs), out.expect("reps > 0"))
+    let mut start = Instant::now();
+    let mut out = f();
+    let mut runs = vec![start.elapsed()];
+    for _ in 1..reps {
+        start = Instant::now();
+        out = f();
+        runs.push(start.elapsed());
+    }
+    (median(runs), out)
 }
 
 fn ms(d: Duration) -> String {
@@ -43,16 +44,17 @@ fn blocked_by(
     check: CheckOptions,
     transitions: &[(u64, CreaseId)],
     reps: usize,
-) -> (Duration, HashSet<usize>) {
-    timed(reps, || {
-        let mut checker = Checker::new(carton, check).expect("presets suit the default tolerance");
+) -> Result<(Duration, HashSet<usize>), String> {
+    let mut checker =
+        Checker::new(carton, check).map_err(|e| format!("\"{}\" is too thin for the check", e.body))?;
+    Ok(timed(reps, || {
         transitions
             .iter()
             .enumerate()
             .filter(|(_, &(mask, c))| checker.check_fold(mask, c).is_err())
             .map(|(i, _)| i)
             .collect()
-    })
+    }))
 }
 
 pub fn run(quick: bool) -> Result<String, String> {
@@ -105,11 +107,11 @@ pub fn run(quick: bool) -> Result<String, String> {
             time_ratio,
         );
 
-        checks += &compare_checks(name, &carton, &work.transitions, reps);
+        checks += &compare_checks(name, &carton, &work.transitions, reps)?;
         // Folding boxboard is 0.3–0.6 mm: thin boards are where sampling tunnels.
         let thin = preset_carton(name, Some(THIN_BOARD))?;
         let thin_work = tree_work(&thin, &options).map_err(|e| e.to_string())?;
-        checks += &compare_checks(&format!("{name} t={THIN_BOARD}"), &thin, &thin_work.transitions, reps);
+        checks += &compare_checks(&format!("{name} t={THIN_BOARD}"), &thin, &thin_work.transitions, reps)?;
     }
     let wasm = wasm_table(&native, reps);
     Ok(format!(
@@ -126,14 +128,14 @@ fn preset_carton(name: &str, t: Option<f64>) -> Result<Carton, String> {
 }
 
 /// One row of the check table: the three checks on the same transitions.
-fn compare_checks(name: &str, carton: &Carton, t: &[(u64, CreaseId)], reps: usize) -> String {
+fn compare_checks(name: &str, carton: &Carton, t: &[(u64, CreaseId)], reps: usize) -> Result<String, String> {
     let sampled = CheckOptions { mode: CheckMode::Sampled { step_deg: 1.0 }, ..CheckOptions::default() };
     let reference =
         CheckOptions { mode: CheckMode::Sampled { step_deg: REFERENCE_STEP }, ..CheckOptions::default() };
-    let (cont_time, cont) = blocked_by(carton, CheckOptions::default(), t, reps);
-    let (samp_time, samp) = blocked_by(carton, sampled, t, reps);
-    let (_, refr) = blocked_by(carton, reference, t, 1);
-    format!(
+    let (cont_time, cont) = blocked_by(carton, CheckOptions::default(), t, reps)?;
+    let (samp_time, samp) = blocked_by(carton, sampled, t, reps)?;
+    let (_, refr) = blocked_by(carton, reference, t, 1)?;
+    Ok(format!(
         "{name:<19} {:>11}  {:>10}  {:>10}  {:>12.2}×  {:>10} / {} / {}  {:>12}  {:>15}  {:>14}\n",
         t.len(),
         ms(cont_time),
@@ -145,7 +147,7 @@ fn compare_checks(name: &str, carton: &Carton, t: &[(u64, CreaseId)], reps: usiz
         refr.difference(&samp).count(),
         refr.difference(&cont).count(),
         cont.difference(&refr).count(),
-    )
+    ))
 }
 
 /// The same plans in WebAssembly under node (`scripts/bench-wasm.mjs`), beside the native times
