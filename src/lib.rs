@@ -19,6 +19,7 @@
 pub mod cell;
 pub mod collision;
 pub mod count;
+pub mod dieline;
 pub mod export;
 pub mod kinematics;
 pub mod metrics;

@@ -1,8 +1,10 @@
 //! The `cartonfold` command line: presets, plans and the benchmark.
 
+use std::collections::BTreeMap;
 use std::process::ExitCode;
 
 use cartonfold::cell::{paper_cell, CellSpec, CELL_FORMAT};
+use cartonfold::dieline::{self, Format, ImportOptions};
 use cartonfold::search::{PlanOptionsSpec, RankSpec};
 use cartonfold::{preset, presets, Carton, Plan, PlanOptions, PresetParams};
 
@@ -12,14 +14,25 @@ const USAGE: &str = "\
 usage:
   cartonfold presets
   cartonfold preset NAME [--L MM] [--W MM] [--H MM] [--t MM]
-  cartonfold plan (FILE.json | preset:NAME) [--L MM --W MM --H MM --t MM]
+                  [--cf2 out.cf2] [--dxf out.dxf] [--fold out.fold]
+  cartonfold import FILE.(fold|cf2|dxf) [IMPORT OPTIONS]
+  cartonfold plan (FILE.json | FILE.(fold|cf2|dxf) | preset:NAME) [--L MM --W MM --H MM --t MM]
+                  [IMPORT OPTIONS] [--fold out.fold]
                   [--rank aerial,maxDim,volume] [--top K] [--max-sequences N]
                   [--mode memo|tree] [--check continuous|sampled] [--tolerance-angle DEG]
                   [--contact-tolerance MM] [--max-states N] [--table]
                   [--cell (paper | cell.json)] [--gofa out.json] [--rapid out.mod] [--pick RANK]
   cartonfold bench [--quick]
 
-plan prints cartonfold/plan@1 JSON on stdout (--table: a ranked table instead).
+import options: [--base PANEL] [--angles angles.json] [--flip] [--thickness MM]
+                [--snap MM] [--options import-options.json]
+  (angles.json: {\"c3\": 180, ...}; the options file may also map CF2 lineTypes and DXF layers
+   and colors to \"cut\", \"crease\" or \"ignore\").
+
+import prints the carton JSON on stdout and its warnings on stderr; preset --cf2/--dxf/--fold
+write the preset's blank as a dieline.
+plan prints cartonfold/plan@1 JSON on stdout (--table: a ranked table instead); --fold writes
+the sequence ranked --pick as a multi-frame FOLD animation.
 --cell replaces the carton's cell (paper: the paper's cell placed for this blank);
 --gofa/--rapid write the sequence ranked --pick (default 1) as a GoFa program.
 Lengths in mm, angles in degrees. Bad input exits with code 2.";
@@ -45,7 +58,7 @@ struct Flags {
     switches: Vec<String>,
 }
 
-const SWITCHES: [&str; 2] = ["--table", "--quick"];
+const SWITCHES: [&str; 3] = ["--table", "--quick", "--flip"];
 
 impl Flags {
     fn parse(args: &[String]) -> Result<Self, String> {
@@ -114,8 +127,17 @@ fn run(args: &[String]) -> Result<String, String> {
         "preset" => {
             let name = flags.words.first().cloned().ok_or("preset needs a NAME")?;
             let params = preset_params(&mut flags)?;
+            let (cf2, dxf, fold) = (flags.take("cf2"), flags.take("dxf"), flags.take("fold"));
             flags.done()?;
             let spec = preset(&name, &params).map_err(|e| e.to_string())?;
+            write_dielines(&spec, cf2.as_deref(), dxf.as_deref(), fold.as_deref())?;
+            Ok(serde_json::to_string_pretty(&spec).map_err(|e| e.to_string())? + "\n")
+        }
+        "import" => {
+            let source = flags.words.first().cloned().ok_or("import needs FILE.fold, FILE.cf2 or FILE.dxf")?;
+            let options = import_options(&mut flags)?;
+            flags.done()?;
+            let spec = import_file(&source, &options)?;
             Ok(serde_json::to_string_pretty(&spec).map_err(|e| e.to_string())? + "\n")
         }
         "plan" => {
@@ -127,12 +149,18 @@ fn run(args: &[String]) -> Result<String, String> {
             let table = flags.switch("--table");
             let gofa = flags.take("gofa");
             let rapid = flags.take("rapid");
+            let fold = flags.take("fold");
             let pick: usize = flags.number("pick")?.unwrap_or(1);
             let options = plan_options(&mut flags)?;
             flags.done()?;
             let plan = cartonfold::plan(&carton, &options).map_err(|e| e.to_string())?;
             if gofa.is_some() || rapid.is_some() {
                 export(&carton, &plan, pick, gofa.as_deref(), rapid.as_deref())?;
+            }
+            if let Some(path) = fold {
+                let chosen = picked(&plan, pick)?;
+                let text = dieline::fold::frames(&carton, &chosen.order).map_err(|e| e.to_string())?;
+                std::fs::write(&path, text + "\n").map_err(|e| format!("{path}: {e}"))?;
             }
             Ok(if table { render_table(&plan) } else { plan.to_json() + "\n" })
         }
@@ -160,8 +188,79 @@ fn load(source: &str, flags: &mut Flags) -> Result<Carton, String> {
         let spec = preset(name, &params).map_err(|e| e.to_string())?;
         return Carton::from_spec(spec).map_err(|e| e.to_string());
     }
+    if Format::from_path(source).is_some() {
+        let options = import_options(flags)?;
+        let spec = import_file(source, &options)?;
+        return Carton::from_spec(spec).map_err(|e| format!("{source}: {e}"));
+    }
     let text = std::fs::read_to_string(source).map_err(|e| format!("{source}: {e}"))?;
     Carton::from_json(&text).map_err(|e| format!("{source}: {e}"))
+}
+
+/// Reads a JSON file into `T`, naming the field at fault.
+fn read_json<T: serde::de::DeserializeOwned>(path: &str) -> Result<T, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
+    let de = &mut serde_json::Deserializer::from_str(&text);
+    serde_path_to_error::deserialize(de).map_err(|e| format!("{path}: {}: {}", e.path(), e.inner()))
+}
+
+fn import_options(flags: &mut Flags) -> Result<ImportOptions, String> {
+    let mut options: ImportOptions = match flags.take("options") {
+        Some(path) => read_json(&path)?,
+        None => ImportOptions::default(),
+    };
+    if let Some(path) = flags.take("angles") {
+        let angles: BTreeMap<String, f64> = read_json(&path)?;
+        options.angles.extend(angles);
+    }
+    if let Some(base) = flags.take("base") {
+        options.base = Some(base);
+    }
+    if let Some(t) = flags.number("thickness")? {
+        options.thickness = Some(t);
+    }
+    if let Some(s) = flags.number("snap")? {
+        options.snap = Some(s);
+    }
+    options.flip |= flags.switch("--flip");
+    Ok(options)
+}
+
+/// Imports a FOLD, CF2 or DXF file (by its extension), printing its warnings on stderr.
+fn import_file(path: &str, options: &ImportOptions) -> Result<cartonfold::CartonSpec, String> {
+    let format = Format::from_path(path).ok_or_else(|| format!("{path}: not a .fold, .cf2 or .dxf file"))?;
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
+    let imported = dieline::import(&text, format, options).map_err(|e| format!("{path}: {e}"))?;
+    for w in &imported.warnings {
+        eprintln!("cartonfold: {path}: warning: {w}");
+    }
+    Ok(imported.spec)
+}
+
+fn write_dielines(
+    spec: &cartonfold::CartonSpec,
+    cf2: Option<&str>,
+    dxf: Option<&str>,
+    fold: Option<&str>,
+) -> Result<(), String> {
+    let write = |path: &str, text: String| std::fs::write(path, text).map_err(|e| format!("{path}: {e}"));
+    if let Some(path) = cf2 {
+        write(path, dieline::cf2::write(spec))?;
+    }
+    if let Some(path) = dxf {
+        write(path, dieline::dxf::write(spec))?;
+    }
+    if let Some(path) = fold {
+        let carton = Carton::from_spec(spec.clone()).map_err(|e| e.to_string())?;
+        write(path, dieline::fold::write(&carton) + "\n")?;
+    }
+    Ok(())
+}
+
+fn picked(plan: &Plan, pick: usize) -> Result<&cartonfold::search::RankedSequence, String> {
+    plan.sequences.iter().find(|s| s.rank == pick).ok_or_else(|| {
+        format!("--pick: rank {pick} is not among the {} listed sequences", plan.sequences.len())
+    })
 }
 
 /// Writes the program for the sequence ranked `pick` as JSON and/or RAPID.
@@ -172,9 +271,7 @@ fn export(
     gofa: Option<&str>,
     rapid: Option<&str>,
 ) -> Result<(), String> {
-    let chosen = plan.sequences.iter().find(|s| s.rank == pick).ok_or_else(|| {
-        format!("--pick: rank {pick} is not among the {} listed sequences", plan.sequences.len())
-    })?;
+    let chosen = picked(plan, pick)?;
     let rank_by: Vec<String> = plan.rank_by.iter().map(|s| (*s).to_owned()).collect();
     let program = cartonfold::export::gofa_program(carton, &chosen.order, Some(pick), &rank_by)
         .map_err(|e| e.to_string())?;

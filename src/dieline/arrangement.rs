@@ -1,0 +1,697 @@
+//! The planar arrangement of a dieline's segments: vertices, edges and faces, and from them the
+//! carton's panels, creases and tree.
+
+use std::collections::{BTreeMap, HashMap, HashSet, VecDeque};
+
+use glam::DVec2;
+
+use super::{Dieline, ImportError, ImportErrorCode as E, ImportOptions, Role};
+use crate::model::{CartonSpec, CreaseSpec, PanelSpec, CARTON_FORMAT, MAX_CREASES};
+
+/// A vertex loop closer than this (mm) to the chord of its neighbours is dropped from an outline.
+const COLLINEAR: f64 = 0.005;
+
+/// An edge of the arrangement.
+#[derive(Clone, Debug)]
+pub struct Edge {
+    /// Its end vertices.
+    pub ends: [usize; 2],
+    /// Cut or crease.
+    pub role: Role,
+    /// The dieline segment it comes from (the first, where two overlap).
+    pub segment: usize,
+    /// The face on the left of `ends[0] → ends[1]` and the one on its right; `None` outside.
+    pub faces: [Option<usize>; 2],
+}
+
+/// A bounded face: a counter-clockwise vertex loop.
+#[derive(Clone, Debug)]
+pub struct Face {
+    /// Vertex indices, counter-clockwise.
+    pub vertices: Vec<usize>,
+    /// The edges around it, in loop order.
+    pub edges: Vec<usize>,
+    /// Its area (mm²).
+    pub area: f64,
+}
+
+/// The faces, edges and vertices a dieline's lines make once they are split where they meet.
+#[derive(Clone, Debug)]
+pub struct Arrangement {
+    /// Vertex positions (mm).
+    pub vertices: Vec<DVec2>,
+    /// Edges, each a piece of one dieline segment.
+    pub edges: Vec<Edge>,
+    /// The bounded faces.
+    pub faces: Vec<Face>,
+}
+
+fn cross(a: DVec2, b: DVec2) -> f64 {
+    a.x * b.y - a.y * b.x
+}
+
+/// The parameter of `p`'s projection on `a`–`b`, and its distance from the segment.
+fn project(p: DVec2, a: DVec2, b: DVec2) -> (f64, f64) {
+    let ab = b - a;
+    let t = ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0);
+    (t, p.distance(a + ab * t))
+}
+
+fn at(p: DVec2) -> String {
+    format!("({}, {})", round3(p.x), round3(p.y))
+}
+
+fn round3(v: f64) -> f64 {
+    let r = (v * 1000.0).round() / 1000.0;
+    if r == 0.0 {
+        0.0
+    } else {
+        r
+    }
+}
+
+/// Pairs of segment indices whose boxes, grown by `margin`, overlap (a sweep along x).
+fn near_pairs(segs: &[(DVec2, DVec2)], margin: f64) -> Vec<(usize, usize)> {
+    let mut order: Vec<usize> = (0..segs.len()).collect();
+    let lo = |i: usize| segs[i].0.x.min(segs[i].1.x);
+    let hi = |i: usize| segs[i].0.x.max(segs[i].1.x);
+    order.sort_by(|&i, &j| lo(i).total_cmp(&lo(j)).then(i.cmp(&j)));
+    let mut out = Vec::new();
+    for (k, &i) in order.iter().enumerate() {
+        let (ylo, yhi) = (segs[i].0.y.min(segs[i].1.y), segs[i].0.y.max(segs[i].1.y));
+        for &j in &order[k + 1..] {
+            if lo(j) > hi(i) + margin {
+                break;
+            }
+            let (jlo, jhi) = (segs[j].0.y.min(segs[j].1.y), segs[j].0.y.max(segs[j].1.y));
+            if jlo <= yhi + margin && ylo <= jhi + margin {
+                out.push((i.min(j), i.max(j)));
+            }
+        }
+    }
+    out.sort_unstable();
+    out
+}
+
+/// Builds the arrangement of `dieline`'s segments with ends within `snap` (mm) meeting.
+///
+/// # Errors
+/// Returns an [`ImportError`] for an open cut contour, a dangling line, a second piece or hole,
+/// or a dieline with no closed region.
+pub fn arrange(dieline: &Dieline, snap: f64) -> Result<Arrangement, ImportError> {
+    let src = |i: usize| dieline.segments[i].source.clone();
+    // Segments shorter than the snap distance vanish into their ends.
+    let kept: Vec<usize> =
+        (0..dieline.segments.len()).filter(|&i| dieline.segments[i].a.distance(dieline.segments[i].b) > snap).collect();
+    if kept.is_empty() {
+        return Err(ImportError::new(E::Empty, "", "the file has no cut or crease lines"));
+    }
+    let mut segs: Vec<(DVec2, DVec2)> =
+        kept.iter().map(|&i| (dieline.segments[i].a, dieline.segments[i].b)).collect();
+    let pairs = near_pairs(&segs, snap);
+
+    // An end that stops just short of (or just past) another line is moved onto it.
+    let mut moves: Vec<[Option<(f64, DVec2)>; 2]> = vec![[None, None]; segs.len()];
+    for &(i, j) in &pairs {
+        for (me, other) in [(i, j), (j, i)] {
+            let (a, b) = segs[other];
+            let len = a.distance(b);
+            for (end, p) in [segs[me].0, segs[me].1].into_iter().enumerate() {
+                let (t, d) = project(p, a, b);
+                let interior = t * len > snap && (1.0 - t) * len > snap;
+                if interior && d <= snap && moves[me][end].is_none_or(|(best, _)| d < best) {
+                    moves[me][end] = Some((d, a + (b - a) * t));
+                }
+            }
+        }
+    }
+    for (s, m) in segs.iter_mut().zip(&moves) {
+        if let Some((_, p)) = m[0] {
+            s.0 = p;
+        }
+        if let Some((_, p)) = m[1] {
+            s.1 = p;
+        }
+    }
+
+    // Split every segment where another ends on it or crosses it.
+    let mut cuts: Vec<Vec<f64>> = vec![Vec::new(); segs.len()];
+    for &(i, j) in &pairs {
+        let ((p, p2), (q, q2)) = (segs[i], segs[j]);
+        let (r, s) = (p2 - p, q2 - q);
+        let (li, lj) = (r.length(), s.length());
+        for (me, other, len) in [(i, j, li), (j, i, lj)] {
+            let (a, b) = segs[me];
+            for e in [segs[other].0, segs[other].1] {
+                let (t, d) = project(e, a, b);
+                if d <= snap && t * len > snap && (1.0 - t) * len > snap {
+                    cuts[me].push(t);
+                }
+            }
+        }
+        let denom = cross(r, s);
+        if denom.abs() > 1e-12 * li * lj {
+            let t = cross(q - p, s) / denom;
+            let u = cross(q - p, r) / denom;
+            if t * li > snap && (1.0 - t) * li > snap && u * lj > snap && (1.0 - u) * lj > snap {
+                cuts[i].push(t);
+                cuts[j].push(u);
+            }
+        }
+    }
+
+    // Pieces, with their ends merged into vertices on a grid of the snap size.
+    let mut vertices: Vec<DVec2> = Vec::new();
+    let mut grid: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
+    let mut vertex = |p: DVec2| -> usize {
+        let cell = ((p.x / snap).floor() as i64, (p.y / snap).floor() as i64);
+        for dx in -1..=1 {
+            for dy in -1..=1 {
+                if let Some(list) = grid.get(&(cell.0 + dx, cell.1 + dy)) {
+                    if let Some(&v) = list.iter().find(|&&v| vertices[v].distance(p) <= snap) {
+                        return v;
+                    }
+                }
+            }
+        }
+        vertices.push(p);
+        grid.entry(cell).or_default().push(vertices.len() - 1);
+        vertices.len() - 1
+    };
+    let mut edges: Vec<Edge> = Vec::new();
+    let mut by_ends: HashMap<(usize, usize), usize> = HashMap::new();
+    for (k, &seg) in kept.iter().enumerate() {
+        let (a, b) = segs[k];
+        let mut ts = std::mem::take(&mut cuts[k]);
+        ts.push(0.0);
+        ts.push(1.0);
+        ts.sort_by(f64::total_cmp);
+        let ids: Vec<usize> = ts.iter().map(|&t| vertex(a + (b - a) * t)).collect();
+        for w in ids.windows(2) {
+            let (u, v) = (w[0], w[1]);
+            if u == v {
+                continue;
+            }
+            let role = dieline.segments[seg].role;
+            match by_ends.get(&(u.min(v), u.max(v))) {
+                // A line drawn twice is one line; where a cut and a crease overlap, it is cut.
+                Some(&e) => {
+                    if role == Role::Cut {
+                        edges[e].role = Role::Cut;
+                    }
+                }
+                None => {
+                    by_ends.insert((u.min(v), u.max(v)), edges.len());
+                    edges.push(Edge { ends: [u, v], role, segment: seg, faces: [None, None] });
+                }
+            }
+        }
+    }
+
+    // A vertex with one edge is a line that stops without meeting another.
+    let mut star: Vec<Vec<usize>> = vec![Vec::new(); vertices.len()];
+    for (e, edge) in edges.iter().enumerate() {
+        star[edge.ends[0]].push(2 * e);
+        star[edge.ends[1]].push(2 * e + 1);
+    }
+    for (v, hs) in star.iter().enumerate() {
+        if hs.len() == 1 {
+            let edge = &edges[hs[0] / 2];
+            let (code, what) = match edge.role {
+                Role::Crease => (E::Dangling, "the crease ends inside a panel"),
+                _ => (E::OpenOutline, "the cut contour is open: this cut ends"),
+            };
+            return Err(ImportError::new(
+                code,
+                src(edge.segment),
+                format!("{what} at {} without meeting another line (within {snap} mm)", at(vertices[v])),
+            ));
+        }
+    }
+
+    // Half-edge h = 2e runs ends[0] → ends[1], 2e + 1 back. Around each vertex the outgoing
+    // half-edges are sorted counter-clockwise; the face walk turns to the next one clockwise,
+    // which keeps the face on its left.
+    let tail = |h: usize| if h % 2 == 0 { edges[h / 2].ends[0] } else { edges[h / 2].ends[1] };
+    let head = |h: usize| tail(h ^ 1);
+    for (v, hs) in star.iter_mut().enumerate() {
+        let angle = |h: &usize| {
+            let d = vertices[head(*h)] - vertices[v];
+            libm::atan2(d.y, d.x)
+        };
+        hs.sort_by(|x, y| angle(x).total_cmp(&angle(y)).then(x.cmp(y)));
+    }
+    let mut slot = vec![0usize; 2 * edges.len()];
+    for hs in &star {
+        for (k, &h) in hs.iter().enumerate() {
+            slot[h] = k;
+        }
+    }
+    let next = |h: usize| {
+        let v = head(h);
+        let hs = &star[v];
+        hs[(slot[h ^ 1] + hs.len() - 1) % hs.len()]
+    };
+    let mut face_of = vec![usize::MAX; 2 * edges.len()];
+    let mut loops: Vec<(Vec<usize>, f64)> = Vec::new();
+    for h0 in 0..2 * edges.len() {
+        if face_of[h0] != usize::MAX {
+            continue;
+        }
+        let mut hs = Vec::new();
+        let mut h = h0;
+        loop {
+            face_of[h] = loops.len();
+            hs.push(h);
+            h = next(h);
+            if h == h0 || hs.len() > 2 * edges.len() {
+                break;
+            }
+        }
+        let area = 0.5 * hs.iter().map(|&h| cross(vertices[tail(h)], vertices[head(h)])).sum::<f64>();
+        loops.push((hs, area));
+    }
+
+    // One piece only: a second outer loop is a hole or another blank.
+    let mut parent: Vec<usize> = (0..vertices.len()).collect();
+    fn find(p: &mut [usize], mut x: usize) -> usize {
+        while p[x] != x {
+            p[x] = p[p[x]];
+            x = p[x];
+        }
+        x
+    }
+    for e in &edges {
+        let (a, b) = (find(&mut parent, e.ends[0]), find(&mut parent, e.ends[1]));
+        parent[a] = b;
+    }
+    let outer: Vec<usize> = (0..loops.len()).filter(|&f| loops[f].1 <= 0.0).collect();
+    if outer.len() > 1 {
+        // The piece that is not the largest is the stray one.
+        let size = |f: usize| loops[f].0.len();
+        let main = *outer.iter().max_by_key(|&&f| (size(f), usize::MAX - f)).unwrap_or(&outer[0]);
+        let stray = outer.iter().copied().find(|&f| f != main).unwrap_or(main);
+        let e = loops[stray].0[0] / 2;
+        return Err(ImportError::new(
+            E::Disconnected,
+            src(edges[e].segment),
+            "this line belongs to a separate contour (a hole, a window or a second blank); \
+             a carton blank must be one piece without holes",
+        ));
+    }
+    let outer = outer.first().copied();
+
+    let mut faces = Vec::new();
+    let mut index = vec![None; loops.len()];
+    for (f, (hs, area)) in loops.iter().enumerate() {
+        if Some(f) == outer {
+            continue;
+        }
+        index[f] = Some(faces.len());
+        faces.push(Face { vertices: hs.iter().map(|&h| tail(h)).collect(), edges: hs.iter().map(|&h| h / 2).collect(), area: *area });
+    }
+    for (e, edge) in edges.iter_mut().enumerate() {
+        edge.faces = [index[face_of[2 * e]], index[face_of[2 * e + 1]]];
+    }
+    for edge in &edges {
+        if edge.faces[0] == edge.faces[1] {
+            let what = match edge.role {
+                Role::Crease => "the crease has the same panel on both sides: it ends inside the panel",
+                _ => "the cut has the same region on both sides: it is a slit into a panel or a stray line",
+            };
+            return Err(ImportError::new(E::Dangling, src(edge.segment), what));
+        }
+        if edge.role == Role::Crease && edge.faces.contains(&None) {
+            return Err(ImportError::new(
+                E::Dangling,
+                src(edge.segment),
+                "the crease lies on the blank's outer contour: it has a panel on one side only",
+            ));
+        }
+    }
+    if faces.is_empty() {
+        return Err(ImportError::new(E::Empty, "", "the lines enclose no region"));
+    }
+    Ok(Arrangement { vertices, edges, faces })
+}
+
+/// The creases between one pair of panels, merged.
+struct Link {
+    faces: [usize; 2],
+    a: DVec2,
+    b: DVec2,
+    angle: Option<f64>,
+    id: Option<String>,
+    source: String,
+}
+
+fn inside(point: DVec2, loop_: &[DVec2]) -> bool {
+    let n = loop_.len();
+    let mut odd = false;
+    for k in 0..n {
+        let (p, q) = (loop_[k], loop_[(k + 1) % n]);
+        if (p.y > point.y) != (q.y > point.y) {
+            let x = p.x + (point.y - p.y) * (q.x - p.x) / (q.y - p.y);
+            if x > point.x {
+                odd = !odd;
+            }
+        }
+    }
+    odd
+}
+
+impl Arrangement {
+    /// The face containing `point`, if any.
+    #[must_use]
+    pub fn face_at(&self, point: DVec2) -> Option<usize> {
+        self.faces.iter().position(|f| {
+            let pts: Vec<DVec2> = f.vertices.iter().map(|&v| self.vertices[v]).collect();
+            inside(point, &pts)
+        })
+    }
+
+    /// The carton these faces and creases make (the module's steps 3 to 5).
+    pub(crate) fn carton(
+        &self,
+        dieline: &Dieline,
+        options: &ImportOptions,
+        thickness: f64,
+        warnings: &mut Vec<String>,
+    ) -> Result<CartonSpec, ImportError> {
+        let seg = |e: usize| &dieline.segments[self.edges[e].segment];
+        // Crease pieces grouped by the pair of faces they join.
+        let mut links: Vec<Link> = Vec::new();
+        let mut pair: HashMap<[usize; 2], usize> = HashMap::new();
+        let mut pieces: Vec<Vec<usize>> = Vec::new();
+        for (e, edge) in self.edges.iter().enumerate() {
+            let (Role::Crease, [Some(f), Some(g)]) = (edge.role, edge.faces) else { continue };
+            let key = [f.min(g), f.max(g)];
+            let k = *pair.entry(key).or_insert_with(|| {
+                links.push(Link {
+                    faces: key,
+                    a: DVec2::ZERO,
+                    b: DVec2::ZERO,
+                    angle: None,
+                    id: None,
+                    source: seg(e).source.clone(),
+                });
+                pieces.push(Vec::new());
+                links.len() - 1
+            });
+            pieces[k].push(e);
+        }
+        for (link, es) in links.iter_mut().zip(&pieces) {
+            let [u, v] = self.edges[es[0]].ends;
+            let (p0, dir) = (self.vertices[u], (self.vertices[v] - self.vertices[u]).normalize());
+            let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+            for &e in es {
+                let s = seg(e);
+                for w in self.edges[e].ends {
+                    let p = self.vertices[w];
+                    if cross(dir, p - p0).abs() > 0.01 {
+                        return Err(ImportError::new(
+                            E::NotConvex,
+                            s.source.clone(),
+                            format!(
+                                "the creases between two panels are not on one line (this one bends at {}); \
+                                 a crease must be straight between convex panels",
+                                at(p)
+                            ),
+                        ));
+                    }
+                    let t = (p - p0).dot(dir);
+                    if t < lo {
+                        lo = t;
+                        link.a = p;
+                    }
+                    if t > hi {
+                        hi = t;
+                        link.b = p;
+                    }
+                }
+                if let Some(angle) = s.angle.filter(|a| *a != 0.0) {
+                    if link.angle.is_some_and(|b| b != angle) {
+                        return Err(ImportError::new(
+                            E::BadOption,
+                            s.source.clone(),
+                            format!("the pieces of one crease fold to different angles ({angle}° here)"),
+                        ));
+                    }
+                    link.angle = Some(angle);
+                }
+                if link.id.is_none() {
+                    link.id.clone_from(&s.id);
+                }
+            }
+        }
+
+        // Faces no crease reaches are waste (when there is anything else).
+        let mut linked = vec![false; self.faces.len()];
+        for l in &links {
+            linked[l.faces[0]] = true;
+            linked[l.faces[1]] = true;
+        }
+        let panels: Vec<usize> = if links.is_empty() {
+            if self.faces.len() > 1 {
+                return Err(ImportError::new(
+                    E::Empty,
+                    "",
+                    format!("the lines make {} regions but no crease joins any two", self.faces.len()),
+                ));
+            }
+            vec![0]
+        } else {
+            for (f, face) in self.faces.iter().enumerate() {
+                if !linked[f] {
+                    let first = self.vertices[face.vertices[0]];
+                    warnings.push(format!(
+                        "the region at {} ({:.0} mm², bounded by {}) is joined to no panel by a crease: left out as waste",
+                        at(first),
+                        face.area,
+                        dieline.segments[self.edges[face.edges[0]].segment].source
+                    ));
+                }
+            }
+            (0..self.faces.len()).filter(|&f| linked[f]).collect()
+        };
+        if panels.len() > MAX_CREASES + 1 {
+            return Err(ImportError::new(
+                E::TooMany,
+                "",
+                format!("{} panels; at most {} are supported", panels.len(), MAX_CREASES + 1),
+            ));
+        }
+
+        // Names from the file's labels, then generated ones.
+        let mut name: Vec<Option<String>> = vec![None; self.faces.len()];
+        for label in &dieline.faces {
+            if let Some(f) = self.face_at(label.point) {
+                if name[f].is_none() {
+                    name[f] = Some(label.id.clone());
+                }
+            }
+        }
+
+        // The base, then the breadth-first tree.
+        // Unlabelled panels are p1, p2, … from the largest down, so names do not depend on the
+        // base chosen (p1 is the default base).
+        let mut taken: HashSet<String> = name.iter().flatten().cloned().collect();
+        let mut by_size = panels.clone();
+        by_size.sort_by(|&f, &g| self.faces[g].area.total_cmp(&self.faces[f].area).then(f.cmp(&g)));
+        let mut counter = 0;
+        for &f in &by_size {
+            if name[f].is_none() {
+                let id = loop {
+                    counter += 1;
+                    let id = format!("p{counter}");
+                    if !taken.contains(&id) {
+                        break id;
+                    }
+                };
+                taken.insert(id.clone());
+                name[f] = Some(id);
+            }
+        }
+
+        // The file's base (FOLD) is a suggestion; the options' base must exist.
+        let find = |id: &str| panels.iter().copied().find(|&f| name[f].as_deref() == Some(id));
+        let base = match (&options.base, &dieline.base) {
+            (Some(id), _) => find(id).ok_or_else(|| {
+                ImportError::new(
+                    E::BadOption,
+                    "options.base",
+                    format!("no panel \"{id}\" (import once without it to see the panel ids)"),
+                )
+            })?,
+            (None, Some(id)) => find(id).unwrap_or_else(|| largest(&self.faces, &panels)),
+            (None, None) => largest(&self.faces, &panels),
+        };
+        let mut adjacent: Vec<Vec<usize>> = vec![Vec::new(); self.faces.len()];
+        for (k, l) in links.iter().enumerate() {
+            adjacent[l.faces[0]].push(k);
+            adjacent[l.faces[1]].push(k);
+        }
+        let mut up: Vec<Option<usize>> = vec![None; self.faces.len()];
+        let mut seen = vec![false; self.faces.len()];
+        let mut used = vec![false; links.len()];
+        let mut order = vec![base];
+        let mut tree: Vec<usize> = Vec::new();
+        seen[base] = true;
+        let mut queue = VecDeque::from([base]);
+        while let Some(f) = queue.pop_front() {
+            for &k in &adjacent[f] {
+                let g = if links[k].faces[0] == f { links[k].faces[1] } else { links[k].faces[0] };
+                if seen[g] {
+                    continue;
+                }
+                seen[g] = true;
+                used[k] = true;
+                up[g] = Some(k);
+                order.push(g);
+                tree.push(k);
+                queue.push_back(g);
+            }
+        }
+        let pname = |f: usize| name[f].clone().unwrap_or_default();
+        if let Some(&f) = panels.iter().find(|&&f| !seen[f]) {
+            return Err(ImportError::new(
+                E::Disconnected,
+                format!("panel {}", pname(f)),
+                "the panel is joined to the base by no crease",
+            ));
+        }
+        if let Some(k) = (0..links.len()).find(|&k| !used[k]) {
+            let [f, g] = links[k].faces;
+            let path = |mut x: usize| {
+                let mut p = vec![x];
+                while let Some(l) = up[x] {
+                    x = if links[l].faces[0] == x { links[l].faces[1] } else { links[l].faces[0] };
+                    p.push(x);
+                }
+                p
+            };
+            let (pf, pg) = (path(f), path(g));
+            let common = pf.iter().copied().find(|x| pg.contains(x)).unwrap_or(base);
+            let mut cycle: Vec<String> = pf.iter().take_while(|&&x| x != common).map(|&x| pname(x)).collect();
+            cycle.push(pname(common));
+            let back: Vec<String> = pg.iter().take_while(|&&x| x != common).map(|&x| pname(x)).collect();
+            cycle.extend(back.into_iter().rev());
+            cycle.push(pname(f));
+            return Err(ImportError::new(
+                E::ClosedLoop,
+                links[k].source.clone(),
+                format!(
+                    "this crease closes the loop of panels {}; a glued joint or a tube cannot be folded as a \
+                     tree: cut the joint open (leave the glue flap free) and import again",
+                    cycle.join(" – ")
+                ),
+            ));
+        }
+
+        // Outlines: the face loops without near-collinear vertices, convex.
+        let mut panel_specs = Vec::with_capacity(order.len());
+        for &f in &order {
+            let mut pts: Vec<DVec2> = self.faces[f].vertices.iter().map(|&v| self.vertices[v]).collect();
+            let mut k = 0;
+            while pts.len() > 3 && k < pts.len() {
+                let n = pts.len();
+                let (a, b, c) = (pts[(k + n - 1) % n], pts[k], pts[(k + 1) % n]);
+                let chord = c - a;
+                if chord.length() > 0.0 && cross(chord, b - a).abs() / chord.length() <= COLLINEAR {
+                    pts.remove(k);
+                    k = k.saturating_sub(1);
+                } else {
+                    k += 1;
+                }
+            }
+            let n = pts.len();
+            for k in 0..n {
+                let (a, b, c) = (pts[(k + n - 1) % n], pts[k], pts[(k + 1) % n]);
+                if cross(b - a, c - b) < 0.0 {
+                    return Err(ImportError::new(
+                        E::NotConvex,
+                        format!("panel {}", pname(f)),
+                        format!(
+                            "the panel is not convex at {} ({:.0} mm², bounded by {}); add a crease or a cut \
+                             that splits it into convex panels",
+                            at(b),
+                            self.faces[f].area,
+                            dieline.segments[self.edges[self.faces[f].edges[0]].segment].source
+                        ),
+                    ));
+                }
+            }
+            panel_specs.push(PanelSpec { id: pname(f), outline: pts.iter().map(|p| [p.x, p.y]).collect() });
+        }
+
+        // Creases in tree order; unnamed ones are c1, c2, … in the order the file draws them.
+        let mut crease_taken: HashSet<String> = links.iter().filter_map(|l| l.id.clone()).collect();
+        let mut counter = 0;
+        let mut generated: Vec<Option<String>> = vec![None; links.len()];
+        for (k, l) in links.iter().enumerate() {
+            if l.id.is_none() {
+                generated[k] = Some(loop {
+                    counter += 1;
+                    let id = format!("c{counter}");
+                    if !crease_taken.contains(&id) {
+                        crease_taken.insert(id.clone());
+                        break id;
+                    }
+                });
+            }
+        }
+        let mut creases = Vec::with_capacity(tree.len());
+        let mut known: BTreeMap<String, ()> = BTreeMap::new();
+        for &k in &tree {
+            let l = &links[k];
+            let id = l.id.clone().or_else(|| generated[k].clone()).unwrap_or_default();
+            let child = if up[l.faces[0]] == Some(k) { l.faces[0] } else { l.faces[1] };
+            let parent = if child == l.faces[0] { l.faces[1] } else { l.faces[0] };
+            let final_angle = options.angles.get(&id).copied().or(l.angle).unwrap_or(90.0);
+            known.insert(id.clone(), ());
+            creases.push(CreaseSpec {
+                id,
+                parent: pname(parent),
+                child: pname(child),
+                line: [[l.a.x, l.a.y], [l.b.x, l.b.y]],
+                initial: 0.0,
+                final_angle,
+            });
+        }
+        if let Some(id) = options.angles.keys().find(|id| !known.contains_key(*id)) {
+            let ids: Vec<&str> = creases.iter().map(|c| c.id.as_str()).collect();
+            return Err(ImportError::new(
+                E::BadOption,
+                format!("options.angles.{id}"),
+                format!("no crease \"{id}\" (the creases are {})", ids.join(", ")),
+            ));
+        }
+        let spec_name = options.name.clone().unwrap_or_else(|| {
+            if dieline.name.is_empty() {
+                "imported".to_owned()
+            } else {
+                dieline.name.clone()
+            }
+        });
+        Ok(CartonSpec {
+            format: CARTON_FORMAT.to_owned(),
+            name: spec_name,
+            thickness,
+            base: pname(base),
+            panels: panel_specs,
+            creases,
+            cell: None,
+        })
+    }
+}
+
+fn largest(faces: &[Face], panels: &[usize]) -> usize {
+    // The first of equal largest panels, so ties are stable.
+    let mut best = panels[0];
+    for &f in panels {
+        if faces[f].area > faces[best].area * (1.0 + 1e-9) {
+            best = f;
+        }
+    }
+    best
+}

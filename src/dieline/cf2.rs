@@ -1,0 +1,283 @@
+//! CF2, the die-makers' ASCII exchange format (ArtiosCAD, EngView): read and write.
+//!
+//! Read: `$BOF`/`$EOF`, `V2`, `ORDER`, `MAIN,name … END`, `SUB,name … END`, `UM` (mm) or `UI`
+//! (inches), `LL`/`UR` (the bounding box, not needed), `SCALE,sx,sy` (applied to MAIN), lines
+//! `L,pointage,linetype,aux,x1,y1,x2,y2[,nbridges,wbridges]`, arcs
+//! `A,pointage,linetype,aux,x1,y1,x2,y2,cx,cy,dir[,…]` (dir > 0 counter-clockwise) and calls
+//! `C,sub,x,y[,angle,sx,sy]` (the SUB scaled, then turned by angle°, then moved to x, y; SUBs may
+//! call SUBs and may be defined after MAIN). Any other record is an error naming its line. Line
+//! types map to roles by [`ImportOptions::line_types`](super::ImportOptions::line_types) over
+//! the defaults 1 = cut, 2 = crease; other types are ignored, with a warning.
+
+use std::collections::{BTreeMap, HashMap};
+
+use glam::{DMat2, DVec2};
+
+use super::{arc_points, num, of_carton, Dieline, ImportError, ImportErrorCode as E, ImportOptions, Role};
+use crate::model::CartonSpec;
+
+const MAX_DEPTH: usize = 16;
+
+enum Item {
+    Line { line_type: String, a: DVec2, b: DVec2, line: usize },
+    Arc { line_type: String, a: DVec2, b: DVec2, centre: DVec2, ccw: bool, line: usize },
+    Call { name: String, at: DVec2, angle: f64, scale: DVec2, line: usize },
+}
+
+#[derive(Clone, Copy)]
+struct Affine {
+    m: DMat2,
+    t: DVec2,
+}
+
+impl Affine {
+    fn apply(&self, p: DVec2) -> DVec2 {
+        self.m * p + self.t
+    }
+    fn then(&self, inner: &Affine) -> Affine {
+        Affine { m: self.m * inner.m, t: self.apply(inner.t) }
+    }
+}
+
+fn field(fields: &[&str], k: usize, line: usize) -> Result<f64, ImportError> {
+    let s = fields.get(k).map(|s| s.trim()).ok_or_else(|| {
+        ImportError::new(E::Syntax, format!("line {line}"), format!("the record has no field {}", k + 1))
+    })?;
+    let v: f64 = s.parse().map_err(|_| {
+        ImportError::new(E::Syntax, format!("line {line}"), format!("field {} \"{s}\" is not a number", k + 1))
+    })?;
+    if !v.is_finite() || v.abs() > 1e9 {
+        return Err(ImportError::new(E::OutOfRange, format!("line {line}"), format!("field {} is {v}", k + 1)));
+    }
+    Ok(v)
+}
+
+fn point(fields: &[&str], k: usize, line: usize) -> Result<DVec2, ImportError> {
+    Ok(DVec2::new(field(fields, k, line)?, field(fields, k + 1, line)?))
+}
+
+/// Reads a CF2 text into a dieline.
+///
+/// # Errors
+/// Names the line at fault.
+pub fn read(text: &str, options: &ImportOptions) -> Result<Dieline, ImportError> {
+    let mut blocks: HashMap<String, Vec<Item>> = HashMap::new();
+    let mut main: Option<(String, usize)> = None;
+    let mut current: Option<String> = None;
+    let mut unit = None;
+    let mut scale = DVec2::ONE;
+    for (k, raw) in text.lines().enumerate() {
+        let line = k + 1;
+        let raw = raw.trim();
+        if raw.is_empty() {
+            continue;
+        }
+        let fields: Vec<&str> = raw.split(',').collect();
+        let record = fields[0].trim().to_ascii_uppercase();
+        let here = || format!("line {line}");
+        let inside = |current: &Option<String>| {
+            current.clone().ok_or_else(|| {
+                ImportError::new(E::Syntax, here(), format!("\"{record}\" outside a MAIN or SUB block"))
+            })
+        };
+        match record.as_str() {
+            "$BOF" | "$EOF" | "V2" | "ORDER" | "LL" | "UR" => {}
+            "UM" => unit = Some(1.0),
+            "UI" => unit = Some(25.4),
+            "SCALE" => scale = point(&fields, 1, line)?,
+            "MAIN" | "SUB" => {
+                if let Some(open) = &current {
+                    return Err(ImportError::new(E::Syntax, here(), format!("block \"{open}\" has no END")));
+                }
+                let name = fields.get(1).map_or("", |s| s.trim()).to_owned();
+                let key = if record == "MAIN" {
+                    if main.is_some() {
+                        return Err(ImportError::new(E::Syntax, here(), "a second MAIN block"));
+                    }
+                    main = Some((name, line));
+                    "\u{0}main".to_owned()
+                } else {
+                    if name.is_empty() {
+                        return Err(ImportError::new(E::Syntax, here(), "SUB needs a name"));
+                    }
+                    if blocks.contains_key(&name) {
+                        return Err(ImportError::new(E::Syntax, here(), format!("SUB \"{name}\" is defined twice")));
+                    }
+                    name
+                };
+                blocks.insert(key.clone(), Vec::new());
+                current = Some(key);
+            }
+            "END" => {
+                inside(&current)?;
+                current = None;
+            }
+            "L" => {
+                let block = inside(&current)?;
+                let line_type = fields.get(2).map_or("", |s| s.trim()).to_owned();
+                let item = Item::Line { line_type, a: point(&fields, 4, line)?, b: point(&fields, 6, line)?, line };
+                blocks.entry(block).or_default().push(item);
+            }
+            "A" => {
+                let block = inside(&current)?;
+                let line_type = fields.get(2).map_or("", |s| s.trim()).to_owned();
+                let item = Item::Arc {
+                    line_type,
+                    a: point(&fields, 4, line)?,
+                    b: point(&fields, 6, line)?,
+                    centre: point(&fields, 8, line)?,
+                    ccw: field(&fields, 10, line)? > 0.0,
+                    line,
+                };
+                blocks.entry(block).or_default().push(item);
+            }
+            "C" => {
+                let block = inside(&current)?;
+                let name = fields.get(1).map_or("", |s| s.trim()).to_owned();
+                let opt = |k: usize, default: f64| {
+                    if fields.get(k).is_some_and(|s| !s.trim().is_empty()) {
+                        field(&fields, k, line)
+                    } else {
+                        Ok(default)
+                    }
+                };
+                let item = Item::Call {
+                    name,
+                    at: point(&fields, 2, line)?,
+                    angle: opt(4, 0.0)?,
+                    scale: DVec2::new(opt(5, 1.0)?, opt(6, 1.0)?),
+                    line,
+                };
+                blocks.entry(block).or_default().push(item);
+            }
+            _ => {
+                return Err(ImportError::new(
+                    E::Unknown,
+                    here(),
+                    format!("unknown CF2 record \"{}\"", fields[0].trim()),
+                ))
+            }
+        }
+    }
+    if let Some(open) = current {
+        let name = if open.starts_with('\u{0}') { "MAIN".to_owned() } else { format!("SUB \"{open}\"") };
+        return Err(ImportError::new(E::Syntax, "end of file", format!("{name} has no END")));
+    }
+    let Some((name, _)) = main else {
+        return Err(ImportError::new(E::Empty, "", "the file has no MAIN block"));
+    };
+    let mut roles: BTreeMap<String, Role> =
+        [("1".to_owned(), Role::Cut), ("2".to_owned(), Role::Crease)].into_iter().collect();
+    for (k, r) in &options.line_types {
+        roles.insert(k.trim().to_owned(), *r);
+    }
+    let mut d = Dieline { name, ..Dieline::default() };
+    if unit.is_none() {
+        d.warnings.push("the file gives no unit (UM or UI): read as mm".to_owned());
+    }
+    let unit = unit.unwrap_or(1.0);
+    let top = Affine { m: DMat2::from_diagonal(scale * unit), t: DVec2::ZERO };
+    let mut ignored: BTreeMap<String, usize> = BTreeMap::new();
+    let mut stack = Vec::new();
+    expand(&blocks, "\u{0}main", &top, "", &roles, &mut d, &mut ignored, &mut stack)?;
+    for (t, n) in ignored {
+        d.warnings.push(format!("line type {t} ({n} lines) ignored: map it in lineTypes to use it"));
+    }
+    Ok(d)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn expand(
+    blocks: &HashMap<String, Vec<Item>>,
+    block: &str,
+    transform: &Affine,
+    context: &str,
+    roles: &BTreeMap<String, Role>,
+    d: &mut Dieline,
+    ignored: &mut BTreeMap<String, usize>,
+    stack: &mut Vec<String>,
+) -> Result<(), ImportError> {
+    let Some(items) = blocks.get(block) else { return Ok(()) };
+    for item in items {
+        match item {
+            Item::Line { line_type, a, b, line } => {
+                let role = role_of(roles, line_type, ignored);
+                d.push(transform.apply(*a), transform.apply(*b), role, &format!("line {line}{context}"))?;
+            }
+            Item::Arc { line_type, a, b, centre, ccw, line } => {
+                let role = role_of(roles, line_type, ignored);
+                let source = format!("line {line}{context}");
+                if role == Role::Crease {
+                    return Err(ImportError::new(E::Unsupported, source, "a curved crease cannot fold a rigid panel"));
+                }
+                if role == Role::Ignore {
+                    continue;
+                }
+                // Split in the block's own frame, then map: a scaled or mirrored SUB stays right.
+                let pts = arc_points(*centre, *a, *b, *ccw);
+                for w in pts.windows(2) {
+                    d.push(transform.apply(w[0]), transform.apply(w[1]), role, &source)?;
+                }
+            }
+            Item::Call { name, at, angle, scale, line } => {
+                if !blocks.contains_key(name) {
+                    return Err(ImportError::new(
+                        E::Syntax,
+                        format!("line {line}{context}"),
+                        format!("calls SUB \"{name}\", which is not defined"),
+                    ));
+                }
+                if stack.iter().any(|s| s == name) || stack.len() >= MAX_DEPTH {
+                    return Err(ImportError::new(
+                        E::Syntax,
+                        format!("line {line}{context}"),
+                        format!("SUB \"{name}\" calls itself (or SUBs nest deeper than {MAX_DEPTH})"),
+                    ));
+                }
+                let (s, c) = (libm::sin(angle.to_radians()), libm::cos(angle.to_radians()));
+                let rot = DMat2::from_cols(DVec2::new(c, s), DVec2::new(-s, c));
+                let call = Affine { m: rot * DMat2::from_diagonal(*scale), t: *at };
+                stack.push(name.clone());
+                let inner = format!(" in SUB {name} called at line {line}{context}");
+                expand(blocks, name, &transform.then(&call), &inner, roles, d, ignored, stack)?;
+                stack.pop();
+            }
+        }
+    }
+    Ok(())
+}
+
+fn role_of(roles: &BTreeMap<String, Role>, line_type: &str, ignored: &mut BTreeMap<String, usize>) -> Role {
+    match roles.get(line_type) {
+        Some(r) => *r,
+        None => {
+            *ignored.entry(line_type.to_owned()).or_default() += 1;
+            Role::Ignore
+        }
+    }
+}
+
+/// The blank of `spec` as CF2 (mm; line type 1 cut, 2 crease).
+#[must_use]
+pub fn write(spec: &CartonSpec) -> String {
+    let d = of_carton(spec);
+    let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
+    for s in &d.segments {
+        lo = lo.min(s.a).min(s.b);
+        hi = hi.max(s.a).max(s.b);
+    }
+    let name: String = spec.name.chars().map(|c| if c == ',' || c.is_control() { ' ' } else { c }).collect();
+    let mut out = format!(
+        "$BOF\nV2\nORDER\nMAIN,{name}\nUM\nLL,{},{}\nUR,{},{}\nSCALE,1,1\n",
+        num(lo.x),
+        num(lo.y),
+        num(hi.x),
+        num(hi.y)
+    );
+    for s in &d.segments {
+        let t = if s.role == Role::Crease { 2 } else { 1 };
+        out.push_str(&format!("L,2,{t},0,{},{},{},{},0,0\n", num(s.a.x), num(s.a.y), num(s.b.x), num(s.b.y)));
+    }
+    out.push_str("END\n$EOF\n");
+    out
+}

@@ -1,0 +1,487 @@
+//! AutoCAD DXF (ASCII): read LINE, ARC, CIRCLE, LWPOLYLINE (with bulges) and INSERT of blocks;
+//! write a blank as LINEs on layers CUT and CREASE.
+//!
+//! DXF has no standard for dielines, so an entity's role comes from, in order:
+//! [`ImportOptions::layers`](super::ImportOptions::layers) (layer name, any case); the layer
+//! name's words (PERF, DIM, INFO, TEXT, ANNO → ignored; CREAS, SCORE, FOLD, RILL → crease; CUT,
+//! KNIFE → cut); [`ImportOptions::colors`](super::ImportOptions::colors) by the entity's colour
+//! (BYLAYER resolved through the LAYER table). Anything else is ignored with a warning naming the
+//! layer. Entities on layer 0 inside a block take the INSERT's layer and colour, as in AutoCAD.
+//! Units: `$INSUNITS` (1 in, 2 ft, 4 mm, 5 cm, 6 m; unset = mm). Text, dimensions, hatches and
+//! the like are skipped; a SPLINE, ELLIPSE or old-style POLYLINE on a cut or crease layer is an
+//! error naming the entity.
+
+use std::collections::{BTreeMap, HashMap};
+
+use glam::{DMat2, DVec2};
+
+use super::{arc_points, num, of_carton, Dieline, ImportError, ImportErrorCode as E, ImportOptions, Role};
+use crate::model::CartonSpec;
+
+const MAX_DEPTH: usize = 16;
+
+struct Pair {
+    code: i32,
+    value: String,
+    line: usize,
+}
+
+struct Record {
+    kind: String,
+    groups: Vec<Pair>,
+    line: usize,
+}
+
+impl Record {
+    fn text(&self, code: i32) -> Option<&str> {
+        self.groups.iter().find(|p| p.code == code).map(|p| p.value.as_str())
+    }
+
+    fn number(&self, code: i32, label: &str) -> Result<Option<f64>, ImportError> {
+        let Some(p) = self.groups.iter().find(|p| p.code == code) else { return Ok(None) };
+        number(p, label).map(Some)
+    }
+
+    fn need(&self, code: i32, label: &str) -> Result<f64, ImportError> {
+        self.number(code, label)?
+            .ok_or_else(|| ImportError::new(E::Syntax, label, format!("group code {code} is missing")))
+    }
+}
+
+fn number(p: &Pair, label: &str) -> Result<f64, ImportError> {
+    let v: f64 = p.value.trim().parse().map_err(|_| {
+        ImportError::new(E::Syntax, label, format!("line {}: \"{}\" is not a number", p.line, p.value.trim()))
+    })?;
+    if !v.is_finite() || v.abs() > 1e9 {
+        return Err(ImportError::new(E::OutOfRange, label, format!("line {}: {v} is out of range", p.line)));
+    }
+    Ok(v)
+}
+
+fn pairs(text: &str) -> Result<Vec<Pair>, ImportError> {
+    let lines: Vec<&str> = text.lines().collect();
+    let mut out = Vec::with_capacity(lines.len() / 2);
+    let mut k = 0;
+    while k < lines.len() {
+        let code_text = lines[k].trim();
+        if code_text.is_empty() && k + 1 == lines.len() {
+            break;
+        }
+        let code: i32 = code_text.parse().map_err(|_| {
+            ImportError::new(E::Syntax, format!("line {}", k + 1), format!("\"{code_text}\" is not a DXF group code"))
+        })?;
+        let value = lines.get(k + 1).ok_or_else(|| {
+            ImportError::new(E::Syntax, format!("line {}", k + 1), "group code without a value (truncated file?)")
+        })?;
+        out.push(Pair { code, value: value.trim().to_owned(), line: k + 1 });
+        k += 2;
+    }
+    Ok(out)
+}
+
+/// Splits pairs into records, each starting at a group code 0.
+fn records(pairs: Vec<Pair>) -> Vec<Record> {
+    let mut out: Vec<Record> = Vec::new();
+    for p in pairs {
+        if p.code == 0 {
+            out.push(Record { kind: p.value.to_ascii_uppercase(), groups: Vec::new(), line: p.line });
+        } else if let Some(r) = out.last_mut() {
+            r.groups.push(p);
+        }
+    }
+    out
+}
+
+#[derive(Clone, Copy)]
+struct Affine {
+    m: DMat2,
+    t: DVec2,
+}
+
+impl Affine {
+    const IDENTITY: Affine = Affine { m: DMat2::IDENTITY, t: DVec2::ZERO };
+    fn apply(&self, p: DVec2) -> DVec2 {
+        self.m * p + self.t
+    }
+    fn then(&self, inner: &Affine) -> Affine {
+        Affine { m: self.m * inner.m, t: self.apply(inner.t) }
+    }
+}
+
+struct Reader<'a> {
+    options: &'a ImportOptions,
+    layer_colours: HashMap<String, i64>,
+    blocks: HashMap<String, Vec<Record>>,
+    block_bases: HashMap<String, DVec2>,
+    ignored: BTreeMap<String, usize>,
+    dieline: Dieline,
+}
+
+/// Reads a DXF text into a dieline.
+///
+/// # Errors
+/// Names the entity (`LINE #4 (line 120)`) at fault.
+pub fn read(text: &str, options: &ImportOptions) -> Result<Dieline, ImportError> {
+    let all = records(pairs(text)?);
+    let mut unit = None;
+    let mut section: Option<String> = None;
+    let mut entities: Vec<Record> = Vec::new();
+    let mut reader = Reader {
+        options,
+        layer_colours: HashMap::new(),
+        blocks: HashMap::new(),
+        block_bases: HashMap::new(),
+        ignored: BTreeMap::new(),
+        dieline: Dieline::default(),
+    };
+    let mut block: Option<String> = None;
+    let mut saw_eof = false;
+    for r in all {
+        match r.kind.as_str() {
+            "SECTION" => section = r.text(2).map(str::to_ascii_uppercase),
+            "ENDSEC" => section = None,
+            "EOF" => {
+                saw_eof = true;
+                break;
+            }
+            _ => match section.as_deref() {
+                Some("HEADER") => {
+                    // The header is one record of pairs: 9 names a variable, the next pair is its value.
+                    let mut it = r.groups.iter().peekable();
+                    while let Some(p) = it.next() {
+                        if p.code == 9 && p.value.eq_ignore_ascii_case("$INSUNITS") {
+                            if let Some(v) = it.peek() {
+                                unit = Some((v.value.trim().to_owned(), v.line));
+                            }
+                        }
+                    }
+                }
+                Some("TABLES") if r.kind == "LAYER" => {
+                    if let Some(name) = r.text(2) {
+                        let colour = r.number(62, "LAYER")?.unwrap_or(7.0).abs() as i64;
+                        reader.layer_colours.insert(name.to_ascii_uppercase(), colour);
+                    }
+                }
+                Some("BLOCKS") => match r.kind.as_str() {
+                    "BLOCK" => {
+                        let name = r.text(2).unwrap_or("").to_owned();
+                        let base = DVec2::new(
+                            r.number(10, "BLOCK")?.unwrap_or(0.0),
+                            r.number(20, "BLOCK")?.unwrap_or(0.0),
+                        );
+                        reader.block_bases.insert(name.clone(), base);
+                        reader.blocks.insert(name.clone(), Vec::new());
+                        block = Some(name);
+                    }
+                    "ENDBLK" => block = None,
+                    _ => {
+                        if let Some(b) = &block {
+                            reader.blocks.entry(b.clone()).or_default().push(r);
+                        }
+                    }
+                },
+                Some("ENTITIES") => entities.push(r),
+                _ => {}
+            },
+        }
+    }
+    if !saw_eof {
+        reader.dieline.warnings.push("the file has no EOF record (truncated?)".to_owned());
+    }
+    let scale = match unit {
+        None => 1.0,
+        Some((u, line)) => match u.as_str() {
+            "0" => {
+                reader.dieline.warnings.push("$INSUNITS is 0 (unitless): read as mm".to_owned());
+                1.0
+            }
+            "1" => 25.4,
+            "2" => 304.8,
+            "4" => 1.0,
+            "5" => 10.0,
+            "6" => 1000.0,
+            _ => {
+                return Err(ImportError::new(
+                    E::Unit,
+                    format!("line {line}"),
+                    format!("$INSUNITS {u} is not a unit this reader knows (1 in, 2 ft, 4 mm, 5 cm, 6 m)"),
+                ))
+            }
+        },
+    };
+    let top = Affine { m: DMat2::from_diagonal(DVec2::splat(scale)), t: DVec2::ZERO };
+    for (k, r) in entities.iter().enumerate() {
+        let label = label(r, &format!("#{}", k + 1), "");
+        reader.entity(r, &top, &label, None, 0)?;
+    }
+    let ignored = std::mem::take(&mut reader.ignored);
+    let mut d = reader.dieline;
+    for (layer, n) in &ignored {
+        d.warnings.push(format!(
+            "layer {layer} ({n} entities) has no cut or crease role: ignored (map it in layers or colors)"
+        ));
+    }
+    if d.segments.is_empty() {
+        let layers: Vec<&str> = ignored.keys().map(String::as_str).collect();
+        return Err(ImportError::new(
+            E::Empty,
+            "",
+            if layers.is_empty() {
+                "the file has no lines".to_owned()
+            } else {
+                format!("no cut or crease lines: layers {} were not recognised (map them in layers)", layers.join(", "))
+            },
+        ));
+    }
+    Ok(d)
+}
+
+fn label(r: &Record, index: &str, context: &str) -> String {
+    match r.text(5) {
+        Some(h) => format!("{} {index} (handle {h}, line {}){context}", r.kind, r.line),
+        None => format!("{} {index} (line {}){context}", r.kind, r.line),
+    }
+}
+
+impl Reader<'_> {
+    fn role(&mut self, layer: &str, colour: Option<i64>) -> Role {
+        let upper = layer.to_ascii_uppercase();
+        if let Some((_, r)) = self.options.layers.iter().find(|(k, _)| k.eq_ignore_ascii_case(layer)) {
+            return *r;
+        }
+        let has = |words: &[&str]| words.iter().any(|w| upper.contains(w));
+        if has(&["PERF", "DIM", "INFO", "TEXT", "ANNO"]) {
+            return Role::Ignore;
+        }
+        if has(&["CREAS", "SCORE", "FOLD", "RILL"]) {
+            return Role::Crease;
+        }
+        if has(&["CUT", "KNIFE"]) {
+            return Role::Cut;
+        }
+        let colour = colour.or_else(|| self.layer_colours.get(&upper).copied());
+        if let Some(r) = colour.and_then(|c| self.options.colors.get(&c.to_string())) {
+            return *r;
+        }
+        *self.ignored.entry(layer.to_owned()).or_default() += 1;
+        Role::Ignore
+    }
+
+    /// Adds one entity's lines, mapped by `transform`; `inherit` is the INSERT's layer and colour.
+    fn entity(
+        &mut self,
+        r: &Record,
+        transform: &Affine,
+        label: &str,
+        inherit: Option<(&str, Option<i64>)>,
+        depth: usize,
+    ) -> Result<(), ImportError> {
+        let mut layer = r.text(8).unwrap_or("0").to_owned();
+        let mut colour = match r.number(62, label)? {
+            None => None,
+            Some(c) if c == 256.0 => None,
+            Some(c) => Some(c.abs() as i64),
+        };
+        if let Some((l, c)) = inherit {
+            if layer == "0" {
+                layer = l.to_owned();
+            }
+            if colour == Some(0) || (colour.is_none() && layer == l) {
+                colour = colour.filter(|&c| c != 0).or(c);
+            }
+        }
+        let kind = r.kind.as_str();
+        let geometric = matches!(kind, "LINE" | "ARC" | "CIRCLE" | "LWPOLYLINE" | "SPLINE" | "ELLIPSE" | "POLYLINE");
+        if kind == "INSERT" {
+            return self.insert(r, transform, label, (&layer, colour), depth);
+        }
+        if !geometric {
+            return Ok(());
+        }
+        let role = self.role(&layer, colour);
+        if role == Role::Ignore {
+            return Ok(());
+        }
+        if matches!(kind, "SPLINE" | "ELLIPSE" | "POLYLINE") {
+            return Err(ImportError::new(
+                E::Unsupported,
+                label,
+                format!("{kind} on layer {layer} is not read; explode it to lines and arcs (or save polylines as LWPOLYLINE)"),
+            ));
+        }
+        let t = transform.then(&ocs(r, label)?);
+        let d = &mut self.dieline;
+        match kind {
+            "LINE" => {
+                let a = DVec2::new(r.need(10, label)?, r.need(20, label)?);
+                let b = DVec2::new(r.need(11, label)?, r.need(21, label)?);
+                // LINE coordinates are world coordinates: no OCS.
+                d.push(transform.apply(a), transform.apply(b), role, label)?;
+            }
+            "ARC" | "CIRCLE" => {
+                let c = DVec2::new(r.need(10, label)?, r.need(20, label)?);
+                let radius = r.need(40, label)?;
+                if radius <= 0.0 {
+                    return Err(ImportError::new(E::OutOfRange, label, format!("radius {radius}")));
+                }
+                let (a0, a1) = if kind == "ARC" {
+                    (r.need(50, label)?.to_radians(), r.need(51, label)?.to_radians())
+                } else {
+                    (0.0, 0.0)
+                };
+                let p = |a: f64| c + DVec2::new(libm::cos(a), libm::sin(a)) * radius;
+                if role == Role::Crease {
+                    return Err(ImportError::new(E::Unsupported, label, "a curved crease cannot fold a rigid panel"));
+                }
+                let pts = arc_points(c, p(a0), p(a1), true);
+                for w in pts.windows(2) {
+                    d.push(t.apply(w[0]), t.apply(w[1]), role, label)?;
+                }
+            }
+            _ => {
+                // LWPOLYLINE: each 10 starts a vertex; 20 and 42 belong to the last one.
+                let mut verts: Vec<(DVec2, f64)> = Vec::new();
+                for p in &r.groups {
+                    match p.code {
+                        10 => verts.push((DVec2::new(number(p, label)?, 0.0), 0.0)),
+                        20 => {
+                            if let Some(v) = verts.last_mut() {
+                                v.0.y = number(p, label)?;
+                            }
+                        }
+                        42 => {
+                            if let Some(v) = verts.last_mut() {
+                                v.1 = number(p, label)?;
+                            }
+                        }
+                        _ => {}
+                    }
+                }
+                let closed = r.number(70, label)?.is_some_and(|f| (f as i64) & 1 == 1);
+                let n = verts.len();
+                let count = if closed { n } else { n.saturating_sub(1) };
+                for k in 0..count {
+                    let ((a, bulge), (b, _)) = (verts[k], verts[(k + 1) % n]);
+                    if bulge.abs() < 1e-12 {
+                        d.push(t.apply(a), t.apply(b), role, label)?;
+                        continue;
+                    }
+                    if role == Role::Crease {
+                        return Err(ImportError::new(E::Unsupported, label, "a curved crease cannot fold a rigid panel"));
+                    }
+                    // Bulge = tan(θ/4), θ the arc's signed angle; the centre sits off the chord's
+                    // middle by (chord/2)·cot(θ/2), to the left for a counter-clockwise arc.
+                    let theta = 4.0 * libm::atan(bulge);
+                    let chord = b - a;
+                    let half = chord.length() * 0.5;
+                    if half <= 0.0 {
+                        continue;
+                    }
+                    let centre = (a + b) * 0.5 + chord.perp().normalize() * (half / libm::tan(theta * 0.5));
+                    let pts = arc_points(centre, a, b, bulge > 0.0);
+                    for w in pts.windows(2) {
+                        d.push(t.apply(w[0]), t.apply(w[1]), role, label)?;
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn insert(
+        &mut self,
+        r: &Record,
+        transform: &Affine,
+        label: &str,
+        inherit: (&str, Option<i64>),
+        depth: usize,
+    ) -> Result<(), ImportError> {
+        let name = r.text(2).unwrap_or("").to_owned();
+        let Some(items) = self.blocks.get(&name).map(|b| b.iter().map(clone_record).collect::<Vec<_>>()) else {
+            return Err(ImportError::new(E::Syntax, label, format!("inserts block \"{name}\", which is not defined")));
+        };
+        if depth >= MAX_DEPTH {
+            return Err(ImportError::new(
+                E::Syntax,
+                label,
+                format!("blocks nest deeper than {MAX_DEPTH} (does block \"{name}\" insert itself?)"),
+            ));
+        }
+        let cols = r.number(70, label)?.unwrap_or(1.0);
+        let rows = r.number(71, label)?.unwrap_or(1.0);
+        if cols > 1.0 || rows > 1.0 {
+            return Err(ImportError::new(E::Unsupported, label, "an INSERT array (rows × columns) is not read; explode it"));
+        }
+        let at = DVec2::new(r.number(10, label)?.unwrap_or(0.0), r.number(20, label)?.unwrap_or(0.0));
+        let scale = DVec2::new(r.number(41, label)?.unwrap_or(1.0), r.number(42, label)?.unwrap_or(1.0));
+        let angle = r.number(50, label)?.unwrap_or(0.0).to_radians();
+        let base = self.block_bases.get(&name).copied().unwrap_or(DVec2::ZERO);
+        let (s, c) = (libm::sin(angle), libm::cos(angle));
+        let m = DMat2::from_cols(DVec2::new(c, s), DVec2::new(-s, c)) * DMat2::from_diagonal(scale);
+        let local = Affine { m, t: at - m * base };
+        let t = transform.then(&ocs(r, label)?).then(&local);
+        for (k, item) in items.iter().enumerate() {
+            let inner = label_in(item, k + 1, &name, label);
+            self.entity(item, &t, &inner, Some(inherit), depth + 1)?;
+        }
+        Ok(())
+    }
+}
+
+fn label_in(r: &Record, k: usize, block: &str, insert: &str) -> String {
+    label(r, &format!("#{k} of block {block}"), &format!(", inserted by {insert}"))
+}
+
+fn clone_record(r: &Record) -> Record {
+    Record {
+        kind: r.kind.clone(),
+        groups: r.groups.iter().map(|p| Pair { code: p.code, value: p.value.clone(), line: p.line }).collect(),
+        line: r.line,
+    }
+}
+
+/// The entity's object coordinate system in the plane: identity, or a mirror for extrusion −Z.
+fn ocs(r: &Record, label: &str) -> Result<Affine, ImportError> {
+    let (x, y) = (r.number(210, label)?.unwrap_or(0.0), r.number(220, label)?.unwrap_or(0.0));
+    let z = r.number(230, label)?.unwrap_or(1.0);
+    if x.abs() > 1e-9 || y.abs() > 1e-9 {
+        return Err(ImportError::new(E::Unsupported, label, "the entity is not in the drawing plane (tilted extrusion)"));
+    }
+    Ok(if z < 0.0 { Affine { m: DMat2::from_diagonal(DVec2::new(-1.0, 1.0)), t: DVec2::ZERO } } else { Affine::IDENTITY })
+}
+
+/// The blank of `spec` as DXF (R12 LINEs, mm): cuts on layer CUT (white), creases on CREASE (blue).
+#[must_use]
+pub fn write(spec: &CartonSpec) -> String {
+    let d = of_carton(spec);
+    let mut out = String::new();
+    let mut put = |code: i32, value: &str| {
+        out.push_str(&format!("{code:>3}\n{value}\n"));
+    };
+    put(999, &format!("cartonfold {}: {}", crate::VERSION, spec.name.replace(['\n', '\r'], " ")));
+    for (c, v) in [(0, "SECTION"), (2, "HEADER"), (9, "$ACADVER"), (1, "AC1009"), (9, "$INSUNITS"), (70, "4")] {
+        put(c, v);
+    }
+    put(0, "ENDSEC");
+    for (c, v) in [(0, "SECTION"), (2, "TABLES"), (0, "TABLE"), (2, "LAYER"), (70, "2")] {
+        put(c, v);
+    }
+    for (name, colour) in [("CUT", "7"), ("CREASE", "5")] {
+        for (c, v) in [(0, "LAYER"), (2, name), (70, "0"), (62, colour), (6, "CONTINUOUS")] {
+            put(c, v);
+        }
+    }
+    for (c, v) in [(0, "ENDTAB"), (0, "ENDSEC"), (0, "SECTION"), (2, "ENTITIES")] {
+        put(c, v);
+    }
+    for s in &d.segments {
+        put(0, "LINE");
+        put(8, if s.role == Role::Crease { "CREASE" } else { "CUT" });
+        for (c, v) in [(10, s.a.x), (20, s.a.y), (30, 0.0), (11, s.b.x), (21, s.b.y), (31, 0.0)] {
+            put(c, &num(v));
+        }
+    }
+    put(0, "ENDSEC");
+    put(0, "EOF");
+    out
+}

@@ -1,0 +1,478 @@
+//! Dielines in and out: FOLD, CF2 and DXF files read into the carton model, and a carton's blank
+//! written back as each of them (FOLD also as one frame per state of a chosen fold sequence).
+//!
+//! Every reader turns its file into a [`Dieline`] (straight segments, each a cut or a crease,
+//! labelled with where it came from); [`arrangement`] turns the dieline into panels and creases
+//! the same way for all three formats:
+//!
+//! 1. arcs become polylines (at most 10° and 0.05 mm off the arc per piece);
+//! 2. an end within `snap` of another line is moved onto it, lines are split where they meet or
+//!    cross, and ends within `snap` of each other become one vertex;
+//! 3. the faces of that planar graph are the panels (faces joined to no other face by a crease
+//!    are waste, e.g. a slot drawn closed, and are dropped with a warning);
+//! 4. the crease pieces between two panels merge into one crease (they must be collinear);
+//! 5. the base is the largest panel unless named, and the tree is the breadth-first spanning tree
+//!    from it; a crease left over closes a loop (a glued joint, a tube) and is refused by name.
+//!
+//! Fold angles: FOLD's `edges_foldAngle` where it is non-zero, else ±90° from the edge's M/V
+//! assignment; CF2 and DXF carry none, so every crease folds +90° (valley) unless
+//! [`ImportOptions::angles`] names it. `flip` is for drawings made outside up (the ECMA habit):
+//! the blank is turned over (x → −x) so its inside faces up on the bench, and angles read from the
+//! file change sign; angles given in `angles` are always in the carton's inside-up convention.
+
+mod arrangement;
+pub mod cf2;
+pub mod dxf;
+pub mod fold;
+
+use std::collections::BTreeMap;
+use std::fmt;
+
+use glam::DVec2;
+use serde::{Deserialize, Serialize};
+
+use crate::model::{CartonSpec, SpecError, MAX_CREASES};
+
+pub use arrangement::{arrange, Arrangement};
+
+/// The default thickness (mm) of a board whose file does not say.
+pub const DEFAULT_THICKNESS: f64 = 2.0;
+/// The default distance (mm) under which line ends are taken to meet.
+pub const DEFAULT_SNAP: f64 = 0.1;
+/// The most straight pieces a dieline may have once its arcs are split (bounds the work).
+pub const MAX_SEGMENTS: usize = 20_000;
+/// The largest text accepted as a dieline file (bytes).
+pub const MAX_FILE_BYTES: usize = 16 << 20;
+
+/// What a line of a dieline does.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Role {
+    /// The knife cuts the board here.
+    Cut,
+    /// The board is creased (scored) here and folds.
+    Crease,
+    /// Not part of the blank (dimensions, text, perforations).
+    Ignore,
+}
+
+/// The file formats [`import`] reads.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Format {
+    /// FOLD v1.2 (JSON).
+    Fold,
+    /// CF2, the die-makers' ASCII format.
+    Cf2,
+    /// AutoCAD DXF (ASCII).
+    Dxf,
+}
+
+impl Format {
+    /// The format a file name's extension names (`.fold`, `.cf2`, `.dxf`, any case).
+    #[must_use]
+    pub fn from_path(path: &str) -> Option<Format> {
+        let ext = path.rsplit('.').next()?.to_ascii_lowercase();
+        match ext.as_str() {
+            "fold" => Some(Format::Fold),
+            "cf2" => Some(Format::Cf2),
+            "dxf" => Some(Format::Dxf),
+            _ => None,
+        }
+    }
+
+    /// Parses `fold`, `cf2` or `dxf`.
+    ///
+    /// # Errors
+    /// Returns an [`ImportError`] for any other name.
+    pub fn parse(name: &str) -> Result<Format, ImportError> {
+        match name.to_ascii_lowercase().as_str() {
+            "fold" => Ok(Format::Fold),
+            "cf2" => Ok(Format::Cf2),
+            "dxf" => Ok(Format::Dxf),
+            _ => Err(ImportError::new(
+                ImportErrorCode::BadOption,
+                "format",
+                format!("unknown format \"{name}\" (expected fold, cf2 or dxf)"),
+            )),
+        }
+    }
+}
+
+/// How to read a dieline (every field optional; JSON camelCase).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "camelCase")]
+pub struct ImportOptions {
+    /// The id of the panel that stays on the bench; default the largest panel.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub base: Option<String>,
+    /// Final fold angles (degrees, inside-up convention) by crease id, over the file's.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub angles: BTreeMap<String, f64>,
+    /// The drawing shows the outside face: turn the blank over.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub flip: bool,
+    /// Board thickness (mm); default the file's (FOLD `cartonfold:thickness`) or 2 mm.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub thickness: Option<f64>,
+    /// Line ends closer than this (mm) meet; default 0.1 mm.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub snap: Option<f64>,
+    /// The carton's name; default the file's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// CF2 line types: code → role, over the defaults 1 = cut, 2 = crease (others ignored).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub line_types: BTreeMap<String, Role>,
+    /// DXF layers: name (any case) → role, over the name heuristics.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub layers: BTreeMap<String, Role>,
+    /// DXF colours: AutoCAD colour index → role, for layers the names do not settle.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub colors: BTreeMap<String, Role>,
+}
+
+/// What kind of problem an [`ImportError`] reports (the JS API's `.code`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum ImportErrorCode {
+    /// The file does not parse: bad JSON, a bad number, a truncated record.
+    Syntax,
+    /// A CF2 record or FOLD value this reader does not know.
+    Unknown,
+    /// A unit that is not a length.
+    Unit,
+    /// A number is NaN, infinite or out of range.
+    OutOfRange,
+    /// The cut contour does not close: a cut ends without meeting another line.
+    OpenOutline,
+    /// A crease ends inside a panel, or lies on the outer contour.
+    Dangling,
+    /// A crease closes a loop of panels.
+    ClosedLoop,
+    /// A panel is not convex.
+    NotConvex,
+    /// The lines make more than one piece, or a hole.
+    Disconnected,
+    /// Nothing to build: no lines, or no panel.
+    Empty,
+    /// Too many lines or creases.
+    TooMany,
+    /// An option names something that does not exist, or has a bad value.
+    BadOption,
+    /// Something this version does not support (a curved crease, a 3D file).
+    Unsupported,
+}
+
+impl ImportErrorCode {
+    /// The code's stable kebab-case name.
+    #[must_use]
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Syntax => "syntax",
+            Self::Unknown => "unknown-record",
+            Self::Unit => "unit",
+            Self::OutOfRange => "out-of-range",
+            Self::OpenOutline => "open-outline",
+            Self::Dangling => "dangling-crease",
+            Self::ClosedLoop => "closed-loop",
+            Self::NotConvex => "not-convex",
+            Self::Disconnected => "disconnected",
+            Self::Empty => "empty",
+            Self::TooMany => "too-many",
+            Self::BadOption => "bad-option",
+            Self::Unsupported => "unsupported",
+        }
+    }
+}
+
+/// A dieline that cannot become a carton, with where in the file (or which panel) is at fault.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ImportError {
+    /// What kind of problem it is.
+    pub code: ImportErrorCode,
+    /// Where: `line 12`, `LINE #5 (handle 2A)`, `panel p3`, `options.base`.
+    pub at: String,
+    /// What is wrong, in words.
+    pub message: String,
+}
+
+impl ImportError {
+    pub(crate) fn new(code: ImportErrorCode, at: impl Into<String>, message: impl Into<String>) -> Self {
+        Self { code, at: at.into(), message: message.into() }
+    }
+}
+
+impl fmt::Display for ImportError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.at.is_empty() {
+            write!(f, "{}", self.message)
+        } else {
+            write!(f, "{}: {}", self.at, self.message)
+        }
+    }
+}
+
+impl std::error::Error for ImportError {}
+
+impl From<SpecError> for ImportError {
+    fn from(e: SpecError) -> Self {
+        let code = match e.code {
+            crate::model::SpecErrorCode::NotConvex => ImportErrorCode::NotConvex,
+            crate::model::SpecErrorCode::TooMany => ImportErrorCode::TooMany,
+            crate::model::SpecErrorCode::NotATree => ImportErrorCode::ClosedLoop,
+            _ => ImportErrorCode::OutOfRange,
+        };
+        ImportError::new(code, e.path, e.message)
+    }
+}
+
+/// One straight piece of a dieline.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Segment {
+    /// One end (mm).
+    pub a: DVec2,
+    /// The other end (mm).
+    pub b: DVec2,
+    /// Cut or crease (ignored lines are never stored).
+    pub role: Role,
+    /// Where it comes from in the file: `line 12`, `LINE #5`, `edges[3]`.
+    pub source: String,
+    /// The fold angle the file gives (FOLD only), in the file's own up convention.
+    pub angle: Option<f64>,
+    /// The crease id the file gives (FOLD `edges_cartonfold:id`).
+    pub id: Option<String>,
+}
+
+/// A label the file gives a face: the panel containing `point` is called `id`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FaceLabel {
+    /// A point inside the face (mm).
+    pub point: DVec2,
+    /// The panel id.
+    pub id: String,
+}
+
+/// A dieline read from a file: straight cut and crease segments, and what else the file says.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Dieline {
+    /// The drawing's name.
+    pub name: String,
+    /// The board thickness, when the file gives it (mm).
+    pub thickness: Option<f64>,
+    /// The base panel's id, when the file gives it.
+    pub base: Option<String>,
+    /// The cut and crease segments (mm).
+    pub segments: Vec<Segment>,
+    /// Panel names the file gives.
+    pub faces: Vec<FaceLabel>,
+    /// What the reader skipped or guessed.
+    pub warnings: Vec<String>,
+}
+
+impl Dieline {
+    /// Adds segment `a`–`b`; a dieline with more than [`MAX_SEGMENTS`] pieces is refused.
+    pub(crate) fn push(&mut self, a: DVec2, b: DVec2, role: Role, source: &str) -> Result<(), ImportError> {
+        if role == Role::Ignore {
+            return Ok(());
+        }
+        if self.segments.len() >= MAX_SEGMENTS {
+            return Err(ImportError::new(
+                ImportErrorCode::TooMany,
+                source,
+                format!("more than {MAX_SEGMENTS} line pieces; this is not a single carton blank"),
+            ));
+        }
+        self.segments.push(Segment { a, b, role, source: source.to_owned(), angle: None, id: None });
+        Ok(())
+    }
+}
+
+/// The polyline of the arc from `a` to `b` about `centre` (ends exactly `a` and `b`).
+pub(crate) fn arc_points(centre: DVec2, a: DVec2, b: DVec2, ccw: bool) -> Vec<DVec2> {
+    let r = a.distance(centre);
+    let a0 = libm::atan2(a.y - centre.y, a.x - centre.x);
+    let a1 = libm::atan2(b.y - centre.y, b.x - centre.x);
+    let tau = std::f64::consts::TAU;
+    let mut sweep = if ccw { a1 - a0 } else { a0 - a1 };
+    while sweep <= 1e-12 {
+        sweep += tau;
+    }
+    // Pieces at most 10° and at most 0.05 mm off the arc.
+    let by_sag = if r > 0.05 { 2.0 * libm::acos(1.0 - 0.05 / r) } else { tau };
+    let step = by_sag.min(10f64.to_radians());
+    let n = ((sweep / step).ceil() as usize).clamp(1, 360);
+    let mut out = Vec::with_capacity(n + 1);
+    out.push(a);
+    for k in 1..n {
+        let t = a0 + if ccw { 1.0 } else { -1.0 } * sweep * k as f64 / n as f64;
+        out.push(centre + DVec2::new(libm::cos(t), libm::sin(t)) * r);
+    }
+    out.push(b);
+    out
+}
+
+/// An imported carton and what the reader had to skip or guess.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Imported {
+    /// The carton spec (validated: `Carton::from_spec` accepts it).
+    pub spec: CartonSpec,
+    /// What was skipped or guessed, in words.
+    pub warnings: Vec<String>,
+}
+
+/// Reads a FOLD, CF2 or DXF text into a carton spec.
+///
+/// # Errors
+/// Returns an [`ImportError`] naming the line, entity, panel or option at fault.
+pub fn import(text: &str, format: Format, options: &ImportOptions) -> Result<Imported, ImportError> {
+    if text.len() > MAX_FILE_BYTES {
+        return Err(ImportError::new(
+            ImportErrorCode::TooMany,
+            "",
+            format!("the file is {} bytes; at most {MAX_FILE_BYTES} are read", text.len()),
+        ));
+    }
+    let dieline = match format {
+        Format::Fold => fold::read(text)?,
+        Format::Cf2 => cf2::read(text, options)?,
+        Format::Dxf => dxf::read(text, options)?,
+    };
+    build(dieline, options)
+}
+
+/// Builds the carton of a dieline (step 2 onwards of the module's recipe).
+///
+/// # Errors
+/// Returns an [`ImportError`] naming the line, panel or option at fault.
+pub fn build(mut dieline: Dieline, options: &ImportOptions) -> Result<Imported, ImportError> {
+    let snap = options.snap.unwrap_or(DEFAULT_SNAP);
+    if !snap.is_finite() || !(1e-6..=10.0).contains(&snap) {
+        return Err(ImportError::new(
+            ImportErrorCode::BadOption,
+            "options.snap",
+            format!("{snap} mm must be in [1e-6, 10]"),
+        ));
+    }
+    let thickness = options.thickness.or(dieline.thickness).unwrap_or(DEFAULT_THICKNESS);
+    if !thickness.is_finite() || thickness <= 0.0 || thickness > 100.0 {
+        return Err(ImportError::new(
+            ImportErrorCode::BadOption,
+            "options.thickness",
+            format!("{thickness} mm must be in (0, 100]"),
+        ));
+    }
+    for (id, a) in &options.angles {
+        if !a.is_finite() || a.abs() > 180.0 {
+            return Err(ImportError::new(
+                ImportErrorCode::BadOption,
+                format!("options.angles.{id}"),
+                format!("{a}° is not an angle in [-180, 180]"),
+            ));
+        }
+    }
+    if options.flip {
+        for s in &mut dieline.segments {
+            s.a.x = -s.a.x;
+            s.b.x = -s.b.x;
+            s.angle = s.angle.map(|a| -a);
+        }
+        for f in &mut dieline.faces {
+            f.point.x = -f.point.x;
+        }
+    }
+    let arrangement = arrange(&dieline, snap)?;
+    let mut warnings = std::mem::take(&mut dieline.warnings);
+    let spec = arrangement.carton(&dieline, options, thickness, &mut warnings)?;
+    if spec.creases.len() > MAX_CREASES {
+        return Err(ImportError::new(
+            ImportErrorCode::TooMany,
+            "creases",
+            format!("{} creases; at most {MAX_CREASES} are supported", spec.creases.len()),
+        ));
+    }
+    crate::model::Carton::from_spec(spec.clone())?;
+    Ok(Imported { spec, warnings })
+}
+
+/// A carton's blank as a dieline: every outline edge a cut except where a crease lies on it.
+#[must_use]
+pub fn of_carton(spec: &CartonSpec) -> Dieline {
+    let mut d = Dieline {
+        name: spec.name.clone(),
+        thickness: Some(spec.thickness),
+        base: Some(spec.base.clone()),
+        ..Dieline::default()
+    };
+    let creases: Vec<(DVec2, DVec2)> =
+        spec.creases.iter().map(|c| (DVec2::from(c.line[0]), DVec2::from(c.line[1]))).collect();
+    let mut cuts: Vec<(DVec2, DVec2)> = Vec::new();
+    for p in &spec.panels {
+        let n = p.outline.len();
+        for k in 0..n {
+            let (a, b) = (DVec2::from(p.outline[k]), DVec2::from(p.outline[(k + 1) % n]));
+            let len = a.distance(b);
+            if len <= 1e-9 {
+                continue;
+            }
+            let dir = (b - a) / len;
+            // The parts of a→b covered by creases, as parameter intervals.
+            let mut covered: Vec<(f64, f64)> = creases
+                .iter()
+                .filter(|(p, q)| cross2(dir, *p - a).abs() < 1e-6 && cross2(dir, *q - a).abs() < 1e-6)
+                .map(|(p, q)| {
+                    let (s, t) = ((*p - a).dot(dir), (*q - a).dot(dir));
+                    (s.min(t).max(0.0), s.max(t).min(len))
+                })
+                .filter(|(s, t)| t > s)
+                .collect();
+            covered.sort_by(|x, y| x.0.total_cmp(&y.0));
+            let mut at = 0.0;
+            for (s, t) in covered {
+                if s > at + 1e-9 {
+                    cuts.push((a + dir * at, a + dir * s));
+                }
+                at = f64::max(at, t);
+            }
+            if len > at + 1e-9 {
+                cuts.push((a + dir * at, b));
+            }
+        }
+    }
+    // Two abutting panels draw their common cut twice; the knife cuts it once.
+    let key = |p: DVec2, q: DVec2| {
+        let (p, q) = if (p.x, p.y) <= (q.x, q.y) { (p, q) } else { (q, p) };
+        [p.x, p.y, q.x, q.y].map(|v| (v * 1e6).round() as i64)
+    };
+    let mut seen = std::collections::HashSet::new();
+    for (a, b) in cuts {
+        if seen.insert(key(a, b)) {
+            d.segments.push(Segment { a, b, role: Role::Cut, source: String::new(), angle: None, id: None });
+        }
+    }
+    for (c, (a, b)) in spec.creases.iter().zip(creases) {
+        d.segments.push(Segment {
+            a,
+            b,
+            role: Role::Crease,
+            source: String::new(),
+            angle: Some(c.final_angle),
+            id: Some(c.id.clone()),
+        });
+    }
+    for p in &spec.panels {
+        let pts: Vec<DVec2> = p.outline.iter().map(|v| DVec2::from(*v)).collect();
+        d.faces.push(FaceLabel { point: crate::model::centroid(&pts), id: p.id.clone() });
+    }
+    d
+}
+
+fn cross2(a: DVec2, b: DVec2) -> f64 {
+    a.x * b.y - a.y * b.x
+}
+
+/// Formats a length for a text file: shortest round-trip form, no `-0`.
+pub(crate) fn num(v: f64) -> String {
+    let v = if v == 0.0 { 0.0 } else { v };
+    format!("{v}")
+}
