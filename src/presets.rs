@@ -1,6 +1,7 @@
-//! Parametric carton blanks: `paper-tray` (the paper's case study), `tray` and `lidded-tray`.
+//! Parametric carton blanks: `paper-tray` (the paper's case study), `tray`, `lidded-tray`, and the
+//! style library `fefco-0201`, `fefco-0427` and `telescope-tray`.
 //!
-//! All three are drawn inside face up with the base at [0, L] × [0, W]. Walls of height H hang
+//! All are drawn inside face up with the base at [0, L] × [0, W] (fefco-0201: see its function). Walls of height H hang
 //! off the base's edges; corner flaps hang off the front and back walls and fold inside the end
 //! walls. Every piece leaves a clearance `G` = 1 mm to its neighbours in the folded box (real
 //! blanks are drawn with such allowances), so the folded box is collision-free:
@@ -67,7 +68,7 @@ impl std::fmt::Display for PresetError {
 
 impl std::error::Error for PresetError {}
 
-const PRESETS: [PresetInfo; 3] = [
+const PRESETS: [PresetInfo; 6] = [
     PresetInfo {
         name: "paper-tray",
         description: "The paper's case study: an open box of 330 × 240 × 140 mm in 2 mm board; base, four walls, two corner flaps on the back wall and a liner folded 180° inside the front wall (7 creases)",
@@ -86,6 +87,24 @@ const PRESETS: [PresetInfo; 3] = [
         creases: 12,
         defaults: [300.0, 200.0, 80.0, 2.0],
     },
+    PresetInfo {
+        name: "fefco-0201",
+        description: "FEFCO 0201 regular slotted container, planned as the open blank: four body panels, the glue flap free on the last one, and eight end flaps (12 creases)",
+        creases: 12,
+        defaults: [300.0, 200.0, 150.0, 3.0],
+    },
+    PresetInfo {
+        name: "fefco-0427",
+        description: "FEFCO 0427 roll-end tuck-front mailer: base, front and back walls, side walls rolled over inward (double score, 180° in all) trapping four ears, lid and tuck flap (14 creases)",
+        creases: 14,
+        defaults: [250.0, 180.0, 80.0, 3.0],
+    },
+    PresetInfo {
+        name: "telescope-tray",
+        description: "One half of a telescope box (FEFCO 03xx): base, four walls, and four corner flaps on the end walls that fold inside the front and back walls (8 creases)",
+        creases: 8,
+        defaults: [300.0, 200.0, 60.0, 2.0],
+    },
 ];
 
 /// Every preset.
@@ -101,7 +120,10 @@ pub fn presets() -> Vec<PresetInfo> {
 pub fn preset(name: &str, params: &PresetParams) -> Result<CartonSpec, PresetError> {
     let info = PRESETS.iter().find(|p| p.name == name).ok_or_else(|| PresetError {
         path: "name".to_owned(),
-        message: format!("unknown preset \"{name}\" (expected paper-tray, tray or lidded-tray)"),
+        message: format!(
+            "unknown preset \"{name}\" (expected {})",
+            PRESETS.iter().map(|p| p.name).collect::<Vec<_>>().join(", ")
+        ),
     })?;
     let [dl, dw, dh, dt] = info.defaults;
     let size = Size {
@@ -114,7 +136,10 @@ pub fn preset(name: &str, params: &PresetParams) -> Result<CartonSpec, PresetErr
     Ok(match name {
         "paper-tray" => paper_tray(size),
         "tray" => tray(size, false),
-        _ => tray(size, true),
+        "lidded-tray" => tray(size, true),
+        "fefco-0201" => fefco_0201(size),
+        "fefco-0427" => fefco_0427(size),
+        _ => telescope_tray(size),
     })
 }
 
@@ -282,5 +307,150 @@ fn tray(s: Size, lid: bool) -> CartonSpec {
             90.0,
         );
     }
+    b.finish()
+}
+
+/// FEFCO 0201, the regular slotted container, as the open blank: body panels A (L), B (W),
+/// C (L, the base) and D (W) in a row along x, height H along y, and the glue flap on A's free
+/// end. Glued, the body is a closed tube (a loop of creases, which a tree planner cannot fold);
+/// open, the glue flap is a free flap that folds onto D's inside last of all, where glue would
+/// hold it. Folded, the tube lies on C with its axis along y.
+///
+/// Board allowances, as real blanks have them: A is t + G shorter than C so the glue flap lands
+/// inside D; the major flaps (on A and C, the L panels) hinge t + G further out than the minor
+/// flaps (on B and D), so they close over the minors; flaps are W/2 − G deep (majors meet in the
+/// middle with 2G to spare) and G narrower than their panel at each side (the slots).
+fn fefco_0201(s: Size) -> CartonSpec {
+    let (l, w, h, t, g) = (s.l, s.w, s.h, s.t, CLEARANCE);
+    let mut b = Blank::new(format!("fefco-0201 {}x{}x{}", s.l, s.w, s.h), t);
+    let glue = 30f64.min(0.4 * w);
+    let depth = 0.5 * w - g;
+    let up = t + g; // how much further the major flaps' creases sit
+                    // x ranges: A | B | C | D, the glue flap left of A.
+    let la = l - t - g;
+    let (a0, a1) = (0.0, la);
+    let (b0, b1) = (la, la + w);
+    let (c0, c1) = (la + w, la + w + l);
+    let (d0, d1) = (la + w + l, la + 2.0 * w + l);
+    b.panels[0].outline = Blank::rect(c0, -up, c1, h + up);
+    b.panel("B", "B", "base", [b0, 0.0, b1, h], [[b1, 0.0], [b1, h]], 90.0);
+    b.panel("D", "D", "base", [d0, 0.0, d1, h], [[d0, 0.0], [d0, h]], 90.0);
+    b.panel("A", "A", "B", [a0, -up, a1, h + up], [[a1, 0.0], [a1, h]], 90.0);
+    b.panel("glue", "glue", "A", [-glue, g, 0.0, h - g], [[0.0, g], [0.0, h - g]], 90.0);
+    for (panel, x0, x1, major) in
+        [("base", c0, c1, true), ("B", b0, b1, false), ("D", d0, d1, false), ("A", a0, a1, true)]
+    {
+        let (x0, x1) = (x0 + g, x1 - g);
+        let (top, bottom) = if major { (h + up, -up) } else { (h, 0.0) };
+        let name = if panel == "base" { "C" } else { panel };
+        b.panel(
+            &format!("{name}-top"),
+            &format!("{name}-top"),
+            panel,
+            [x0, top, x1, top + depth],
+            [[x0, top], [x1, top]],
+            90.0,
+        );
+        b.panel(
+            &format!("{name}-bottom"),
+            &format!("{name}-bottom"),
+            panel,
+            [x0, bottom - depth, x1, bottom],
+            [[x0, bottom], [x1, bottom]],
+            90.0,
+        );
+    }
+    b.finish()
+}
+
+/// FEFCO 0427, the roll-end tuck-front mailer. The side walls roll over inward and trap the ears
+/// of the front and back walls between their two layers. A single 180° crease would lay the inner
+/// layer flat on the outer one (the pivot is on the inside face), leaving no room for an ear, so
+/// the roll-over is a double score, as on real mailer blanks: outer wall, a top strip t + 2G wide,
+/// inner wall, two 90° folds, 180° in all. The back wall is t + G taller than the others so the
+/// lid closes over the strips; the lid stops short of the front wall so its tuck flap, folded first, swings
+/// in behind it as the lid closes, and is narrower than the box so the tuck clears the inner walls.
+fn fefco_0427(s: Size) -> CartonSpec {
+    let (l, w, h, t, g) = (s.l, s.w, s.h, s.t, CLEARANCE);
+    let mut b = Blank::new(format!("fefco-0427 {}x{}x{}", s.l, s.w, s.h), t);
+    b.panels[0].outline = Blank::rect(0.0, 0.0, l, w);
+    let strip = t + 2.0 * g;
+    let inner = h - 2.0 * g;
+    let ear = (0.4 * w).min(h);
+    let hb = h + t + g;
+    let (x0, x1) = (t + g, l - t - g);
+    b.panel("front", "front", "base", [x0, -h, x1, 0.0], [[x0, 0.0], [x1, 0.0]], 90.0);
+    b.panel("back", "back", "base", [x0, w, x1, w + hb], [[x0, w], [x1, w]], 90.0);
+    b.panel("left", "left", "base", [-h, 0.0, 0.0, w], [[0.0, 0.0], [0.0, w]], 90.0);
+    b.panel("right", "right", "base", [l, 0.0, l + h, w], [[l, 0.0], [l, w]], 90.0);
+    b.panel("left-top", "left-top", "left", [-h - strip, 0.0, -h, w], [[-h, 0.0], [-h, w]], 90.0);
+    b.panel(
+        "right-top",
+        "right-top",
+        "right",
+        [l + h, 0.0, l + h + strip, w],
+        [[l + h, 0.0], [l + h, w]],
+        90.0,
+    );
+    let (iy0, iy1) = (g, w - g);
+    let xl = -h - strip;
+    b.panel("left-inner", "left-inner", "left-top", [xl - inner, iy0, xl, iy1], [[xl, iy0], [xl, iy1]], 90.0);
+    let xr = l + h + strip;
+    b.panel(
+        "right-inner",
+        "right-inner",
+        "right-top",
+        [xr, iy0, xr + inner, iy1],
+        [[xr, iy0], [xr, iy1]],
+        90.0,
+    );
+    // Ears on the front and back walls' ends, below the strips and above the base.
+    let (fy0, fy1) = (-h + g, -g);
+    let (by0, by1) = (w + g, w + h - g);
+    b.panel("front-left", "front-left", "front", [x0 - ear, fy0, x0, fy1], [[x0, fy0], [x0, fy1]], 90.0);
+    b.panel("front-right", "front-right", "front", [x1, fy0, x1 + ear, fy1], [[x1, fy0], [x1, fy1]], 90.0);
+    b.panel("back-left", "back-left", "back", [x0 - ear, by0, x0, by1], [[x0, by0], [x0, by1]], 90.0);
+    b.panel("back-right", "back-right", "back", [x1, by0, x1 + ear, by1], [[x1, by0], [x1, by1]], 90.0);
+    // The lid, inside the inner walls (x ≥ 2t + 3G), and its tuck flap.
+    let (lx0, lx1) = (2.0 * t + 3.0 * g, l - 2.0 * t - 3.0 * g);
+    let ly0 = w + hb;
+    // A rigid tuck cannot flex past the front wall's top edge, so it must already hang from the
+    // lid as the lid closes: its outer face stops where that arc (about the lid's hinge) clears
+    // the front wall's top, t + G below the hinge.
+    let tuck = (0.5 * h).min(40.0);
+    let rise = hb - h;
+    let gap = g + w - (w * w + rise * rise - tuck * tuck).max(0.0).sqrt();
+    let ly1 = ly0 + w - t - gap.max(g);
+    b.panel("lid", "lid", "back", [lx0, ly0, lx1, ly1], [[lx0, ly0], [lx1, ly0]], 90.0);
+    b.panel(
+        "tuck",
+        "tuck",
+        "lid",
+        [lx0 + g, ly1, lx1 - g, ly1 + tuck],
+        [[lx0 + g, ly1], [lx1 - g, ly1]],
+        90.0,
+    );
+    b.finish()
+}
+
+/// One half of a telescope box (the FEFCO 03xx trays): front and back walls full length, end
+/// walls t + G shorter at each end, and on each end wall two corner flaps that fold inside the
+/// front and back walls (the tray preset has them the other way round).
+fn telescope_tray(s: Size) -> CartonSpec {
+    let (l, w, h, t, g) = (s.l, s.w, s.h, s.t, CLEARANCE);
+    let mut b = Blank::new(format!("telescope-tray {}x{}x{}", s.l, s.w, s.h), t);
+    b.panels[0].outline = Blank::rect(0.0, 0.0, l, w);
+    let flap = (0.4 * l).min(0.8 * h).min(0.45 * w);
+    let (y0, y1) = (t + g, w - t - g);
+    b.panel("front", "front", "base", [0.0, -h, l, 0.0], [[0.0, 0.0], [l, 0.0]], 90.0);
+    b.panel("back", "back", "base", [0.0, w, l, w + h], [[0.0, w], [l, w]], 90.0);
+    b.panel("left", "left", "base", [-h, y0, 0.0, y1], [[0.0, y0], [0.0, y1]], 90.0);
+    b.panel("right", "right", "base", [l, y0, l + h, y1], [[l, y0], [l, y1]], 90.0);
+    let (lx0, lx1) = (-h + g, -g);
+    let (rx0, rx1) = (l + g, l + h - g);
+    b.panel("left-front", "left-front", "left", [lx0, y0 - flap, lx1, y0], [[lx0, y0], [lx1, y0]], 90.0);
+    b.panel("left-back", "left-back", "left", [lx0, y1, lx1, y1 + flap], [[lx0, y1], [lx1, y1]], 90.0);
+    b.panel("right-front", "right-front", "right", [rx0, y0 - flap, rx1, y0], [[rx0, y0], [rx1, y0]], 90.0);
+    b.panel("right-back", "right-back", "right", [rx0, y1, rx1, y1 + flap], [[rx0, y1], [rx1, y1]], 90.0);
     b.finish()
 }

@@ -10,6 +10,7 @@ use wasm_bindgen::prelude::*;
 
 use crate::cell::{paper_cell, CellSpec};
 use crate::collision::{CheckOptions, Checker};
+use crate::dieline::{self, Format, ImportError, ImportOptions};
 use crate::export;
 use crate::kinematics::{centres, connectivity, dimensions, poses};
 use crate::model::{self, SpecError};
@@ -136,6 +137,28 @@ export interface GofaProgram {
   primitives: GofaPrimitive[];
 }
 export interface RobotVariant { name: string; payloadKg: number; wristReach: number; shoulder: number; deadZone: number; }
+export type DielineFormat = "fold" | "cf2" | "dxf";
+export type LineRole = "cut" | "crease" | "ignore";
+/** How `importCarton` reads a dieline; every field optional. */
+export interface ImportOptions {
+  /** The panel that stays on the bench (default: the largest). */
+  base?: string;
+  /** Final angles (degrees, inside-up) by crease id, over the file's (CF2/DXF: +90 each). */
+  angles?: Record<string, number>;
+  /** The drawing shows the outside: turn the blank over. */
+  flip?: boolean;
+  /** Board thickness (mm); default the FOLD file's `cartonfold:thickness`, else 2. */
+  thickness?: number;
+  /** Line ends closer than this (mm) meet; default 0.1. */
+  snap?: number;
+  name?: string;
+  /** CF2 line type code → role (defaults 1 cut, 2 crease). */
+  lineTypes?: Record<string, LineRole>;
+  /** DXF layer name → role (over the name rules: CUT, CREASE, SCORE, PERF, DIM ...). */
+  layers?: Record<string, LineRole>;
+  /** DXF colour index → role, for layers the names do not settle. */
+  colors?: Record<string, LineRole>;
+}
 /** Every error thrown by this module is an `Error` with these fields. */
 export interface CartonfoldError extends Error { code: string; path: string; }
 "#;
@@ -151,6 +174,10 @@ fn error(code: &str, path: &str, message: &str) -> JsValue {
 
 fn spec_error(e: &SpecError) -> JsValue {
     error(e.code.as_str(), &e.path, &e.message)
+}
+
+fn import_error(e: &ImportError) -> JsValue {
+    error(e.code.as_str(), &e.at, &e.message)
 }
 
 fn to_js<T: Serialize + ?Sized>(value: &T) -> Result<JsValue, JsValue> {
@@ -227,6 +254,7 @@ fn first_non_finite(v: &JsValue, path: &mut String, depth: u32) -> Option<f64> {
 #[wasm_bindgen(js_name = Carton)]
 pub struct JsCarton {
     carton: model::Carton,
+    warnings: Vec<String>,
 }
 
 #[wasm_bindgen(js_class = Carton)]
@@ -241,7 +269,36 @@ impl JsCarton {
             None => model::Carton::from_spec(from_js(spec, "")?),
         }
         .map_err(|e| spec_error(&e))?;
-        Ok(JsCarton { carton })
+        Ok(JsCarton { carton, warnings: Vec::new() })
+    }
+
+    /// What `importCarton` skipped or guessed reading this carton's file (empty otherwise).
+    #[wasm_bindgen(getter, js_name = importWarnings)]
+    pub fn import_warnings(&self) -> Vec<String> {
+        self.warnings.clone()
+    }
+
+    /// The blank as a dieline file: `"fold"` (a FOLD crease pattern), `"cf2"` or `"dxf"`.
+    pub fn dieline(
+        &self,
+        #[wasm_bindgen(unchecked_param_type = "DielineFormat")] format: &str,
+    ) -> Result<String, JsValue> {
+        Ok(match Format::parse(format).map_err(|e| import_error(&e))? {
+            Format::Fold => dieline::fold::write(&self.carton),
+            Format::Cf2 => dieline::cf2::write(&self.carton.spec),
+            Format::Dxf => dieline::dxf::write(&self.carton.spec),
+        })
+    }
+
+    /// `order` (crease ids, every folded crease once) as a multi-frame FOLD animation (JSON
+    /// text): the crease pattern, then one 3D frame per state S0 … Sk.
+    #[wasm_bindgen(js_name = foldFrames)]
+    pub fn fold_frames(
+        &self,
+        #[wasm_bindgen(unchecked_param_type = "string[]")] order: JsValue,
+    ) -> Result<String, JsValue> {
+        let order: Vec<String> = from_js(order, "order")?;
+        dieline::fold::frames(&self.carton, &order).map_err(|e| import_error(&e))
     }
 
     /// The carton's name.
@@ -403,7 +460,7 @@ impl JsCarton {
     ) -> Result<JsCarton, JsValue> {
         let spec: CellSpec = from_js(cell, "cell")?;
         let carton = self.carton.with_cell(spec).map_err(|e| spec_error(&e))?;
-        Ok(JsCarton { carton })
+        Ok(JsCarton { carton, warnings: self.warnings.clone() })
     }
 
     fn program(&self, order: JsValue, cell: JsValue) -> Result<export::Program, JsValue> {
@@ -469,13 +526,32 @@ impl JsCarton {
     }
 }
 
+/// Reads a FOLD, CF2 or DXF text into a validated carton; `carton.importWarnings` lists what the
+/// reader skipped or guessed. Errors name the line, entity, panel or option at fault (`.path`).
+#[wasm_bindgen(js_name = importCarton)]
+pub fn import_carton(
+    text: &str,
+    #[wasm_bindgen(unchecked_param_type = "DielineFormat")] format: &str,
+    #[wasm_bindgen(unchecked_param_type = "ImportOptions")] options: JsValue,
+) -> Result<JsCarton, JsValue> {
+    let format = Format::parse(format).map_err(|e| import_error(&e))?;
+    let options: ImportOptions = if options.is_undefined() || options.is_null() {
+        ImportOptions::default()
+    } else {
+        from_js(options, "options")?
+    };
+    let imported = dieline::import(text, format, &options).map_err(|e| import_error(&e))?;
+    let carton = model::Carton::from_spec(imported.spec).map_err(|e| spec_error(&e))?;
+    Ok(JsCarton { carton, warnings: imported.warnings })
+}
+
 /// Every preset: name, description, crease count, default L, W, H, t.
 #[wasm_bindgen(unchecked_return_type = "PresetInfo[]")]
 pub fn presets() -> Result<JsValue, JsValue> {
     to_js(&presets::presets())
 }
 
-/// Builds preset `name` (`paper-tray`, `tray`, `lidded-tray`) with optional sizes.
+/// Builds preset `name` (see `presets()`) with optional sizes.
 #[wasm_bindgen(unchecked_return_type = "CartonSpec")]
 pub fn preset(
     name: &str,

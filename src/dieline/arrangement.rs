@@ -101,8 +101,9 @@ fn near_pairs(segs: &[(DVec2, DVec2)], margin: f64) -> Vec<(usize, usize)> {
 pub fn arrange(dieline: &Dieline, snap: f64) -> Result<Arrangement, ImportError> {
     let src = |i: usize| dieline.segments[i].source.clone();
     // Segments shorter than the snap distance vanish into their ends.
-    let kept: Vec<usize> =
-        (0..dieline.segments.len()).filter(|&i| dieline.segments[i].a.distance(dieline.segments[i].b) > snap).collect();
+    let kept: Vec<usize> = (0..dieline.segments.len())
+        .filter(|&i| dieline.segments[i].a.distance(dieline.segments[i].b) > snap)
+        .collect();
     if kept.is_empty() {
         return Err(ImportError::new(E::Empty, "", "the file has no cut or crease lines"));
     }
@@ -308,7 +309,11 @@ pub fn arrange(dieline: &Dieline, snap: f64) -> Result<Arrangement, ImportError>
             continue;
         }
         index[f] = Some(faces.len());
-        faces.push(Face { vertices: hs.iter().map(|&h| tail(h)).collect(), edges: hs.iter().map(|&h| h / 2).collect(), area: *area });
+        faces.push(Face {
+            vertices: hs.iter().map(|&h| tail(h)).collect(),
+            edges: hs.iter().map(|&h| h / 2).collect(),
+            area: *area,
+        });
     }
     for (e, edge) in edges.iter_mut().enumerate() {
         edge.faces = [index[face_of[2 * e]], index[face_of[2 * e + 1]]];

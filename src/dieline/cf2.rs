@@ -44,10 +44,18 @@ fn field(fields: &[&str], k: usize, line: usize) -> Result<f64, ImportError> {
         ImportError::new(E::Syntax, format!("line {line}"), format!("the record has no field {}", k + 1))
     })?;
     let v: f64 = s.parse().map_err(|_| {
-        ImportError::new(E::Syntax, format!("line {line}"), format!("field {} \"{s}\" is not a number", k + 1))
+        ImportError::new(
+            E::Syntax,
+            format!("line {line}"),
+            format!("field {} \"{s}\" is not a number", k + 1),
+        )
     })?;
     if !v.is_finite() || v.abs() > 1e9 {
-        return Err(ImportError::new(E::OutOfRange, format!("line {line}"), format!("field {} is {v}", k + 1)));
+        return Err(ImportError::new(
+            E::OutOfRange,
+            format!("line {line}"),
+            format!("field {} is {v}", k + 1),
+        ));
     }
     Ok(v)
 }
@@ -101,7 +109,11 @@ pub fn read(text: &str, options: &ImportOptions) -> Result<Dieline, ImportError>
                         return Err(ImportError::new(E::Syntax, here(), "SUB needs a name"));
                     }
                     if blocks.contains_key(&name) {
-                        return Err(ImportError::new(E::Syntax, here(), format!("SUB \"{name}\" is defined twice")));
+                        return Err(ImportError::new(
+                            E::Syntax,
+                            here(),
+                            format!("SUB \"{name}\" is defined twice"),
+                        ));
                     }
                     name
                 };
@@ -115,7 +127,8 @@ pub fn read(text: &str, options: &ImportOptions) -> Result<Dieline, ImportError>
             "L" => {
                 let block = inside(&current)?;
                 let line_type = fields.get(2).map_or("", |s| s.trim()).to_owned();
-                let item = Item::Line { line_type, a: point(&fields, 4, line)?, b: point(&fields, 6, line)?, line };
+                let item =
+                    Item::Line { line_type, a: point(&fields, 4, line)?, b: point(&fields, 6, line)?, line };
                 blocks.entry(block).or_default().push(item);
             }
             "A" => {
@@ -208,7 +221,11 @@ fn expand(
                 let role = role_of(roles, line_type, ignored);
                 let source = format!("line {line}{context}");
                 if role == Role::Crease {
-                    return Err(ImportError::new(E::Unsupported, source, "a curved crease cannot fold a rigid panel"));
+                    return Err(ImportError::new(
+                        E::Unsupported,
+                        source,
+                        "a curved crease cannot fold a rigid panel",
+                    ));
                 }
                 if role == Role::Ignore {
                     continue;

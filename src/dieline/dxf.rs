@@ -68,10 +68,18 @@ fn pairs(text: &str) -> Result<Vec<Pair>, ImportError> {
             break;
         }
         let code: i32 = code_text.parse().map_err(|_| {
-            ImportError::new(E::Syntax, format!("line {}", k + 1), format!("\"{code_text}\" is not a DXF group code"))
+            ImportError::new(
+                E::Syntax,
+                format!("line {}", k + 1),
+                format!("\"{code_text}\" is not a DXF group code"),
+            )
         })?;
         let value = lines.get(k + 1).ok_or_else(|| {
-            ImportError::new(E::Syntax, format!("line {}", k + 1), "group code without a value (truncated file?)")
+            ImportError::new(
+                E::Syntax,
+                format!("line {}", k + 1),
+                "group code without a value (truncated file?)",
+            )
         })?;
         out.push(Pair { code, value: value.trim().to_owned(), line: k + 1 });
         k += 2;
@@ -229,7 +237,10 @@ pub fn read(text: &str, options: &ImportOptions) -> Result<Dieline, ImportError>
             if layers.is_empty() {
                 "the file has no lines".to_owned()
             } else {
-                format!("no cut or crease lines: layers {} were not recognised (map them in layers)", layers.join(", "))
+                format!(
+                    "no cut or crease lines: layers {} were not recognised (map them in layers)",
+                    layers.join(", ")
+                )
             },
         ));
     }
@@ -279,7 +290,7 @@ impl Reader<'_> {
         let mut layer = r.text(8).unwrap_or("0").to_owned();
         let mut colour = match r.number(62, label)? {
             None => None,
-            Some(c) if c == 256.0 => None,
+            Some(256.0) => None,
             Some(c) => Some(c.abs() as i64),
         };
         if let Some((l, c)) = inherit {
@@ -291,7 +302,8 @@ impl Reader<'_> {
             }
         }
         let kind = r.kind.as_str();
-        let geometric = matches!(kind, "LINE" | "ARC" | "CIRCLE" | "LWPOLYLINE" | "SPLINE" | "ELLIPSE" | "POLYLINE");
+        let geometric =
+            matches!(kind, "LINE" | "ARC" | "CIRCLE" | "LWPOLYLINE" | "SPLINE" | "ELLIPSE" | "POLYLINE");
         if kind == "INSERT" {
             return self.insert(r, transform, label, (&layer, colour), depth);
         }
@@ -331,7 +343,11 @@ impl Reader<'_> {
                 };
                 let p = |a: f64| c + DVec2::new(libm::cos(a), libm::sin(a)) * radius;
                 if role == Role::Crease {
-                    return Err(ImportError::new(E::Unsupported, label, "a curved crease cannot fold a rigid panel"));
+                    return Err(ImportError::new(
+                        E::Unsupported,
+                        label,
+                        "a curved crease cannot fold a rigid panel",
+                    ));
                 }
                 let pts = arc_points(c, p(a0), p(a1), true);
                 for w in pts.windows(2) {
@@ -367,7 +383,11 @@ impl Reader<'_> {
                         continue;
                     }
                     if role == Role::Crease {
-                        return Err(ImportError::new(E::Unsupported, label, "a curved crease cannot fold a rigid panel"));
+                        return Err(ImportError::new(
+                            E::Unsupported,
+                            label,
+                            "a curved crease cannot fold a rigid panel",
+                        ));
                     }
                     // Bulge = tan(θ/4), θ the arc's signed angle; the centre sits off the chord's
                     // middle by (chord/2)·cot(θ/2), to the left for a counter-clockwise arc.
@@ -397,8 +417,13 @@ impl Reader<'_> {
         depth: usize,
     ) -> Result<(), ImportError> {
         let name = r.text(2).unwrap_or("").to_owned();
-        let Some(items) = self.blocks.get(&name).map(|b| b.iter().map(clone_record).collect::<Vec<_>>()) else {
-            return Err(ImportError::new(E::Syntax, label, format!("inserts block \"{name}\", which is not defined")));
+        let Some(items) = self.blocks.get(&name).map(|b| b.iter().map(clone_record).collect::<Vec<_>>())
+        else {
+            return Err(ImportError::new(
+                E::Syntax,
+                label,
+                format!("inserts block \"{name}\", which is not defined"),
+            ));
         };
         if depth >= MAX_DEPTH {
             return Err(ImportError::new(
@@ -410,7 +435,11 @@ impl Reader<'_> {
         let cols = r.number(70, label)?.unwrap_or(1.0);
         let rows = r.number(71, label)?.unwrap_or(1.0);
         if cols > 1.0 || rows > 1.0 {
-            return Err(ImportError::new(E::Unsupported, label, "an INSERT array (rows × columns) is not read; explode it"));
+            return Err(ImportError::new(
+                E::Unsupported,
+                label,
+                "an INSERT array (rows × columns) is not read; explode it",
+            ));
         }
         let at = DVec2::new(r.number(10, label)?.unwrap_or(0.0), r.number(20, label)?.unwrap_or(0.0));
         let scale = DVec2::new(r.number(41, label)?.unwrap_or(1.0), r.number(42, label)?.unwrap_or(1.0));
@@ -435,7 +464,11 @@ fn label_in(r: &Record, k: usize, block: &str, insert: &str) -> String {
 fn clone_record(r: &Record) -> Record {
     Record {
         kind: r.kind.clone(),
-        groups: r.groups.iter().map(|p| Pair { code: p.code, value: p.value.clone(), line: p.line }).collect(),
+        groups: r
+            .groups
+            .iter()
+            .map(|p| Pair { code: p.code, value: p.value.clone(), line: p.line })
+            .collect(),
         line: r.line,
     }
 }
@@ -445,9 +478,17 @@ fn ocs(r: &Record, label: &str) -> Result<Affine, ImportError> {
     let (x, y) = (r.number(210, label)?.unwrap_or(0.0), r.number(220, label)?.unwrap_or(0.0));
     let z = r.number(230, label)?.unwrap_or(1.0);
     if x.abs() > 1e-9 || y.abs() > 1e-9 {
-        return Err(ImportError::new(E::Unsupported, label, "the entity is not in the drawing plane (tilted extrusion)"));
+        return Err(ImportError::new(
+            E::Unsupported,
+            label,
+            "the entity is not in the drawing plane (tilted extrusion)",
+        ));
     }
-    Ok(if z < 0.0 { Affine { m: DMat2::from_diagonal(DVec2::new(-1.0, 1.0)), t: DVec2::ZERO } } else { Affine::IDENTITY })
+    Ok(if z < 0.0 {
+        Affine { m: DMat2::from_diagonal(DVec2::new(-1.0, 1.0)), t: DVec2::ZERO }
+    } else {
+        Affine::IDENTITY
+    })
 }
 
 /// The blank of `spec` as DXF (R12 LINEs, mm): cuts on layer CUT (white), creases on CREASE (blue).
@@ -459,7 +500,8 @@ pub fn write(spec: &CartonSpec) -> String {
         out.push_str(&format!("{code:>3}\n{value}\n"));
     };
     put(999, &format!("cartonfold {}: {}", crate::VERSION, spec.name.replace(['\n', '\r'], " ")));
-    for (c, v) in [(0, "SECTION"), (2, "HEADER"), (9, "$ACADVER"), (1, "AC1009"), (9, "$INSUNITS"), (70, "4")] {
+    for (c, v) in [(0, "SECTION"), (2, "HEADER"), (9, "$ACADVER"), (1, "AC1009"), (9, "$INSUNITS"), (70, "4")]
+    {
         put(c, v);
     }
     put(0, "ENDSEC");

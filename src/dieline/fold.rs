@@ -77,7 +77,11 @@ pub fn read(text: &str) -> Result<Dieline, ImportError> {
             "um" => 0.001,
             "nm" => 1e-6,
             _ => {
-                return Err(ImportError::new(E::Unit, at("frame_unit"), format!("\"{u}\" is not a FOLD length unit")))
+                return Err(ImportError::new(
+                    E::Unit,
+                    at("frame_unit"),
+                    format!("\"{u}\" is not a FOLD length unit"),
+                ))
             }
         },
         Some(v) => return Err(syntax(at("frame_unit"), format!("expected a string, found {v}"))),
@@ -174,7 +178,8 @@ pub fn read(text: &str) -> Result<Dieline, ImportError> {
                 angle = Some(a);
             }
         }
-        let id = ids.and_then(|i| i.get(k)).and_then(Value::as_str).filter(|s| !s.is_empty()).map(str::to_owned);
+        let id =
+            ids.and_then(|i| i.get(k)).and_then(Value::as_str).filter(|s| !s.is_empty()).map(str::to_owned);
         if d.segments.len() >= super::MAX_SEGMENTS {
             return Err(ImportError::new(E::TooMany, here, "too many edges"));
         }
@@ -377,8 +382,8 @@ pub fn write(carton: &Carton) -> String {
 /// # Errors
 /// Names the entry of `order` that is not a valid folding order.
 pub fn frames(carton: &Carton, order: &[String]) -> Result<String, ImportError> {
-    let sequence =
-        parse_order(carton, order).map_err(|e| ImportError::new(E::BadOption, e.path.clone(), e.message.clone()))?;
+    let sequence = parse_order(carton, order)
+        .map_err(|e| ImportError::new(E::BadOption, e.path.clone(), e.message.clone()))?;
     let mut p = pattern(carton);
     p.root.insert("file_classes".into(), json!(["animation"]));
     p.root.insert("cartonfold:order".into(), json!(order));

@@ -134,7 +134,8 @@ fn run(args: &[String]) -> Result<String, String> {
             Ok(serde_json::to_string_pretty(&spec).map_err(|e| e.to_string())? + "\n")
         }
         "import" => {
-            let source = flags.words.first().cloned().ok_or("import needs FILE.fold, FILE.cf2 or FILE.dxf")?;
+            let source =
+                flags.words.first().cloned().ok_or("import needs FILE.fold, FILE.cf2 or FILE.dxf")?;
             let options = import_options(&mut flags)?;
             flags.done()?;
             let spec = import_file(&source, &options)?;
