@@ -576,12 +576,13 @@ impl Arrangement {
                 p
             };
             let (pf, pg) = (path(f), path(g));
+            // The loop from the panels' nearest common ancestor down to f, across, and up from g.
             let common = pf.iter().copied().find(|x| pg.contains(x)).unwrap_or(base);
-            let mut cycle: Vec<String> = pf.iter().take_while(|&&x| x != common).map(|&x| pname(x)).collect();
+            let mut cycle: Vec<String> = vec![pname(common)];
+            let down: Vec<String> = pf.iter().take_while(|&&x| x != common).map(|&x| pname(x)).collect();
+            cycle.extend(down.into_iter().rev());
+            cycle.extend(pg.iter().take_while(|&&x| x != common).map(|&x| pname(x)));
             cycle.push(pname(common));
-            let back: Vec<String> = pg.iter().take_while(|&&x| x != common).map(|&x| pname(x)).collect();
-            cycle.extend(back.into_iter().rev());
-            cycle.push(pname(f));
             return Err(ImportError::new(
                 E::ClosedLoop,
                 links[k].source.clone(),

@@ -640,4 +640,5 @@ fn on_random_small_cartons_memo_tree_and_brute_force_counts_agree() {
     // The generator exercises both outcomes: some orders blocked, some valid.
     assert!(nonzero >= 12 && partial >= 8, "{nonzero} with sequences, {partial} partly blocked");
 }
+mod dieline;
 mod gofa;
