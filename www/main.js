@@ -1,5 +1,5 @@
 // The planner page: state, controls, the worker client, results, animation, downloads.
-import init, { Carton, preset, presets, robotVariants } from './pkg/cartonfold.js';
+import init, { Carton, importCarton, preset, presets, robotVariants } from './pkg/cartonfold.js';
 import { Viewer } from './viewer.js';
 
 const $ = (id) => document.getElementById(id);
@@ -102,10 +102,29 @@ $('load-preset').addEventListener('click', () => {
 });
 $('cell').addEventListener('change', () => { applyCell(); clearResults(); });
 
+const DIELINE = /\.(fold|cf2|dxf)$/i;
+
 async function openFile(file) {
+  const text = await file.text();
+  const dieline = file.name.match(DIELINE);
+  if (dieline) {
+    // Dielines become cartons in Rust: panels from the faces of the cut and crease lines.
+    let imported;
+    try {
+      imported = importCarton(text, dieline[1].toLowerCase(), { flip: $('flip').checked });
+    } catch (e) {
+      say(`${file.name}: ${e.message}`, true);
+      return;
+    }
+    const warnings = imported.importWarnings;
+    const spec = imported.spec();
+    imported.free();
+    if (loadSpec(spec, file.name) && warnings.length) say(`${file.name}: ${warnings.join('; ')}`);
+    return;
+  }
   let spec;
   try {
-    spec = JSON.parse(await file.text());
+    spec = JSON.parse(text);
   } catch (e) {
     say(`${file.name}: not JSON (${e.message})`, true);
     return;
@@ -203,7 +222,7 @@ function clearResults() {
   $('count').textContent = '';
   $('table').tBodies[0].replaceChildren();
   $('blocked').replaceChildren();
-  for (const id of ['dl-gofa', 'dl-rapid', 'dl-plan', 'play', 'step-back', 'step-fwd', 'scrub']) $(id).disabled = true;
+  for (const id of ['dl-gofa', 'dl-rapid', 'dl-plan', 'dl-fold', 'play', 'step-back', 'step-fwd', 'scrub']) $(id).disabled = true;
   $('progress').value = 0;
   $('progress-text').textContent = '';
   viewer.setTool(null);
@@ -345,6 +364,7 @@ function select(row) {
   for (const tr of $('table').tBodies[0].rows) tr.classList.toggle('selected', Number(tr.dataset.rank) === row.rank);
   $('table').tBodies[0].querySelector('tr.selected')?.scrollIntoView({ block: 'nearest' });
   for (const id of ['dl-gofa', 'dl-rapid', 'play', 'step-back', 'step-fwd', 'scrub']) $(id).disabled = !state.program && id.startsWith('dl');
+  $('dl-fold').disabled = false;
   $('scrub').max = row.order.length;
   showState(0);
   drawPlot();
@@ -460,6 +480,14 @@ $('dl-rapid').addEventListener('click', () => {
   }
 });
 $('dl-plan').addEventListener('click', () => state.plan && download(`${baseName()}.plan.json`, JSON.stringify(state.plan, null, 2), 'application/json'));
+$('dl-fold').addEventListener('click', () => {
+  if (!state.selected) return;
+  try {
+    download(`${baseName()}.fold`, state.carton.foldFrames(state.selected.order), 'application/json');
+  } catch (e) {
+    say(`export: ${e.message}`, true);
+  }
+});
 
 // ---- start ----------------------------------------------------------------------------------
 $('preset').value = 'paper-tray';

@@ -61,6 +61,13 @@ export class Viewer {
 
   /** Builds the panels: `outlines` [{id, outline}], `creases` [{child index, line}], thickness. */
   setCarton(outlines, creases, thickness) {
+    // Clearing the group detaches the meshes only: the labels under them keep their DOM nodes
+    // and the geometries their buffers unless released here.
+    this.cartonGroup.traverse((o) => {
+      if (o.isCSS2DObject) o.element.remove();
+      o.geometry?.dispose();
+      o.material?.dispose();
+    });
     this.cartonGroup.clear();
     this.panels = outlines.map(({ id, outline }, i) => {
       const shape = new THREE.Shape(outline.map(([x, y]) => new THREE.Vector2(x, y)));

@@ -672,13 +672,8 @@ impl Arrangement {
                 format!("no crease \"{id}\" (the creases are {})", ids.join(", ")),
             ));
         }
-        let spec_name = options.name.clone().unwrap_or_else(|| {
-            if dieline.name.is_empty() {
-                "imported".to_owned()
-            } else {
-                dieline.name.clone()
-            }
-        });
+        // DXF has no title: its cartons stay unnamed, and the caller shows the file name.
+        let spec_name = options.name.clone().unwrap_or_else(|| dieline.name.clone());
         Ok(CartonSpec {
             format: CARTON_FORMAT.to_owned(),
             name: spec_name,

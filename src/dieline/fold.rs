@@ -90,7 +90,7 @@ pub fn read(text: &str) -> Result<Dieline, ImportError> {
     if !matches!(frame.get("frame_unit").or(root.get("frame_unit")), Some(Value::String(u)) if u != "unit") {
         d.warnings.push("the file gives no length unit (frame_unit): read as mm".to_owned());
     }
-    for key in ["frame_title", "file_title"] {
+    for key in ["file_title", "frame_title"] {
         if let Some(Value::String(s)) = frame.get(key).or(root.get(key)) {
             if d.name.is_empty() {
                 d.name.clone_from(s);

@@ -118,7 +118,7 @@ pub struct ImportOptions {
     /// Line ends closer than this (mm) meet; default 0.1 mm.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub snap: Option<f64>,
-    /// The carton's name; default the file's.
+    /// The carton's name; default the file's (CF2's MAIN name, FOLD's title; DXF has none).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub name: Option<String>,
     /// CF2 line types: code → role, over the defaults 1 = cut, 2 = crease (others ignored).

@@ -133,6 +133,41 @@ test('a bad file shows a readable error in the page', async () => {
   await context.close();
 });
 
+test('dielines open through the file picker, plan, and export as FOLD frames', async () => {
+  const { page, errors, context } = await open();
+  // A CF2 with a SUB call: three panels, two creases, two sequences.
+  const cf2 = readFileSync(new URL('tests/fixtures/dieline/two-flaps.cf2', root));
+  await page.setInputFiles('#file', { name: 'two-flaps.cf2', mimeType: 'text/plain', buffer: cf2 });
+  await page.waitForFunction(() => document.getElementById('carton-name').textContent === 'two-flaps');
+  await run(page);
+  assert.equal(await page.textContent('#count'), '2 valid (all listed)');
+  // A generated DXF of the telescope tray plans like the preset.
+  const tray = new Carton(preset('telescope-tray'));
+  await page.setInputFiles('#file', { name: 'tray.dxf', mimeType: 'application/dxf', buffer: Buffer.from(tray.dieline('dxf')) });
+  await page.waitForFunction(() => document.getElementById('carton-name').textContent === 'tray.dxf');
+  await run(page);
+  assert.match(await page.textContent('#count'), /^9408 valid/);
+  await page.click('#table tbody tr:first-child');
+  await page.fill('#scrub', '8');
+  await page.dispatchEvent('#scrub', 'input');
+  await shot(page, 'dieline-folded');
+  // Only this carton's labels are on the page (none left from the cartons before).
+  const labels = await page.$$eval('.label3d', (ls) => ls.map((l) => l.textContent).sort());
+  assert.deepEqual(labels, ['p1', 'p2', 'p3', 'p4', 'p5', 'p6', 'p7', 'p8', 'p9']);
+  const [file] = await Promise.all([page.waitForEvent('download'), page.click('#dl-fold')]);
+  const fold = JSON.parse(readFileSync(await file.path(), 'utf8'));
+  assert.deepEqual(fold.file_classes, ['animation']);
+  assert.equal(fold.file_frames.length, 9);
+  assert.equal(fold['cartonfold:order'].length, 8);
+  tray.free();
+  // A broken dieline names the line at fault in the page.
+  await page.setInputFiles('#file', { name: 'open.cf2', mimeType: 'text/plain', buffer: Buffer.from('MAIN,x\nUM\nL,1,1,0,0,0,100,0\nL,1,1,0,100,0,100,50\nEND\n') });
+  await page.waitForSelector('body[data-state="error"]');
+  assert.match(await page.textContent('#message'), /^open\.cf2: line 3: the cut contour is open/);
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
 test('cancel stops a long search within a second and the page stays usable', async () => {
   const { page, context } = await open();
   await page.selectOption('#preset', 'lidded-tray');

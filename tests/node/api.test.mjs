@@ -32,8 +32,8 @@ function throwsWith(fn, path, code) {
 
 test('a spec round-trips and matches the CLI presets', () => {
   assert.match(version(), /^\d+\.\d+\.\d+/);
-  assert.deepEqual(presets().map((p) => p.name), ['paper-tray', 'tray', 'lidded-tray']);
-  for (const name of ['paper-tray', 'tray', 'lidded-tray']) {
+  assert.deepEqual(presets().map((p) => p.name), ['paper-tray', 'tray', 'lidded-tray', 'fefco-0201', 'fefco-0427', 'telescope-tray']);
+  for (const name of presets().map((p) => p.name)) {
     const spec = preset(name);
     assert.deepEqual(spec, JSON.parse(cli('preset', name)));
     const carton = new Carton(spec);

@@ -1,6 +1,6 @@
 // Compiled with `tsc --noEmit --strict` by the node test step: the package's declarations must
 // type real uses of the API, and reject wrong ones (the @ts-expect-error lines).
-import init, { Carton, preset, presets, version, type CartonSpec, type Plan, type Progress, type CartonfoldError } from '../../www/pkg/cartonfold.js';
+import init, { Carton, importCarton, preset, presets, version, type CartonSpec, type ImportOptions, type Plan, type Progress, type CartonfoldError } from '../../www/pkg/cartonfold.js';
 
 export async function demo(): Promise<string> {
   await init({ module_or_path: new URL('../../www/pkg/cartonfold_bg.wasm', import.meta.url) });
@@ -12,6 +12,14 @@ export async function demo(): Promise<string> {
   const poses: Float32Array = carton.poses({ '1': 90 });
   const flat: Float32Array = carton.poses();
   const pairs: [string, string][] = carton.collisions([0, 0, 0, 0, 0, 0, 0]);
+  const options: ImportOptions = { base: 'p1', angles: { c1: 180 }, flip: false, layers: { CUT: 'cut' } };
+  const imported: Carton = importCarton(carton.dieline('cf2'), 'cf2', options);
+  const warnings: string[] = imported.importWarnings;
+  const frames: string = carton.foldFrames(first);
+  // @ts-expect-error: formats are fold, cf2 or dxf
+  importCarton('', 'svg');
+  // @ts-expect-error: a line role is cut, crease or ignore
+  importCarton('', 'dxf', { layers: { CUT: 'knife' } });
   // @ts-expect-error: a crease angle list is numbers
   carton.poses(['90']);
   // @ts-expect-error: unknown search mode
@@ -22,5 +30,5 @@ export async function demo(): Promise<string> {
     const err = e as CartonfoldError;
     return `${err.code} ${err.path}`;
   }
-  return `${version()} ${presets().length} ${first.join(' ')} ${count} ${poses.length} ${flat.length} ${pairs.length}`;
+  return `${version()} ${presets().length} ${first.join(' ')} ${count} ${poses.length} ${flat.length} ${pairs.length} ${warnings.length} ${frames.length}`;
 }

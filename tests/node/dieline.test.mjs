@@ -1,0 +1,131 @@
+// Dielines through the built WebAssembly package: importCarton, carton.dieline, carton.foldFrames,
+// each equal to the native CLI's output, and bad or mangled files never trapping the module.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { readFileSync, writeFileSync, mkdtempSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { execFileSync } from 'node:child_process';
+import { fileURLToPath } from 'node:url';
+import { initSync, Carton, importCarton, preset, presets } from '../../www/pkg/cartonfold.js';
+
+const root = new URL('../../', import.meta.url);
+initSync({ module: readFileSync(new URL('www/pkg/cartonfold_bg.wasm', root)) });
+const cliPath = fileURLToPath(new URL('target/release/cartonfold', root));
+const cli = (...args) => execFileSync(cliPath, args, { encoding: 'utf8', maxBuffer: 1 << 28, stdio: ['ignore', 'pipe', 'ignore'] });
+const fixture = (name) => fileURLToPath(new URL(`tests/fixtures/dieline/${name}`, root));
+const dir = mkdtempSync(join(tmpdir(), 'cartonfold-'));
+
+test('fixtures import to the same carton as the CLI, with warnings kept', () => {
+  for (const [name, format] of [['two-flaps.cf2', 'cf2'], ['two-flaps.dxf', 'dxf'], ['square-tray.fold', 'fold']]) {
+    const carton = importCarton(readFileSync(fixture(name), 'utf8'), format);
+    assert.deepEqual(carton.spec(), JSON.parse(cli('import', fixture(name))), name);
+    assert.ok(Array.isArray(carton.importWarnings));
+    carton.free();
+  }
+  const flipped = importCarton(readFileSync(fixture('square-tray.fold'), 'utf8'), 'fold', { flip: true, base: 'base' });
+  assert.deepEqual(flipped.spec(), JSON.parse(cli('import', fixture('square-tray.fold'), '--flip', '--base', 'base')));
+  flipped.free();
+});
+
+test('every style writes CF2, DXF and FOLD equal to the CLI, and they import back', () => {
+  for (const { name } of presets()) {
+    const carton = new Carton(preset(name));
+    const files = { cf2: join(dir, `${name}.cf2`), dxf: join(dir, `${name}.dxf`), fold: join(dir, `${name}.fold`) };
+    cli('preset', name, '--cf2', files.cf2, '--dxf', files.dxf, '--fold', files.fold);
+    for (const format of ['cf2', 'dxf', 'fold']) {
+      const text = carton.dieline(format);
+      assert.equal(text.trimEnd(), readFileSync(files[format], 'utf8').trimEnd(), `${name} ${format}`);
+      const back = importCarton(text, format);
+      assert.deepEqual(back.spec(), JSON.parse(cli('import', files[format])), `${name} ${format}`);
+      assert.equal(back.panelIds.length, carton.panelIds.length);
+      assert.equal(back.creaseIds.length, carton.creaseIds.length);
+      back.free();
+    }
+    carton.free();
+  }
+});
+
+test('foldFrames equals the CLI plan --fold export, one frame per state', () => {
+  const carton = new Carton(preset('paper-tray'));
+  const order = carton.plan({ top: 1 }).sequences[0].order;
+  const path = join(dir, 'paper.fold');
+  cli('plan', 'preset:paper-tray', '--top', '1', '--fold', path);
+  const text = carton.foldFrames(order);
+  assert.equal(text.trimEnd(), readFileSync(path, 'utf8').trimEnd());
+  const fold = JSON.parse(text);
+  assert.deepEqual(fold.file_classes, ['animation']);
+  assert.equal(fold.file_frames.length, order.length + 1);
+  assert.deepEqual(fold['cartonfold:order'], order);
+  assert.throws(() => carton.foldFrames(['1']), (e) => e.path === 'order' && e.code === 'bad-option');
+  carton.free();
+});
+
+test('bad files and options throw Errors naming the line, entity, panel or option', () => {
+  const cases = [
+    ['$BOF\nMAIN,x\nUM\nQ,1\nEND\n', 'cf2', 'line 4', 'unknown-record'],
+    ['{"vertices_coords": [[0,0]], "edges_vertices": [[0,5]], "edges_assignment": ["B"]}', 'fold', 'edges_vertices[0]', 'syntax'],
+    ['0\nSECTION\n2\nENTITIES\n0\nSPLINE\n8\nCUT\n0\nENDSEC\n0\nEOF\n', 'dxf', 'SPLINE #1 (line 5)', 'unsupported'],
+    ['not json', 'fold', '', 'syntax'],
+  ];
+  for (const [text, format, path, code] of cases) {
+    assert.throws(() => importCarton(text, format), (e) => {
+      assert.ok(e instanceof Error && !(e instanceof WebAssembly.RuntimeError), String(e));
+      assert.equal(e.path, path, e.message);
+      assert.equal(e.code, code, e.message);
+      return true;
+    });
+  }
+  const cf2 = readFileSync(fixture('two-flaps.cf2'), 'utf8');
+  assert.throws(() => importCarton(cf2, 'svg'), (e) => e.path === 'format');
+  assert.throws(() => importCarton(cf2, 'cf2', { base: 'nope' }), (e) => e.path === 'options.base');
+  assert.throws(() => importCarton(cf2, 'cf2', { snap: NaN }), (e) => e.path === 'options.snap' && e.code === 'not-finite');
+  assert.throws(() => importCarton(cf2, 'cf2', { lineTypes: { 3: 'knife' } }), (e) => e.path.startsWith('options.lineTypes'));
+  assert.throws(() => importCarton(cf2, 'cf2', { colour: 1 }), (e) => e.code === 'syntax');
+});
+
+test('1,000 random mutations of dieline files return or throw cleanly, never trap', () => {
+  let seed = 0x1b873593;
+  const rnd = (n) => { seed ^= seed << 13; seed ^= seed >>> 17; seed ^= seed << 5; return (seed >>> 0) % n; };
+  const sources = [
+    [readFileSync(fixture('two-flaps.cf2'), 'utf8'), 'cf2'],
+    [readFileSync(fixture('two-flaps.dxf'), 'utf8'), 'dxf'],
+    [readFileSync(fixture('square-tray.fold'), 'utf8'), 'fold'],
+    [new Carton(preset('fefco-0427')).dieline('cf2'), 'cf2'],
+    [new Carton(preset('telescope-tray')).dieline('fold'), 'fold'],
+  ];
+  const weird = ['0', '-1', '1e308', 'NaN', 'x', '', '"', '[', '}', '180', 'B', 'M', 'SUB,a', 'C,a,0,0'];
+  let imported = 0, refused = 0;
+  for (let i = 0; i < 1000; i++) {
+    const [text, format] = sources[i % sources.length];
+    const lines = text.split('\n');
+    for (let m = 0; m <= rnd(3); m++) {
+      const k = rnd(lines.length);
+      switch (rnd(4)) {
+        case 0: lines.splice(k, 1); break;
+        case 1: lines.splice(k, 0, lines[rnd(lines.length)]); break;
+        case 2: lines[k] = lines[k].slice(0, rnd(lines[k].length + 1)); break;
+        default: {
+          const parts = lines[k].split(',');
+          parts[rnd(parts.length)] = weird[rnd(weird.length)];
+          lines[k] = parts.join(',');
+        }
+      }
+    }
+    try {
+      const c = importCarton(lines.join('\n'), format);
+      c.poses();
+      c.free();
+      imported++;
+    } catch (e) {
+      assert.ok(e instanceof Error && !(e instanceof WebAssembly.RuntimeError), `clean error: ${e}`);
+      assert.equal(typeof e.code, 'string');
+      assert.equal(typeof e.path, 'string');
+      refused++;
+    }
+  }
+  assert.ok(imported > 30 && refused > 100, `${imported} imported, ${refused} refused`);
+  const c = new Carton(preset('tray'));
+  assert.equal(c.plan().count, '9408');
+  c.free();
+});
