@@ -114,8 +114,9 @@ pub fn run(quick: bool) -> Result<String, String> {
         checks += &compare_checks(&format!("{name} t={THIN_BOARD}"), &thin, &thin_work.transitions, reps)?;
     }
     let wasm = wasm_table(&native, reps);
+    let dielines = dieline_table(reps)?;
     Ok(format!(
-        "{search}{checks}{wasm}\n\
+        "{search}{checks}{wasm}{dielines}\n\
          'measured' tree checks come from running the tree search; 'counted' ones are exact counts of\n\
          what it would do (every collision-free prefix times the creases it tries next), summed over\n\
          the folded-set graph. Times are medians of {reps} back-to-back runs on this machine.\n"
@@ -148,6 +149,69 @@ fn compare_checks(name: &str, carton: &Carton, t: &[(u64, CreaseId)], reps: usiz
         refr.difference(&cont).count(),
         cont.difference(&refr).count(),
     ))
+}
+
+/// Every style written as CF2, DXF and FOLD and read back: file size, import time beside the
+/// style's own plan time, and whether the import plans to the same count.
+fn dieline_table(reps: usize) -> Result<String, String> {
+    use cartonfold::dieline::{self, Format, ImportOptions};
+    let mut out = String::from(
+        "\nevery style through its dielines: import (arrangement, panels, tree) vs planning it\n\
+         style            creases  sequences      plan     format    bytes    import   import/plan  same count\n",
+    );
+    for info in cartonfold::presets() {
+        let carton = preset_carton(info.name, None)?;
+        let (plan_time, reference) = timed(reps.min(3), || plan(&carton, &PlanOptions::default()));
+        let reference = reference.map_err(|e| e.to_string())?;
+        for format in [Format::Cf2, Format::Dxf, Format::Fold] {
+            let text = match format {
+                Format::Cf2 => dieline::cf2::write(&carton.spec),
+                Format::Dxf => dieline::dxf::write(&carton.spec),
+                Format::Fold => dieline::fold::write(&carton),
+            };
+            // The generator's angles and base, named by the imported ids (CF2 and DXF carry none).
+            let first = dieline::import(&text, format, &ImportOptions::default()).map_err(|e| e.to_string())?;
+            let options = same_angles(&carton, &first.spec);
+            let (t, imported) = timed(reps, || dieline::import(&text, format, &options));
+            let imported = Carton::from_spec(imported.map_err(|e| e.to_string())?.spec).map_err(|e| e.to_string())?;
+            let count = plan(&imported, &PlanOptions::default()).map_err(|e| e.to_string())?.count;
+            out += &format!(
+                "{:<16} {:>7} {:>10} {:>9}  {:<6} {:>9} {:>9} {:>12.4}  {}\n",
+                info.name,
+                carton.creases.len(),
+                reference.count.as_deref().unwrap_or("?"),
+                ms(plan_time),
+                format!("{format:?}").to_lowercase(),
+                text.len(),
+                ms(t),
+                t.as_secs_f64() / plan_time.as_secs_f64(),
+                if count == reference.count { "yes" } else { "NO" },
+            );
+        }
+    }
+    Ok(out)
+}
+
+/// Import options giving `imported` the original's base and fold angles, matched by geometry.
+fn same_angles(original: &Carton, imported: &cartonfold::CartonSpec) -> cartonfold::dieline::ImportOptions {
+    let near = |a: [f64; 2], b: glam::DVec2| (a[0] - b.x).abs() < 1e-6 && (a[1] - b.y).abs() < 1e-6;
+    let angles = imported
+        .creases
+        .iter()
+        .filter_map(|c| {
+            let o = original.creases.iter().find(|o| {
+                (near(c.line[0], o.start) && near(c.line[1], o.end)) || (near(c.line[0], o.end) && near(c.line[1], o.start))
+            })?;
+            Some((c.id.clone(), o.final_angle))
+        })
+        .collect();
+    let base = &original.panels[original.base.index()].outline;
+    let base = imported
+        .panels
+        .iter()
+        .find(|p| p.outline.len() == base.len() && base.iter().all(|v| p.outline.iter().any(|q| near(*q, *v))))
+        .map(|p| p.id.clone());
+    cartonfold::dieline::ImportOptions { base, angles, thickness: Some(original.thickness), ..Default::default() }
 }
 
 /// The same plans in WebAssembly under node (`scripts/bench-wasm.mjs`), beside the native times
