@@ -5,7 +5,7 @@ use std::collections::{BTreeMap, HashMap, HashSet, VecDeque};
 
 use glam::DVec2;
 
-use super::{Dieline, ImportError, ImportErrorCode as E, ImportOptions, Role};
+use super::{Dieline, ImportError, ImportErrorCode as E, ImportOptions, Role, MAX_SPLITS};
 use crate::model::{CartonSpec, CreaseSpec, PanelSpec, CARTON_FORMAT, MAX_CREASES};
 
 /// A vertex loop closer than this (mm) to the chord of its neighbours is dropped from an outline.
@@ -137,7 +137,17 @@ pub fn arrange(dieline: &Dieline, snap: f64) -> Result<Arrangement, ImportError>
 
     // Split every segment where another ends on it or crosses it.
     let mut cuts: Vec<Vec<f64>> = vec![Vec::new(); segs.len()];
+    let mut splits = 0usize;
     for &(i, j) in &pairs {
+        if splits > MAX_SPLITS {
+            return Err(ImportError::new(
+                E::TooMany,
+                src(kept[i]),
+                format!(
+                    "the lines meet or cross at more than {MAX_SPLITS} points; this is not a carton blank"
+                ),
+            ));
+        }
         let ((p, p2), (q, q2)) = (segs[i], segs[j]);
         let (r, s) = (p2 - p, q2 - q);
         let (li, lj) = (r.length(), s.length());
@@ -147,6 +157,7 @@ pub fn arrange(dieline: &Dieline, snap: f64) -> Result<Arrangement, ImportError>
                 let (t, d) = project(e, a, b);
                 if d <= snap && t * len > snap && (1.0 - t) * len > snap {
                     cuts[me].push(t);
+                    splits += 1;
                 }
             }
         }
@@ -157,6 +168,7 @@ pub fn arrange(dieline: &Dieline, snap: f64) -> Result<Arrangement, ImportError>
             if t * li > snap && (1.0 - t) * li > snap && u * lj > snap && (1.0 - u) * lj > snap {
                 cuts[i].push(t);
                 cuts[j].push(u);
+                splits += 2;
             }
         }
     }

@@ -13,7 +13,9 @@ use std::collections::{BTreeMap, HashMap};
 
 use glam::{DMat2, DVec2};
 
-use super::{arc_points, num, of_carton, Dieline, ImportError, ImportErrorCode as E, ImportOptions, Role};
+use super::{
+    arc_points, num, of_carton, Dieline, ImportError, ImportErrorCode as E, ImportOptions, Role, MAX_CALLS,
+};
 use crate::model::CartonSpec;
 
 const MAX_DEPTH: usize = 16;
@@ -192,7 +194,8 @@ pub fn read(text: &str, options: &ImportOptions) -> Result<Dieline, ImportError>
     let top = Affine { m: DMat2::from_diagonal(scale * unit), t: DVec2::ZERO };
     let mut ignored: BTreeMap<String, usize> = BTreeMap::new();
     let mut stack = Vec::new();
-    expand(&blocks, "\u{0}main", &top, "", &roles, &mut d, &mut ignored, &mut stack)?;
+    let mut calls = 0;
+    expand(&blocks, "\u{0}main", &top, "", &roles, &mut d, &mut ignored, &mut stack, &mut calls)?;
     for (t, n) in ignored {
         d.warnings.push(format!("line type {t} ({n} lines) ignored: map it in lineTypes to use it"));
     }
@@ -209,6 +212,7 @@ fn expand(
     d: &mut Dieline,
     ignored: &mut BTreeMap<String, usize>,
     stack: &mut Vec<String>,
+    calls: &mut usize,
 ) -> Result<(), ImportError> {
     let Some(items) = blocks.get(block) else { return Ok(()) };
     for item in items {
@@ -251,12 +255,20 @@ fn expand(
                         format!("SUB \"{name}\" calls itself (or SUBs nest deeper than {MAX_DEPTH})"),
                     ));
                 }
+                *calls += 1;
+                if *calls > MAX_CALLS {
+                    return Err(ImportError::new(
+                        E::TooMany,
+                        format!("line {line}{context}"),
+                        format!("more than {MAX_CALLS} SUB calls in all; this is not a single carton blank"),
+                    ));
+                }
                 let (s, c) = (libm::sin(angle.to_radians()), libm::cos(angle.to_radians()));
                 let rot = DMat2::from_cols(DVec2::new(c, s), DVec2::new(-s, c));
                 let call = Affine { m: rot * DMat2::from_diagonal(*scale), t: *at };
                 stack.push(name.clone());
                 let inner = format!(" in SUB {name} called at line {line}{context}");
-                expand(blocks, name, &transform.then(&call), &inner, roles, d, ignored, stack)?;
+                expand(blocks, name, &transform.then(&call), &inner, roles, d, ignored, stack, calls)?;
                 stack.pop();
             }
         }

@@ -15,7 +15,9 @@ use std::collections::{BTreeMap, HashMap};
 
 use glam::{DMat2, DVec2};
 
-use super::{arc_points, num, of_carton, Dieline, ImportError, ImportErrorCode as E, ImportOptions, Role};
+use super::{
+    arc_points, num, of_carton, Dieline, ImportError, ImportErrorCode as E, ImportOptions, Role, MAX_CALLS,
+};
 use crate::model::CartonSpec;
 
 const MAX_DEPTH: usize = 16;
@@ -123,6 +125,7 @@ struct Reader<'a> {
     block_bases: HashMap<String, DVec2>,
     ignored: BTreeMap<String, usize>,
     dieline: Dieline,
+    inserts: usize,
 }
 
 /// Reads a DXF text into a dieline.
@@ -141,6 +144,7 @@ pub fn read(text: &str, options: &ImportOptions) -> Result<Dieline, ImportError>
         block_bases: HashMap::new(),
         ignored: BTreeMap::new(),
         dieline: Dieline::default(),
+        inserts: 0,
     };
     let mut block: Option<String> = None;
     let mut saw_eof = false;
@@ -425,6 +429,14 @@ impl Reader<'_> {
                 format!("inserts block \"{name}\", which is not defined"),
             ));
         };
+        self.inserts += 1;
+        if self.inserts > MAX_CALLS {
+            return Err(ImportError::new(
+                E::TooMany,
+                label,
+                format!("more than {MAX_CALLS} block inserts in all; this is not a single carton blank"),
+            ));
+        }
         if depth >= MAX_DEPTH {
             return Err(ImportError::new(
                 E::Syntax,

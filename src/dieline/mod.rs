@@ -41,6 +41,10 @@ pub const DEFAULT_THICKNESS: f64 = 2.0;
 pub const DEFAULT_SNAP: f64 = 0.1;
 /// The most straight pieces a dieline may have once its arcs are split (bounds the work).
 pub const MAX_SEGMENTS: usize = 20_000;
+/// The most SUB calls (CF2) or block INSERTs (DXF) a file may expand, nested ones included.
+pub const MAX_CALLS: usize = 100_000;
+/// The most points where lines meet or cross (bounds the arrangement's memory).
+pub const MAX_SPLITS: usize = 200_000;
 /// The largest text accepted as a dieline file (bytes).
 pub const MAX_FILE_BYTES: usize = 16 << 20;
 

@@ -380,6 +380,20 @@ fn bad_files_are_refused_naming_the_line_entity_or_panel() {
     let e = read(recursive, Format::Cf2);
     assert!(e.message.contains("calls itself"), "{e}");
     assert!(read("MAIN,x\nC,nope,0,0\nEND\n", Format::Cf2).message.contains("not defined"));
+    // Calls that multiply (a thousand calls of a thousand calls of ...) are bounded, not run.
+    let calls = |name: &str, to: &str| format!("SUB,{name}\n{}END\n", format!("C,{to},0,0\n").repeat(1000));
+    let bomb = format!(
+        "MAIN,x\nC,a,0,0\nEND\n{}{}{}SUB,d\nEND\n",
+        calls("a", "b"),
+        calls("b", "c"),
+        calls("c", "d")
+    );
+    assert_eq!(read(&bomb, Format::Cf2).code, ImportErrorCode::TooMany);
+    // So are lines that cross each other everywhere: a 400 × 400 grid of cuts.
+    let grid: String = (0..400)
+        .flat_map(|k| [format!("L,1,1,0,{k},-1,{k},400\n"), format!("L,1,1,0,-1,{k},400,{k}\n")])
+        .collect();
+    assert_eq!(read(&cf2(&grid), Format::Cf2).code, ImportErrorCode::TooMany);
 
     // DXF: the dangling crease is named by entity, handle and line.
     let dxf_text = fixture("two-flaps.dxf").replace(

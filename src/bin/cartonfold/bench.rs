@@ -170,10 +170,12 @@ fn dieline_table(reps: usize) -> Result<String, String> {
                 Format::Fold => dieline::fold::write(&carton),
             };
             // The generator's angles and base, named by the imported ids (CF2 and DXF carry none).
-            let first = dieline::import(&text, format, &ImportOptions::default()).map_err(|e| e.to_string())?;
+            let first =
+                dieline::import(&text, format, &ImportOptions::default()).map_err(|e| e.to_string())?;
             let options = same_angles(&carton, &first.spec);
             let (t, imported) = timed(reps, || dieline::import(&text, format, &options));
-            let imported = Carton::from_spec(imported.map_err(|e| e.to_string())?.spec).map_err(|e| e.to_string())?;
+            let imported =
+                Carton::from_spec(imported.map_err(|e| e.to_string())?.spec).map_err(|e| e.to_string())?;
             let count = plan(&imported, &PlanOptions::default()).map_err(|e| e.to_string())?.count;
             out += &format!(
                 "{:<16} {:>7} {:>10} {:>9}  {:<6} {:>9} {:>9} {:>12.4}  {}\n",
@@ -200,7 +202,8 @@ fn same_angles(original: &Carton, imported: &cartonfold::CartonSpec) -> cartonfo
         .iter()
         .filter_map(|c| {
             let o = original.creases.iter().find(|o| {
-                (near(c.line[0], o.start) && near(c.line[1], o.end)) || (near(c.line[0], o.end) && near(c.line[1], o.start))
+                (near(c.line[0], o.start) && near(c.line[1], o.end))
+                    || (near(c.line[0], o.end) && near(c.line[1], o.start))
             })?;
             Some((c.id.clone(), o.final_angle))
         })
@@ -209,9 +212,16 @@ fn same_angles(original: &Carton, imported: &cartonfold::CartonSpec) -> cartonfo
     let base = imported
         .panels
         .iter()
-        .find(|p| p.outline.len() == base.len() && base.iter().all(|v| p.outline.iter().any(|q| near(*q, *v))))
+        .find(|p| {
+            p.outline.len() == base.len() && base.iter().all(|v| p.outline.iter().any(|q| near(*q, *v)))
+        })
         .map(|p| p.id.clone());
-    cartonfold::dieline::ImportOptions { base, angles, thickness: Some(original.thickness), ..Default::default() }
+    cartonfold::dieline::ImportOptions {
+        base,
+        angles,
+        thickness: Some(original.thickness),
+        ..Default::default()
+    }
 }
 
 /// The same plans in WebAssembly under node (`scripts/bench-wasm.mjs`), beside the native times
