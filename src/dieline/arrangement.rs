@@ -180,7 +180,8 @@ pub fn arrange(dieline: &Dieline, snap: f64) -> Result<Arrangement, ImportError>
         let cell = ((p.x / snap).floor() as i64, (p.y / snap).floor() as i64);
         for dx in -1..=1 {
             for dy in -1..=1 {
-                if let Some(list) = grid.get(&(cell.0 + dx, cell.1 + dy)) {
+                // Wrapping: a far-out point (a wild bulge) must not overflow; it fails validation later.
+                if let Some(list) = grid.get(&(cell.0.wrapping_add(dx), cell.1.wrapping_add(dy))) {
                     if let Some(&v) = list.iter().find(|&&v| vertices[v].distance(p) <= snap) {
                         return v;
                     }
