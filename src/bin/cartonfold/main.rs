@@ -191,7 +191,13 @@ fn load(source: &str, flags: &mut Flags) -> Result<Carton, String> {
     }
     if Format::from_path(source).is_some() {
         let options = import_options(flags)?;
-        let spec = import_file(source, &options)?;
+        let mut spec = import_file(source, &options)?;
+        if spec.name.is_empty() {
+            // DXF has no title: the plan names the file.
+            spec.name = std::path::Path::new(source)
+                .file_name()
+                .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+        }
         return Carton::from_spec(spec).map_err(|e| format!("{source}: {e}"));
     }
     let text = std::fs::read_to_string(source).map_err(|e| format!("{source}: {e}"))?;
