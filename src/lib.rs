@@ -5,7 +5,7 @@
 //! joint angle vector) → [`collision`] (the fold check CC(S, u), continuous by default) →
 //! [`search`] (every valid fold order, counted exactly, the best listed) → [`metrics`] and
 //! [`rank`] (the paper's costs, lexicographic ranking). Cartons come from JSON, the parametric
-//! [`presets`], or a dieline: [`dieline`] reads FOLD, CF2 and DXF files into the carton model and
+//! [`presets`](mod@presets), or a dieline: [`dieline`] reads FOLD, CF2 and DXF files into the carton model and
 //! writes blanks and fold sequences back.
 //!
 //! Units at every interface: millimetres and degrees; positive angles are valley folds.

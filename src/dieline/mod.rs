@@ -2,7 +2,7 @@
 //! written back as each of them (FOLD also as one frame per state of a chosen fold sequence).
 //!
 //! Every reader turns its file into a [`Dieline`] (straight segments, each a cut or a crease,
-//! labelled with where it came from); [`arrangement`] turns the dieline into panels and creases
+//! labelled with where it came from); [`arrange`] and [`build`] turn it into panels and creases
 //! the same way for all three formats:
 //!
 //! 1. arcs become polylines (at most 10° and 0.05 mm off the arc per piece);
