@@ -44,6 +44,8 @@ pub struct Arrangement {
     pub edges: Vec<Edge>,
     /// The bounded faces.
     pub faces: Vec<Face>,
+    /// What was left out (holes), in words.
+    pub warnings: Vec<String>,
 }
 
 fn cross(a: DVec2, b: DVec2) -> f64 {
@@ -99,10 +101,15 @@ fn near_pairs(segs: &[(DVec2, DVec2)], margin: f64) -> Vec<(usize, usize)> {
 /// Returns an [`ImportError`] for an open cut contour, a dangling line, a second piece or hole,
 /// or a dieline with no closed region.
 pub fn arrange(dieline: &Dieline, snap: f64) -> Result<Arrangement, ImportError> {
+    arrange_without(dieline, snap, &HashSet::new())
+}
+
+/// [`arrange`] leaving out the segments in `skip` (the holes found on a first pass).
+fn arrange_without(dieline: &Dieline, snap: f64, skip: &HashSet<usize>) -> Result<Arrangement, ImportError> {
     let src = |i: usize| dieline.segments[i].source.clone();
     // Segments shorter than the snap distance vanish into their ends.
     let kept: Vec<usize> = (0..dieline.segments.len())
-        .filter(|&i| dieline.segments[i].a.distance(dieline.segments[i].b) > snap)
+        .filter(|&i| !skip.contains(&i) && dieline.segments[i].a.distance(dieline.segments[i].b) > snap)
         .collect();
     if kept.is_empty() {
         return Err(ImportError::new(E::Empty, "", "the file has no cut or crease lines"));
@@ -286,7 +293,8 @@ pub fn arrange(dieline: &Dieline, snap: f64) -> Result<Arrangement, ImportError>
         loops.push((hs, area));
     }
 
-    // One piece only: a second outer loop is a hole or another blank.
+    // One piece: every other contour must be a hole (cuts only, inside the blank), which is left
+    // out, the panel around it planned as solid (conservative: more board, never fewer contacts).
     let mut parent: Vec<usize> = (0..vertices.len()).collect();
     fn find(p: &mut [usize], mut x: usize) -> usize {
         while p[x] != x {
@@ -301,17 +309,52 @@ pub fn arrange(dieline: &Dieline, snap: f64) -> Result<Arrangement, ImportError>
     }
     let outer: Vec<usize> = (0..loops.len()).filter(|&f| loops[f].1 <= 0.0).collect();
     if outer.len() > 1 {
-        // The piece that is not the largest is the stray one.
-        let size = |f: usize| loops[f].0.len();
-        let main = *outer.iter().max_by_key(|&&f| (size(f), usize::MAX - f)).unwrap_or(&outer[0]);
-        let stray = outer.iter().copied().find(|&f| f != main).unwrap_or(main);
-        let e = loops[stray].0[0] / 2;
-        return Err(ImportError::new(
-            E::Disconnected,
-            src(edges[e].segment),
-            "this line belongs to a separate contour (a hole, a window or a second blank); \
-             a carton blank must be one piece without holes",
-        ));
+        let comp: Vec<usize> = (0..vertices.len()).map(|v| find(&mut parent, v)).collect();
+        let comp_of_loop = |f: usize| comp[tail(loops[f].0[0])];
+        // The blank is the piece with the largest outline (the first of equals).
+        let mut main = outer[0];
+        for &f in &outer {
+            if -loops[f].1 > -loops[main].1 {
+                main = f;
+            }
+        }
+        let polygon = |hs: &[usize]| hs.iter().map(|&h| vertices[tail(h)]).collect::<Vec<DVec2>>();
+        let blank: Vec<Vec<DVec2>> = (0..loops.len())
+            .filter(|&f| loops[f].1 > 0.0 && comp_of_loop(f) == comp_of_loop(main))
+            .map(|f| polygon(&loops[f].0))
+            .collect();
+        let mut holes = skip.clone();
+        let mut warnings = Vec::new();
+        for &f in outer.iter().filter(|&&f| f != main) {
+            let piece: Vec<usize> =
+                (0..edges.len()).filter(|&e| comp[edges[e].ends[0]] == comp_of_loop(f)).collect();
+            let first = &edges[piece[0]];
+            if let Some(&e) = piece.iter().find(|&&e| edges[e].role == Role::Crease) {
+                return Err(ImportError::new(
+                    E::Disconnected,
+                    src(edges[e].segment),
+                    "this crease belongs to a separate piece (a second blank?); a carton blank must be one piece",
+                ));
+            }
+            let p = vertices[first.ends[0]];
+            if !blank.iter().any(|poly| inside(p, poly)) {
+                return Err(ImportError::new(
+                    E::Disconnected,
+                    src(first.segment),
+                    "this line belongs to a separate piece outside the blank; a carton blank must be one piece",
+                ));
+            }
+            warnings.push(format!(
+                "the cut contour at {} ({}) is a hole inside the blank: left out, the panel around it is planned as solid",
+                at(p),
+                src(first.segment)
+            ));
+            holes.extend(piece.iter().map(|&e| edges[e].segment));
+        }
+        let mut without = arrange_without(dieline, snap, &holes)?;
+        warnings.append(&mut without.warnings);
+        without.warnings = warnings;
+        return Ok(without);
     }
     let outer = outer.first().copied();
 
@@ -350,7 +393,7 @@ pub fn arrange(dieline: &Dieline, snap: f64) -> Result<Arrangement, ImportError>
     if faces.is_empty() {
         return Err(ImportError::new(E::Empty, "", "the lines enclose no region"));
     }
-    Ok(Arrangement { vertices, edges, faces })
+    Ok(Arrangement { vertices, edges, faces, warnings: Vec::new() })
 }
 
 /// The creases between one pair of panels, merged.

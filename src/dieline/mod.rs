@@ -9,7 +9,9 @@
 //! 2. an end within `snap` of another line is moved onto it, lines are split where they meet or
 //!    cross, and ends within `snap` of each other become one vertex;
 //! 3. the faces of that planar graph are the panels (faces joined to no other face by a crease
-//!    are waste, e.g. a slot drawn closed, and are dropped with a warning);
+//!    are waste, e.g. a slot drawn closed, and are dropped with a warning); a closed cut contour
+//!    inside the blank (a hand hole, a window) is left out with a warning, the panel around it
+//!    planned as solid; a separate piece outside it, or one with creases, is refused;
 //! 4. the crease pieces between two panels merge into one crease (they must be collinear);
 //! 5. the base is the largest panel unless named, and the tree is the breadth-first spanning tree
 //!    from it; a crease left over closes a loop (a glued joint, a tube) and is refused by name.
@@ -387,6 +389,7 @@ pub fn build(mut dieline: Dieline, options: &ImportOptions) -> Result<Imported, 
     }
     let arrangement = arrange(&dieline, snap)?;
     let mut warnings = std::mem::take(&mut dieline.warnings);
+    warnings.extend(arrangement.warnings.iter().cloned());
     let spec = arrangement.carton(&dieline, options, thickness, &mut warnings)?;
     if spec.creases.len() > MAX_CREASES {
         return Err(ImportError::new(

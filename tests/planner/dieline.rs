@@ -371,10 +371,22 @@ fn bad_files_are_refused_naming_the_line_entity_or_panel() {
     assert_eq!(e.code, ImportErrorCode::NotConvex, "{e}");
     assert_eq!(e.at, "panel p1", "{e}");
     assert!(e.message.contains("(50, 50)"), "{e}");
-    // A hole: a separate contour.
-    let holed =
-        cf2(&(cf2_rect(0.0, 0.0, 100.0, 60.0) + &cf2_rect(40.0, 20.0, 60.0, 40.0) + "L,1,2,0,0,0,100,0\n"));
-    assert_eq!(read(&holed, Format::Cf2).code, ImportErrorCode::Disconnected);
+    // A hand hole inside a panel is left out with a warning, the panel planned as solid; a second
+    // piece beside the blank is refused.
+    let flap = "L,1,2,0,0,0,100,0\nL,1,1,0,0,0,0,-40\nL,1,1,0,0,-40,100,-40\nL,1,1,0,100,-40,100,0\n";
+    let base = "L,1,1,0,100,0,100,60\nL,1,1,0,100,60,0,60\nL,1,1,0,0,60,0,0\n";
+    let holed = cf2(&format!("{base}{flap}{}", cf2_rect(40.0, 20.0, 60.0, 40.0)));
+    let imported = dieline::import(&holed, Format::Cf2, &ImportOptions::default()).unwrap();
+    assert_eq!(imported.spec.panels.len(), 2);
+    assert_eq!(imported.spec.panels[0].outline.len(), 4, "the base is planned solid");
+    assert!(
+        imported.warnings.iter().any(|w| w.contains("(40, 20) (line 13) is a hole inside the blank")),
+        "{:?}",
+        imported.warnings
+    );
+    let beside = cf2(&format!("{base}{flap}{}", cf2_rect(200.0, 0.0, 260.0, 60.0)));
+    let e = read(&beside, Format::Cf2);
+    assert_eq!((e.code, e.at.as_str()), (ImportErrorCode::Disconnected, "line 13"), "{e}");
     // A SUB that calls itself, and one that is missing.
     let recursive = "$BOF\nMAIN,x\nUM\nC,s,0,0\nEND\nSUB,s\nC,s,1,1\nEND\n$EOF\n";
     let e = read(recursive, Format::Cf2);
