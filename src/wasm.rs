@@ -158,6 +158,8 @@ export interface ImportOptions {
   layers?: Record<string, LineRole>;
   /** DXF colour index → role, for layers the names do not settle. */
   colors?: Record<string, LineRole>;
+  /** Split non-convex panels into convex pieces joined rigidly (creases s1, s2, … at 0°). */
+  splitNonConvex?: boolean;
 }
 /** Every error thrown by this module is an `Error` with these fields. */
 export interface CartonfoldError extends Error { code: string; path: string; }

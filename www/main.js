@@ -111,7 +111,8 @@ async function openFile(file) {
     // Dielines become cartons in Rust: panels from the faces of the cut and crease lines.
     let imported;
     try {
-      imported = importCarton(text, dieline[1].toLowerCase(), { flip: $('flip').checked });
+      // Real dielines have panels with tabs: split them rather than refuse the file.
+      imported = importCarton(text, dieline[1].toLowerCase(), { flip: $('flip').checked, splitNonConvex: true });
     } catch (e) {
       say(`${file.name}: ${e.message}`, true);
       return;

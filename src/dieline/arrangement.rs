@@ -59,7 +59,7 @@ fn project(p: DVec2, a: DVec2, b: DVec2) -> (f64, f64) {
     (t, p.distance(a + ab * t))
 }
 
-fn at(p: DVec2) -> String {
+pub(crate) fn at(p: DVec2) -> String {
     format!("({}, {})", round3(p.x), round3(p.y))
 }
 
@@ -399,6 +399,8 @@ fn arrange_without(dieline: &Dieline, snap: f64, skip: &HashSet<usize>) -> Resul
 /// The creases between one pair of panels, merged.
 struct Link {
     faces: [usize; 2],
+    /// A split of a non-convex panel: a joint that never folds.
+    rigid: bool,
     a: DVec2,
     b: DVec2,
     angle: Option<f64>,
@@ -421,7 +423,89 @@ fn inside(point: DVec2, loop_: &[DVec2]) -> bool {
     odd
 }
 
+/// The index of a reflex (clockwise) vertex of a counter-clockwise outline, if any.
+fn reflex(pts: &[DVec2]) -> Option<usize> {
+    let n = pts.len();
+    (0..n).find(|&k| cross(pts[k] - pts[(k + n - 1) % n], pts[(k + 1) % n] - pts[k]) < 0.0)
+}
+
+/// Where the ray from `from` along `dir` first leaves the polygon, past `from` itself.
+fn ray_exit(from: DVec2, dir: DVec2, pts: &[DVec2]) -> Option<(f64, DVec2)> {
+    let n = pts.len();
+    let mut best: Option<(f64, DVec2)> = None;
+    for k in 0..n {
+        let (p, q) = (pts[k], pts[(k + 1) % n]);
+        let e = q - p;
+        let denom = cross(dir, e);
+        if denom.abs() < 1e-12 {
+            continue;
+        }
+        let t = cross(p - from, e) / denom;
+        let u = cross(p - from, dir) / denom;
+        if t > 1e-6 && (-1e-9..=1.0 + 1e-9).contains(&u) && best.is_none_or(|(bt, _)| t < bt) {
+            best = Some((t, from + dir * t));
+        }
+    }
+    best
+}
+
 impl Arrangement {
+    /// Face `f`'s loop without near-collinear vertices (counter-clockwise, mm).
+    fn outline(&self, f: usize) -> Vec<DVec2> {
+        let mut pts: Vec<DVec2> = self.faces[f].vertices.iter().map(|&v| self.vertices[v]).collect();
+        let mut k = 0;
+        while pts.len() > 3 && k < pts.len() {
+            let n = pts.len();
+            let (a, b, c) = (pts[(k + n - 1) % n], pts[k], pts[(k + 1) % n]);
+            let chord = c - a;
+            if chord.length() > 0.0 && cross(chord, b - a).abs() / chord.length() <= COLLINEAR {
+                pts.remove(k);
+                k = k.saturating_sub(1);
+            } else {
+                k += 1;
+            }
+        }
+        pts
+    }
+
+    /// A segment that splits a non-convex panel (a face some crease reaches) at a reflex vertex,
+    /// continuing one of the vertex's edges to the far side; of the two, the one that does not
+    /// land on a crease (which would close a loop), then the shorter.
+    pub(crate) fn split_segment(&self) -> Option<(usize, DVec2, DVec2)> {
+        let mut reached = vec![false; self.faces.len()];
+        for e in &self.edges {
+            if let (Role::Crease, [Some(f), Some(g)]) = (e.role, e.faces) {
+                reached[f] = true;
+                reached[g] = true;
+            }
+        }
+        for f in (0..self.faces.len()).filter(|&f| reached[f]) {
+            let pts = self.outline(f);
+            let Some(k) = reflex(&pts) else { continue };
+            let n = pts.len();
+            let (a, b, c) = (pts[(k + n - 1) % n], pts[k], pts[(k + 1) % n]);
+            let on_crease = |p: DVec2| {
+                self.edges.iter().any(|e| {
+                    let (u, v) = (self.vertices[e.ends[0]], self.vertices[e.ends[1]]);
+                    e.role == Role::Crease
+                        && project(p, u, v).1 < 1e-6
+                        && p.distance(u) > 1e-6
+                        && p.distance(v) > 1e-6
+                })
+            };
+            let mut options: Vec<(bool, f64, DVec2)> = [(b - a).normalize(), (b - c).normalize()]
+                .into_iter()
+                .filter_map(|dir| ray_exit(b, dir, &pts))
+                .map(|(t, hit)| (on_crease(hit), t, hit))
+                .collect();
+            options.sort_by(|x, y| x.0.cmp(&y.0).then(x.1.total_cmp(&y.1)));
+            if let Some(&(_, _, hit)) = options.first() {
+                return Some((f, b, hit));
+            }
+        }
+        None
+    }
+
     /// The face containing `point`, if any.
     #[must_use]
     pub fn face_at(&self, point: DVec2) -> Option<usize> {
@@ -450,6 +534,7 @@ impl Arrangement {
             let k = *pair.entry(key).or_insert_with(|| {
                 links.push(Link {
                     faces: key,
+                    rigid: false,
                     a: DVec2::ZERO,
                     b: DVec2::ZERO,
                     angle: None,
@@ -503,6 +588,7 @@ impl Arrangement {
                 if link.id.is_none() {
                     link.id.clone_from(&s.id);
                 }
+                link.rigid |= s.rigid;
             }
         }
 
@@ -653,35 +739,19 @@ impl Arrangement {
         // Outlines: the face loops without near-collinear vertices, convex.
         let mut panel_specs = Vec::with_capacity(order.len());
         for &f in &order {
-            let mut pts: Vec<DVec2> = self.faces[f].vertices.iter().map(|&v| self.vertices[v]).collect();
-            let mut k = 0;
-            while pts.len() > 3 && k < pts.len() {
-                let n = pts.len();
-                let (a, b, c) = (pts[(k + n - 1) % n], pts[k], pts[(k + 1) % n]);
-                let chord = c - a;
-                if chord.length() > 0.0 && cross(chord, b - a).abs() / chord.length() <= COLLINEAR {
-                    pts.remove(k);
-                    k = k.saturating_sub(1);
-                } else {
-                    k += 1;
-                }
-            }
-            let n = pts.len();
-            for k in 0..n {
-                let (a, b, c) = (pts[(k + n - 1) % n], pts[k], pts[(k + 1) % n]);
-                if cross(b - a, c - b) < 0.0 {
-                    return Err(ImportError::new(
-                        E::NotConvex,
-                        format!("panel {}", pname(f)),
-                        format!(
-                            "the panel is not convex at {} ({:.0} mm², bounded by {}); add a crease or a cut \
-                             that splits it into convex panels",
-                            at(b),
-                            self.faces[f].area,
-                            dieline.segments[self.edges[self.faces[f].edges[0]].segment].source
-                        ),
-                    ));
-                }
+            let pts = self.outline(f);
+            if let Some(k) = reflex(&pts) {
+                return Err(ImportError::new(
+                    E::NotConvex,
+                    format!("panel {}", pname(f)),
+                    format!(
+                        "the panel is not convex at {} ({:.0} mm², bounded by {}); add a crease or a cut \
+                         that splits it into convex panels, or import with splitNonConvex (--split)",
+                        at(pts[k]),
+                        self.faces[f].area,
+                        dieline.segments[self.edges[self.faces[f].edges[0]].segment].source
+                    ),
+                ));
             }
             panel_specs.push(PanelSpec { id: pname(f), outline: pts.iter().map(|p| [p.x, p.y]).collect() });
         }
@@ -690,11 +760,13 @@ impl Arrangement {
         let mut crease_taken: HashSet<String> = links.iter().filter_map(|l| l.id.clone()).collect();
         let mut counter = 0;
         let mut generated: Vec<Option<String>> = vec![None; links.len()];
+        let mut splits = 0;
         for (k, l) in links.iter().enumerate() {
             if l.id.is_none() {
+                let (prefix, n) = if l.rigid { ("s", &mut splits) } else { ("c", &mut counter) };
                 generated[k] = Some(loop {
-                    counter += 1;
-                    let id = format!("c{counter}");
+                    *n += 1;
+                    let id = format!("{prefix}{n}");
                     if !crease_taken.contains(&id) {
                         crease_taken.insert(id.clone());
                         break id;
@@ -709,7 +781,8 @@ impl Arrangement {
             let id = l.id.clone().or_else(|| generated[k].clone()).unwrap_or_default();
             let child = if up[l.faces[0]] == Some(k) { l.faces[0] } else { l.faces[1] };
             let parent = if child == l.faces[0] { l.faces[1] } else { l.faces[0] };
-            let final_angle = options.angles.get(&id).copied().or(l.angle).unwrap_or(90.0);
+            let file_angle = if l.rigid { Some(0.0) } else { l.angle };
+            let final_angle = options.angles.get(&id).copied().or(file_angle).unwrap_or(90.0);
             known.insert(id.clone(), ());
             creases.push(CreaseSpec {
                 id,

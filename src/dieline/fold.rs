@@ -190,6 +190,7 @@ pub fn read(text: &str) -> Result<Dieline, ImportError> {
             source: format!("{prefix}edges[{k}]"),
             angle,
             id: if role == Role::Crease { id } else { None },
+            rigid: false,
         });
     }
     if let Some(faces) = array(frame, "faces_vertices")? {

@@ -22,7 +22,7 @@
 //! the blank is turned over (x → −x) so its inside faces up on the bench, and angles read from the
 //! file change sign; angles given in `angles` are always in the carton's inside-up convention.
 
-mod arrangement;
+pub(crate) mod arrangement;
 pub mod cf2;
 pub mod dxf;
 pub mod fold;
@@ -136,6 +136,10 @@ pub struct ImportOptions {
     /// DXF colours: AutoCAD colour index → role, for layers the names do not settle.
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub colors: BTreeMap<String, Role>,
+    /// Split non-convex panels into convex pieces joined rigidly (creases `s1`, `s2`, … at 0°)
+    /// instead of refusing them.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub split_non_convex: bool,
 }
 
 /// What kind of problem an [`ImportError`] reports (the JS API's `.code`).
@@ -246,6 +250,8 @@ pub struct Segment {
     pub source: String,
     /// The fold angle the file gives (FOLD only), in the file's own up convention.
     pub angle: Option<f64>,
+    /// A joint added to split a non-convex panel: it never folds.
+    pub rigid: bool,
     /// The crease id the file gives (FOLD `edges_cartonfold:id`).
     pub id: Option<String>,
 }
@@ -289,7 +295,15 @@ impl Dieline {
                 format!("more than {MAX_SEGMENTS} line pieces; this is not a single carton blank"),
             ));
         }
-        self.segments.push(Segment { a, b, role, source: source.to_owned(), angle: None, id: None });
+        self.segments.push(Segment {
+            a,
+            b,
+            role,
+            source: source.to_owned(),
+            angle: None,
+            id: None,
+            rigid: false,
+        });
         Ok(())
     }
 }
@@ -387,8 +401,32 @@ pub fn build(mut dieline: Dieline, options: &ImportOptions) -> Result<Imported, 
             f.point.x = -f.point.x;
         }
     }
-    let arrangement = arrange(&dieline, snap)?;
+    let mut arrangement = arrange(&dieline, snap)?;
     let mut warnings = std::mem::take(&mut dieline.warnings);
+    if options.split_non_convex {
+        // Each split leaves one reflex vertex fewer; a blank has far fewer than this.
+        for round in 1..=MAX_CREASES {
+            let Some((face, a, b)) = arrangement.split_segment() else { break };
+            let source = format!("split {round} at {}", arrangement::at(a));
+            warnings.push(format!(
+                "a non-convex panel (the face at {}, {:.0} mm²) is split from {} to {} into pieces joined rigidly",
+                arrangement::at(a),
+                arrangement.faces[face].area,
+                arrangement::at(a),
+                arrangement::at(b)
+            ));
+            dieline.segments.push(Segment {
+                a,
+                b,
+                role: Role::Crease,
+                source,
+                angle: None,
+                id: None,
+                rigid: true,
+            });
+            arrangement = arrange(&dieline, snap)?;
+        }
+    }
     warnings.extend(arrangement.warnings.iter().cloned());
     let spec = arrangement.carton(&dieline, options, thickness, &mut warnings)?;
     if spec.creases.len() > MAX_CREASES {
@@ -454,7 +492,15 @@ pub fn of_carton(spec: &CartonSpec) -> Dieline {
     let mut seen = std::collections::HashSet::new();
     for (a, b) in cuts {
         if seen.insert(key(a, b)) {
-            d.segments.push(Segment { a, b, role: Role::Cut, source: String::new(), angle: None, id: None });
+            d.segments.push(Segment {
+                a,
+                b,
+                role: Role::Cut,
+                source: String::new(),
+                angle: None,
+                id: None,
+                rigid: false,
+            });
         }
     }
     for (c, (a, b)) in spec.creases.iter().zip(creases) {
@@ -465,6 +511,7 @@ pub fn of_carton(spec: &CartonSpec) -> Dieline {
             source: String::new(),
             angle: Some(c.final_angle),
             id: Some(c.id.clone()),
+            rigid: false,
         });
     }
     for p in &spec.panels {

@@ -371,6 +371,35 @@ fn bad_files_are_refused_naming_the_line_entity_or_panel() {
     assert_eq!(e.code, ImportErrorCode::NotConvex, "{e}");
     assert_eq!(e.at, "panel p1", "{e}");
     assert!(e.message.contains("(50, 50)"), "{e}");
+    // Asked to split, the L becomes two convex pieces joined rigidly: the cut continues the edge
+    // that lands on a cut (down to (50, 0)), not the one that would cut the flap's crease and
+    // close a loop.
+    let split = ImportOptions { split_non_convex: true, ..Default::default() };
+    let imported = dieline::import(&ell, Format::Cf2, &split).unwrap();
+    let c = validated(&imported.spec);
+    assert_eq!(c.panels.len(), 3);
+    let s1 = &c.creases[c.crease_by_id("s1").unwrap().index()];
+    assert_eq!((s1.initial, s1.final_angle), (0.0, 0.0));
+    assert_eq!(
+        ([s1.start.x, s1.end.x], [s1.start.y.min(s1.end.y), s1.start.y.max(s1.end.y)]),
+        ([50.0, 50.0], [0.0, 50.0])
+    );
+    assert!(
+        imported.warnings.iter().any(|w| w.contains("split from (50, 50) to (50, 0)")),
+        "{:?}",
+        imported.warnings
+    );
+    let p = plan(&c, &PlanOptions::default()).unwrap();
+    assert_eq!((p.count.as_deref(), p.creases.as_slice()), (Some("1"), &["c1".to_owned()][..]));
+    // Splitting a panel with a locking tab: the tray's front wall with a tab on its free edge.
+    let tab = cf2("L,1,2,0,0,0,100,0\nL,1,1,0,100,0,100,60\nL,1,1,0,100,60,0,60\nL,1,1,0,0,60,0,0\n\
+         L,1,1,0,0,0,0,-40\nL,1,1,0,0,-40,40,-40\nL,1,1,0,40,-40,45,-50\nL,1,1,0,45,-50,55,-50\n\
+         L,1,1,0,55,-50,60,-40\nL,1,1,0,60,-40,100,-40\nL,1,1,0,100,-40,100,0\n");
+    assert_eq!(read(&tab, Format::Cf2).code, ImportErrorCode::NotConvex);
+    let c = validated(&dieline::import(&tab, Format::Cf2, &split).unwrap().spec);
+    assert_eq!(c.creases.iter().filter(|c| c.is_folded()).count(), 1);
+    assert!(c.creases.len() >= 2, "the tab hangs on rigid joints");
+    assert_eq!(plan(&c, &PlanOptions::default()).unwrap().count.as_deref(), Some("1"));
     // A hand hole inside a panel is left out with a warning, the panel planned as solid; a second
     // piece beside the blank is refused.
     let flap = "L,1,2,0,0,0,100,0\nL,1,1,0,0,0,0,-40\nL,1,1,0,0,-40,100,-40\nL,1,1,0,100,-40,100,0\n";

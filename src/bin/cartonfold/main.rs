@@ -24,10 +24,11 @@ usage:
                   [--cell (paper | cell.json)] [--gofa out.json] [--rapid out.mod] [--pick RANK]
   cartonfold bench [--quick]
 
-import options: [--base PANEL] [--angles angles.json] [--flip] [--thickness MM]
+import options: [--base PANEL] [--angles angles.json] [--flip] [--split] [--thickness MM]
                 [--snap MM] [--options import-options.json]
   (angles.json: {\"c3\": 180, ...}; the options file may also map CF2 lineTypes and DXF layers
-   and colors to \"cut\", \"crease\" or \"ignore\").
+   and colors to \"cut\", \"crease\" or \"ignore\"; --split cuts non-convex panels into convex
+   pieces joined rigidly instead of refusing them).
 
 import prints the carton JSON on stdout and its warnings on stderr; preset --cf2/--dxf/--fold
 write the preset's blank as a dieline.
@@ -58,7 +59,7 @@ struct Flags {
     switches: Vec<String>,
 }
 
-const SWITCHES: [&str; 3] = ["--table", "--quick", "--flip"];
+const SWITCHES: [&str; 4] = ["--table", "--quick", "--flip", "--split"];
 
 impl Flags {
     fn parse(args: &[String]) -> Result<Self, String> {
@@ -230,6 +231,7 @@ fn import_options(flags: &mut Flags) -> Result<ImportOptions, String> {
         options.snap = Some(s);
     }
     options.flip |= flags.switch("--flip");
+    options.split_non_convex |= flags.switch("--split");
     Ok(options)
 }
 
