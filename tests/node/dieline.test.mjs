@@ -113,7 +113,7 @@ test('1,000 random mutations of dieline files return or throw cleanly, never tra
       }
     }
     try {
-      const c = importCarton(lines.join('\n'), format);
+      const c = importCarton(lines.join('\n'), format, { splitNonConvex: i % 2 === 1 });
       c.poses();
       c.free();
       imported++;

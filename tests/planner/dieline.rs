@@ -542,7 +542,8 @@ fn random_mutations_of_dielines_never_panic() {
         for _ in 0..=rng.below(3) {
             t = mutate(&t, &mut rng);
         }
-        match dieline::import(&t, *format, &ImportOptions::default()) {
+        let options = ImportOptions { split_non_convex: round % 2 == 1, ..ImportOptions::default() };
+        match dieline::import(&t, *format, &options) {
             Ok(imported) => {
                 validated(&imported.spec);
                 ok += 1;
