@@ -285,11 +285,8 @@ impl JsCarton {
         &self,
         #[wasm_bindgen(unchecked_param_type = "DielineFormat")] format: &str,
     ) -> Result<String, JsValue> {
-        Ok(match Format::parse(format).map_err(|e| import_error(&e))? {
-            Format::Fold => dieline::fold::write(&self.carton),
-            Format::Cf2 => dieline::cf2::write(&self.carton.spec),
-            Format::Dxf => dieline::dxf::write(&self.carton.spec),
-        })
+        let format = Format::parse(format).map_err(|e| import_error(&e))?;
+        Ok(dieline::write(&self.carton, format))
     }
 
     /// `order` (crease ids, every folded crease once) as a multi-frame FOLD animation (JSON
@@ -543,8 +540,7 @@ pub fn import_carton(
         from_js(options, "options")?
     };
     let imported = dieline::import(text, format, &options).map_err(|e| import_error(&e))?;
-    let carton = model::Carton::from_spec(imported.spec).map_err(|e| spec_error(&e))?;
-    Ok(JsCarton { carton, warnings: imported.warnings })
+    Ok(JsCarton { carton: imported.carton, warnings: imported.warnings })
 }
 
 /// Every preset: name, description, crease count, default L, W, H, t.

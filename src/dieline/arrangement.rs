@@ -1,7 +1,7 @@
 //! The planar arrangement of a dieline's segments: vertices, edges and faces, and from them the
 //! carton's panels, creases and tree.
 
-use std::collections::{BTreeMap, HashMap, HashSet, VecDeque};
+use std::collections::{HashMap, HashSet, VecDeque};
 
 use glam::DVec2;
 
@@ -49,7 +49,7 @@ pub struct Arrangement {
 }
 
 fn cross(a: DVec2, b: DVec2) -> f64 {
-    a.x * b.y - a.y * b.x
+    a.perp_dot(b)
 }
 
 /// The parameter of `p`'s projection on `a`–`b`, and its distance from the segment.
@@ -408,7 +408,8 @@ struct Link {
     source: String,
 }
 
-fn inside(point: DVec2, loop_: &[DVec2]) -> bool {
+/// Whether `point` is inside the simple polygon `loop_` (even-odd rule).
+pub(crate) fn inside(point: DVec2, loop_: &[DVec2]) -> bool {
     let n = loop_.len();
     let mut odd = false;
     for k in 0..n {
@@ -472,13 +473,7 @@ impl Arrangement {
     /// continuing one of the vertex's edges to the far side; of the two, the one that does not
     /// land on a crease (which would close a loop), then the shorter.
     pub(crate) fn split_segment(&self) -> Option<(usize, DVec2, DVec2)> {
-        let mut reached = vec![false; self.faces.len()];
-        for e in &self.edges {
-            if let (Role::Crease, [Some(f), Some(g)]) = (e.role, e.faces) {
-                reached[f] = true;
-                reached[g] = true;
-            }
-        }
+        let reached = self.reached();
         for f in (0..self.faces.len()).filter(|&f| reached[f]) {
             let pts = self.outline(f);
             let Some(k) = reflex(&pts) else { continue };
@@ -504,6 +499,18 @@ impl Arrangement {
             }
         }
         None
+    }
+
+    /// For each face, whether a crease joins it to another face.
+    fn reached(&self) -> Vec<bool> {
+        let mut reached = vec![false; self.faces.len()];
+        for e in &self.edges {
+            if let (Role::Crease, [Some(f), Some(g)]) = (e.role, e.faces) {
+                reached[f] = true;
+                reached[g] = true;
+            }
+        }
+        reached
     }
 
     /// The face containing `point`, if any.
@@ -593,11 +600,7 @@ impl Arrangement {
         }
 
         // Faces no crease reaches are waste (when there is anything else).
-        let mut linked = vec![false; self.faces.len()];
-        for l in &links {
-            linked[l.faces[0]] = true;
-            linked[l.faces[1]] = true;
-        }
+        let linked = self.reached();
         let panels: Vec<usize> = if links.is_empty() {
             if self.faces.len() > 1 {
                 return Err(ImportError::new(
@@ -775,7 +778,7 @@ impl Arrangement {
             }
         }
         let mut creases = Vec::with_capacity(tree.len());
-        let mut known: BTreeMap<String, ()> = BTreeMap::new();
+        let mut known: HashSet<String> = HashSet::new();
         for &k in &tree {
             let l = &links[k];
             let id = l.id.clone().or_else(|| generated[k].clone()).unwrap_or_default();
@@ -783,7 +786,7 @@ impl Arrangement {
             let parent = if child == l.faces[0] { l.faces[1] } else { l.faces[0] };
             let file_angle = if l.rigid { Some(0.0) } else { l.angle };
             let final_angle = options.angles.get(&id).copied().or(file_angle).unwrap_or(90.0);
-            known.insert(id.clone(), ());
+            known.insert(id.clone());
             creases.push(CreaseSpec {
                 id,
                 parent: pname(parent),
@@ -793,7 +796,7 @@ impl Arrangement {
                 final_angle,
             });
         }
-        if let Some(id) = options.angles.keys().find(|id| !known.contains_key(*id)) {
+        if let Some(id) = options.angles.keys().find(|id| !known.contains(*id)) {
             let ids: Vec<&str> = creases.iter().map(|c| c.id.as_str()).collect();
             return Err(ImportError::new(
                 E::BadOption,

@@ -11,10 +11,11 @@
 
 use std::collections::{BTreeMap, HashMap};
 
-use glam::{DMat2, DVec2};
+use glam::DVec2;
 
 use super::{
-    arc_points, num, of_carton, Dieline, ImportError, ImportErrorCode as E, ImportOptions, Role, MAX_CALLS,
+    arc_points, num, of_carton, Affine, Dieline, ImportError, ImportErrorCode as E, ImportOptions, Role,
+    MAX_CALLS,
 };
 use crate::model::CartonSpec;
 
@@ -24,21 +25,6 @@ enum Item {
     Line { line_type: String, a: DVec2, b: DVec2, line: usize },
     Arc { line_type: String, a: DVec2, b: DVec2, centre: DVec2, ccw: bool, line: usize },
     Call { name: String, at: DVec2, angle: f64, scale: DVec2, line: usize },
-}
-
-#[derive(Clone, Copy)]
-struct Affine {
-    m: DMat2,
-    t: DVec2,
-}
-
-impl Affine {
-    fn apply(&self, p: DVec2) -> DVec2 {
-        self.m * p + self.t
-    }
-    fn then(&self, inner: &Affine) -> Affine {
-        Affine { m: self.m * inner.m, t: self.apply(inner.t) }
-    }
 }
 
 fn field(fields: &[&str], k: usize, line: usize) -> Result<f64, ImportError> {
@@ -191,7 +177,7 @@ pub fn read(text: &str, options: &ImportOptions) -> Result<Dieline, ImportError>
         d.warnings.push("the file gives no unit (UM or UI): read as mm".to_owned());
     }
     let unit = unit.unwrap_or(1.0);
-    let top = Affine { m: DMat2::from_diagonal(scale * unit), t: DVec2::ZERO };
+    let top = Affine::scale(scale * unit);
     let mut ignored: BTreeMap<String, usize> = BTreeMap::new();
     let mut stack = Vec::new();
     let mut calls = 0;
@@ -263,9 +249,7 @@ fn expand(
                         format!("more than {MAX_CALLS} SUB calls in all; this is not a single carton blank"),
                     ));
                 }
-                let (s, c) = (libm::sin(angle.to_radians()), libm::cos(angle.to_radians()));
-                let rot = DMat2::from_cols(DVec2::new(c, s), DVec2::new(-s, c));
-                let call = Affine { m: rot * DMat2::from_diagonal(*scale), t: *at };
+                let call = Affine::place(DVec2::ZERO, *scale, *angle, *at);
                 stack.push(name.clone());
                 let inner = format!(" in SUB {name} called at line {line}{context}");
                 expand(blocks, name, &transform.then(&call), &inner, roles, d, ignored, stack, calls)?;

@@ -12,11 +12,13 @@
 //! error naming the entity.
 
 use std::collections::{BTreeMap, HashMap};
+use std::rc::Rc;
 
-use glam::{DMat2, DVec2};
+use glam::DVec2;
 
 use super::{
-    arc_points, num, of_carton, Dieline, ImportError, ImportErrorCode as E, ImportOptions, Role, MAX_CALLS,
+    arc_points, num, of_carton, Affine, Dieline, ImportError, ImportErrorCode as E, ImportOptions, Role,
+    MAX_CALLS,
 };
 use crate::model::CartonSpec;
 
@@ -102,26 +104,10 @@ fn records(pairs: Vec<Pair>) -> Vec<Record> {
     out
 }
 
-#[derive(Clone, Copy)]
-struct Affine {
-    m: DMat2,
-    t: DVec2,
-}
-
-impl Affine {
-    const IDENTITY: Affine = Affine { m: DMat2::IDENTITY, t: DVec2::ZERO };
-    fn apply(&self, p: DVec2) -> DVec2 {
-        self.m * p + self.t
-    }
-    fn then(&self, inner: &Affine) -> Affine {
-        Affine { m: self.m * inner.m, t: self.apply(inner.t) }
-    }
-}
-
 struct Reader<'a> {
     options: &'a ImportOptions,
     layer_colours: HashMap<String, i64>,
-    blocks: HashMap<String, Vec<Record>>,
+    blocks: HashMap<String, Rc<Vec<Record>>>,
     block_bases: HashMap<String, DVec2>,
     ignored: BTreeMap<String, usize>,
     dieline: Dieline,
@@ -147,6 +133,7 @@ pub fn read(text: &str, options: &ImportOptions) -> Result<Dieline, ImportError>
         inserts: 0,
     };
     let mut block: Option<String> = None;
+    let mut block_lists: HashMap<String, Vec<Record>> = HashMap::new();
     let mut saw_eof = false;
     for r in all {
         match r.kind.as_str() {
@@ -182,13 +169,13 @@ pub fn read(text: &str, options: &ImportOptions) -> Result<Dieline, ImportError>
                             r.number(20, "BLOCK")?.unwrap_or(0.0),
                         );
                         reader.block_bases.insert(name.clone(), base);
-                        reader.blocks.insert(name.clone(), Vec::new());
+                        block_lists.insert(name.clone(), Vec::new());
                         block = Some(name);
                     }
                     "ENDBLK" => block = None,
                     _ => {
                         if let Some(b) = &block {
-                            reader.blocks.entry(b.clone()).or_default().push(r);
+                            block_lists.entry(b.clone()).or_default().push(r);
                         }
                     }
                 },
@@ -197,6 +184,7 @@ pub fn read(text: &str, options: &ImportOptions) -> Result<Dieline, ImportError>
             },
         }
     }
+    reader.blocks = block_lists.into_iter().map(|(name, items)| (name, Rc::new(items))).collect();
     if !saw_eof {
         reader.dieline.warnings.push("the file has no EOF record (truncated?)".to_owned());
     }
@@ -221,7 +209,7 @@ pub fn read(text: &str, options: &ImportOptions) -> Result<Dieline, ImportError>
             }
         },
     };
-    let top = Affine { m: DMat2::from_diagonal(DVec2::splat(scale)), t: DVec2::ZERO };
+    let top = Affine::scale(DVec2::splat(scale));
     for (k, r) in entities.iter().enumerate() {
         let label = label(r, &format!("#{}", k + 1), "");
         reader.entity(r, &top, &label, None, 0)?;
@@ -421,8 +409,8 @@ impl Reader<'_> {
         depth: usize,
     ) -> Result<(), ImportError> {
         let name = r.text(2).unwrap_or("").to_owned();
-        let Some(items) = self.blocks.get(&name).map(|b| b.iter().map(clone_record).collect::<Vec<_>>())
-        else {
+        // The block is shared, not copied, by each INSERT of it.
+        let Some(items) = self.blocks.get(&name).map(Rc::clone) else {
             return Err(ImportError::new(
                 E::Syntax,
                 label,
@@ -455,11 +443,9 @@ impl Reader<'_> {
         }
         let at = DVec2::new(r.number(10, label)?.unwrap_or(0.0), r.number(20, label)?.unwrap_or(0.0));
         let scale = DVec2::new(r.number(41, label)?.unwrap_or(1.0), r.number(42, label)?.unwrap_or(1.0));
-        let angle = r.number(50, label)?.unwrap_or(0.0).to_radians();
+        let angle = r.number(50, label)?.unwrap_or(0.0);
         let base = self.block_bases.get(&name).copied().unwrap_or(DVec2::ZERO);
-        let (s, c) = (libm::sin(angle), libm::cos(angle));
-        let m = DMat2::from_cols(DVec2::new(c, s), DVec2::new(-s, c)) * DMat2::from_diagonal(scale);
-        let local = Affine { m, t: at - m * base };
+        let local = Affine::place(base, scale, angle, at);
         let t = transform.then(&ocs(r, label)?).then(&local);
         for (k, item) in items.iter().enumerate() {
             let inner = label_in(item, k + 1, &name, label);
@@ -473,18 +459,6 @@ fn label_in(r: &Record, k: usize, block: &str, insert: &str) -> String {
     label(r, &format!("#{k} of block {block}"), &format!(", inserted by {insert}"))
 }
 
-fn clone_record(r: &Record) -> Record {
-    Record {
-        kind: r.kind.clone(),
-        groups: r
-            .groups
-            .iter()
-            .map(|p| Pair { code: p.code, value: p.value.clone(), line: p.line })
-            .collect(),
-        line: r.line,
-    }
-}
-
 /// The entity's object coordinate system in the plane: identity, or a mirror for extrusion −Z.
 fn ocs(r: &Record, label: &str) -> Result<Affine, ImportError> {
     let (x, y) = (r.number(210, label)?.unwrap_or(0.0), r.number(220, label)?.unwrap_or(0.0));
@@ -496,11 +470,7 @@ fn ocs(r: &Record, label: &str) -> Result<Affine, ImportError> {
             "the entity is not in the drawing plane (tilted extrusion)",
         ));
     }
-    Ok(if z < 0.0 {
-        Affine { m: DMat2::from_diagonal(DVec2::new(-1.0, 1.0)), t: DVec2::ZERO }
-    } else {
-        Affine::IDENTITY
-    })
+    Ok(if z < 0.0 { Affine::scale(DVec2::new(-1.0, 1.0)) } else { Affine::IDENTITY })
 }
 
 /// The blank of `spec` as DXF (R12 LINEs, mm): cuts on layer CUT (white), creases on CREASE (blue).

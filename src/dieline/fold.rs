@@ -265,7 +265,7 @@ fn pattern(carton: &Carton) -> Pattern {
         .map(|f| {
             let pts: Vec<glam::DVec2> = f.vertices.iter().map(|&v| arr.vertices[v]).collect();
             let c = interior_point(&pts);
-            carton.panels.iter().position(|p| contains(&p.outline, c))
+            carton.panels.iter().position(|p| super::arrangement::inside(c, &p.outline))
         })
         .collect();
     let rank: Vec<usize> = {
@@ -362,11 +362,6 @@ fn unshared(carton: &Carton, mut root: Map<String, Value>) -> Pattern {
     root.insert("faces_vertices".into(), Value::Array(fv));
     root.insert("faces_cartonfold:id".into(), Value::Array(fid));
     Pattern { root, vertices, owner, edge_crease }
-}
-
-fn contains(outline: &[glam::DVec2], p: glam::DVec2) -> bool {
-    let n = outline.len();
-    (0..n).all(|k| (outline[(k + 1) % n] - outline[k]).perp_dot(p - outline[k]) >= -1e-9)
 }
 
 /// The carton's blank as a FOLD crease pattern (one frame).

@@ -30,10 +30,10 @@ pub mod fold;
 use std::collections::BTreeMap;
 use std::fmt;
 
-use glam::DVec2;
+use glam::{DMat2, DVec2};
 use serde::{Deserialize, Serialize};
 
-use crate::model::{CartonSpec, SpecError, MAX_CREASES};
+use crate::model::{Carton, CartonSpec, SpecError, MAX_CREASES};
 
 pub use arrangement::{arrange, Arrangement};
 
@@ -78,13 +78,8 @@ impl Format {
     /// The format a file name's extension names (`.fold`, `.cf2`, `.dxf`, any case).
     #[must_use]
     pub fn from_path(path: &str) -> Option<Format> {
-        let ext = path.rsplit('.').next()?.to_ascii_lowercase();
-        match ext.as_str() {
-            "fold" => Some(Format::Fold),
-            "cf2" => Some(Format::Cf2),
-            "dxf" => Some(Format::Dxf),
-            _ => None,
-        }
+        let (_, ext) = path.rsplit_once('.')?;
+        Format::parse(ext).ok()
     }
 
     /// Parses `fold`, `cf2` or `dxf`.
@@ -333,10 +328,10 @@ pub(crate) fn arc_points(centre: DVec2, a: DVec2, b: DVec2, ccw: bool) -> Vec<DV
 }
 
 /// An imported carton and what the reader had to skip or guess.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub struct Imported {
-    /// The carton spec (validated: `Carton::from_spec` accepts it).
-    pub spec: CartonSpec,
+    /// The validated carton (its spec is `carton.spec`).
+    pub carton: Carton,
     /// What was skipped or guessed, in words.
     pub warnings: Vec<String>,
 }
@@ -428,16 +423,9 @@ pub fn build(mut dieline: Dieline, options: &ImportOptions) -> Result<Imported, 
         }
     }
     warnings.extend(arrangement.warnings.iter().cloned());
+    // Validation (at most 64 creases among the rest) is the model's, errors mapped by code.
     let spec = arrangement.carton(&dieline, options, thickness, &mut warnings)?;
-    if spec.creases.len() > MAX_CREASES {
-        return Err(ImportError::new(
-            ImportErrorCode::TooMany,
-            "creases",
-            format!("{} creases; at most {MAX_CREASES} are supported", spec.creases.len()),
-        ));
-    }
-    crate::model::Carton::from_spec(spec.clone())?;
-    Ok(Imported { spec, warnings })
+    Ok(Imported { carton: Carton::from_spec(spec)?, warnings })
 }
 
 /// A carton's blank as a dieline: every outline edge a cut except where a crease lies on it.
@@ -464,7 +452,7 @@ pub fn of_carton(spec: &CartonSpec) -> Dieline {
             // The parts of a→b covered by creases, as parameter intervals.
             let mut covered: Vec<(f64, f64)> = creases
                 .iter()
-                .filter(|(p, q)| cross2(dir, *p - a).abs() < 1e-6 && cross2(dir, *q - a).abs() < 1e-6)
+                .filter(|(p, q)| dir.perp_dot(*p - a).abs() < 1e-6 && dir.perp_dot(*q - a).abs() < 1e-6)
                 .map(|(p, q)| {
                     let (s, t) = ((*p - a).dot(dir), (*q - a).dot(dir));
                     (s.min(t).max(0.0), s.max(t).min(len))
@@ -521,8 +509,46 @@ pub fn of_carton(spec: &CartonSpec) -> Dieline {
     d
 }
 
-fn cross2(a: DVec2, b: DVec2) -> f64 {
-    a.x * b.y - a.y * b.x
+/// The carton's blank as `format` text (FOLD: the crease pattern alone).
+#[must_use]
+pub fn write(carton: &Carton, format: Format) -> String {
+    match format {
+        Format::Fold => fold::write(carton),
+        Format::Cf2 => cf2::write(&carton.spec),
+        Format::Dxf => dxf::write(&carton.spec),
+    }
+}
+
+/// A plane transform, `m · p + t`: how a CF2 SUB call or a DXF INSERT places its lines.
+#[derive(Clone, Copy)]
+pub(crate) struct Affine {
+    m: DMat2,
+    t: DVec2,
+}
+
+impl Affine {
+    pub(crate) const IDENTITY: Affine = Affine { m: DMat2::IDENTITY, t: DVec2::ZERO };
+
+    /// Scales by `scale` (per axis) about the origin.
+    pub(crate) fn scale(scale: DVec2) -> Affine {
+        Affine { m: DMat2::from_diagonal(scale), t: DVec2::ZERO }
+    }
+
+    /// Scales about `origin`, turns by `degrees`, then moves `origin` to `to`.
+    pub(crate) fn place(origin: DVec2, scale: DVec2, degrees: f64, to: DVec2) -> Affine {
+        let (s, c) = (libm::sin(degrees.to_radians()), libm::cos(degrees.to_radians()));
+        let m = DMat2::from_cols(DVec2::new(c, s), DVec2::new(-s, c)) * DMat2::from_diagonal(scale);
+        Affine { m, t: to - m * origin }
+    }
+
+    pub(crate) fn apply(&self, p: DVec2) -> DVec2 {
+        self.m * p + self.t
+    }
+
+    /// `self ∘ inner`: applies `inner` first.
+    pub(crate) fn then(&self, inner: &Affine) -> Affine {
+        Affine { m: self.m * inner.m, t: self.apply(inner.t) }
+    }
 }
 
 /// Formats a length for a text file: shortest round-trip form, no `-0`.

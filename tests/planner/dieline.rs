@@ -19,11 +19,7 @@ fn validated(spec: &CartonSpec) -> Carton {
 }
 
 fn write(spec: &CartonSpec, format: Format) -> String {
-    match format {
-        Format::Fold => fold::write(&validated(spec)),
-        Format::Cf2 => cf2::write(spec),
-        Format::Dxf => dxf::write(spec),
-    }
+    dieline::write(&validated(spec), format)
 }
 
 fn close(a: DVec2, b: DVec2) -> bool {
@@ -82,14 +78,14 @@ fn every_style_round_trips_through_cf2_dxf_and_fold_to_the_same_carton_and_plan(
             // angles the generator meant, named by the imported ids.
             let first = dieline::import(&text, format, &ImportOptions::default())
                 .unwrap_or_else(|e| panic!("{what}: {e}"));
-            let (pmap, cmap) = match_ids(&original, &validated(&first.spec));
+            let (pmap, cmap) = match_ids(&original, &validated(&first.carton.spec));
             let options = ImportOptions {
                 base: Some(pmap[&spec.base].clone()),
                 angles: original.creases.iter().map(|c| (cmap[&c.id].clone(), c.final_angle)).collect(),
                 thickness: Some(spec.thickness),
                 ..ImportOptions::default()
             };
-            let imported = validated(&dieline::import(&text, format, &options).unwrap().spec);
+            let imported = validated(&dieline::import(&text, format, &options).unwrap().carton.spec);
             assert!(first.warnings.iter().all(|w| !w.contains("waste")), "{what}: {:?}", first.warnings);
 
             // Same panels (outlines), creases (line, parent, child, angle) and so the same tree.
@@ -117,7 +113,7 @@ fn every_style_round_trips_through_cf2_dxf_and_fold_to_the_same_carton_and_plan(
             if format == Format::Fold {
                 // FOLD keeps cartonfold's ids, thickness and base: nothing to map.
                 assert!(pmap.iter().all(|(a, b)| a == b) && cmap.iter().all(|(a, b)| a == b), "{what}");
-                assert_eq!(first.spec.thickness, spec.thickness);
+                assert_eq!(first.carton.spec.thickness, spec.thickness);
             }
 
             // The same plan: count, and the top sequence once named back.
@@ -160,7 +156,7 @@ fn the_cf2_fixture_with_a_sub_call_and_the_dxf_fixture_with_inserts_and_bulges_m
     let cf2 = dieline::import(&fixture("two-flaps.cf2"), Format::Cf2, &ImportOptions::default()).unwrap();
     let dxf = dieline::import(&fixture("two-flaps.dxf"), Format::Dxf, &ImportOptions::default()).unwrap();
     for imported in [&cf2, &dxf] {
-        let c = validated(&imported.spec);
+        let c = validated(&imported.carton.spec);
         assert_eq!(c.panels.len(), 3);
         assert_eq!(c.creases.len(), 2);
         // The base is the largest panel: the 100 × 60 rectangle with its rounded left side, a
@@ -190,7 +186,7 @@ fn the_cf2_fixture_with_a_sub_call_and_the_dxf_fixture_with_inserts_and_bulges_m
         assert_eq!(vertices(&c, c.creases[0].child.index()).len(), 4, "{flap:?}");
         assert_eq!(plan(&c, &PlanOptions::default()).unwrap().count.as_deref(), Some("2"));
     }
-    let (a, b) = (validated(&cf2.spec), validated(&dxf.spec));
+    let (a, b) = (validated(&cf2.carton.spec), validated(&dxf.carton.spec));
     for i in 0..3 {
         assert_eq!(vertices(&a, i).len(), vertices(&b, i).len());
         for (p, q) in a.panels[i].outline.iter().zip(&b.panels[i].outline) {
@@ -204,10 +200,13 @@ fn the_cf2_fixture_with_a_sub_call_and_the_dxf_fixture_with_inserts_and_bulges_m
 #[test]
 fn cf2_units_and_line_type_maps_apply() {
     let mm = validated(
-        &dieline::import(&fixture("two-flaps.cf2"), Format::Cf2, &ImportOptions::default()).unwrap().spec,
+        &dieline::import(&fixture("two-flaps.cf2"), Format::Cf2, &ImportOptions::default())
+            .unwrap()
+            .carton
+            .spec,
     );
     let inches = fixture("two-flaps.cf2").replace("\nUM\n", "\nUI\n");
-    let c = validated(&dieline::import(&inches, Format::Cf2, &ImportOptions::default()).unwrap().spec);
+    let c = validated(&dieline::import(&inches, Format::Cf2, &ImportOptions::default()).unwrap().carton.spec);
     let ((lo, hi), (mlo, mhi)) = (c.extents(), mm.extents());
     assert!((lo - mlo * 25.4).length() < 1e-9 && (hi - mhi * 25.4).length() < 1e-9, "{lo} {hi}");
     // With line type 2 read as a cut, the flaps fall off: three separate regions, no crease.
@@ -221,7 +220,7 @@ fn cf2_units_and_line_type_maps_apply() {
 fn the_fold_fixture_reads_units_assignments_angles_flat_edges_and_face_names() {
     let imported =
         dieline::import(&fixture("square-tray.fold"), Format::Fold, &ImportOptions::default()).unwrap();
-    let c = validated(&imported.spec);
+    let c = validated(&imported.carton.spec);
     assert_eq!(c.thickness, 1.5);
     // The F diagonal is no fold: the two base triangles are one panel, named by the first face.
     let ids: Vec<&str> = c.panels.iter().map(|p| p.id.as_str()).collect();
@@ -238,7 +237,7 @@ fn the_fold_fixture_reads_units_assignments_angles_flat_edges_and_face_names() {
         &ImportOptions { flip: true, ..Default::default() },
     )
     .unwrap();
-    let f = validated(&flipped.spec);
+    let f = validated(&flipped.carton.spec);
     let angle = |id: &str| f.creases[f.crease_by_id(id).unwrap().index()].final_angle;
     assert_eq!((angle("front"), angle("right"), angle("back")), (-120.0, -90.0, 90.0));
     assert_eq!(f.extents().1.x, 0.0);
@@ -279,7 +278,8 @@ fn fold_frames_export_one_valid_frame_per_state() {
         .fold(0.0, f64::max);
     assert!((top - 141.0).abs() < 1.5, "{top}");
     // The crease pattern re-imports to the carton itself.
-    let back = validated(&dieline::import(&text, Format::Fold, &ImportOptions::default()).unwrap().spec);
+    let back =
+        validated(&dieline::import(&text, Format::Fold, &ImportOptions::default()).unwrap().carton.spec);
     assert_eq!(back.creases.len(), 7);
     assert_eq!(plan(&back, &PlanOptions::default()).unwrap().count.as_deref(), Some("2352"));
     // A bad order is refused by name.
@@ -376,7 +376,7 @@ fn bad_files_are_refused_naming_the_line_entity_or_panel() {
     // close a loop.
     let split = ImportOptions { split_non_convex: true, ..Default::default() };
     let imported = dieline::import(&ell, Format::Cf2, &split).unwrap();
-    let c = validated(&imported.spec);
+    let c = validated(&imported.carton.spec);
     assert_eq!(c.panels.len(), 3);
     let s1 = &c.creases[c.crease_by_id("s1").unwrap().index()];
     assert_eq!((s1.initial, s1.final_angle), (0.0, 0.0));
@@ -396,7 +396,7 @@ fn bad_files_are_refused_naming_the_line_entity_or_panel() {
          L,1,1,0,0,0,0,-40\nL,1,1,0,0,-40,40,-40\nL,1,1,0,40,-40,45,-50\nL,1,1,0,45,-50,55,-50\n\
          L,1,1,0,55,-50,60,-40\nL,1,1,0,60,-40,100,-40\nL,1,1,0,100,-40,100,0\n");
     assert_eq!(read(&tab, Format::Cf2).code, ImportErrorCode::NotConvex);
-    let c = validated(&dieline::import(&tab, Format::Cf2, &split).unwrap().spec);
+    let c = validated(&dieline::import(&tab, Format::Cf2, &split).unwrap().carton.spec);
     assert_eq!(c.creases.iter().filter(|c| c.is_folded()).count(), 1);
     assert!(c.creases.len() >= 2, "the tab hangs on rigid joints");
     assert_eq!(plan(&c, &PlanOptions::default()).unwrap().count.as_deref(), Some("1"));
@@ -406,8 +406,8 @@ fn bad_files_are_refused_naming_the_line_entity_or_panel() {
     let base = "L,1,1,0,100,0,100,60\nL,1,1,0,100,60,0,60\nL,1,1,0,0,60,0,0\n";
     let holed = cf2(&format!("{base}{flap}{}", cf2_rect(40.0, 20.0, 60.0, 40.0)));
     let imported = dieline::import(&holed, Format::Cf2, &ImportOptions::default()).unwrap();
-    assert_eq!(imported.spec.panels.len(), 2);
-    assert_eq!(imported.spec.panels[0].outline.len(), 4, "the base is planned solid");
+    assert_eq!(imported.carton.spec.panels.len(), 2);
+    assert_eq!(imported.carton.spec.panels[0].outline.len(), 4, "the base is planned solid");
     assert!(
         imported.warnings.iter().any(|w| w.contains("(40, 20) (line 13) is a hole inside the blank")),
         "{:?}",
@@ -458,7 +458,7 @@ fn bad_files_are_refused_naming_the_line_entity_or_panel() {
         ..Default::default()
     };
     let renamed = fixture("two-flaps.dxf").replace("Knife", "L1").replace("Crease lines", "L2");
-    assert_eq!(dieline::import(&renamed, Format::Dxf, &mapped).unwrap().spec.creases.len(), 2);
+    assert_eq!(dieline::import(&renamed, Format::Dxf, &mapped).unwrap().carton.spec.creases.len(), 2);
 
     // FOLD: unknown assignment, a folded form, a missing field, bad JSON.
     let f = fixture("square-tray.fold");
@@ -545,7 +545,7 @@ fn random_mutations_of_dielines_never_panic() {
         let options = ImportOptions { split_non_convex: round % 2 == 1, ..ImportOptions::default() };
         match dieline::import(&t, *format, &options) {
             Ok(imported) => {
-                validated(&imported.spec);
+                validated(&imported.carton.spec);
                 ok += 1;
             }
             Err(e) => {

@@ -164,18 +164,13 @@ fn dieline_table(reps: usize) -> Result<String, String> {
         let (plan_time, reference) = timed(reps.min(3), || plan(&carton, &PlanOptions::default()));
         let reference = reference.map_err(|e| e.to_string())?;
         for format in [Format::Cf2, Format::Dxf, Format::Fold] {
-            let text = match format {
-                Format::Cf2 => dieline::cf2::write(&carton.spec),
-                Format::Dxf => dieline::dxf::write(&carton.spec),
-                Format::Fold => dieline::fold::write(&carton),
-            };
+            let text = dieline::write(&carton, format);
             // The generator's angles and base, named by the imported ids (CF2 and DXF carry none).
             let first =
                 dieline::import(&text, format, &ImportOptions::default()).map_err(|e| e.to_string())?;
-            let options = same_angles(&carton, &first.spec);
+            let options = same_angles(&carton, &first.carton.spec);
             let (t, imported) = timed(reps, || dieline::import(&text, format, &options));
-            let imported =
-                Carton::from_spec(imported.map_err(|e| e.to_string())?.spec).map_err(|e| e.to_string())?;
+            let imported = imported.map_err(|e| e.to_string())?.carton;
             let count = plan(&imported, &PlanOptions::default()).map_err(|e| e.to_string())?.count;
             out += &format!(
                 "{:<16} {:>7} {:>10} {:>9}  {:<6} {:>9} {:>9} {:>12.4}  {}\n",

@@ -128,10 +128,14 @@ fn run(args: &[String]) -> Result<String, String> {
         "preset" => {
             let name = flags.words.first().cloned().ok_or("preset needs a NAME")?;
             let params = preset_params(&mut flags)?;
-            let (cf2, dxf, fold) = (flags.take("cf2"), flags.take("dxf"), flags.take("fold"));
+            let files = [
+                (flags.take("cf2"), Format::Cf2),
+                (flags.take("dxf"), Format::Dxf),
+                (flags.take("fold"), Format::Fold),
+            ];
             flags.done()?;
             let spec = preset(&name, &params).map_err(|e| e.to_string())?;
-            write_dielines(&spec, cf2.as_deref(), dxf.as_deref(), fold.as_deref())?;
+            write_dielines(&spec, &files)?;
             Ok(serde_json::to_string_pretty(&spec).map_err(|e| e.to_string())? + "\n")
         }
         "import" => {
@@ -139,8 +143,8 @@ fn run(args: &[String]) -> Result<String, String> {
                 flags.words.first().cloned().ok_or("import needs FILE.fold, FILE.cf2 or FILE.dxf")?;
             let options = import_options(&mut flags)?;
             flags.done()?;
-            let spec = import_file(&source, &options)?;
-            Ok(serde_json::to_string_pretty(&spec).map_err(|e| e.to_string())? + "\n")
+            let carton = import_file(&source, &options)?;
+            Ok(serde_json::to_string_pretty(&carton.spec).map_err(|e| e.to_string())? + "\n")
         }
         "plan" => {
             let source = flags.words.first().cloned().ok_or("plan needs FILE.json or preset:NAME")?;
@@ -192,14 +196,14 @@ fn load(source: &str, flags: &mut Flags) -> Result<Carton, String> {
     }
     if Format::from_path(source).is_some() {
         let options = import_options(flags)?;
-        let mut spec = import_file(source, &options)?;
-        if spec.name.is_empty() {
+        let mut carton = import_file(source, &options)?;
+        if carton.name.is_empty() {
             // DXF has no title: the plan names the file.
-            spec.name = std::path::Path::new(source)
-                .file_name()
-                .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+            let file = std::path::Path::new(source).file_name().map(|n| n.to_string_lossy().into_owned());
+            carton.name = file.unwrap_or_default();
+            carton.spec.name.clone_from(&carton.name);
         }
-        return Carton::from_spec(spec).map_err(|e| format!("{source}: {e}"));
+        return Ok(carton);
     }
     let text = std::fs::read_to_string(source).map_err(|e| format!("{source}: {e}"))?;
     Carton::from_json(&text).map_err(|e| format!("{source}: {e}"))
@@ -236,32 +240,30 @@ fn import_options(flags: &mut Flags) -> Result<ImportOptions, String> {
 }
 
 /// Imports a FOLD, CF2 or DXF file (by its extension), printing its warnings on stderr.
-fn import_file(path: &str, options: &ImportOptions) -> Result<cartonfold::CartonSpec, String> {
+fn import_file(path: &str, options: &ImportOptions) -> Result<Carton, String> {
     let format = Format::from_path(path).ok_or_else(|| format!("{path}: not a .fold, .cf2 or .dxf file"))?;
     let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
     let imported = dieline::import(&text, format, options).map_err(|e| format!("{path}: {e}"))?;
     for w in &imported.warnings {
         eprintln!("cartonfold: {path}: warning: {w}");
     }
-    Ok(imported.spec)
+    Ok(imported.carton)
 }
 
-fn write_dielines(
-    spec: &cartonfold::CartonSpec,
-    cf2: Option<&str>,
-    dxf: Option<&str>,
-    fold: Option<&str>,
-) -> Result<(), String> {
-    let write = |path: &str, text: String| std::fs::write(path, text).map_err(|e| format!("{path}: {e}"));
-    if let Some(path) = cf2 {
-        write(path, dieline::cf2::write(spec))?;
+/// Writes the blank of `spec` to each `(path, format)` given.
+fn write_dielines(spec: &cartonfold::CartonSpec, files: &[(Option<String>, Format)]) -> Result<(), String> {
+    if files.iter().all(|(path, _)| path.is_none()) {
+        return Ok(());
     }
-    if let Some(path) = dxf {
-        write(path, dieline::dxf::write(spec))?;
-    }
-    if let Some(path) = fold {
-        let carton = Carton::from_spec(spec.clone()).map_err(|e| e.to_string())?;
-        write(path, dieline::fold::write(&carton) + "\n")?;
+    let carton = Carton::from_spec(spec.clone()).map_err(|e| e.to_string())?;
+    for (path, format) in files {
+        if let Some(path) = path {
+            let mut text = dieline::write(&carton, *format);
+            if !text.ends_with('\n') {
+                text.push('\n');
+            }
+            std::fs::write(path, text).map_err(|e| format!("{path}: {e}"))?;
+        }
     }
     Ok(())
 }
