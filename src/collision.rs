@@ -117,7 +117,7 @@ pub struct ShrinkError {
     pub body: String,
 }
 
-/// A convex panel prism (outline × [z0, z1]) as a parry support map.
+/// A convex prism (a panel's convex piece × [z0, z1]) as a parry support map.
 #[derive(Clone, Debug)]
 struct Prism {
     outline: Vec<Vec2>,
@@ -283,8 +283,10 @@ fn shrink_outline(outline: &[DVec2], e: f64) -> Option<Vec<DVec2>> {
 pub struct Checker<'a> {
     carton: &'a Carton,
     options: CheckOptions,
-    /// Panels first, then fixtures.
+    /// The panels' convex pieces first, then fixtures, then the tool.
     solids: Vec<Solid>,
+    /// Each panel's pieces: a range of `solids`.
+    panel_solids: Vec<std::ops::Range<usize>>,
     /// Each fixture's pose (its centre).
     fixture_frames: Vec<Frame>,
     /// The tool body's solid (after the fixtures), centred on its own frame.
@@ -306,10 +308,24 @@ impl<'a> Checker<'a> {
             return Err(ShrinkError { body: "thickness".to_owned() });
         }
         let mut solids = Vec::new();
+        let mut panel_solids = Vec::with_capacity(carton.panels.len());
         for (i, panel) in carton.panels.iter().enumerate() {
-            let outline =
-                shrink_outline(&panel.outline, e).ok_or_else(|| ShrinkError { body: panel.id.clone() })?;
-            solids.push(Solid::prism(&outline, prism_corners(carton, PanelId(i as u16)), e, t - e));
+            let first = solids.len();
+            if panel.pieces.len() == 1 {
+                let outline = shrink_outline(&panel.outline, e)
+                    .ok_or_else(|| ShrinkError { body: panel.id.clone() })?;
+                solids.push(Solid::prism(&outline, prism_corners(carton, PanelId(i as u16)), e, t - e));
+            } else {
+                // A non-convex panel: one rigid body, a prism per convex piece.
+                for piece in &panel.pieces {
+                    let outline =
+                        shrink_outline(piece, e).ok_or_else(|| ShrinkError { body: panel.id.clone() })?;
+                    let nominal =
+                        piece.iter().map(|v| v.extend(0.0)).chain(piece.iter().map(|v| v.extend(t)));
+                    solids.push(Solid::prism(&outline, nominal.collect(), e, t - e));
+                }
+            }
+            panel_solids.push(first..solids.len());
         }
         let mut fixture_frames = Vec::new();
         for f in &carton.fixtures {
@@ -329,6 +345,7 @@ impl<'a> Checker<'a> {
             carton,
             options,
             solids,
+            panel_solids,
             fixture_frames,
             tool_solid,
             simplex: VoronoiSimplex::new(),
@@ -336,12 +353,15 @@ impl<'a> Checker<'a> {
         })
     }
 
-    /// The solid of a body (not the table).
-    fn solid_index(&self, b: Body) -> usize {
+    /// The solids of a body (none for the table).
+    fn solids_of(&self, b: Body) -> std::ops::Range<usize> {
         match b {
-            Body::Panel(p) => p.index(),
-            Body::Fixture(f) => self.carton.panels.len() + usize::from(f),
-            Body::Table => usize::MAX,
+            Body::Panel(p) => self.panel_solids[p.index()].clone(),
+            Body::Fixture(f) => {
+                let k = self.tool_solid - self.carton.fixtures.len() + usize::from(f);
+                k..k + 1
+            }
+            Body::Table => 0..0,
         }
     }
 
@@ -417,7 +437,7 @@ impl<'a> Checker<'a> {
         best.map(|(_, p)| p)
     }
 
-    /// Whether shrunk panel `a` at `fa` overlaps body `other` at `fb` (a penetration deeper than
+    /// Whether shrunk solid `a` at `fa` overlaps body `other` at `fb` (a penetration deeper than
     /// the tolerance).
     fn overlaps(&mut self, a: usize, fa: &Frame, other: Body, fb: &Frame) -> bool {
         if other == Body::Table {
@@ -425,9 +445,16 @@ impl<'a> Checker<'a> {
             let tol = self.options.contact_tolerance;
             return self.solids[a].nominal.iter().any(|c| fa.point(*c).z < -tol);
         }
-        let b = self.solid_index(other);
-        let (ca, cb) = (self.corners_at(a, fa), self.corners_at(b, fb));
-        self.separate(a, fa, &ca, b, fb, &cb).is_none()
+        let ca = self.corners_at(a, fa);
+        self.solids_of(other).any(|b| {
+            let cb = self.corners_at(b, fb);
+            self.separate(a, fa, &ca, b, fb, &cb).is_none()
+        })
+    }
+
+    /// Whether panel `p` at `fp` overlaps body `other` at `fo`: any of its pieces does.
+    fn panel_overlaps(&mut self, p: PanelId, fp: &Frame, other: Body, fo: &Frame) -> bool {
+        self.panel_solids[p.index()].clone().any(|a| self.overlaps(a, fp, other, fo))
     }
 
     /// The bodies that the moving set of crease `c` can touch: static panels (not the crease's
@@ -485,14 +512,16 @@ impl<'a> Checker<'a> {
             for &(m, other) in &pairs {
                 let fm = frames[m.index()];
                 let fo = self.frame_of(other, &frames);
-                if other != Body::Table {
-                    let o = self.solid_index(other);
-                    if !self.nominal_aabb(m.index(), &fm).overlaps(&self.nominal_aabb(o, &fo), 0.0) {
-                        continue;
+                for piece in self.panel_solids[m.index()].clone() {
+                    if other != Body::Table {
+                        let box_m = self.nominal_aabb(piece, &fm);
+                        if !self.solids_of(other).any(|o| box_m.overlaps(&self.nominal_aabb(o, &fo), 0.0)) {
+                            continue;
+                        }
                     }
-                }
-                if self.overlaps(m.index(), &fm, other, &fo) {
-                    return Err(FoldCollision { crease: c, moving: m, other, angle: a });
+                    if self.overlaps(piece, &fm, other, &fo) {
+                        return Err(FoldCollision { crease: c, moving: m, other, angle: a });
+                    }
                 }
             }
             if a == a1 {
@@ -535,16 +564,21 @@ impl<'a> Checker<'a> {
             let mut limit = (p1 - p0).abs().to_radians();
             let mut hit: Option<(Mover, Body)> = None;
             for &(m, other) in pairs {
-                let (solid, f0) = (self.mover_solid(m), m.frame(&frames));
-                let found = if other == Body::Table {
-                    self.table_contact(&f0, solid, centre, omega, limit)
-                } else {
-                    self.sweep_pair(&frames, solid, &f0, other, centre, omega, limit)
-                };
-                if let Some(phi) = found {
-                    if phi < limit || hit.is_none() {
-                        limit = phi;
-                        hit = Some((m, other));
+                let f0 = m.frame(&frames);
+                let fo = self.frame_of(other, &frames);
+                for solid in self.mover_solids(m) {
+                    let found = if other == Body::Table {
+                        self.table_contact(&f0, solid, centre, omega, limit)
+                    } else {
+                        self.solids_of(other)
+                            .filter_map(|o| self.sweep_pair(solid, &f0, o, &fo, centre, omega, limit))
+                            .min_by(f64::total_cmp)
+                    };
+                    if let Some(phi) = found {
+                        if phi < limit || hit.is_none() {
+                            limit = phi;
+                            hit = Some((m, other));
+                        }
                     }
                 }
             }
@@ -555,10 +589,10 @@ impl<'a> Checker<'a> {
         None
     }
 
-    fn mover_solid(&self, m: Mover) -> usize {
+    fn mover_solids(&self, m: Mover) -> std::ops::Range<usize> {
         match m {
-            Mover::Panel(p) => p.index(),
-            Mover::Tool { .. } => self.tool_solid,
+            Mover::Panel(p) => self.panel_solids[p.index()].clone(),
+            Mover::Tool { .. } => self.tool_solid..self.tool_solid + 1,
         }
     }
 
@@ -586,11 +620,8 @@ impl<'a> Checker<'a> {
             let other = Body::Panel(PanelId(j as u16));
             if moved & (1u128 << j) == 0 {
                 pairs.push((tool, other));
-            } else if j != holder.index() {
-                let (ca, cb) = (self.corners_at(self.tool_solid, &at_start), self.corners_at(j, &fo));
-                if self.separate(self.tool_solid, &at_start, &ca, j, &fo, &cb).is_none() {
-                    return Err((other, carton.creases[c.index()].initial));
-                }
+            } else if j != holder.index() && self.overlaps(self.tool_solid, &at_start, other, &fo) {
+                return Err((other, carton.creases[c.index()].initial));
             }
         }
         pairs.extend((0..carton.fixtures.len()).map(|f| (tool, Body::Fixture(f as u16))));
@@ -600,7 +631,7 @@ impl<'a> Checker<'a> {
         }
     }
 
-    /// The first turn φ ∈ [0, limit] (radians) at which a nominal corner of panel `m` goes below
+    /// The first turn φ ∈ [0, limit] (radians) at which a nominal corner of solid `m` goes below
     /// −τ, in closed form.
     fn table_contact(
         &mut self,
@@ -619,25 +650,23 @@ impl<'a> Checker<'a> {
             .min_by(f64::total_cmp)
     }
 
-    /// Conservative advancement of moving panel `m` against static body `other` over turns
-    /// [0, limit] about the axis (`centre`, unit `omega`); the first turn of contact, if any.
+    /// Conservative advancement of moving solid `m` (at `f0`) against static solid `o` (at `fo`)
+    /// over turns [0, limit] about the axis (`centre`, unit `omega`); the first turn of contact.
     ///
     /// Each step takes a separating plane and advances to the first turn at which a moving
     /// corner reaches it, in closed form; until then the plane keeps the pair apart.
     #[allow(clippy::too_many_arguments)]
     fn sweep_pair(
         &mut self,
-        frames: &[Frame],
         m: usize,
         f0: &Frame,
-        other: Body,
+        o: usize,
+        fo: &Frame,
         centre: DVec3,
         omega: DVec3,
         limit: f64,
     ) -> Option<f64> {
-        let f0 = *f0;
-        let fo = self.frame_of(other, frames);
-        let o = self.solid_index(other);
+        let (f0, fo) = (*f0, *fo);
         let start = self.corners_at(m, &f0);
         let fixed = self.corners_at(o, &fo);
         // Apart along the axis: a rotation about ω never changes a body's extent along ω.
@@ -717,6 +746,48 @@ impl<'a> Checker<'a> {
         hi
     }
 
+    /// How deep panel `a` penetrates body `b` in the state `angles_deg` (mm; 0 when they are
+    /// apart or touch): the nominal prisms' minimum translation distance, exact by the
+    /// separating-axis test over their face normals and edge cross products (for a non-convex
+    /// panel, the deepest of its convex pieces).
+    #[must_use]
+    pub fn penetration(&self, angles_deg: &[f64], a: PanelId, b: Body) -> f64 {
+        let frames = poses(self.carton, angles_deg);
+        let fa = frames[a.index()];
+        let nominal = |solid: usize, f: &Frame| -> Vec<DVec3> {
+            self.solids[solid].nominal.iter().map(|c| f.point(*c)).collect()
+        };
+        let mut deepest = 0.0f64;
+        for sa in self.panel_solids[a.index()].clone() {
+            let ca = nominal(sa, &fa);
+            if b == Body::Table {
+                deepest = deepest.max(ca.iter().map(|c| -c.z).fold(0.0, f64::max));
+                continue;
+            }
+            let fb = self.frame_of(b, &frames);
+            for sb in self.solids_of(b) {
+                let cb = nominal(sb, &fb);
+                let (x, y) = (&self.solids[sa], &self.solids[sb]);
+                let mut axes: Vec<DVec3> = x.normals.iter().map(|n| fa.vector(*n)).collect();
+                axes.extend(y.normals.iter().map(|n| fb.vector(*n)));
+                for ea in x.edges.iter().map(|e| fa.vector(*e)) {
+                    for eb in y.edges.iter().map(|e| fb.vector(*e)) {
+                        axes.extend(ea.cross(eb).try_normalize());
+                    }
+                }
+                let depth = axes
+                    .iter()
+                    .map(|&n| {
+                        let ((alo, ahi), (blo, bhi)) = (extent(&ca, n), extent(&cb, n));
+                        (ahi - blo).min(bhi - alo)
+                    })
+                    .fold(f64::INFINITY, f64::min);
+                deepest = deepest.max(depth.max(0.0));
+            }
+        }
+        deepest
+    }
+
     /// The pairs of bodies that penetrate deeper than the tolerance in the state `angles_deg`
     /// (panels joined by a crease are hinged and not tested against each other).
     pub fn collisions(&mut self, angles_deg: &[f64]) -> Vec<(Body, Body)> {
@@ -741,7 +812,7 @@ impl<'a> Checker<'a> {
                 .collect();
             for other in others {
                 let fo = self.frame_of(other, &frames);
-                if self.overlaps(i, &fi, other, &fo) {
+                if self.panel_overlaps(PanelId(i as u16), &fi, other, &fo) {
                     out.push((Body::Panel(PanelId(i as u16)), other));
                 }
             }

@@ -23,6 +23,7 @@ pub mod collision;
 pub mod count;
 pub mod dieline;
 pub mod export;
+mod geometry;
 pub mod kinematics;
 pub mod metrics;
 pub mod model;

@@ -1,7 +1,8 @@
 //! The carton model: the `cartonfold/carton@1` spec, its validation, and the validated [`Carton`].
 //!
-//! A carton is a tree of rigid panels (convex prisms of the board thickness) joined by creases
-//! (revolute joints), rooted at the base panel that stays on the workbench (paper Section 3.1).
+//! A carton is a tree of rigid panels (prisms of the board thickness over simple outlines, each a
+//! union of convex pieces) joined by creases (revolute joints), rooted at the base panel that
+//! stays on the workbench (paper Section 3.1).
 
 use std::collections::HashMap;
 use std::fmt;
@@ -10,6 +11,7 @@ use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
 use crate::cell::{Cell, CellSpec};
+use crate::geometry;
 
 /// The format tag every carton spec carries.
 pub const CARTON_FORMAT: &str = "cartonfold/carton@1";
@@ -19,6 +21,8 @@ pub const MAX_CREASES: usize = 64;
 pub const ON_OUTLINE_TOLERANCE: f64 = 0.01;
 /// The largest accepted length or thickness (mm): a 100 m blank is a typo, not a carton.
 pub const MAX_LENGTH: f64 = 100_000.0;
+/// The most vertices a panel outline may have (bounds the work of its checks).
+pub const MAX_OUTLINE_VERTICES: usize = 1_000;
 
 /// A carton as written in JSON (`cartonfold/carton@1`): lengths in mm, angles in degrees.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -42,7 +46,8 @@ pub struct CartonSpec {
     pub cell: Option<CellSpec>,
 }
 
-/// One panel: a convex outline in the flat layout's xy plane (mm).
+/// One panel: a simple outline in the flat layout's xy plane (mm); a non-convex one is one rigid
+/// body made of convex pieces.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, rename_all = "camelCase")]
 pub struct PanelSpec {
@@ -98,8 +103,8 @@ pub enum SpecErrorCode {
     OutOfRange,
     /// An outline or crease has no extent.
     Degenerate,
-    /// An outline is not convex, or crosses itself.
-    NotConvex,
+    /// An outline crosses itself.
+    SelfCrossing,
     /// An id is empty or used twice.
     BadId,
     /// A reference names no panel.
@@ -122,7 +127,7 @@ impl SpecErrorCode {
             Self::NotFinite => "not-finite",
             Self::OutOfRange => "out-of-range",
             Self::Degenerate => "degenerate",
-            Self::NotConvex => "not-convex",
+            Self::SelfCrossing => "self-crossing",
             Self::BadId => "bad-id",
             Self::UnknownId => "unknown-id",
             Self::NotOnOutline => "not-on-outline",
@@ -195,8 +200,10 @@ impl CreaseId {
 pub struct Panel {
     /// The user's id.
     pub id: String,
-    /// Counter-clockwise convex outline (mm), without repeated or collinear vertices.
+    /// Counter-clockwise simple outline (mm), without repeated or collinear vertices.
     pub outline: Vec<DVec2>,
+    /// Convex counter-clockwise pieces whose union is the outline (one piece when it is convex).
+    pub pieces: Vec<Vec<DVec2>>,
     /// The crease joining this panel to its parent; `None` for the base.
     pub parent_crease: Option<CreaseId>,
 }
@@ -394,11 +401,18 @@ fn cross(a: DVec2, b: DVec2) -> f64 {
     a.x * b.y - a.y * b.x
 }
 
-/// Normalises a convex outline: finite, counter-clockwise, no repeated or collinear vertices.
+/// Normalises an outline: finite, counter-clockwise, no repeated or collinear vertices, simple.
 fn normalise_outline(points: &[[f64; 2]], path: &str) -> Result<Vec<DVec2>, SpecError> {
     for (k, p) in points.iter().enumerate() {
         check_length(p[0], &format!("{path}[{k}][0]"))?;
         check_length(p[1], &format!("{path}[{k}][1]"))?;
+    }
+    if points.len() > MAX_OUTLINE_VERTICES {
+        return Err(err(
+            SpecErrorCode::TooMany,
+            path,
+            format!("{} vertices; an outline has at most {MAX_OUTLINE_VERTICES}", points.len()),
+        ));
     }
     let mut pts: Vec<DVec2> = Vec::with_capacity(points.len());
     for p in points {
@@ -413,7 +427,7 @@ fn normalise_outline(points: &[[f64; 2]], path: &str) -> Result<Vec<DVec2>, Spec
     if pts.len() < 3 {
         return Err(err(SpecErrorCode::Degenerate, path, "an outline needs at least 3 distinct vertices"));
     }
-    let area2: f64 = (0..pts.len()).map(|i| cross(pts[i], pts[(i + 1) % pts.len()])).sum();
+    let area2 = geometry::area2(&pts);
     let extent = pts.iter().fold(0.0f64, |m, p| m.max(p.distance(pts[0])));
     if area2.abs() <= 1e-6 * extent.max(1.0) {
         return Err(err(SpecErrorCode::Degenerate, path, "the outline has no area"));
@@ -421,8 +435,8 @@ fn normalise_outline(points: &[[f64; 2]], path: &str) -> Result<Vec<DVec2>, Spec
     if area2 < 0.0 {
         pts.reverse();
     }
-    // Drop collinear vertices, then require every turn to be a left turn and the turns to add up
-    // to one revolution (a star polygon turns left everywhere but twice around).
+    // Drop collinear vertices, then require the turns to add up to one revolution (a star
+    // polygon winds twice) and no two edges to meet.
     let mut k = 0;
     while k < pts.len() && pts.len() > 3 {
         let n = pts.len();
@@ -439,17 +453,10 @@ fn normalise_outline(points: &[[f64; 2]], path: &str) -> Result<Vec<DVec2>, Spec
     for k in 0..n {
         let (a, b, c) = (pts[(k + n - 1) % n], pts[k], pts[(k + 1) % n]);
         let (u, v) = (b - a, c - b);
-        if cross(u, v) <= 0.0 {
-            return Err(err(
-                SpecErrorCode::NotConvex,
-                path,
-                format!("the outline is not convex at vertex ({}, {})", b.x, b.y),
-            ));
-        }
         total += libm::atan2(cross(u, v), u.dot(v));
     }
-    if (total - std::f64::consts::TAU).abs() > 1e-6 {
-        return Err(err(SpecErrorCode::NotConvex, path, "the outline crosses itself"));
+    if (total - std::f64::consts::TAU).abs() > 1e-6 || geometry::crosses_itself(&pts) {
+        return Err(err(SpecErrorCode::SelfCrossing, path, "the outline crosses itself"));
     }
     Ok(pts)
 }
@@ -462,24 +469,18 @@ fn distance_to_segment(p: DVec2, a: DVec2, b: DVec2) -> f64 {
 
 /// Whether segment `a`–`b` lies on one edge of the outline.
 fn on_outline(outline: &[DVec2], a: DVec2, b: DVec2) -> bool {
+    outline_edge(outline, a, b).is_some()
+}
+
+pub(crate) use crate::geometry::centroid;
+
+/// The edge of `outline` that segment `a`–`b` lies on: its start and end vertex.
+fn outline_edge(outline: &[DVec2], a: DVec2, b: DVec2) -> Option<(DVec2, DVec2)> {
     let n = outline.len();
-    (0..n).any(|k| {
-        let (p, q) = (outline[k], outline[(k + 1) % n]);
+    (0..n).map(|k| (outline[k], outline[(k + 1) % n])).find(|&(p, q)| {
         distance_to_segment(a, p, q) <= ON_OUTLINE_TOLERANCE
             && distance_to_segment(b, p, q) <= ON_OUTLINE_TOLERANCE
     })
-}
-
-pub(crate) fn centroid(outline: &[DVec2]) -> DVec2 {
-    let n = outline.len();
-    let (mut c, mut a) = (DVec2::ZERO, 0.0);
-    for k in 0..n {
-        let (p, q) = (outline[k], outline[(k + 1) % n]);
-        let w = cross(p, q);
-        a += w;
-        c += (p + q) * w;
-    }
-    c / (3.0 * a)
 }
 
 fn validate(spec: CartonSpec) -> Result<Carton, SpecError> {
@@ -518,7 +519,8 @@ fn validate(spec: CartonSpec) -> Result<Carton, SpecError> {
     for (i, p) in spec.panels.iter().enumerate() {
         check_id(&p.id, &format!("panels[{i}].id"), &mut ids)?;
         let outline = normalise_outline(&p.outline, &format!("panels[{i}].outline"))?;
-        panels.push(Panel { id: p.id.clone(), outline, parent_crease: None });
+        let pieces = geometry::convex_pieces(&outline);
+        panels.push(Panel { id: p.id.clone(), outline, pieces, parent_crease: None });
     }
     let panel_index: HashMap<&str, PanelId> =
         spec.panels.iter().enumerate().map(|(i, p)| (p.id.as_str(), PanelId(i as u16))).collect();
@@ -569,10 +571,11 @@ fn validate(spec: CartonSpec) -> Result<Carton, SpecError> {
             }
         }
         // Orient the axis so that a positive angle lifts the child: direction = n × z, with n the
-        // in-plane normal pointing from the crease into the child.
+        // in-plane normal pointing from the crease into the child. The child's outline runs
+        // counter-clockwise, so the child lies left of the outline edge the crease is on.
         let dir = b - a;
-        let to_child = centroid(&panels[child.index()].outline) - a;
-        let (start, end) = if cross(dir, to_child) > 0.0 { (a, b) } else { (b, a) };
+        let (p, q) = outline_edge(&panels[child.index()].outline, a, b).unwrap_or((a, b));
+        let (start, end) = if dir.dot(q - p) > 0.0 { (a, b) } else { (b, a) };
         if child == base {
             return Err(err(
                 C::NotATree,
@@ -728,6 +731,6 @@ mod tests {
             })
             .collect();
         let e = normalise_outline(&star, "o").unwrap_err();
-        assert_eq!(e.code, SpecErrorCode::NotConvex);
+        assert_eq!(e.code, SpecErrorCode::SelfCrossing);
     }
 }

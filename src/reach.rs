@@ -45,8 +45,8 @@ pub fn grasp_local(carton: &Carton, c: CreaseId, face: Face) -> Frame {
     let reach = outline.iter().map(|v| (*v - crease.start).dot(into)).fold(0.0, f64::max);
     let depth = (reach - EDGE_MARGIN).max(0.5 * reach);
     let mut point = (crease.start + crease.end) * 0.5 + into * depth;
-    if !contains(outline, point) {
-        point = crate::model::centroid(outline);
+    if !crate::geometry::inside(point, outline) {
+        point = crate::geometry::interior_point(outline);
     }
     let (z, axis) = match face {
         Face::Inside => (carton.thickness, -DVec3::Z),
@@ -55,14 +55,6 @@ pub fn grasp_local(carton: &Carton, c: CreaseId, face: Face) -> Frame {
     let x = along.extend(0.0);
     let rotation = DQuat::from_mat3(&DMat3::from_cols(x, axis.cross(x), axis));
     Frame { rotation, translation: point.extend(z) }
-}
-
-fn contains(outline: &[DVec2], p: DVec2) -> bool {
-    let n = outline.len();
-    (0..n).all(|k| {
-        let (a, b) = (outline[k], outline[(k + 1) % n]);
-        (b - a).perp_dot(p - a) >= 0.0
-    })
 }
 
 /// The TCP frame when crease `c` is at `angle` (degrees), its parent panel posed at `parent`

@@ -147,19 +147,25 @@ export interface ImportOptions {
   angles?: Record<string, number>;
   /** The drawing shows the outside: turn the blank over. */
   flip?: boolean;
-  /** Board thickness (mm); default the FOLD file's `cartonfold:thickness`, else 2. */
+  /** Board thickness (mm); default the FOLD file's `cartonfold:thickness`, else 2 (with a warning). */
   thickness?: number;
-  /** Line ends closer than this (mm) meet; default 0.1. */
+  /** Line ends closer than this (mm) meet; default 0.1 (a 2000th of the blank's size when smaller). */
   snap?: number;
   name?: string;
   /** CF2 line type code → role (defaults 1 cut, 2 crease). */
   lineTypes?: Record<string, LineRole>;
-  /** DXF layer name → role (over the name rules: CUT, CREASE, SCORE, PERF, DIM ...). */
+  /** DXF layer name → role (over the whole-word rules: CUT, CREASE, SCORE, HALFCUT, BEND, PERF, DIM ...). */
   layers?: Record<string, LineRole>;
   /** DXF colour index → role, for layers the names do not settle. */
   colors?: Record<string, LineRole>;
-  /** Split non-convex panels into convex pieces joined rigidly (creases s1, s2, … at 0°). */
-  splitNonConvex?: boolean;
+  /** The length unit of the drawing's coordinates, over the file's; needed for FOLD without frame_unit. */
+  unit?: 'mm' | 'cm' | 'm' | 'in' | 'ft' | 'pt';
+  /** Millimetres per drawing unit, instead of `unit` (a unit-square pattern 300 mm wide: 300). */
+  scale?: number;
+  /** How far (mm) a crease may stop short of a line and be extended to it; default 1.5. */
+  creaseOffset?: number;
+  /** Move creases drawn up to creaseOffset off the panel edge onto it (off: they are the board's allowance). */
+  snapOffsetCreases?: boolean;
 }
 /** Every error thrown by this module is an `Error` with these fields. */
 export interface CartonfoldError extends Error { code: string; path: string; }

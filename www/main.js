@@ -53,13 +53,13 @@ function loadSpec(spec, source) {
   try {
     carton = new Carton(spec);
   } catch (e) {
-    say(`${source}: ${e.message}`, true);
+    stale(`${source}: ${e.message}`);
     return false;
   }
   state.carton?.free();
   state.spec = spec;
   state.carton = carton;
-  $('carton-name').textContent = carton.name || source;
+  $('carton-name').textContent = `${carton.name || source} — ${carton.thickness} mm board`;
   const ids = carton.panelIds;
   const creases = carton.spec().creases.map((c) => ({ child: ids.indexOf(c.child), line: c.line }));
   viewer.setCarton(carton.outlines(), creases, carton.thickness);
@@ -104,35 +104,74 @@ $('cell').addEventListener('change', () => { applyCell(); clearResults(); });
 
 const DIELINE = /\.(fold|cf2|dxf)$/i;
 
+function showImportWarnings(lines) {
+  const list = $('import-warnings');
+  list.replaceChildren(...lines.map((w) => Object.assign(document.createElement('li'), { textContent: w })));
+}
+
+/** The import options the controls next to the file picker ask for. */
+function importOptions() {
+  const o = { flip: $('flip').checked };
+  const t = $('import-thickness').value;
+  if (t !== '') o.thickness = Number(t);
+  if ($('import-unit').value) o.unit = $('import-unit').value;
+  const k = $('import-scale').value;
+  if (k !== '') o.scale = Number(k);
+  return o;
+}
+
+/** A failed import or load greys out the old carton and its results: they are not this file. */
+function stale(message) {
+  say(message, true);
+  clearResults();
+  document.body.classList.add('stale');
+}
+
 async function openFile(file) {
+  state.file = file;
   const text = await file.text();
   const dieline = file.name.match(DIELINE);
+  showImportWarnings([]);
   if (dieline) {
     // Dielines become cartons in Rust: panels from the faces of the cut and crease lines.
     let imported;
     try {
-      // Real dielines have panels with tabs: split them rather than refuse the file.
-      imported = importCarton(text, dieline[1].toLowerCase(), { flip: $('flip').checked, splitNonConvex: true });
+      imported = importCarton(text, dieline[1].toLowerCase(), importOptions());
     } catch (e) {
-      say(`${file.name}: ${e.message}`, true);
+      // A FOLD file without a unit: ask for one, next to the file picker.
+      if (e.code === 'unit') $('import-unit').focus();
+      stale(`${file.name}: ${e.message}`);
       return;
     }
     const warnings = imported.importWarnings;
     const spec = imported.spec();
     imported.free();
-    if (loadSpec(spec, file.name) && warnings.length) say(`${file.name}: ${warnings.join('; ')}`);
+    if (loadSpec(spec, file.name)) {
+      document.body.classList.remove('stale');
+      $('import-thickness').value = String(spec.thickness);
+      showImportWarnings(warnings);
+      if (warnings.length) say(`${file.name}: ${warnings.length} assumption(s) or left-out detail(s), listed under the file picker`);
+    }
     return;
   }
   let spec;
   try {
     spec = JSON.parse(text);
   } catch (e) {
-    say(`${file.name}: not JSON (${e.message})`, true);
+    stale(`${file.name}: not JSON (${e.message})`);
     return;
   }
-  loadSpec(spec, file.name);
+  if (loadSpec(spec, file.name)) document.body.classList.remove('stale');
 }
-$('file').addEventListener('change', (e) => { if (e.target.files[0]) openFile(e.target.files[0]); });
+// Changing how the file is read re-reads it.
+for (const id of ['flip', 'import-thickness', 'import-unit', 'import-scale']) {
+  $(id).addEventListener('change', () => { if (state.file && DIELINE.test(state.file.name)) openFile(state.file); });
+}
+$('file').addEventListener('change', (e) => {
+  if (e.target.files[0]) openFile(e.target.files[0]);
+  // Cleared, so that choosing the same file again re-imports it.
+  e.target.value = '';
+});
 const view = $('view');
 view.addEventListener('dragover', (e) => { e.preventDefault(); view.classList.add('drop'); });
 view.addEventListener('dragleave', () => view.classList.remove('drop'));
@@ -159,7 +198,7 @@ function options() {
 }
 
 function run() {
-  if (document.body.dataset.state === 'planning' || !state.carton) return;
+  if (document.body.dataset.state === 'planning' || !state.carton || document.body.classList.contains('stale')) return;
   clearResults();
   state.flag = typeof SharedArrayBuffer === 'function' && crossOriginIsolated ? new SharedArrayBuffer(4) : null;
   state.runStarted = performance.now();
@@ -503,3 +542,16 @@ window.cartonfold = {
   rows: () => state.rows.length,
 };
 document.body.dataset.ready = 'true';
+
+// The designed box: every crease at its final angle, whatever the order. When no order is valid
+// the reason is often here: panels that overlap in the folded box itself.
+$('show-final').addEventListener('click', () => {
+  if (!state.carton) return;
+  const angles = state.spec.creases.map((c) => c.final);
+  viewer.setPoses(state.carton.poses(angles));
+  const pairs = state.carton.collisions(angles).filter(([, b]) => b !== 'table');
+  viewer.highlight([...new Set(pairs.flat())]);
+  $('fold-label').textContent = pairs.length
+    ? `folded box: ${pairs.map(([a, b]) => `${a} overlaps ${b}`).join(', ')}`
+    : 'folded box: no panels overlap';
+});

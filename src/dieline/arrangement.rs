@@ -6,10 +6,15 @@ use std::collections::{HashMap, HashSet, VecDeque};
 use glam::DVec2;
 
 use super::{Dieline, ImportError, ImportErrorCode as E, ImportOptions, Role, MAX_SPLITS};
+pub(crate) use crate::geometry::inside;
+use crate::geometry::reflex;
 use crate::model::{CartonSpec, CreaseSpec, PanelSpec, CARTON_FORMAT, MAX_CREASES};
 
 /// A vertex loop closer than this (mm) to the chord of its neighbours is dropped from an outline.
 const COLLINEAR: f64 = 0.005;
+/// A straight loose cut longer than this share of the blank's size is an open outline, not a
+/// slit (a crooked loose chain, a twentieth).
+const MAX_SLIT_SHARE: f64 = 0.5;
 
 /// An edge of the arrangement.
 #[derive(Clone, Debug)]
@@ -95,27 +100,107 @@ fn near_pairs(segs: &[(DVec2, DVec2)], margin: f64) -> Vec<(usize, usize)> {
     out
 }
 
-/// Builds the arrangement of `dieline`'s segments with ends within `snap` (mm) meeting.
+/// How close lines must be to meet, and how far a crease may miss the outline.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tolerances {
+    /// Line ends closer than this (mm) meet.
+    pub snap: f64,
+    /// A crease that stops this close (mm) to a line is extended to it; a crease this close to a
+    /// parallel cut edge at both ends (a slot end, a shoulder notch) is moved onto it.
+    pub crease_offset: f64,
+}
+
+/// Builds the arrangement of `dieline`'s segments with ends within `tol.snap` (mm) meeting.
 ///
 /// # Errors
 /// Returns an [`ImportError`] for an open cut contour, a dangling line, a second piece or hole,
 /// or a dieline with no closed region.
-pub fn arrange(dieline: &Dieline, snap: f64) -> Result<Arrangement, ImportError> {
-    arrange_without(dieline, snap, &HashSet::new())
+pub fn arrange(dieline: &Dieline, tol: Tolerances) -> Result<Arrangement, ImportError> {
+    arrange_without(dieline, tol, &HashSet::new())
+}
+
+/// Moves each crease end that meets no line within `tol.snap` forward along the crease onto the
+/// first line within `tol.crease_offset`, and says so.
+fn extend_creases(
+    dieline: &Dieline,
+    kept: &[usize],
+    segs: &mut [(DVec2, DVec2)],
+    tol: Tolerances,
+) -> Vec<String> {
+    let mut warnings = Vec::new();
+    if tol.crease_offset <= tol.snap {
+        return warnings;
+    }
+    let pairs = near_pairs(segs, tol.crease_offset);
+    let mut near: Vec<Vec<usize>> = vec![Vec::new(); segs.len()];
+    for &(i, j) in &pairs {
+        near[i].push(j);
+        near[j].push(i);
+    }
+    for k in 0..segs.len() {
+        if dieline.segments[kept[k]].role != Role::Crease {
+            continue;
+        }
+        for end in 0..2 {
+            let (p, other) = if end == 0 { (segs[k].0, segs[k].1) } else { (segs[k].1, segs[k].0) };
+            let meets = near[k].iter().any(|&j| project(p, segs[j].0, segs[j].1).1 <= tol.snap);
+            if meets {
+                continue;
+            }
+            let dir = (p - other).normalize();
+            let mut best: Option<f64> = None;
+            for &j in &near[k] {
+                let (a, b) = segs[j];
+                let e = b - a;
+                let denom = dir.perp_dot(e);
+                if denom.abs() < 1e-12 {
+                    continue;
+                }
+                let t = (a - p).perp_dot(e) / denom;
+                let u = (a - p).perp_dot(dir) / denom;
+                if t > 0.0 && t <= tol.crease_offset && (0.0..=1.0).contains(&u) && best.is_none_or(|b| t < b)
+                {
+                    best = Some(t);
+                }
+            }
+            if let Some(t) = best {
+                let q = p + dir * t;
+                if end == 0 {
+                    segs[k].0 = q;
+                } else {
+                    segs[k].1 = q;
+                }
+                warnings.push(format!(
+                    "the crease {} stops {:.2} mm short of the line at {}: extended to it",
+                    dieline.segments[kept[k]].source,
+                    t,
+                    at(q)
+                ));
+            }
+        }
+    }
+    warnings
 }
 
 /// [`arrange`] leaving out the segments in `skip` (the holes found on a first pass).
-fn arrange_without(dieline: &Dieline, snap: f64, skip: &HashSet<usize>) -> Result<Arrangement, ImportError> {
+fn arrange_without(
+    dieline: &Dieline,
+    tol: Tolerances,
+    skip: &HashSet<usize>,
+) -> Result<Arrangement, ImportError> {
+    let snap = tol.snap;
     let src = |i: usize| dieline.segments[i].source.clone();
-    // Segments shorter than the snap distance vanish into their ends.
+    // Segments shorter than the snap distance are kept: their ends merge into one vertex below,
+    // so a curve drawn in many tiny pieces stays closed.
     let kept: Vec<usize> = (0..dieline.segments.len())
-        .filter(|&i| !skip.contains(&i) && dieline.segments[i].a.distance(dieline.segments[i].b) > snap)
+        .filter(|&i| !skip.contains(&i) && dieline.segments[i].a.distance(dieline.segments[i].b) > 1e-9)
         .collect();
     if kept.is_empty() {
         return Err(ImportError::new(E::Empty, "", "the file has no cut or crease lines"));
     }
     let mut segs: Vec<(DVec2, DVec2)> =
         kept.iter().map(|&i| (dieline.segments[i].a, dieline.segments[i].b)).collect();
+    let mut warnings = extend_creases(dieline, &kept, &mut segs, tol);
     let pairs = near_pairs(&segs, snap);
 
     // An end that stops just short of (or just past) another line is moved onto it.
@@ -229,25 +314,123 @@ fn arrange_without(dieline: &Dieline, snap: f64, skip: &HashSet<usize>) -> Resul
         }
     }
 
-    // A vertex with one edge is a line that stops without meeting another.
+    // A cut that stops without meeting another line is a slit, a lock slit or a relief cut: a
+    // manufacturing detail, not structure. Such chains are pruned (the panel is planned solid,
+    // conservatively), each named in a warning; a chain too long to be a slit is an open outline.
+    let mut star: Vec<Vec<usize>> = vec![Vec::new(); vertices.len()];
+    for (e, edge) in edges.iter().enumerate() {
+        star[edge.ends[0]].push(e);
+        star[edge.ends[1]].push(e);
+    }
+    let mut removed = vec![false; edges.len()];
+    let mut loose: Vec<(DVec2, String)> = Vec::new();
+    let mut degree: Vec<usize> = star.iter().map(Vec::len).collect();
+    let mut free: Vec<(usize, usize)> = Vec::new(); // (free end vertex, first pruned edge)
+    let mut stack: Vec<usize> = (0..vertices.len()).filter(|&v| degree[v] == 1).collect();
+    let mut chain_of = vec![usize::MAX; edges.len()];
+    while let Some(v) = stack.pop() {
+        if degree[v] != 1 {
+            continue;
+        }
+        let Some(&e) = star[v].iter().find(|&&e| !removed[e]) else { continue };
+        if edges[e].role == Role::Crease {
+            return Err(ImportError::new(
+                E::Dangling,
+                src(edges[e].segment),
+                format!(
+                    "the crease ends inside a panel at {} without meeting another line (within {} mm); \
+                     extend it to the panel edge, or raise creaseOffset",
+                    at(vertices[v]),
+                    tol.crease_offset.max(snap)
+                ),
+            ));
+        }
+        removed[e] = true;
+        let w = if edges[e].ends[0] == v { edges[e].ends[1] } else { edges[e].ends[0] };
+        // The chain a pruned edge belongs to: the one its free end started, or the one pruned
+        // through `v`.
+        let chain = star[v].iter().map(|&f| chain_of[f]).find(|&c| c != usize::MAX).unwrap_or_else(|| {
+            free.push((v, e));
+            free.len() - 1
+        });
+        chain_of[e] = chain;
+        degree[v] -= 1;
+        degree[w] -= 1;
+        if degree[w] == 1 {
+            stack.push(w);
+        }
+    }
+    if removed.iter().any(|&r| r) {
+        let (lo, hi) = edges
+            .iter()
+            .enumerate()
+            .filter(|(e, _)| !removed[*e])
+            .flat_map(|(_, e)| e.ends)
+            .fold((DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)), |(lo, hi), v| {
+                (lo.min(vertices[v]), hi.max(vertices[v]))
+            });
+        let size = if lo.x <= hi.x { (hi - lo).max_element() } else { 0.0 };
+        // A chain's length, and its span from the free end (equal when it is straight).
+        let mut length = vec![0.0; free.len()];
+        let mut span = vec![0.0f64; free.len()];
+        for (e, edge) in edges.iter().enumerate() {
+            if removed[e] {
+                let c = chain_of[e];
+                length[c] += vertices[edge.ends[0]].distance(vertices[edge.ends[1]]);
+                for w in edge.ends {
+                    span[c] = span[c].max(vertices[w].distance(vertices[free[c].0]));
+                }
+            }
+        }
+        for (c, &(v, e)) in free.iter().enumerate() {
+            // A slit or relief cut is short and straight (or very short); a long or crooked
+            // loose chain is an outline that fails to close.
+            let straight = length[c] <= 1.02 * span[c] + snap;
+            let slit = if straight { length[c] <= MAX_SLIT_SHARE * size } else { length[c] <= 0.05 * size };
+            if size == 0.0 || !slit {
+                return Err(ImportError::new(
+                    E::OpenOutline,
+                    src(edges[e].segment),
+                    format!(
+                        "the cut contour is open: this cut ends at {} without meeting another line (within \
+                         {snap} mm), and its loose chain is {:.1} mm long, too long or crooked for a slit; close the outline",
+                        at(vertices[v]),
+                        length[c]
+                    ),
+                ));
+            }
+            let what = format!(
+                "the cut {} ends free at {} ({:.1} mm of cut)",
+                src(edges[e].segment),
+                at(vertices[v]),
+                length[c]
+            );
+            warnings.push(format!("{what}: a slit, relief cut or notch, left out of the panel model (the panel is planned solid)"));
+            loose.push((vertices[v], what));
+        }
+        let mut index = vec![usize::MAX; vertices.len()];
+        let mut kept_vertices = Vec::new();
+        let mut kept_edges = Vec::new();
+        for (e, mut edge) in std::mem::take(&mut edges).into_iter().enumerate() {
+            if removed[e] {
+                continue;
+            }
+            for end in &mut edge.ends {
+                if index[*end] == usize::MAX {
+                    index[*end] = kept_vertices.len();
+                    kept_vertices.push(vertices[*end]);
+                }
+                *end = index[*end];
+            }
+            kept_edges.push(edge);
+        }
+        vertices = kept_vertices;
+        edges = kept_edges;
+    }
     let mut star: Vec<Vec<usize>> = vec![Vec::new(); vertices.len()];
     for (e, edge) in edges.iter().enumerate() {
         star[edge.ends[0]].push(2 * e);
         star[edge.ends[1]].push(2 * e + 1);
-    }
-    for (v, hs) in star.iter().enumerate() {
-        if hs.len() == 1 {
-            let edge = &edges[hs[0] / 2];
-            let (code, what) = match edge.role {
-                Role::Crease => (E::Dangling, "the crease ends inside a panel"),
-                _ => (E::OpenOutline, "the cut contour is open: this cut ends"),
-            };
-            return Err(ImportError::new(
-                code,
-                src(edge.segment),
-                format!("{what} at {} without meeting another line (within {snap} mm)", at(vertices[v])),
-            ));
-        }
     }
 
     // Half-edge h = 2e runs ends[0] → ends[1], 2e + 1 back. Around each vertex the outgoing
@@ -324,34 +507,50 @@ fn arrange_without(dieline: &Dieline, snap: f64, skip: &HashSet<usize>) -> Resul
             .map(|f| polygon(&loops[f].0))
             .collect();
         let mut holes = skip.clone();
-        let mut warnings = Vec::new();
+        let mut hole_warnings = Vec::new();
+        let outside: Vec<usize> = outer
+            .iter()
+            .copied()
+            .filter(|&f| f != main && !blank.iter().any(|poly| inside(vertices[tail(loops[f].0[0])], poly)))
+            .collect();
         for &f in outer.iter().filter(|&&f| f != main) {
             let piece: Vec<usize> =
                 (0..edges.len()).filter(|&e| comp[edges[e].ends[0]] == comp_of_loop(f)).collect();
             let first = &edges[piece[0]];
+            let p = vertices[first.ends[0]];
             if let Some(&e) = piece.iter().find(|&&e| edges[e].role == Role::Crease) {
                 return Err(ImportError::new(
                     E::Disconnected,
                     src(edges[e].segment),
-                    "this crease belongs to a separate piece (a second blank?); a carton blank must be one piece",
+                    format!(
+                        "the file holds {} separate pieces and this crease is in one beside the largest \
+                         (a second blank?); a carton blank must be one piece: import each blank alone",
+                        outside.len() + 1
+                    ),
                 ));
             }
-            let p = vertices[first.ends[0]];
-            if !blank.iter().any(|poly| inside(p, poly)) {
+            if outside.contains(&f) {
                 return Err(ImportError::new(
                     E::Disconnected,
                     src(first.segment),
-                    "this line belongs to a separate piece outside the blank; a carton blank must be one piece",
+                    format!(
+                        "the file holds {} separate pieces (this one at {} lies outside the largest); a carton \
+                         blank must be one piece: import each piece alone{}",
+                        outside.len() + 1,
+                        at(p),
+                        if links_none(&edges) { ", and draw its fold lines as creases" } else { "" }
+                    ),
                 ));
             }
-            warnings.push(format!(
+            hole_warnings.push(format!(
                 "the cut contour at {} ({}) is a hole inside the blank: left out, the panel around it is planned as solid",
                 at(p),
                 src(first.segment)
             ));
             holes.extend(piece.iter().map(|&e| edges[e].segment));
         }
-        let mut without = arrange_without(dieline, snap, &holes)?;
+        let mut warnings = hole_warnings;
+        let mut without = arrange_without(dieline, tol, &holes)?;
         warnings.append(&mut without.warnings);
         without.warnings = warnings;
         return Ok(without);
@@ -383,71 +582,41 @@ fn arrange_without(dieline: &Dieline, snap: f64, skip: &HashSet<usize>) -> Resul
             return Err(ImportError::new(E::Dangling, src(edge.segment), what));
         }
         if edge.role == Role::Crease && edge.faces.contains(&None) {
+            // A loose cut taken for a slit may really be where the outline fails to close: the
+            // one whose free end is nearest this crease.
+            let [u, v] = edge.ends;
+            let gap = |p: DVec2| project(p, vertices[u], vertices[v]).1;
+            let nearest = loose.iter().min_by(|a, b| gap(a.0).total_cmp(&gap(b.0)));
+            let hint =
+                nearest.map_or(String::new(), |(_, what)| format!(" (or the outline is open: {what})"));
             return Err(ImportError::new(
                 E::Dangling,
                 src(edge.segment),
-                "the crease lies on the blank's outer contour: it has a panel on one side only",
+                format!(
+                    "the crease lies on the blank's outer contour: it has a panel on one side only{hint}"
+                ),
             ));
         }
     }
     if faces.is_empty() {
         return Err(ImportError::new(E::Empty, "", "the lines enclose no region"));
     }
-    Ok(Arrangement { vertices, edges, faces, warnings: Vec::new() })
+    Ok(Arrangement { vertices, edges, faces, warnings })
+}
+
+/// Whether no edge is a crease (a drawing of cuts only).
+fn links_none(edges: &[Edge]) -> bool {
+    edges.iter().all(|e| e.role != Role::Crease)
 }
 
 /// The creases between one pair of panels, merged.
 struct Link {
     faces: [usize; 2],
-    /// A split of a non-convex panel: a joint that never folds.
-    rigid: bool,
     a: DVec2,
     b: DVec2,
     angle: Option<f64>,
     id: Option<String>,
     source: String,
-}
-
-/// Whether `point` is inside the simple polygon `loop_` (even-odd rule).
-pub(crate) fn inside(point: DVec2, loop_: &[DVec2]) -> bool {
-    let n = loop_.len();
-    let mut odd = false;
-    for k in 0..n {
-        let (p, q) = (loop_[k], loop_[(k + 1) % n]);
-        if (p.y > point.y) != (q.y > point.y) {
-            let x = p.x + (point.y - p.y) * (q.x - p.x) / (q.y - p.y);
-            if x > point.x {
-                odd = !odd;
-            }
-        }
-    }
-    odd
-}
-
-/// The index of a reflex (clockwise) vertex of a counter-clockwise outline, if any.
-fn reflex(pts: &[DVec2]) -> Option<usize> {
-    let n = pts.len();
-    (0..n).find(|&k| cross(pts[k] - pts[(k + n - 1) % n], pts[(k + 1) % n] - pts[k]) < 0.0)
-}
-
-/// Where the ray from `from` along `dir` first leaves the polygon, past `from` itself.
-fn ray_exit(from: DVec2, dir: DVec2, pts: &[DVec2]) -> Option<(f64, DVec2)> {
-    let n = pts.len();
-    let mut best: Option<(f64, DVec2)> = None;
-    for k in 0..n {
-        let (p, q) = (pts[k], pts[(k + 1) % n]);
-        let e = q - p;
-        let denom = cross(dir, e);
-        if denom.abs() < 1e-12 {
-            continue;
-        }
-        let t = cross(p - from, e) / denom;
-        let u = cross(p - from, dir) / denom;
-        if t > 1e-6 && (-1e-9..=1.0 + 1e-9).contains(&u) && best.is_none_or(|(bt, _)| t < bt) {
-            best = Some((t, from + dir * t));
-        }
-    }
-    best
 }
 
 impl Arrangement {
@@ -469,36 +638,84 @@ impl Arrangement {
         pts
     }
 
-    /// A segment that splits a non-convex panel (a face some crease reaches) at a reflex vertex,
-    /// continuing one of the vertex's edges to the far side; of the two, the one that does not
-    /// land on a crease (which would close a loop), then the shorter.
-    pub(crate) fn split_segment(&self) -> Option<(usize, DVec2, DVec2)> {
-        let reached = self.reached();
-        for f in (0..self.faces.len()).filter(|&f| reached[f]) {
-            let pts = self.outline(f);
-            let Some(k) = reflex(&pts) else { continue };
-            let n = pts.len();
-            let (a, b, c) = (pts[(k + n - 1) % n], pts[k], pts[(k + 1) % n]);
-            let on_crease = |p: DVec2| {
-                self.edges.iter().any(|e| {
-                    let (u, v) = (self.vertices[e.ends[0]], self.vertices[e.ends[1]]);
-                    e.role == Role::Crease
-                        && project(p, u, v).1 < 1e-6
-                        && p.distance(u) > 1e-6
-                        && p.distance(v) > 1e-6
-                })
+    /// The creases that sit off the panel edge by the same small step at both ends — a crease
+    /// drawn 0.5 mm below a slot end, or shortened by shoulder cuts — with the move that puts
+    /// them on the edge: the dieline segments to move and by how much.
+    ///
+    /// In a face's loop, a run of crease edges ends at `v`; the next edge `v → w` is a short cut
+    /// (at most `tol.crease_offset`) across the crease, and the edge after `w` runs on along the
+    /// crease's direction: the crease belongs on the line through `w`.
+    pub(crate) fn crease_steps(&self, tol: Tolerances, dieline: &Dieline) -> Vec<(Vec<usize>, DVec2)> {
+        let mut out: Vec<(Vec<usize>, DVec2)> = Vec::new();
+        let mut done: HashSet<[usize; 2]> = HashSet::new();
+        for (f, face) in self.faces.iter().enumerate() {
+            let n = face.edges.len();
+            let other = |i: usize| {
+                let e = &self.edges[face.edges[i % n]];
+                match (e.role, e.faces) {
+                    (Role::Crease, [Some(a), Some(b)]) => Some(if a == f { b } else { a }),
+                    _ => None,
+                }
             };
-            let mut options: Vec<(bool, f64, DVec2)> = [(b - a).normalize(), (b - c).normalize()]
-                .into_iter()
-                .filter_map(|dir| ray_exit(b, dir, &pts))
-                .map(|(t, hit)| (on_crease(hit), t, hit))
-                .collect();
-            options.sort_by(|x, y| x.0.cmp(&y.0).then(x.1.total_cmp(&y.1)));
-            if let Some(&(_, _, hit)) = options.first() {
-                return Some((f, b, hit));
+            let vertex = |i: usize| self.vertices[face.vertices[i % n]];
+            for i0 in 0..n {
+                let Some(g) = other(i0) else { continue };
+                if other(i0 + n - 1) == Some(g) {
+                    continue; // not the start of a run
+                }
+                let mut i1 = i0;
+                while i1 + 1 < i0 + n && other(i1 + 1) == Some(g) {
+                    i1 += 1;
+                }
+                if i1 + 1 >= i0 + n || n < 4 || !done.insert([f.min(g), f.max(g)]) {
+                    continue;
+                }
+                let (start, end) = (vertex(i0), vertex(i1 + 1));
+                let d = (end - start).normalize();
+                // The step at one end: `v` the run's end, `w` across the short cut, `x` beyond.
+                let step = |v: DVec2, w: DVec2, x: DVec2, cut: usize| -> Option<DVec2> {
+                    let e = &self.edges[face.edges[cut % n]];
+                    let across = w - v;
+                    let len = across.length();
+                    let beyond = (x - w).normalize();
+                    let ok = e.role == Role::Cut
+                        && len > 1e-9
+                        && len <= tol.crease_offset
+                        && across.dot(d).abs() <= 0.25 * len
+                        && beyond.perp_dot(d).abs() <= 0.02
+                        && beyond.dot(d) > 0.0;
+                    ok.then(|| across - d * across.dot(d))
+                };
+                // At the end: v = end, w = next vertex, x = the one after (the edge after w runs
+                // on along d). At the start: w = the previous vertex, x = the one before it (the
+                // edge x → w runs along d into the step), so `beyond` is w − x.
+                let at_end = step(end, vertex(i1 + 2), vertex(i1 + 3), i1 + 1);
+                let before = |k: usize| vertex(i0 + 2 * n - k);
+                let at_start = step(start, before(1), 2.0 * before(1) - before(2), i0 + n - 1);
+                let (Some(a), Some(b)) = (at_start, at_end) else { continue };
+                if a.distance(b) > tol.snap {
+                    continue;
+                }
+                let delta = (a + b) * 0.5;
+                // Move whole dieline segments only when they lie within this run.
+                let mut segments: Vec<usize> =
+                    (i0..=i1).map(|i| self.edges[face.edges[i % n]].segment).collect();
+                segments.sort_unstable();
+                segments.dedup();
+                let len = start.distance(end);
+                let within = segments.iter().all(|&k| {
+                    let sg = &dieline.segments[k];
+                    [sg.a, sg.b].iter().all(|p| {
+                        let t = (*p - start).dot(d);
+                        t >= -tol.snap && t <= len + tol.snap && (*p - start).perp_dot(d).abs() <= tol.snap
+                    })
+                });
+                if within {
+                    out.push((segments, delta));
+                }
             }
         }
-        None
+        out
     }
 
     /// For each face, whether a crease joins it to another face.
@@ -541,7 +758,6 @@ impl Arrangement {
             let k = *pair.entry(key).or_insert_with(|| {
                 links.push(Link {
                     faces: key,
-                    rigid: false,
                     a: DVec2::ZERO,
                     b: DVec2::ZERO,
                     angle: None,
@@ -556,9 +772,15 @@ impl Arrangement {
         for (link, es) in links.iter_mut().zip(&pieces) {
             let [u, v] = self.edges[es[0]].ends;
             let (p0, dir) = (self.vertices[u], (self.vertices[v] - self.vertices[u]).normalize());
-            let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+            // The pieces as intervals along the line; where a cut-out (a lock tab) interrupts the
+            // crease, the longest unbroken run is the crease's line (the axis is the same).
+            let mut runs: Vec<(f64, DVec2, f64, DVec2)> = Vec::new();
             for &e in es {
                 let s = seg(e);
+                let [u, v] = self.edges[e].ends;
+                let (pu, pv) = (self.vertices[u], self.vertices[v]);
+                let (tu, tv) = ((pu - p0).dot(dir), (pv - p0).dot(dir));
+                runs.push(if tu <= tv { (tu, pu, tv, pv) } else { (tv, pv, tu, pu) });
                 for w in self.edges[e].ends {
                     let p = self.vertices[w];
                     if cross(dir, p - p0).abs() > 0.01 {
@@ -571,15 +793,6 @@ impl Arrangement {
                                 at(p)
                             ),
                         ));
-                    }
-                    let t = (p - p0).dot(dir);
-                    if t < lo {
-                        lo = t;
-                        link.a = p;
-                    }
-                    if t > hi {
-                        hi = t;
-                        link.b = p;
                     }
                 }
                 if let Some(angle) = s.angle.filter(|a| *a != 0.0) {
@@ -595,7 +808,30 @@ impl Arrangement {
                 if link.id.is_none() {
                     link.id.clone_from(&s.id);
                 }
-                link.rigid |= s.rigid;
+            }
+            runs.sort_by(|x, y| x.0.total_cmp(&y.0));
+            let mut best: Option<(f64, DVec2, f64, DVec2)> = None;
+            let mut current: Option<(f64, DVec2, f64, DVec2)> = None;
+            for r in runs {
+                current = match current {
+                    Some(c) if r.0 <= c.2 + 1e-6 => Some(if r.2 > c.2 { (c.0, c.1, r.2, r.3) } else { c }),
+                    Some(c) => {
+                        if best.is_none_or(|b| c.2 - c.0 > b.2 - b.0 + 1e-9) {
+                            best = Some(c);
+                        }
+                        Some(r)
+                    }
+                    None => Some(r),
+                };
+            }
+            if let Some(c) = current {
+                if best.is_none_or(|b| c.2 - c.0 > b.2 - b.0 + 1e-9) {
+                    best = Some(c);
+                }
+            }
+            if let Some((_, a, _, b)) = best {
+                link.a = a;
+                link.b = b;
             }
         }
 
@@ -728,32 +964,33 @@ impl Arrangement {
             cycle.extend(down.into_iter().rev());
             cycle.extend(pg.iter().take_while(|&&x| x != common).map(|&x| pname(x)));
             cycle.push(pname(common));
+            let (a, b) = (links[k].a, links[k].b);
             return Err(ImportError::new(
                 E::ClosedLoop,
                 links[k].source.clone(),
                 format!(
-                    "this crease closes the loop of panels {}; a glued joint or a tube cannot be folded as a \
-                     tree: cut the joint open (leave the glue flap free) and import again",
+                    "this crease, from {} to {}, closes the loop of panels {}: a glued joint or a tube cannot be \
+                     folded as a tree. Leave one crease of the loop out (this one, or the one joining the glue \
+                     flap): draw it as a cut, and import again",
+                    at(a),
+                    at(b),
                     cycle.join(" – ")
                 ),
             ));
         }
 
-        // Outlines: the face loops without near-collinear vertices, convex.
+        // Outlines: the face loops without near-collinear vertices. A non-convex one (an L-shaped
+        // flap, a locking tab) is one rigid body; the model splits it into convex pieces.
         let mut panel_specs = Vec::with_capacity(order.len());
         for &f in &order {
             let pts = self.outline(f);
             if let Some(k) = reflex(&pts) {
-                return Err(ImportError::new(
-                    E::NotConvex,
-                    format!("panel {}", pname(f)),
-                    format!(
-                        "the panel is not convex at {} ({:.0} mm², bounded by {}); add a crease or a cut \
-                         that splits it into convex panels, or import with splitNonConvex (--split)",
-                        at(pts[k]),
-                        self.faces[f].area,
-                        dieline.segments[self.edges[self.faces[f].edges[0]].segment].source
-                    ),
+                let pieces = crate::geometry::convex_pieces(&pts).len();
+                warnings.push(format!(
+                    "panel {} is not convex (at {}, {:.0} mm²): planned as one rigid body of {pieces} convex pieces",
+                    pname(f),
+                    at(pts[k]),
+                    self.faces[f].area,
                 ));
             }
             panel_specs.push(PanelSpec { id: pname(f), outline: pts.iter().map(|p| [p.x, p.y]).collect() });
@@ -763,13 +1000,11 @@ impl Arrangement {
         let mut crease_taken: HashSet<String> = links.iter().filter_map(|l| l.id.clone()).collect();
         let mut counter = 0;
         let mut generated: Vec<Option<String>> = vec![None; links.len()];
-        let mut splits = 0;
         for (k, l) in links.iter().enumerate() {
             if l.id.is_none() {
-                let (prefix, n) = if l.rigid { ("s", &mut splits) } else { ("c", &mut counter) };
                 generated[k] = Some(loop {
-                    *n += 1;
-                    let id = format!("{prefix}{n}");
+                    counter += 1;
+                    let id = format!("c{counter}");
                     if !crease_taken.contains(&id) {
                         crease_taken.insert(id.clone());
                         break id;
@@ -784,8 +1019,7 @@ impl Arrangement {
             let id = l.id.clone().or_else(|| generated[k].clone()).unwrap_or_default();
             let child = if up[l.faces[0]] == Some(k) { l.faces[0] } else { l.faces[1] };
             let parent = if child == l.faces[0] { l.faces[1] } else { l.faces[0] };
-            let file_angle = if l.rigid { Some(0.0) } else { l.angle };
-            let final_angle = options.angles.get(&id).copied().or(file_angle).unwrap_or(90.0);
+            let final_angle = options.angles.get(&id).copied().or(l.angle).unwrap_or(90.0);
             known.insert(id.clone());
             creases.push(CreaseSpec {
                 id,

@@ -5,7 +5,9 @@
 //! `L,pointage,linetype,aux,x1,y1,x2,y2[,nbridges,wbridges]`, arcs
 //! `A,pointage,linetype,aux,x1,y1,x2,y2,cx,cy,dir[,…]` (dir > 0 counter-clockwise) and calls
 //! `C,sub,x,y[,angle,sx,sy]` (the SUB scaled, then turned by angle°, then moved to x, y; SUBs may
-//! call SUBs and may be defined after MAIN). Any other record is an error naming its line. Line
+//! call SUBs and may be defined after MAIN). `ORDER` may be a block closed by `END` (as every
+//! writer seen makes it) or a single line; `T` text records (string on the next line) and any
+//! other record are skipped with a warning naming the line. Line
 //! types map to roles by [`ImportOptions::line_types`](super::ImportOptions::line_types) over
 //! the defaults 1 = cut, 2 = crease; other types are ignored, with a warning.
 
@@ -14,8 +16,8 @@ use std::collections::{BTreeMap, HashMap};
 use glam::DVec2;
 
 use super::{
-    arc_points, num, of_carton, Affine, Dieline, ImportError, ImportErrorCode as E, ImportOptions, Role,
-    MAX_CALLS,
+    arc_points, num, of_carton, Affine, Dieline, FileUnit, ImportError, ImportErrorCode as E, ImportOptions,
+    Role, MAX_CALLS,
 };
 use crate::model::CartonSpec;
 
@@ -62,14 +64,31 @@ pub fn read(text: &str, options: &ImportOptions) -> Result<Dieline, ImportError>
     let mut current: Option<String> = None;
     let mut unit = None;
     let mut scale = DVec2::ONE;
-    for (k, raw) in text.lines().enumerate() {
+    let mut skipped: Vec<String> = Vec::new();
+    let lines: Vec<&str> = text.lines().collect();
+    let record_of = |raw: &str| raw.split(',').next().unwrap_or("").trim().to_ascii_uppercase();
+    let mut k = 0;
+    while k < lines.len() {
         let line = k + 1;
-        let raw = raw.trim();
+        let raw = lines[k].trim();
+        k += 1;
         if raw.is_empty() {
             continue;
         }
         let fields: Vec<&str> = raw.split(',').collect();
         let record = fields[0].trim().to_ascii_uppercase();
+        // ORDER is a block closed by END in every writer seen (empty, or listing MAIN/SUB names
+        // or free text); older files give it as one line, followed by MAIN.
+        if record == "ORDER" {
+            let end = (k..lines.len()).find(|&j| {
+                let r = record_of(lines[j]);
+                r == "END" || matches!(r.as_str(), "L" | "A" | "C" | "UM" | "UI" | "LL" | "UR" | "SCALE")
+            });
+            if let Some(j) = end.filter(|&j| record_of(lines[j]) == "END") {
+                k = j + 1;
+            }
+            continue;
+        }
         let here = || format!("line {line}");
         let inside = |current: &Option<String>| {
             current.clone().ok_or_else(|| {
@@ -77,7 +96,7 @@ pub fn read(text: &str, options: &ImportOptions) -> Result<Dieline, ImportError>
             })
         };
         match record.as_str() {
-            "$BOF" | "$EOF" | "V2" | "ORDER" | "LL" | "UR" => {}
+            "$BOF" | "$EOF" | "V2" | "LL" | "UR" => {}
             "UM" => unit = Some(1.0),
             "UI" => unit = Some(25.4),
             "SCALE" => scale = point(&fields, 1, line)?,
@@ -151,13 +170,15 @@ pub fn read(text: &str, options: &ImportOptions) -> Result<Dieline, ImportError>
                 };
                 blocks.entry(block).or_default().push(item);
             }
-            _ => {
-                return Err(ImportError::new(
-                    E::Unknown,
-                    here(),
-                    format!("unknown CF2 record \"{}\"", fields[0].trim()),
-                ))
+            // Text (its string on the next line) and anything else that draws no board.
+            "T" => {
+                skipped.push(format!("line {line} (text)"));
+                let next = lines.get(k).map_or(String::new(), |l| record_of(l));
+                if !matches!(next.as_str(), "L" | "A" | "C" | "T" | "END" | "SUB" | "MAIN" | "$EOF") {
+                    k += 1;
+                }
             }
+            _ => skipped.push(format!("line {line} (\"{}\")", fields[0].trim())),
         }
     }
     if let Some(open) = current {
@@ -173,8 +194,17 @@ pub fn read(text: &str, options: &ImportOptions) -> Result<Dieline, ImportError>
         roles.insert(k.trim().to_owned(), *r);
     }
     let mut d = Dieline { name, ..Dieline::default() };
-    if unit.is_none() {
-        d.warnings.push("the file gives no unit (UM or UI): read as mm".to_owned());
+    if !skipped.is_empty() {
+        let more = if skipped.len() > 5 { format!(" and {} more", skipped.len() - 5) } else { String::new() };
+        d.warnings.push(format!(
+            "{} records that draw no board skipped: {}{more}",
+            skipped.len(),
+            skipped[..skipped.len().min(5)].join(", ")
+        ));
+    }
+    match unit {
+        Some(u) => d.unit = FileUnit::Named(u),
+        None => d.warnings.push("the file gives no unit (UM or UI): read as mm".to_owned()),
     }
     let unit = unit.unwrap_or(1.0);
     let top = Affine::scale(scale * unit);
@@ -281,7 +311,7 @@ pub fn write(spec: &CartonSpec) -> String {
     }
     let name: String = spec.name.chars().map(|c| if c == ',' || c.is_control() { ' ' } else { c }).collect();
     let mut out = format!(
-        "$BOF\nV2\nORDER\nMAIN,{name}\nUM\nLL,{},{}\nUR,{},{}\nSCALE,1,1\n",
+        "$BOF\nV2\nORDER\nEND\nMAIN,{name}\nUM\nLL,{},{}\nUR,{},{}\nSCALE,1,1\n",
         num(lo.x),
         num(lo.y),
         num(hi.x),

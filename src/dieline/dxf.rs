@@ -1,15 +1,16 @@
-//! AutoCAD DXF (ASCII): read LINE, ARC, CIRCLE, LWPOLYLINE (with bulges) and INSERT of blocks;
-//! write a blank as LINEs on layers CUT and CREASE.
+//! AutoCAD DXF (ASCII): read LINE, ARC, CIRCLE, LWPOLYLINE and old-style POLYLINE/VERTEX/SEQEND
+//! (closed flag, bulges), and INSERT of blocks; write a blank as LINEs on layers CUT and CREASE.
 //!
 //! DXF has no standard for dielines, so an entity's role comes from, in order:
 //! [`ImportOptions::layers`](super::ImportOptions::layers) (layer name, any case); the layer
-//! name's words (PERF, DIM, INFO, TEXT, ANNO → ignored; CREAS, SCORE, FOLD, RILL → crease; CUT,
-//! KNIFE → cut); [`ImportOptions::colors`](super::ImportOptions::colors) by the entity's colour
-//! (BYLAYER resolved through the LAYER table). Anything else is ignored with a warning naming the
-//! layer. Entities on layer 0 inside a block take the INSERT's layer and colour, as in AutoCAD.
-//! Units: `$INSUNITS` (1 in, 2 ft, 4 mm, 5 cm, 6 m; unset = mm). Text, dimensions, hatches and
-//! the like are skipped; a SPLINE, ELLIPSE or old-style POLYLINE on a cut or crease layer is an
-//! error naming the entity.
+//! name's whole words ([`layer_role`]: DIM, TEXT, PERF … → ignored; HALFCUT, PARTIAL, BEND,
+//! FOLD, SCORE, CREASE … → crease; CUT, KNIFE … → cut);
+//! [`ImportOptions::colors`](super::ImportOptions::colors) by the entity's colour (BYLAYER
+//! resolved through the LAYER table). Anything else is ignored with a warning naming the layer.
+//! Entities on layer 0 inside a block take the INSERT's layer and colour, as in AutoCAD. Units:
+//! `$INSUNITS` (a header variable of the HEADER section); unset (R12) or 0 is read as mm with a
+//! warning. Text, dimensions, hatches and the like are skipped; a SPLINE, ELLIPSE or 3D mesh on a
+//! cut or crease layer is an error naming the entity.
 
 use std::collections::{BTreeMap, HashMap};
 use std::rc::Rc;
@@ -17,8 +18,8 @@ use std::rc::Rc;
 use glam::DVec2;
 
 use super::{
-    arc_points, num, of_carton, Affine, Dieline, ImportError, ImportErrorCode as E, ImportOptions, Role,
-    MAX_CALLS,
+    arc_points, num, of_carton, Affine, Dieline, FileUnit, ImportError, ImportErrorCode as E, ImportOptions,
+    Role, MAX_CALLS,
 };
 use crate::model::CartonSpec;
 
@@ -34,6 +35,8 @@ struct Record {
     kind: String,
     groups: Vec<Pair>,
     line: usize,
+    /// An old-style POLYLINE's VERTEX records.
+    vertices: Vec<Record>,
 }
 
 impl Record {
@@ -91,14 +94,35 @@ fn pairs(text: &str) -> Result<Vec<Pair>, ImportError> {
     Ok(out)
 }
 
-/// Splits pairs into records, each starting at a group code 0.
+/// Splits pairs into records, each starting at a group code 0; an old-style POLYLINE takes the
+/// VERTEX records that follow it, up to its SEQEND.
 fn records(pairs: Vec<Pair>) -> Vec<Record> {
     let mut out: Vec<Record> = Vec::new();
+    let mut open_polyline = false;
     for p in pairs {
         if p.code == 0 {
-            out.push(Record { kind: p.value.to_ascii_uppercase(), groups: Vec::new(), line: p.line });
+            let kind = p.value.to_ascii_uppercase();
+            let r = Record { kind, groups: Vec::new(), line: p.line, vertices: Vec::new() };
+            match r.kind.as_str() {
+                "VERTEX" if open_polyline => {
+                    if let Some(poly) = out.last_mut() {
+                        poly.vertices.push(r);
+                    }
+                    continue;
+                }
+                "SEQEND" if open_polyline => {
+                    open_polyline = false;
+                    continue;
+                }
+                "POLYLINE" => open_polyline = true,
+                _ => open_polyline = false,
+            }
+            out.push(r);
         } else if let Some(r) = out.last_mut() {
-            r.groups.push(p);
+            match r.vertices.last_mut() {
+                Some(v) => v.groups.push(p),
+                None => r.groups.push(p),
+            }
         }
     }
     out
@@ -137,24 +161,21 @@ pub fn read(text: &str, options: &ImportOptions) -> Result<Dieline, ImportError>
     let mut saw_eof = false;
     for r in all {
         match r.kind.as_str() {
-            "SECTION" => section = r.text(2).map(str::to_ascii_uppercase),
+            "SECTION" => {
+                section = r.text(2).map(str::to_ascii_uppercase);
+                if section.as_deref() == Some("HEADER") {
+                    // Header variables are groups of the SECTION record itself: 9 names a
+                    // variable, the next pair is its value.
+                    header_unit(&r.groups, &mut unit);
+                }
+            }
             "ENDSEC" => section = None,
             "EOF" => {
                 saw_eof = true;
                 break;
             }
             _ => match section.as_deref() {
-                Some("HEADER") => {
-                    // The header is one record of pairs: 9 names a variable, the next pair is its value.
-                    let mut it = r.groups.iter().peekable();
-                    while let Some(p) = it.next() {
-                        if p.code == 9 && p.value.eq_ignore_ascii_case("$INSUNITS") {
-                            if let Some(v) = it.peek() {
-                                unit = Some((v.value.trim().to_owned(), v.line));
-                            }
-                        }
-                    }
-                }
+                Some("HEADER") => header_unit(&r.groups, &mut unit),
                 Some("TABLES") if r.kind == "LAYER" => {
                     if let Some(name) = r.text(2) {
                         let colour = r.number(62, "LAYER")?.unwrap_or(7.0).abs() as i64;
@@ -189,22 +210,32 @@ pub fn read(text: &str, options: &ImportOptions) -> Result<Dieline, ImportError>
         reader.dieline.warnings.push("the file has no EOF record (truncated?)".to_owned());
     }
     let scale = match unit {
-        None => 1.0,
-        Some((u, line)) => match u.as_str() {
-            "0" => {
-                reader.dieline.warnings.push("$INSUNITS is 0 (unitless): read as mm".to_owned());
+        None => {
+            reader.dieline.warnings.push(
+                "the file gives no $INSUNITS (R12 files have none): read as mm (set unit if not)".to_owned(),
+            );
+            1.0
+        }
+        Some((u, line)) => match insunits(&u) {
+            Some(0.0) => {
+                reader
+                    .dieline
+                    .warnings
+                    .push("$INSUNITS is 0 (unitless): read as mm (set unit if not)".to_owned());
                 1.0
             }
-            "1" => 25.4,
-            "2" => 304.8,
-            "4" => 1.0,
-            "5" => 10.0,
-            "6" => 1000.0,
-            _ => {
+            Some(f) => {
+                reader.dieline.unit = FileUnit::Named(f);
+                f
+            }
+            None => {
                 return Err(ImportError::new(
                     E::Unit,
                     format!("line {line}"),
-                    format!("$INSUNITS {u} is not a unit this reader knows (1 in, 2 ft, 4 mm, 5 cm, 6 m)"),
+                    format!(
+                        "$INSUNITS {u} is not a length unit this reader knows (0 unitless, 1 in, 2 ft, 4 mm, \
+                         5 cm, 6 m, 8 µin, 9 mil, 10 yd, 13 µm, 14 dm); give unit to read it"
+                    ),
                 ))
             }
         },
@@ -239,6 +270,80 @@ pub fn read(text: &str, options: &ImportOptions) -> Result<Dieline, ImportError>
     Ok(d)
 }
 
+/// Picks `$INSUNITS` out of header groups.
+fn header_unit(groups: &[Pair], unit: &mut Option<(String, usize)>) {
+    let mut it = groups.iter().peekable();
+    while let Some(p) = it.next() {
+        if p.code == 9 && p.value.eq_ignore_ascii_case("$INSUNITS") {
+            if let Some(v) = it.peek() {
+                *unit = Some((v.value.trim().to_owned(), v.line));
+            }
+        }
+    }
+}
+
+/// Millimetres per unit of a `$INSUNITS` code (0 for unitless), for the length codes.
+fn insunits(code: &str) -> Option<f64> {
+    Some(match code.trim() {
+        "0" => 0.0,
+        "1" => 25.4,
+        "2" => 304.8,
+        "4" => 1.0,
+        "5" => 10.0,
+        "6" => 1000.0,
+        "8" => 25.4e-6,
+        "9" => 0.0254,
+        "10" => 914.4,
+        "13" => 0.001,
+        "14" => 100.0,
+        _ => return None,
+    })
+}
+
+/// A layer's role from its name's words (split at anything not a letter or digit), in this order:
+/// annotation words are ignored; half-cuts (`HALFCUT`, `HALF CUT`, `PARTIAL`) and bends fold like
+/// creases; then creases; then cuts. Words match whole, or by the listed stems.
+#[must_use]
+pub fn layer_role(name: &str) -> Option<Role> {
+    let upper = name.to_ascii_uppercase();
+    let words: Vec<&str> =
+        upper.split(|c: char| !c.is_ascii_alphanumeric()).filter(|w| !w.is_empty()).collect();
+    let any = |set: &[&str]| words.iter().any(|w| set.contains(w));
+    let stem = |stems: &[&str]| words.iter().any(|w| stems.iter().any(|s| w.starts_with(s)));
+    let half_cut = any(&["HALFCUT", "HALFCUTS", "PARTIAL", "PARTIALCUT"])
+        || words.windows(2).any(|w| w[0] == "HALF" && w[1].starts_with("CUT"));
+    if any(&[
+        "DIM",
+        "DIMS",
+        "DIMENSION",
+        "DIMENSIONS",
+        "INFO",
+        "TEXT",
+        "ANNO",
+        "NOTE",
+        "NOTES",
+        "DEFPOINTS",
+        "BLEED",
+    ]) || stem(&["ANNOT", "PERF", "GUIDE", "COTA", "SANGR", "AUX"])
+    {
+        return Some(Role::Ignore);
+    }
+    if half_cut
+        || any(&[
+            "FOLD", "FOLDS", "FOLDING", "BEND", "BENDS", "BENDING", "SCORE", "SCORES", "SCORING", "RILL",
+        ])
+        || stem(&["CREAS", "RILL", "HEND", "DOBL", "PLEG"])
+    {
+        return Some(Role::Crease);
+    }
+    if any(&["CUT", "CUTS", "CUTTING", "KNIFE", "DIE", "CUTLINE", "CUTLINES"])
+        || stem(&["CORT", "SCHNITT", "STANZ"])
+    {
+        return Some(Role::Cut);
+    }
+    None
+}
+
 fn label(r: &Record, index: &str, context: &str) -> String {
     match r.text(5) {
         Some(h) => format!("{} {index} (handle {h}, line {}){context}", r.kind, r.line),
@@ -252,15 +357,8 @@ impl Reader<'_> {
         if let Some((_, r)) = self.options.layers.iter().find(|(k, _)| k.eq_ignore_ascii_case(layer)) {
             return *r;
         }
-        let has = |words: &[&str]| words.iter().any(|w| upper.contains(w));
-        if has(&["PERF", "DIM", "INFO", "TEXT", "ANNO"]) {
-            return Role::Ignore;
-        }
-        if has(&["CREAS", "SCORE", "FOLD", "RILL"]) {
-            return Role::Crease;
-        }
-        if has(&["CUT", "KNIFE"]) {
-            return Role::Cut;
+        if let Some(r) = layer_role(layer) {
+            return r;
         }
         let colour = colour.or_else(|| self.layer_colours.get(&upper).copied());
         if let Some(r) = colour.and_then(|c| self.options.colors.get(&c.to_string())) {
@@ -306,11 +404,19 @@ impl Reader<'_> {
         if role == Role::Ignore {
             return Ok(());
         }
-        if matches!(kind, "SPLINE" | "ELLIPSE" | "POLYLINE") {
+        if matches!(kind, "SPLINE" | "ELLIPSE") {
             return Err(ImportError::new(
                 E::Unsupported,
                 label,
-                format!("{kind} on layer {layer} is not read; explode it to lines and arcs (or save polylines as LWPOLYLINE)"),
+                format!("{kind} on layer {layer} is not read; explode it to lines and arcs"),
+            ));
+        }
+        let flags = r.number(70, label)?.unwrap_or(0.0) as i64;
+        if kind == "POLYLINE" && flags & (16 | 64) != 0 {
+            return Err(ImportError::new(
+                E::Unsupported,
+                label,
+                format!("POLYLINE on layer {layer} is a 3D mesh, not a dieline line; explode it"),
             ));
         }
         let t = transform.then(&ocs(r, label)?);
@@ -346,6 +452,14 @@ impl Reader<'_> {
                     d.push(t.apply(w[0]), t.apply(w[1]), role, label)?;
                 }
             }
+            "POLYLINE" => {
+                let mut verts: Vec<(DVec2, f64)> = Vec::new();
+                for v in &r.vertices {
+                    let p = DVec2::new(v.need(10, label)?, v.need(20, label)?);
+                    verts.push((p, v.number(42, label)?.unwrap_or(0.0)));
+                }
+                self.polyline(&verts, flags & 1 == 1, role, &t, label)?;
+            }
             _ => {
                 // LWPOLYLINE: each 10 starts a vertex; 20 and 42 belong to the last one.
                 let mut verts: Vec<(DVec2, f64)> = Vec::new();
@@ -365,36 +479,49 @@ impl Reader<'_> {
                         _ => {}
                     }
                 }
-                let closed = r.number(70, label)?.is_some_and(|f| (f as i64) & 1 == 1);
-                let n = verts.len();
-                let count = if closed { n } else { n.saturating_sub(1) };
-                for k in 0..count {
-                    let ((a, bulge), (b, _)) = (verts[k], verts[(k + 1) % n]);
-                    if bulge.abs() < 1e-12 {
-                        d.push(t.apply(a), t.apply(b), role, label)?;
-                        continue;
-                    }
-                    if role == Role::Crease {
-                        return Err(ImportError::new(
-                            E::Unsupported,
-                            label,
-                            "a curved crease cannot fold a rigid panel",
-                        ));
-                    }
-                    // Bulge = tan(θ/4), θ the arc's signed angle; the centre sits off the chord's
-                    // middle by (chord/2)·cot(θ/2), to the left for a counter-clockwise arc.
-                    let theta = 4.0 * libm::atan(bulge);
-                    let chord = b - a;
-                    let half = chord.length() * 0.5;
-                    if half <= 0.0 {
-                        continue;
-                    }
-                    let centre = (a + b) * 0.5 + chord.perp().normalize() * (half / libm::tan(theta * 0.5));
-                    let pts = arc_points(centre, a, b, bulge > 0.0);
-                    for w in pts.windows(2) {
-                        d.push(t.apply(w[0]), t.apply(w[1]), role, label)?;
-                    }
-                }
+                self.polyline(&verts, flags & 1 == 1, role, &t, label)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Adds a polyline's pieces (straight, or arcs where a vertex has a bulge), mapped by `t`.
+    fn polyline(
+        &mut self,
+        verts: &[(DVec2, f64)],
+        closed: bool,
+        role: Role,
+        t: &Affine,
+        label: &str,
+    ) -> Result<(), ImportError> {
+        let d = &mut self.dieline;
+        let n = verts.len();
+        let count = if closed { n } else { n.saturating_sub(1) };
+        for k in 0..count {
+            let ((a, bulge), (b, _)) = (verts[k], verts[(k + 1) % n]);
+            if bulge.abs() < 1e-12 {
+                d.push(t.apply(a), t.apply(b), role, label)?;
+                continue;
+            }
+            if role == Role::Crease {
+                return Err(ImportError::new(
+                    E::Unsupported,
+                    label,
+                    "a curved crease cannot fold a rigid panel",
+                ));
+            }
+            // Bulge = tan(θ/4), θ the arc's signed angle; the centre sits off the chord's middle
+            // by (chord/2)·cot(θ/2), to the left for a counter-clockwise arc.
+            let theta = 4.0 * libm::atan(bulge);
+            let chord = b - a;
+            let half = chord.length() * 0.5;
+            if half <= 0.0 {
+                continue;
+            }
+            let centre = (a + b) * 0.5 + chord.perp().normalize() * (half / libm::tan(theta * 0.5));
+            let pts = arc_points(centre, a, b, bulge > 0.0);
+            for w in pts.windows(2) {
+                d.push(t.apply(w[0]), t.apply(w[1]), role, label)?;
             }
         }
         Ok(())

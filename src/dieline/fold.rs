@@ -16,7 +16,10 @@
 
 use serde_json::{json, Map, Value};
 
-use super::{arrange, of_carton, Dieline, FaceLabel, ImportError, ImportErrorCode as E, Role, Segment};
+use super::{
+    arrange, of_carton, unit_factor, Dieline, FaceLabel, FileUnit, ImportError, ImportErrorCode as E, Role,
+    Segment, Tolerances,
+};
 use crate::export::parse_order;
 use crate::kinematics::poses;
 use crate::model::Carton;
@@ -66,29 +69,32 @@ pub fn read(text: &str) -> Result<Dieline, ImportError> {
         }
     }
     let at = |key: &str| format!("{prefix}{key}");
+    let mut d = Dieline::default();
     let scale = match frame.get("frame_unit").or(root.get("frame_unit")) {
-        None | Some(Value::Null) => 1.0,
-        Some(Value::String(u)) => match u.as_str() {
-            "mm" | "unit" => 1.0,
-            "cm" => 10.0,
-            "m" => 1000.0,
-            "in" => 25.4,
-            "pt" => 25.4 / 72.0,
-            "um" => 0.001,
-            "nm" => 1e-6,
-            _ => {
-                return Err(ImportError::new(
-                    E::Unit,
-                    at("frame_unit"),
-                    format!("\"{u}\" is not a FOLD length unit"),
-                ))
-            }
-        },
+        // FOLD's default unit is "unit": unitless, usually a unit square.
+        None | Some(Value::Null) => {
+            d.unit = FileUnit::Missing;
+            1.0
+        }
+        Some(Value::String(u)) if u == "unit" => {
+            d.unit = FileUnit::Missing;
+            1.0
+        }
+        Some(Value::String(u)) => {
+            let f = unit_factor(u).ok_or_else(|| {
+                ImportError::new(E::Unit, at("frame_unit"), format!("\"{u}\" is not a FOLD length unit"))
+            })?;
+            d.unit = FileUnit::Named(f);
+            f
+        }
         Some(v) => return Err(syntax(at("frame_unit"), format!("expected a string, found {v}"))),
     };
-    let mut d = Dieline::default();
-    if !matches!(frame.get("frame_unit").or(root.get("frame_unit")), Some(Value::String(u)) if u != "unit") {
-        d.warnings.push("the file gives no length unit (frame_unit): read as mm".to_owned());
+    let classes = |f: &Map<String, Value>| match f.get("frame_classes") {
+        Some(Value::Array(a)) => a.iter().any(|c| c.as_str() == Some("foldedForm")),
+        _ => false,
+    };
+    if classes(frame) {
+        d.folded_form = Some(at("frame_classes"));
     }
     for key in ["file_title", "frame_title"] {
         if let Some(Value::String(s)) = frame.get(key).or(root.get(key)) {
@@ -190,7 +196,6 @@ pub fn read(text: &str) -> Result<Dieline, ImportError> {
             source: format!("{prefix}edges[{k}]"),
             angle,
             id: if role == Role::Crease { id } else { None },
-            rigid: false,
         });
     }
     if let Some(faces) = array(frame, "faces_vertices")? {
@@ -210,24 +215,11 @@ pub fn read(text: &str) -> Result<Dieline, ImportError> {
                 .and_then(Value::as_str)
                 .filter(|s| !s.is_empty())
                 .map_or_else(|| format!("f{k}"), str::to_owned);
-            let point = interior_point(&pts);
+            let point = crate::geometry::interior_point(&pts);
             d.faces.push(FaceLabel { point, id });
         }
     }
     Ok(d)
-}
-
-/// A point inside a simple polygon: its centroid if that is inside, else a point just off the
-/// middle of the first edge, towards the interior.
-fn interior_point(pts: &[glam::DVec2]) -> glam::DVec2 {
-    let area2: f64 = (0..pts.len()).map(|i| pts[i].perp_dot(pts[(i + 1) % pts.len()])).sum();
-    if area2.abs() > 1e-12 {
-        let c = crate::model::centroid(pts);
-        if c.is_finite() {
-            return c;
-        }
-    }
-    pts[0]
 }
 
 /// The crease pattern of `carton` as a FOLD object, and the vertex each panel corner became.
@@ -256,7 +248,7 @@ fn pattern(carton: &Carton) -> Pattern {
     root.insert("cartonfold:base".into(), json!(spec.base));
     // A validated carton's panels are convex and meet exactly, so a tiny snap suffices; should a
     // blank still defeat the arrangement, the panels are written as they are, unshared.
-    let Ok(arr) = arrange(&dieline, 1e-4) else {
+    let Ok(arr) = arrange(&dieline, Tolerances { snap: 1e-4, crease_offset: 0.0 }) else {
         return unshared(carton, root);
     };
     let panel_of_face: Vec<Option<usize>> = arr
@@ -264,7 +256,7 @@ fn pattern(carton: &Carton) -> Pattern {
         .iter()
         .map(|f| {
             let pts: Vec<glam::DVec2> = f.vertices.iter().map(|&v| arr.vertices[v]).collect();
-            let c = interior_point(&pts);
+            let c = crate::geometry::interior_point(&pts);
             carton.panels.iter().position(|p| super::arrangement::inside(c, &p.outline))
         })
         .collect();

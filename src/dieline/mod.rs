@@ -33,14 +33,18 @@ use std::fmt;
 use glam::{DMat2, DVec2};
 use serde::{Deserialize, Serialize};
 
-use crate::model::{Carton, CartonSpec, SpecError, MAX_CREASES};
+use crate::model::{Carton, CartonSpec, SpecError};
 
-pub use arrangement::{arrange, Arrangement};
+pub use arrangement::{arrange, Arrangement, Tolerances};
 
 /// The default thickness (mm) of a board whose file does not say.
 pub const DEFAULT_THICKNESS: f64 = 2.0;
-/// The default distance (mm) under which line ends are taken to meet.
+/// The default distance (mm) under which line ends are taken to meet; smaller for blanks under
+/// 200 mm across (a two-thousandth of their size).
 pub const DEFAULT_SNAP: f64 = 0.1;
+/// The default crease offset (mm): the corpus's short creases, offset creases and shoulder
+/// notches are 0.5–1 mm.
+pub const DEFAULT_CREASE_OFFSET: f64 = 1.5;
 /// The most straight pieces a dieline may have once its arcs are split (bounds the work).
 pub const MAX_SEGMENTS: usize = 20_000;
 /// The most SUB calls (CF2) or block INSERTs (DXF) a file may expand, nested ones included.
@@ -60,6 +64,22 @@ pub enum Role {
     Crease,
     /// Not part of the blank (dimensions, text, perforations).
     Ignore,
+}
+
+/// Millimetres per one of `unit` (`mm`, `cm`, `m`, `in`, `ft`, `pt`, `um`, `nm`; FOLD and DXF names).
+#[must_use]
+pub fn unit_factor(unit: &str) -> Option<f64> {
+    Some(match unit.to_ascii_lowercase().as_str() {
+        "mm" => 1.0,
+        "cm" => 10.0,
+        "m" => 1000.0,
+        "in" | "inch" => 25.4,
+        "ft" => 304.8,
+        "pt" => 25.4 / 72.0,
+        "um" => 0.001,
+        "nm" => 1e-6,
+        _ => return None,
+    })
 }
 
 /// The file formats [`import`] reads.
@@ -131,10 +151,26 @@ pub struct ImportOptions {
     /// DXF colours: AutoCAD colour index → role, for layers the names do not settle.
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub colors: BTreeMap<String, Role>,
-    /// Split non-convex panels into convex pieces joined rigidly (creases `s1`, `s2`, … at 0°)
-    /// instead of refusing them.
+    /// The length unit of the file's coordinates (`mm`, `cm`, `m`, `in`, `ft`, `pt`), over what
+    /// the file says; needed for a FOLD file without `frame_unit`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub unit: Option<String>,
+    /// Millimetres per drawing unit, instead of `unit` (a unit-square crease pattern 300 mm wide:
+    /// 300).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scale: Option<f64>,
+    /// How far (mm) a crease may stop short of a line and still be extended to it; with
+    /// `snapOffsetCreases`, also how far off a panel edge a crease may sit and be moved onto it.
+    /// Default 1.5 mm.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub crease_offset: Option<f64>,
+    /// Move creases drawn up to `creaseOffset` off the panel edge at both ends (below a slot end,
+    /// behind shoulder cuts) onto the edge, making those panels convex. Off by default: such
+    /// offsets are the designer's allowance for the board's thickness, so that flaps stack (on
+    /// the corpus's slotted case, moving them makes 11 pairs of flaps overlap in the folded box
+    /// instead of 1), and a panel with a step is planned as one rigid body anyway.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
-    pub split_non_convex: bool,
+    pub snap_offset_creases: bool,
 }
 
 /// What kind of problem an [`ImportError`] reports (the JS API's `.code`).
@@ -223,7 +259,7 @@ impl std::error::Error for ImportError {}
 impl From<SpecError> for ImportError {
     fn from(e: SpecError) -> Self {
         let code = match e.code {
-            crate::model::SpecErrorCode::NotConvex => ImportErrorCode::NotConvex,
+            crate::model::SpecErrorCode::SelfCrossing => ImportErrorCode::NotConvex,
             crate::model::SpecErrorCode::TooMany => ImportErrorCode::TooMany,
             crate::model::SpecErrorCode::NotATree => ImportErrorCode::ClosedLoop,
             _ => ImportErrorCode::OutOfRange,
@@ -245,8 +281,6 @@ pub struct Segment {
     pub source: String,
     /// The fold angle the file gives (FOLD only), in the file's own up convention.
     pub angle: Option<f64>,
-    /// A joint added to split a non-convex panel: it never folds.
-    pub rigid: bool,
     /// The crease id the file gives (FOLD `edges_cartonfold:id`).
     pub id: Option<String>,
 }
@@ -275,6 +309,24 @@ pub struct Dieline {
     pub faces: Vec<FaceLabel>,
     /// What the reader skipped or guessed.
     pub warnings: Vec<String>,
+    /// How the file's coordinates (already in mm when the file names a unit) relate to mm.
+    pub unit: FileUnit,
+    /// Where the file labels this frame a folded form (FOLD `frame_classes`), if it does.
+    pub folded_form: Option<String>,
+}
+
+/// What a file says of its length unit.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub enum FileUnit {
+    /// The file names a unit: coordinates were converted to mm with this factor (mm per unit).
+    Named(f64),
+    /// The file names none, and its format's custom is mm (CF2 without UM/UI, DXF without
+    /// `$INSUNITS` or with 0): read as mm, with a warning saying so.
+    #[default]
+    AssumedMm,
+    /// The file names none and there is no custom (FOLD without `frame_unit`, or "unit"): the
+    /// caller must give a unit or a scale.
+    Missing,
 }
 
 impl Dieline {
@@ -290,15 +342,7 @@ impl Dieline {
                 format!("more than {MAX_SEGMENTS} line pieces; this is not a single carton blank"),
             ));
         }
-        self.segments.push(Segment {
-            a,
-            b,
-            role,
-            source: source.to_owned(),
-            angle: None,
-            id: None,
-            rigid: false,
-        });
+        self.segments.push(Segment { a, b, role, source: source.to_owned(), angle: None, id: None });
         Ok(())
     }
 }
@@ -356,12 +400,72 @@ pub fn import(text: &str, format: Format, options: &ImportOptions) -> Result<Imp
     build(dieline, options)
 }
 
+/// The factor (mm per drawing unit) the options ask for, if any.
+fn asked_scale(options: &ImportOptions) -> Result<Option<(f64, String)>, ImportError> {
+    match (&options.unit, options.scale) {
+        (Some(_), Some(_)) => {
+            Err(ImportError::new(ImportErrorCode::BadOption, "options.scale", "give unit or scale, not both"))
+        }
+        (Some(u), None) => unit_factor(u).map(|f| Some((f, u.clone()))).ok_or_else(|| {
+            ImportError::new(
+                ImportErrorCode::BadOption,
+                "options.unit",
+                format!("\"{u}\" is not a length unit (mm, cm, m, in, ft, pt)"),
+            )
+        }),
+        (None, Some(k)) if k.is_finite() && k > 0.0 && k <= 1e6 => Ok(Some((k, format!("{k} mm per unit")))),
+        (None, Some(k)) => Err(ImportError::new(
+            ImportErrorCode::BadOption,
+            "options.scale",
+            format!("{k} mm per unit must be in (0, 1e6]"),
+        )),
+        (None, None) => Ok(None),
+    }
+}
+
 /// Builds the carton of a dieline (step 2 onwards of the module's recipe).
 ///
 /// # Errors
 /// Returns an [`ImportError`] naming the line, panel or option at fault.
 pub fn build(mut dieline: Dieline, options: &ImportOptions) -> Result<Imported, ImportError> {
-    let snap = options.snap.unwrap_or(DEFAULT_SNAP);
+    let mut warnings = std::mem::take(&mut dieline.warnings);
+    // Units first: everything after is in mm.
+    let factor = match (asked_scale(options)?, &dieline.unit) {
+        (Some((k, name)), FileUnit::Named(f)) => {
+            warnings.push(format!("the file names its unit (1 unit = {f} mm); read with {name} as asked"));
+            k / f
+        }
+        (Some((k, _)), _) => k,
+        (None, FileUnit::Missing) => {
+            return Err(ImportError::new(
+                ImportErrorCode::Unit,
+                "options.unit",
+                "the file gives no length unit (FOLD frame_unit): say what its coordinates are in \
+                 (unit: mm, cm, in …, or scale: mm per drawing unit; CLI --unit / --scale)",
+            ))
+        }
+        (None, _) => 1.0,
+    };
+    if factor != 1.0 {
+        for s in &mut dieline.segments {
+            s.a *= factor;
+            s.b *= factor;
+        }
+        for f in &mut dieline.faces {
+            f.point *= factor;
+        }
+    }
+    let (lo, hi) = dieline
+        .segments
+        .iter()
+        .fold((DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)), |(lo, hi), s| {
+            (lo.min(s.a).min(s.b), hi.max(s.a).max(s.b))
+        });
+    let size = if lo.x <= hi.x { (hi - lo).max_element() } else { 0.0 };
+    let snap = match options.snap {
+        Some(snap) => snap,
+        None => DEFAULT_SNAP.min(size / 2000.0).max(1e-6),
+    };
     if !snap.is_finite() || !(1e-6..=10.0).contains(&snap) {
         return Err(ImportError::new(
             ImportErrorCode::BadOption,
@@ -369,7 +473,23 @@ pub fn build(mut dieline: Dieline, options: &ImportOptions) -> Result<Imported, 
             format!("{snap} mm must be in [1e-6, 10]"),
         ));
     }
-    let thickness = options.thickness.or(dieline.thickness).unwrap_or(DEFAULT_THICKNESS);
+    let crease_offset = options.crease_offset.unwrap_or(DEFAULT_CREASE_OFFSET);
+    if !crease_offset.is_finite() || !(0.0..=20.0).contains(&crease_offset) {
+        return Err(ImportError::new(
+            ImportErrorCode::BadOption,
+            "options.creaseOffset",
+            format!("{crease_offset} mm must be in [0, 20]"),
+        ));
+    }
+    let thickness = match options.thickness.or(dieline.thickness) {
+        Some(t) => t,
+        None => {
+            warnings.push(format!(
+                "the file gives no board thickness: planned with {DEFAULT_THICKNESS} mm (set thickness to the real board)"
+            ));
+            DEFAULT_THICKNESS
+        }
+    };
     if !thickness.is_finite() || thickness <= 0.0 || thickness > 100.0 {
         return Err(ImportError::new(
             ImportErrorCode::BadOption,
@@ -396,36 +516,64 @@ pub fn build(mut dieline: Dieline, options: &ImportOptions) -> Result<Imported, 
             f.point.x = -f.point.x;
         }
     }
-    let mut arrangement = arrange(&dieline, snap)?;
-    let mut warnings = std::mem::take(&mut dieline.warnings);
-    if options.split_non_convex {
-        // Each split leaves one reflex vertex fewer; a blank has far fewer than this.
-        for round in 1..=MAX_CREASES {
-            let Some((face, a, b)) = arrangement.split_segment() else { break };
-            let source = format!("split {round} at {}", arrangement::at(a));
-            warnings.push(format!(
-                "a non-convex panel (the face at {}, {:.0} mm²) is split from {} to {} into pieces joined rigidly",
-                arrangement::at(a),
-                arrangement.faces[face].area,
-                arrangement::at(a),
-                arrangement::at(b)
-            ));
-            dieline.segments.push(Segment {
-                a,
-                b,
-                role: Role::Crease,
-                source,
-                angle: None,
-                id: None,
-                rigid: true,
-            });
-            arrangement = arrange(&dieline, snap)?;
+    let tol = Tolerances { snap, crease_offset: crease_offset.max(snap) };
+    // A refusal also names what the reader left out: an ignored layer is often the reason.
+    let left_out: Vec<String> =
+        warnings.iter().filter(|w| w.contains("ignored") || w.contains("skipped")).cloned().collect();
+    let with_left_out = |mut e: ImportError| {
+        if !left_out.is_empty() && !e.message.contains("(also: ") {
+            e.message = format!("{} (also: {})", e.message, left_out.join("; "));
         }
+        e
+    };
+    let folded_form = dieline.folded_form.take();
+    // A frame that calls itself a folded form may still be a flat crease pattern (some files
+    // are labelled so); only when it fails as one is the label the reason.
+    let as_folded = |e: ImportError| match &folded_form {
+        Some(at) => ImportError::new(
+            ImportErrorCode::Unsupported,
+            at.clone(),
+            format!(
+                "the frame is a folded form (frame_classes names foldedForm), and as a crease pattern: {e}; \
+                 import the flat crease pattern, not a folded form"
+            ),
+        ),
+        None => e,
+    };
+    let with_left_out = |e: ImportError| as_folded(with_left_out(e));
+    if let Some(at) = &folded_form {
+        warnings
+            .push(format!("{at} names the frame a folded form, but it lies flat: read as a crease pattern"));
+    }
+    let mut arrangement = arrange(&dieline, tol).map_err(with_left_out)?;
+    // Asked to, creases drawn off the panel edge at both ends (by a slot end, a shoulder notch)
+    // move onto it; each move may uncover another, a few rounds at most.
+    let rounds = if options.snap_offset_creases { 8 } else { 0 };
+    for _ in 0..rounds {
+        let steps = arrangement.crease_steps(tol, &dieline);
+        if steps.is_empty() {
+            break;
+        }
+        for (segments, delta) in steps {
+            let s = &mut dieline.segments[segments[0]];
+            warnings.push(format!(
+                "the crease {} sits {:.2} mm off the panel edge at both ends (a slot end or shoulder notch): \
+                 moved onto the edge",
+                s.source,
+                delta.length()
+            ));
+            for k in segments {
+                dieline.segments[k].a += delta;
+                dieline.segments[k].b += delta;
+            }
+        }
+        arrangement = arrange(&dieline, tol).map_err(with_left_out)?;
     }
     warnings.extend(arrangement.warnings.iter().cloned());
     // Validation (at most 64 creases among the rest) is the model's, errors mapped by code.
-    let spec = arrangement.carton(&dieline, options, thickness, &mut warnings)?;
-    Ok(Imported { carton: Carton::from_spec(spec)?, warnings })
+    let spec = arrangement.carton(&dieline, options, thickness, &mut warnings).map_err(with_left_out)?;
+    let carton = Carton::from_spec(spec).map_err(|e| with_left_out(e.into()))?;
+    Ok(Imported { carton, warnings })
 }
 
 /// A carton's blank as a dieline: every outline edge a cut except where a crease lies on it.
@@ -480,15 +628,7 @@ pub fn of_carton(spec: &CartonSpec) -> Dieline {
     let mut seen = std::collections::HashSet::new();
     for (a, b) in cuts {
         if seen.insert(key(a, b)) {
-            d.segments.push(Segment {
-                a,
-                b,
-                role: Role::Cut,
-                source: String::new(),
-                angle: None,
-                id: None,
-                rigid: false,
-            });
+            d.segments.push(Segment { a, b, role: Role::Cut, source: String::new(), angle: None, id: None });
         }
     }
     for (c, (a, b)) in spec.creases.iter().zip(creases) {
@@ -499,12 +639,11 @@ pub fn of_carton(spec: &CartonSpec) -> Dieline {
             source: String::new(),
             angle: Some(c.final_angle),
             id: Some(c.id.clone()),
-            rigid: false,
         });
     }
     for p in &spec.panels {
         let pts: Vec<DVec2> = p.outline.iter().map(|v| DVec2::from(*v)).collect();
-        d.faces.push(FaceLabel { point: crate::model::centroid(&pts), id: p.id.clone() });
+        d.faces.push(FaceLabel { point: crate::geometry::interior_point(&pts), id: p.id.clone() });
     }
     d
 }

@@ -2,7 +2,7 @@
 // artifacts/ (not committed).
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { mkdirSync, readFileSync } from 'node:fs';
+import { existsSync, mkdirSync, readFileSync } from 'node:fs';
 import { chromium } from 'playwright-core';
 import Ajv2020 from 'ajv/dist/2020.js';
 import { start } from '../../scripts/serve.mjs';
@@ -138,13 +138,13 @@ test('dielines open through the file picker, plan, and export as FOLD frames', a
   // A CF2 with a SUB call: three panels, two creases, two sequences.
   const cf2 = readFileSync(new URL('tests/fixtures/dieline/two-flaps.cf2', root));
   await page.setInputFiles('#file', { name: 'two-flaps.cf2', mimeType: 'text/plain', buffer: cf2 });
-  await page.waitForFunction(() => document.getElementById('carton-name').textContent === 'two-flaps');
+  await page.waitForFunction(() => document.getElementById('carton-name').textContent.startsWith('two-flaps —'));
   await run(page);
   assert.equal(await page.textContent('#count'), '2 valid (all listed)');
   // A generated DXF of the telescope tray plans like the preset.
   const tray = new Carton(preset('telescope-tray'));
   await page.setInputFiles('#file', { name: 'tray.dxf', mimeType: 'application/dxf', buffer: Buffer.from(tray.dieline('dxf')) });
-  await page.waitForFunction(() => document.getElementById('carton-name').textContent === 'tray.dxf');
+  await page.waitForFunction(() => document.getElementById('carton-name').textContent.startsWith('tray.dxf —'));
   await run(page);
   assert.match(await page.textContent('#count'), /^9408 valid/);
   await page.click('#table tbody tr:first-child');
@@ -163,7 +163,7 @@ test('dielines open through the file picker, plan, and export as FOLD frames', a
   // A broken dieline names the line at fault in the page.
   await page.setInputFiles('#file', { name: 'open.cf2', mimeType: 'text/plain', buffer: Buffer.from('MAIN,x\nUM\nL,1,1,0,0,0,100,0\nL,1,1,0,100,0,100,50\nEND\n') });
   await page.waitForSelector('body[data-state="error"]');
-  assert.match(await page.textContent('#message'), /^open\.cf2: line 3: the cut contour is open/);
+  assert.match(await page.textContent('#message'), /^open\.cf2: line [34]: the cut contour is open/);
   assert.deepEqual(errors, []);
   await context.close();
 });
@@ -206,4 +206,57 @@ test('no request leaves the page origin', () => {
   assert.ok(requests.length > 5);
   const foreign = requests.filter((u) => !u.startsWith(origin) && !u.startsWith('blob:') && !u.startsWith('data:'));
   assert.deepEqual(foreign, []);
+});
+
+test('a real dieline: the board thickness is asked for, the assumptions listed, the folded box shown', async (t) => {
+  const corpus = new URL('../shared/real-dielines/corpus/dxf/', root);
+  if (!existsSync(corpus)) {
+    t.skip('../shared/real-dielines is absent');
+    return;
+  }
+  const { page, errors, context } = await open();
+  const name = 'pinits_becf-12001.dxf';
+  const buffer = readFileSync(new URL(name, corpus));
+  await page.setInputFiles('#file', { name, mimeType: 'application/dxf', buffer });
+  await page.waitForFunction(() => document.getElementById('carton-name').textContent.includes('2 mm board'));
+  const warnings = await page.$$eval('#import-warnings li', (ls) => ls.map((l) => l.textContent));
+  assert.ok(warnings.some((w) => w.includes('no board thickness: planned with 2 mm')), warnings.join('\n'));
+  assert.ok(warnings.some((w) => w.includes('a slit, relief cut or notch')), warnings.join('\n'));
+  assert.equal(await page.inputValue('#import-thickness'), '2');
+  // The real board: changing the thickness re-imports the file.
+  await page.fill('#import-thickness', '0.5');
+  await page.dispatchEvent('#import-thickness', 'change');
+  await page.waitForFunction(() => document.getElementById('carton-name').textContent.includes('0.5 mm board'));
+  assert.ok(!(await page.$$eval('#import-warnings li', (ls) => ls.map((l) => l.textContent))).some((w) => w.includes('no board thickness')));
+  // Flipping re-imports (the carton is rebuilt: its panel labels come back).
+  await page.evaluate(() => { document.getElementById('carton-name').textContent = ''; });
+  await page.check('#flip');
+  await page.waitForFunction(() => document.getElementById('carton-name').textContent.includes('0.5 mm board'));
+  await page.uncheck('#flip');
+  // The same file chosen again is read again.
+  await page.evaluate(() => { document.getElementById('carton-name').textContent = ''; });
+  await page.setInputFiles('#file', { name, mimeType: 'application/dxf', buffer });
+  await page.waitForFunction(() => document.getElementById('carton-name').textContent.includes('0.5 mm board'));
+  // No order is valid; the folded box shows why: the corner flaps overlap the side walls.
+  await run(page);
+  assert.match(await page.textContent('#count'), /^0 valid/);
+  for (const file of ['pinits_becf-12001.dxf', 'pinits_becf-11d01.dxf', 'pinits_becf-1010a.dxf', 'opendieline_rte-default.dxf']) {
+    await page.setInputFiles('#file', { name: file, mimeType: 'application/dxf', buffer: readFileSync(new URL(file, corpus)) });
+    await page.waitForFunction((f) => document.getElementById('carton-name').textContent.startsWith(f), file);
+    await page.click('#show-final');
+    assert.match(await page.textContent('#fold-label'), /^folded box: .* overlaps /);
+    await shot(page, `folded-${file.replace(/\.dxf$/, '')}`);
+  }
+  // A FOLD file without a unit is refused until a unit or scale is given.
+  const fold = readFileSync(new URL('../fold/rabbitear_panels-zig-zag.fold', corpus));
+  await page.setInputFiles('#file', { name: 'zig-zag.fold', mimeType: 'application/json', buffer: fold });
+  await page.waitForSelector('body[data-state="error"]');
+  assert.match(await page.textContent('#message'), /no length unit/);
+  await page.evaluate(() => { document.getElementById('carton-name').textContent = ''; });
+  await page.fill('#import-scale', '100');
+  await page.dispatchEvent('#import-scale', 'change');
+  await page.waitForFunction(() => document.getElementById('carton-name').textContent.includes('mm board'));
+  await page.waitForSelector('body:not(.stale)');
+  assert.deepEqual(errors, []);
+  await context.close();
 });

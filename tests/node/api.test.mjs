@@ -84,7 +84,7 @@ test('each bad-input class throws an Error naming the field', () => {
     [mutate((s) => { s.creases[0].line = [[0, 50], [300, 50]]; }), 'creases[0].line', 'not-on-outline'],
     [mutate((s) => { s.creases[0].final = 181; }), 'creases[0].final', 'out-of-range'],
     [mutate((s) => { s.creases[0].final = NaN; }), 'creases[0].final', 'not-finite'],
-    [mutate((s) => { s.panels[1].outline = [[0, -80], [300, -80], [0, 0], [200, 30]]; }), 'panels[1].outline', 'not-convex'],
+    [mutate((s) => { s.panels[1].outline = [[0, -80], [300, -80], [0, 0], [200, 30]]; }), 'panels[1].outline', 'self-crossing'],
     [mutate((s) => { s.creases = []; }), 'panels[1].id', 'not-a-tree'],
     [mutate((s) => { s.creases[0].child = 'B'; }), 'creases[0].child', 'not-a-tree'],
   ];

@@ -63,13 +63,15 @@ test('foldFrames equals the CLI plan --fold export, one frame per state', () => 
 
 test('bad files and options throw Errors naming the line, entity, panel or option', () => {
   const cases = [
-    ['$BOF\nMAIN,x\nUM\nQ,1\nEND\n', 'cf2', 'line 4', 'unknown-record'],
+    // An unknown record is skipped with a warning; with nothing else drawn, the refusal names it.
+    ['$BOF\nMAIN,x\nUM\nQ,1\nEND\n', 'cf2', '', 'empty'],
     ['{"vertices_coords": [[0,0]], "edges_vertices": [[0,5]], "edges_assignment": ["B"]}', 'fold', 'edges_vertices[0]', 'syntax'],
     ['0\nSECTION\n2\nENTITIES\n0\nSPLINE\n8\nCUT\n0\nENDSEC\n0\nEOF\n', 'dxf', 'SPLINE #1 (line 5)', 'unsupported'],
     ['not json', 'fold', '', 'syntax'],
   ];
   for (const [text, format, path, code] of cases) {
     assert.throws(() => importCarton(text, format), (e) => {
+      if (code === 'empty') assert.match(e.message, /line 4 \("Q"\)/);
       assert.ok(e instanceof Error && !(e instanceof WebAssembly.RuntimeError), String(e));
       assert.equal(e.path, path, e.message);
       assert.equal(e.code, code, e.message);
@@ -113,7 +115,7 @@ test('1,000 random mutations of dieline files return or throw cleanly, never tra
       }
     }
     try {
-      const c = importCarton(lines.join('\n'), format, { splitNonConvex: i % 2 === 1 });
+      const c = importCarton(lines.join('\n'), format, { flip: i % 2 === 1 });
       c.poses();
       c.free();
       imported++;

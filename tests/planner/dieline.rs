@@ -193,8 +193,9 @@ fn the_cf2_fixture_with_a_sub_call_and_the_dxf_fixture_with_inserts_and_bulges_m
             assert!(p.distance(*q) < 1e-6, "{p} {q}");
         }
     }
-    // The DXF's TEXT on layer DIM is skipped silently; nothing else was guessed.
-    assert!(dxf.warnings.is_empty(), "{:?}", dxf.warnings);
+    // The DXF's TEXT on layer DIM is skipped silently; only the board thickness was guessed.
+    assert_eq!(dxf.warnings.len(), 1, "{:?}", dxf.warnings);
+    assert!(dxf.warnings[0].contains("no board thickness: planned with 2 mm"), "{:?}", dxf.warnings);
 }
 
 #[test]
@@ -353,9 +354,6 @@ fn bad_files_are_refused_naming_the_line_entity_or_panel() {
     let e = read(&dangling, Format::Cf2);
     assert_eq!(e.code, ImportErrorCode::Dangling, "{e}");
     assert_eq!(e.at, "line 10", "{e}");
-    // An unknown record.
-    let e = read(&cf2("Q,1,1\n"), Format::Cf2);
-    assert_eq!((e.code, e.at.as_str()), (ImportErrorCode::Unknown, "line 6"), "{e}");
     // A closed loop: four panels round a point, each joined to both neighbours.
     let grid = cf2(&(cf2_rect(0.0, 0.0, 200.0, 200.0) + "L,1,2,0,100,0,100,200\nL,1,2,0,0,100,200,100\n"));
     let e = read(&grid, Format::Cf2);
@@ -367,38 +365,28 @@ fn bad_files_are_refused_naming_the_line_entity_or_panel() {
         "L,1,1,0,0,0,100,0\nL,1,1,0,100,0,100,50\nL,1,1,0,100,50,50,50\nL,1,1,0,50,50,50,100\n\
          L,1,1,0,50,100,0,100\nL,1,2,0,0,100,0,0\nL,1,1,0,0,0,-30,0\nL,1,1,0,-30,0,-30,100\nL,1,1,0,-30,100,0,100\n",
     );
-    let e = read(&ell, Format::Cf2);
-    assert_eq!(e.code, ImportErrorCode::NotConvex, "{e}");
-    assert_eq!(e.at, "panel p1", "{e}");
-    assert!(e.message.contains("(50, 50)"), "{e}");
-    // Asked to split, the L becomes two convex pieces joined rigidly: the cut continues the edge
-    // that lands on a cut (down to (50, 0)), not the one that would cut the flap's crease and
-    // close a loop.
-    let split = ImportOptions { split_non_convex: true, ..Default::default() };
-    let imported = dieline::import(&ell, Format::Cf2, &split).unwrap();
+    // It is one rigid body of two convex pieces, with one real crease: no rigid joints.
+    let imported = dieline::import(&ell, Format::Cf2, &ImportOptions::default()).unwrap();
     let c = validated(&imported.carton.spec);
-    assert_eq!(c.panels.len(), 3);
-    let s1 = &c.creases[c.crease_by_id("s1").unwrap().index()];
-    assert_eq!((s1.initial, s1.final_angle), (0.0, 0.0));
-    assert_eq!(
-        ([s1.start.x, s1.end.x], [s1.start.y.min(s1.end.y), s1.start.y.max(s1.end.y)]),
-        ([50.0, 50.0], [0.0, 50.0])
-    );
+    assert_eq!((c.panels.len(), c.creases.len()), (2, 1));
+    let l = &c.panels[c.panel_by_id("p1").unwrap().index()];
+    assert_eq!((l.outline.len(), l.pieces.len()), (6, 2));
     assert!(
-        imported.warnings.iter().any(|w| w.contains("split from (50, 50) to (50, 0)")),
+        imported
+            .warnings
+            .iter()
+            .any(|w| w.contains("panel p1 is not convex (at (50, 50)") && w.contains("2 convex pieces")),
         "{:?}",
         imported.warnings
     );
     let p = plan(&c, &PlanOptions::default()).unwrap();
     assert_eq!((p.count.as_deref(), p.creases.as_slice()), (Some("1"), &["c1".to_owned()][..]));
-    // Splitting a panel with a locking tab: the tray's front wall with a tab on its free edge.
+    // A tray's front wall with a locking tab on its free edge: one panel, one crease.
     let tab = cf2("L,1,2,0,0,0,100,0\nL,1,1,0,100,0,100,60\nL,1,1,0,100,60,0,60\nL,1,1,0,0,60,0,0\n\
          L,1,1,0,0,0,0,-40\nL,1,1,0,0,-40,40,-40\nL,1,1,0,40,-40,45,-50\nL,1,1,0,45,-50,55,-50\n\
          L,1,1,0,55,-50,60,-40\nL,1,1,0,60,-40,100,-40\nL,1,1,0,100,-40,100,0\n");
-    assert_eq!(read(&tab, Format::Cf2).code, ImportErrorCode::NotConvex);
-    let c = validated(&dieline::import(&tab, Format::Cf2, &split).unwrap().carton.spec);
-    assert_eq!(c.creases.iter().filter(|c| c.is_folded()).count(), 1);
-    assert!(c.creases.len() >= 2, "the tab hangs on rigid joints");
+    let c = validated(&dieline::import(&tab, Format::Cf2, &ImportOptions::default()).unwrap().carton.spec);
+    assert_eq!((c.panels.len(), c.creases.len()), (2, 1));
     assert_eq!(plan(&c, &PlanOptions::default()).unwrap().count.as_deref(), Some("1"));
     // A hand hole inside a panel is left out with a warning, the panel planned as solid; a second
     // piece beside the blank is refused.
@@ -542,7 +530,7 @@ fn random_mutations_of_dielines_never_panic() {
         for _ in 0..=rng.below(3) {
             t = mutate(&t, &mut rng);
         }
-        let options = ImportOptions { split_non_convex: round % 2 == 1, ..ImportOptions::default() };
+        let options = ImportOptions { flip: round % 2 == 1, ..ImportOptions::default() };
         match dieline::import(&t, *format, &options) {
             Ok(imported) => {
                 validated(&imported.carton.spec);
@@ -555,4 +543,183 @@ fn random_mutations_of_dielines_never_panic() {
         }
     }
     assert!(ok > 50 && refused > 50, "{ok} imported, {refused} refused");
+}
+
+/// A base 100 × 60 with one 40 mm flap below it, as CF2 body records.
+const BASE_AND_FLAP: &str = "L,1,1,0,100,0,100,60\nL,1,1,0,100,60,0,60\nL,1,1,0,0,60,0,0\n\
+    L,1,2,0,0,0,100,0\nL,1,1,0,0,0,0,-40\nL,1,1,0,0,-40,100,-40\nL,1,1,0,100,-40,100,0\n";
+
+fn import_ok(text: &str, format: Format, options: &ImportOptions) -> dieline::Imported {
+    dieline::import(text, format, options).unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn cf2_as_cad_tools_write_it_order_blocks_text_trailing_commas_crlf() {
+    let plain = ImportOptions::default();
+    // ORDER as a block (empty, with MAIN/SUB names, with free text), no $BOF/V2/$EOF, CRLF,
+    // trailing commas, a text record with its string on the next line, an unknown record.
+    for order in ["ORDER\nEND\n", "ORDER\nMAIN,box\nEND\n", "ORDER\n%1 : DXF2Diecut\nEND\n", "ORDER\n"] {
+        let text = format!(
+            "{order}MAIN, box\nUM\nLL,-1,-41,\nUR,101,61,\nSCALE,1,1,\n{BASE_AND_FLAP}T,10,1,0,50,30,0,5,40\nLID\nX,1,2\nEND\n"
+        )
+        .replace('\n', "\r\n");
+        let imported = import_ok(&text, Format::Cf2, &plain);
+        assert_eq!(imported.carton.spec.panels.len(), 2, "{order:?}");
+        assert_eq!(imported.carton.spec.name, "box");
+        let skipped =
+            imported.warnings.iter().find(|w| w.contains("records that draw no board skipped")).unwrap();
+        assert!(skipped.contains("(text)") && skipped.contains("(\"X\")"), "{skipped}");
+    }
+    // The writer's files are read by the same reader: ORDER closed by END like the others.
+    let spec = preset("tray", &PresetParams::default()).unwrap();
+    let text = write(&spec, Format::Cf2);
+    assert!(text.starts_with("$BOF\nV2\nORDER\nEND\nMAIN,"), "{text}");
+    assert_eq!(import_ok(&text, Format::Cf2, &plain).carton.spec.creases.len(), spec.creases.len());
+}
+
+#[test]
+fn dxf_as_cad_tools_write_it_polylines_units_and_layer_words() {
+    let header = |units: &str| format!("0\nSECTION\n2\nHEADER\n9\n$ACADVER\n1\nAC1009\n{units}0\nENDSEC\n");
+    // Three sides of the base as one open old-style POLYLINE, a hand hole inside it as a closed
+    // two-vertex POLYLINE whose bulges make it a circle; the flap's crease on a HALFCUT layer,
+    // the flap on "Cut lines", the base's fourth side being the crease.
+    let vertex = |x: f64, y: f64, bulge: f64| format!("0\nVERTEX\n8\nCUT\n10\n{x}\n20\n{y}\n42\n{bulge}\n");
+    let polyline = format!(
+        "0\nPOLYLINE\n8\nCUT\n66\n1\n70\n0\n{}{}{}{}0\nSEQEND\n0\nPOLYLINE\n8\nCUT\n66\n1\n70\n1\n{}{}0\nSEQEND\n",
+        vertex(4.0, 0.0, 0.0),
+        vertex(4.0, 2.4, 0.0),
+        vertex(0.0, 2.4, 0.0),
+        vertex(0.0, 0.0, 0.0),
+        vertex(1.5, 1.2, 1.0),
+        vertex(2.5, 1.2, 1.0),
+    );
+    let line = |layer: &str, a: [f64; 2], b: [f64; 2]| {
+        format!("0\nLINE\n8\n{layer}\n10\n{}\n20\n{}\n11\n{}\n21\n{}\n", a[0], a[1], b[0], b[1])
+    };
+    let entities = format!(
+        "0\nSECTION\n2\nENTITIES\n{polyline}{}{}{}{}0\nENDSEC\n0\nEOF\n",
+        line("HALFCUT", [0.0, 0.0], [4.0, 0.0]),
+        line("Cut lines", [0.0, 0.0], [0.0, -1.6]),
+        line("Cut lines", [0.0, -1.6], [4.0, -1.6]),
+        line("Cut lines", [4.0, -1.6], [4.0, 0.0]),
+    );
+    // Inches, named in the HEADER section's own groups: 4 in = 101.6 mm.
+    let inch = format!("{}{entities}", header("9\n$INSUNITS\n70\n1\n"));
+    let imported = import_ok(&inch, Format::Dxf, &ImportOptions::default());
+    let c = &imported.carton;
+    assert_eq!((c.panels.len(), c.creases.len()), (2, 1), "{:?}", imported.warnings);
+    let (lo, hi) = c.extents();
+    assert!((hi.x - lo.x - 101.6).abs() < 1e-9, "{lo} {hi}");
+    assert!(
+        imported.warnings.iter().any(|w| w.contains("is a hole inside the blank")),
+        "{:?}",
+        imported.warnings
+    );
+    assert_eq!(plan(c, &PlanOptions::default()).unwrap().count.as_deref(), Some("1"));
+    // Unitless and R12 files are read as mm, and say so; an unknown code is refused.
+    for units in ["9\n$INSUNITS\n70\n0\n", ""] {
+        let imported =
+            import_ok(&format!("{}{entities}", header(units)), Format::Dxf, &ImportOptions::default());
+        assert!(imported.warnings.iter().any(|w| w.contains("read as mm")), "{:?}", imported.warnings);
+        assert!((imported.carton.extents().1.x - 4.0).abs() < 1e-9);
+    }
+    let e = dieline::import(
+        &format!("{}{entities}", header("9\n$INSUNITS\n70\n3\n")),
+        Format::Dxf,
+        &ImportOptions::default(),
+    )
+    .unwrap_err();
+    assert_eq!(e.code, ImportErrorCode::Unit, "{e}");
+    // Layer roles by whole words.
+    use cartonfold::dieline::{dxf::layer_role, Role};
+    for (layer, role) in [
+        ("HALFCUT", Some(Role::Crease)),
+        ("half-cut", Some(Role::Crease)),
+        ("PARTIAL", Some(Role::Crease)),
+        ("BEND", Some(Role::Crease)),
+        ("Crease lines", Some(Role::Crease)),
+        ("SCORING", Some(Role::Crease)),
+        ("CUTTING", Some(Role::Cut)),
+        ("Cut", Some(Role::Cut)),
+        ("PERF", Some(Role::Ignore)),
+        ("DIMENSIONS", Some(Role::Ignore)),
+        ("SHORTCUTS", None),
+        ("10", None),
+    ] {
+        assert_eq!(layer_role(layer), role, "{layer}");
+    }
+}
+
+#[test]
+fn slits_relief_cuts_and_short_creases_are_manufacturing_details_not_structure() {
+    // A slit inside the base, a relief cut running in from the flap's edge, and a crease that
+    // stops 1 mm short of the outline: two panels, one crease, each detail named.
+    let body = format!("{BASE_AND_FLAP}L,1,1,0,30,20,60,20\nL,1,1,0,100,-20,94,-20\n")
+        .replace("L,1,2,0,0,0,100,0", "L,1,2,0,1,0,100,0");
+    let imported = import_ok(&cf2(&body), Format::Cf2, &ImportOptions::default());
+    let c = &imported.carton;
+    assert_eq!((c.panels.len(), c.creases.len()), (2, 1), "{:?}", imported.warnings);
+    let w = imported.warnings.join("\n");
+    assert!(w.contains(", 20) (30.0 mm of cut): a slit, relief cut or notch"), "{w}");
+    assert!(w.contains("ends free at (94, -20) (6.0 mm of cut)"), "{w}");
+    assert!(w.contains("stops 1.00 mm short of the line at (0, 0): extended to it"), "{w}");
+    assert_eq!(plan(c, &PlanOptions::default()).unwrap().count.as_deref(), Some("1"));
+    // A long crooked loose chain is an open outline, not a slit.
+    let open = cf2("L,1,2,0,0,0,100,0\nL,1,1,0,100,0,100,60\nL,1,1,0,100,60,0,60\nL,1,1,0,0,0,0,-40\nL,1,1,0,0,-40,100,-40\nL,1,1,0,100,-40,100,0\n");
+    let e = dieline::import(&open, Format::Cf2, &ImportOptions::default()).unwrap_err();
+    assert_eq!(e.code, ImportErrorCode::OpenOutline, "{e}");
+    assert!(e.message.contains("too long or crooked for a slit"), "{e}");
+}
+
+#[test]
+fn an_offset_crease_keeps_its_place_unless_asked_to_move() {
+    // A slotted-case flap: its crease 0.5 mm below the body's edge, between 2 mm slot ends.
+    let body =
+        "L,1,1,0,0,0,2,0\nL,1,1,0,98,0,100,0\nL,1,1,0,100,0,100,60\nL,1,1,0,100,60,0,60\nL,1,1,0,0,60,0,0\n\
+        L,1,1,0,2,0,2,-40\nL,1,1,0,98,0,98,-40\nL,1,1,0,2,-40,98,-40\nL,1,2,0,2,-0.5,98,-0.5\n";
+    let kept = import_ok(&cf2(body), Format::Cf2, &ImportOptions::default());
+    let c = &kept.carton;
+    let base = &c.panels[c.base.index()];
+    assert_eq!(base.pieces.len(), 2, "the body with its 0.5 mm step is one rigid body: {:?}", base.outline);
+    assert_eq!(c.creases[0].start.y, -0.5);
+    let moved = ImportOptions { snap_offset_creases: true, ..ImportOptions::default() };
+    let snapped = import_ok(&cf2(body), Format::Cf2, &moved);
+    let c = &snapped.carton;
+    assert_eq!(c.panels[c.base.index()].pieces.len(), 1);
+    assert_eq!(c.creases[0].start.y, 0.0);
+    assert!(
+        snapped.warnings.iter().any(|w| w.contains("sits 0.50 mm off the panel edge")),
+        "{:?}",
+        snapped.warnings
+    );
+}
+
+#[test]
+fn units_and_board_are_explicit() {
+    // FOLD without frame_unit: a unit or a scale is needed.
+    let square = r#"{"vertices_coords": [[0,0],[1,0],[1,1],[0,1],[0,2],[1,2]],
+        "edges_vertices": [[0,1],[1,2],[2,3],[3,0],[2,5],[5,4],[4,3]],
+        "edges_assignment": ["B","B","V","B","B","B","B"]}"#;
+    let e = dieline::import(square, Format::Fold, &ImportOptions::default()).unwrap_err();
+    assert_eq!((e.code, e.at.as_str()), (ImportErrorCode::Unit, "options.unit"), "{e}");
+    let scaled =
+        import_ok(square, Format::Fold, &ImportOptions { scale: Some(150.0), ..ImportOptions::default() });
+    assert_eq!(scaled.carton.extents().1, DVec2::new(150.0, 300.0));
+    let inches = import_ok(
+        square,
+        Format::Fold,
+        &ImportOptions { unit: Some("in".into()), ..ImportOptions::default() },
+    );
+    assert_eq!(inches.carton.extents().1.x, 25.4);
+    // No board thickness in the file: the default is used and said; given, it is silent.
+    assert!(scaled.warnings.iter().any(|w| w.contains("no board thickness: planned with 2 mm")));
+    let given = import_ok(
+        square,
+        Format::Fold,
+        &ImportOptions { scale: Some(150.0), thickness: Some(0.5), ..ImportOptions::default() },
+    );
+    assert_eq!(given.carton.thickness, 0.5);
+    assert!(given.warnings.is_empty(), "{:?}", given.warnings);
+    let both = ImportOptions { scale: Some(1.0), unit: Some("mm".into()), ..ImportOptions::default() };
+    assert_eq!(dieline::import(square, Format::Fold, &both).unwrap_err().at, "options.scale");
 }

@@ -345,19 +345,12 @@ fn bad_input_names_the_field_and_never_panics() {
         (
             patch(&good, |v| v["panels"][1]["outline"] = json!([[0, -80], [300, -80], [0, 0], [200, 30]])),
             "panels[1].outline",
-            SpecErrorCode::NotConvex,
+            SpecErrorCode::SelfCrossing,
         ),
         (
             patch(&good, |v| v["panels"][1]["outline"] = json!([[0, -80], [150, -40], [300, 0]])),
             "panels[1].outline",
             SpecErrorCode::Degenerate,
-        ),
-        (
-            patch(&good, |v| {
-                v["panels"][1]["outline"] = json!([[0, 0], [300, 0], [150, -40], [300, -80], [0, -80]])
-            }),
-            "panels[1].outline",
-            SpecErrorCode::NotConvex,
         ),
         (patch(&good, |v| v["creases"] = json!([])), "panels[1].id", SpecErrorCode::NotATree),
         (
@@ -640,5 +633,42 @@ fn on_random_small_cartons_memo_tree_and_brute_force_counts_agree() {
     // The generator exercises both outcomes: some orders blocked, some valid.
     assert!(nonzero >= 12 && partial >= 8, "{nonzero} with sequences, {partial} partly blocked");
 }
+#[test]
+fn a_non_convex_panel_collides_with_every_piece() {
+    // An L-shaped flap (two convex pieces) and a short flap both fold flat onto the base; they
+    // meet only over the L's long arm, so neither order is valid.
+    let spec = |with_short: bool| {
+        let mut v = json!({
+            "format": "cartonfold/carton@1", "name": "L", "thickness": 2, "base": "B",
+            "panels": [
+                { "id": "B", "outline": rect(0.0, 0.0, 200.0, 100.0) },
+                { "id": "L", "outline": [[0, 0], [0, -100], [200, -100], [200, -50], [50, -50], [50, 0]] },
+                { "id": "F", "outline": rect(100.0, 100.0, 200.0, 140.0) }
+            ],
+            "creases": [
+                { "id": "l", "parent": "B", "child": "L", "line": [[0, 0], [50, 0]], "final": 180 },
+                { "id": "f", "parent": "B", "child": "F", "line": [[100, 100], [200, 100]], "final": 180 }
+            ]
+        });
+        if !with_short {
+            v["panels"].as_array_mut().unwrap().pop();
+            v["creases"].as_array_mut().unwrap().pop();
+        }
+        carton(v)
+    };
+    let c = spec(true);
+    assert_eq!(c.panels[1].pieces.len(), 2);
+    let p = plan(&c, &PlanOptions::default()).unwrap();
+    assert_eq!(p.count.as_deref(), Some("0"));
+    assert_eq!(p.blocked.len(), 2, "{:?}", p.blocked);
+    assert_eq!(plan(&spec(false), &PlanOptions::default()).unwrap().count.as_deref(), Some("1"));
+    // Folded, the two overlap by the board's thickness, measured on the nominal shapes.
+    let checker = Checker::new(&c, CheckOptions::default()).unwrap();
+    let depth =
+        checker.penetration(&[180.0, 180.0], cartonfold::PanelId(2), Body::Panel(cartonfold::PanelId(1)));
+    assert!((depth - 2.0).abs() < 1e-6, "{depth}");
+}
+
+mod corpus;
 mod dieline;
 mod gofa;

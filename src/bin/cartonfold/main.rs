@@ -24,11 +24,14 @@ usage:
                   [--cell (paper | cell.json)] [--gofa out.json] [--rapid out.mod] [--pick RANK]
   cartonfold bench [--quick]
 
-import options: [--base PANEL] [--angles angles.json] [--flip] [--split] [--thickness MM]
-                [--snap MM] [--options import-options.json]
+import options: [--base PANEL] [--angles angles.json] [--flip] [--thickness MM]
+                [--unit mm|cm|m|in|ft|pt] [--scale MM_PER_UNIT] [--snap MM] [--crease-offset MM]
+                [--snap-offset-creases] [--options import-options.json]
   (angles.json: {\"c3\": 180, ...}; the options file may also map CF2 lineTypes and DXF layers
-   and colors to \"cut\", \"crease\" or \"ignore\"; --split cuts non-convex panels into convex
-   pieces joined rigidly instead of refusing them).
+   and colors to \"cut\", \"crease\" or \"ignore\"; --unit/--scale say what the drawing's
+   coordinates are in, needed for a FOLD file without frame_unit; --crease-offset (default
+   1.5 mm) is how far a crease may stop short of a line; --snap-offset-creases also moves creases
+   drawn that far off the panel edge onto it).
 
 import prints the carton JSON on stdout and its warnings on stderr; preset --cf2/--dxf/--fold
 write the preset's blank as a dieline.
@@ -59,7 +62,7 @@ struct Flags {
     switches: Vec<String>,
 }
 
-const SWITCHES: [&str; 4] = ["--table", "--quick", "--flip", "--split"];
+const SWITCHES: [&str; 4] = ["--table", "--quick", "--flip", "--snap-offset-creases"];
 
 impl Flags {
     fn parse(args: &[String]) -> Result<Self, String> {
@@ -234,8 +237,17 @@ fn import_options(flags: &mut Flags) -> Result<ImportOptions, String> {
     if let Some(s) = flags.number("snap")? {
         options.snap = Some(s);
     }
+    if let Some(u) = flags.take("unit") {
+        options.unit = Some(u);
+    }
+    if let Some(k) = flags.number("scale")? {
+        options.scale = Some(k);
+    }
+    if let Some(d) = flags.number("crease-offset")? {
+        options.crease_offset = Some(d);
+    }
     options.flip |= flags.switch("--flip");
-    options.split_non_convex |= flags.switch("--split");
+    options.snap_offset_creases |= flags.switch("--snap-offset-creases");
     Ok(options)
 }
 
