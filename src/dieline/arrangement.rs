@@ -120,7 +120,8 @@ pub fn arrange(dieline: &Dieline, tol: Tolerances) -> Result<Arrangement, Import
 }
 
 /// Moves each crease end that meets no line within `tol.snap` forward along the crease onto the
-/// first line within `tol.crease_offset`, and says so.
+/// first line within `tol.crease_offset`, and closes gaps that small between two loose cut ends;
+/// says so for each.
 fn extend_creases(
     dieline: &Dieline,
     kept: &[usize],
@@ -177,6 +178,45 @@ fn extend_creases(
                     at(q)
                 ));
             }
+        }
+    }
+    // A gap of at most `crease_offset` between two cut ends that meet nothing else (a knife
+    // bridge drawn as a break in the line) is closed: the first end moves onto the second.
+    let free = |k: usize, p: DVec2| !near[k].iter().any(|&j| project(p, segs[j].0, segs[j].1).1 <= tol.snap);
+    let ends: Vec<(usize, usize, DVec2)> = (0..segs.len())
+        .filter(|&k| dieline.segments[kept[k]].role == Role::Cut)
+        .flat_map(|k| [(k, 0, segs[k].0), (k, 1, segs[k].1)])
+        .filter(|&(k, _, p)| free(k, p))
+        .collect();
+    let mut taken = vec![false; ends.len()];
+    let mut moves = Vec::new();
+    for i in 0..ends.len() {
+        if taken[i] {
+            continue;
+        }
+        let (k, end, p) = ends[i];
+        let nearest = (i + 1..ends.len())
+            .filter(|&j| !taken[j] && ends[j].0 != k && near[k].contains(&ends[j].0))
+            .map(|j| (j, ends[j].2.distance(p)))
+            .filter(|&(_, d)| d <= tol.crease_offset)
+            .min_by(|a, b| a.1.total_cmp(&b.1));
+        if let Some((j, d)) = nearest {
+            taken[i] = true;
+            taken[j] = true;
+            moves.push((k, end, ends[j].2));
+            warnings.push(format!(
+                "a {d:.2} mm gap in the cut at {} ({} and {}) is closed (a knife bridge drawn as a break)",
+                at(p),
+                dieline.segments[kept[k]].source,
+                dieline.segments[kept[ends[j].0]].source
+            ));
+        }
+    }
+    for (k, end, q) in moves {
+        if end == 0 {
+            segs[k].0 = q;
+        } else {
+            segs[k].1 = q;
         }
     }
     warnings
@@ -324,6 +364,7 @@ fn arrange_without(
     }
     let mut removed = vec![false; edges.len()];
     let mut loose: Vec<(DVec2, String)> = Vec::new();
+    let mut dangling_crease: Option<(usize, usize)> = None;
     let mut degree: Vec<usize> = star.iter().map(Vec::len).collect();
     let mut free: Vec<(usize, usize)> = Vec::new(); // (free end vertex, first pruned edge)
     let mut stack: Vec<usize> = (0..vertices.len()).filter(|&v| degree[v] == 1).collect();
@@ -334,16 +375,8 @@ fn arrange_without(
         }
         let Some(&e) = star[v].iter().find(|&&e| !removed[e]) else { continue };
         if edges[e].role == Role::Crease {
-            return Err(ImportError::new(
-                E::Dangling,
-                src(edges[e].segment),
-                format!(
-                    "the crease ends inside a panel at {} without meeting another line (within {} mm); \
-                     extend it to the panel edge, or raise creaseOffset",
-                    at(vertices[v]),
-                    tol.crease_offset.max(snap)
-                ),
-            ));
+            dangling_crease.get_or_insert((e, v));
+            continue;
         }
         removed[e] = true;
         let w = if edges[e].ends[0] == v { edges[e].ends[1] } else { edges[e].ends[0] };
@@ -360,6 +393,31 @@ fn arrange_without(
             stack.push(w);
         }
     }
+    // Refused after pruning, so that a drawing with no closed cut contour at all says that.
+    let cuts_left = edges.iter().enumerate().any(|(e, x)| !removed[e] && x.role == Role::Cut);
+    if let Some(&(v, e)) = free.first().filter(|_| !cuts_left) {
+        return Err(ImportError::new(
+            E::OpenOutline,
+            src(edges[e].segment),
+            format!(
+                "no closed cut contour: every cut ends free (this one at {}); a carton blank needs a closed outline",
+                at(vertices[v])
+            ),
+        ));
+    }
+    // A crease that ends inside a panel; reported after an open outline, the likelier cause.
+    let dangling = dangling_crease.map(|(e, v)| {
+        ImportError::new(
+            E::Dangling,
+            src(edges[e].segment),
+            format!(
+                "the crease ends inside a panel at {} without meeting another line (within {} mm); \
+                 extend it to the panel edge, or raise creaseOffset",
+                at(vertices[v]),
+                tol.crease_offset.max(snap)
+            ),
+        )
+    });
     if removed.iter().any(|&r| r) {
         let (lo, hi) = edges
             .iter()
@@ -408,6 +466,9 @@ fn arrange_without(
             warnings.push(format!("{what}: a slit, relief cut or notch, left out of the panel model (the panel is planned solid)"));
             loose.push((vertices[v], what));
         }
+        if let Some(e) = dangling {
+            return Err(e);
+        }
         let mut index = vec![usize::MAX; vertices.len()];
         let mut kept_vertices = Vec::new();
         let mut kept_edges = Vec::new();
@@ -426,6 +487,8 @@ fn arrange_without(
         }
         vertices = kept_vertices;
         edges = kept_edges;
+    } else if let Some(e) = dangling {
+        return Err(e);
     }
     let mut star: Vec<Vec<usize>> = vec![Vec::new(); vertices.len()];
     for (e, edge) in edges.iter().enumerate() {
@@ -837,7 +900,7 @@ impl Arrangement {
 
         // Faces no crease reaches are waste (when there is anything else).
         let linked = self.reached();
-        let panels: Vec<usize> = if links.is_empty() {
+        let mut panels: Vec<usize> = if links.is_empty() {
             if self.faces.len() > 1 {
                 return Err(ImportError::new(
                     E::Empty,
@@ -860,6 +923,75 @@ impl Arrangement {
             }
             (0..self.faces.len()).filter(|&f| linked[f]).collect()
         };
+        // A double score interrupted by cut-outs (lock-tab slots) leaves several narrow strips, each
+        // hinged to both the same two panels along the same two lines: parallel copies of one
+        // hinge, which close loops a tree cannot take. The longest strip stays as the hinge; the
+        // others fold with it and are left out, each named.
+        let collinear = |l: &Link, m: &Link| {
+            let d = (l.b - l.a).normalize();
+            d.perp_dot(m.a - l.a).abs() <= 0.01 && d.perp_dot(m.b - l.a).abs() <= 0.01
+        };
+        let mut strip_links: Vec<Vec<usize>> = vec![Vec::new(); self.faces.len()];
+        for (k, l) in links.iter().enumerate() {
+            strip_links[l.faces[0]].push(k);
+            strip_links[l.faces[1]].push(k);
+        }
+        let other =
+            |k: usize, f: usize| if links[k].faces[0] == f { links[k].faces[1] } else { links[k].faces[0] };
+        let mut skipped_link = vec![false; links.len()];
+        let mut dropped: HashSet<usize> = HashSet::new();
+        for &s in &panels {
+            let [k1, k2] = strip_links[s][..] else { continue };
+            let (x, y) = (other(k1, s), other(k2, s));
+            if x == y || dropped.contains(&s) {
+                continue;
+            }
+            let length =
+                |f: usize| strip_links[f].iter().map(|&k| links[k].a.distance(links[k].b)).sum::<f64>();
+            // The strips parallel to s: the same two neighbours along the same two lines.
+            let twins: Vec<usize> = panels
+                .iter()
+                .copied()
+                .filter(|&t| t != s && !dropped.contains(&t))
+                .filter(|&t| match strip_links[t][..] {
+                    [m1, m2] => {
+                        let (tx, ty) = (other(m1, t), other(m2, t));
+                        let (mx, my) = if tx == x { (m1, m2) } else { (m2, m1) };
+                        ((tx == x && ty == y) || (tx == y && ty == x))
+                            && collinear(&links[k1], &links[mx])
+                            && collinear(&links[k2], &links[my])
+                    }
+                    _ => false,
+                })
+                .collect();
+            if twins.is_empty() {
+                continue;
+            }
+            let keep = std::iter::once(s).chain(twins.iter().copied()).fold(s, |best, f| {
+                if length(f) > length(best) * (1.0 + 1e-9) {
+                    f
+                } else {
+                    best
+                }
+            });
+            for f in std::iter::once(s).chain(twins) {
+                if f != keep {
+                    dropped.insert(f);
+                    for &k in &strip_links[f] {
+                        skipped_link[k] = true;
+                    }
+                    let first = self.vertices[self.faces[f].vertices[0]];
+                    warnings.push(format!(
+                        "the strip at {} ({:.0} mm², between {} and another panel) is a piece of a double score \
+                         interrupted by a cut-out: it folds with the longest piece and is left out",
+                        at(first),
+                        self.faces[f].area,
+                        links[strip_links[f][0]].source
+                    ));
+                }
+            }
+        }
+        panels.retain(|f| !dropped.contains(f));
         if panels.len() > MAX_CREASES + 1 {
             return Err(ImportError::new(
                 E::TooMany,
@@ -913,7 +1045,7 @@ impl Arrangement {
             (None, None) => largest(&self.faces, &panels),
         };
         let mut adjacent: Vec<Vec<usize>> = vec![Vec::new(); self.faces.len()];
-        for (k, l) in links.iter().enumerate() {
+        for (k, l) in links.iter().enumerate().filter(|(k, _)| !skipped_link[*k]) {
             adjacent[l.faces[0]].push(k);
             adjacent[l.faces[1]].push(k);
         }
@@ -946,7 +1078,7 @@ impl Arrangement {
                 "the panel is joined to the base by no crease",
             ));
         }
-        if let Some(k) = (0..links.len()).find(|&k| !used[k]) {
+        if let Some(k) = (0..links.len()).find(|&k| !used[k] && !skipped_link[k]) {
             let [f, g] = links[k].faces;
             let path = |mut x: usize| {
                 let mut p = vec![x];

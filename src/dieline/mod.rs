@@ -2,19 +2,8 @@
 //! written back as each of them (FOLD also as one frame per state of a chosen fold sequence).
 //!
 //! Every reader turns its file into a [`Dieline`] (straight segments, each a cut or a crease,
-//! labelled with where it came from); [`arrange`] and [`build`] turn it into panels and creases
-//! the same way for all three formats:
-//!
-//! 1. arcs become polylines (at most 10° and 0.05 mm off the arc per piece);
-//! 2. an end within `snap` of another line is moved onto it, lines are split where they meet or
-//!    cross, and ends within `snap` of each other become one vertex;
-//! 3. the faces of that planar graph are the panels (faces joined to no other face by a crease
-//!    are waste, e.g. a slot drawn closed, and are dropped with a warning); a closed cut contour
-//!    inside the blank (a hand hole, a window) is left out with a warning, the panel around it
-//!    planned as solid; a separate piece outside it, or one with creases, is refused;
-//! 4. the crease pieces between two panels merge into one crease (they must be collinear);
-//! 5. the base is the largest panel unless named, and the tree is the breadth-first spanning tree
-//!    from it; a crease left over closes a loop (a glued joint, a tube) and is refused by name.
+//! labelled with where it came from); [`build`] turns it into panels and creases the same way
+//! for all three formats. The README's "Dielines" section gives the steps and the choices.
 //!
 //! Fold angles: FOLD's `edges_foldAngle` where it is non-zero, else ±90° from the edge's M/V
 //! assignment; CF2 and DXF carry none, so every crease folds +90° (valley) unless

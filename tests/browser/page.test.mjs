@@ -163,7 +163,7 @@ test('dielines open through the file picker, plan, and export as FOLD frames', a
   // A broken dieline names the line at fault in the page.
   await page.setInputFiles('#file', { name: 'open.cf2', mimeType: 'text/plain', buffer: Buffer.from('MAIN,x\nUM\nL,1,1,0,0,0,100,0\nL,1,1,0,100,0,100,50\nEND\n') });
   await page.waitForSelector('body[data-state="error"]');
-  assert.match(await page.textContent('#message'), /^open\.cf2: line [34]: the cut contour is open/);
+  assert.match(await page.textContent('#message'), /^open\.cf2: line [34]: no closed cut contour: every cut ends free/);
   assert.deepEqual(errors, []);
   await context.close();
 });

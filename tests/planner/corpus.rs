@@ -39,28 +39,24 @@ fn table() -> Vec<(&'static str, serde_json::Value, Expect)> {
         (
             "cf2/dielinestudio_cf2-test-SAMPLE.cf2",
             json!({}),
-            Refused(E::Dangling, "the crease ends inside a panel"),
+            Refused(E::OpenOutline, "no closed cut contour"),
         ),
         (
             "cf2/dielinestudio_test-engine-mirror-after-rotation.cf2",
             json!({}),
-            Refused(E::OpenOutline, "the cut contour is open: this cut ends at (0, 1)"),
+            Refused(E::OpenOutline, "no closed cut contour: every cut ends free (this one at (0, 1))"),
         ),
         (
             "cf2/dielinestudio_test-engine-nested-mirror.cf2",
             json!({}),
-            Refused(E::OpenOutline, "the cut contour is open"),
+            Refused(E::OpenOutline, "no closed cut contour"),
         ),
         (
             "cf2/dielinestudio_test-engine-subroutines-inches.cf2",
             json!({}),
-            Refused(E::Dangling, "at (0, 0)"),
+            Refused(E::OpenOutline, "every cut ends free (this one at (25.4, 25.4))"),
         ),
-        (
-            "cf2/treeDiM_sample.cf2",
-            json!({"thickness": 3}),
-            Refused(E::ClosedLoop, "closes the loop of panels"),
-        ),
+        ("cf2/treeDiM_sample.cf2", json!({"thickness": 3}), Overlaps { panels: 13, creases: 12, pairs: 1 }),
         ("dxf/boxgen_box.dxf", json!({"layers": {"0": "cut"}}), Refused(E::Disconnected, "separate pieces")),
         ("dxf/danst0_box.dxf", json!({"layers": {"0": "cut"}}), Refused(E::Disconnected, "separate pieces")),
         (
@@ -72,7 +68,7 @@ fn table() -> Vec<(&'static str, serde_json::Value, Expect)> {
         (
             "dxf/opendieline_synthetic-all-types.dxf",
             json!({}),
-            Refused(E::Dangling, "the crease ends inside a panel"),
+            Refused(E::OpenOutline, "no closed cut contour"),
         ),
         (
             "dxf/opendieline_telescope-base.dxf",
@@ -96,7 +92,7 @@ fn table() -> Vec<(&'static str, serde_json::Value, Expect)> {
         (
             "dxf/treeDiM_2429.dxf",
             json!({"thickness": 3, "layers": {"10": "cut", "20": "crease"}}),
-            Refused(E::ClosedLoop, "closes the loop of panels"),
+            Overlaps { panels: 13, creases: 12, pairs: 1 },
         ),
         ("fold/edemaine_box.fold", json!({}), Refused(E::Unsupported, "not a folded form")),
         (

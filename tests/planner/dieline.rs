@@ -723,3 +723,22 @@ fn units_and_board_are_explicit() {
     let both = ImportOptions { scale: Some(1.0), unit: Some("mm".into()), ..ImportOptions::default() };
     assert_eq!(dieline::import(square, Format::Fold, &both).unwrap_err().at, "options.scale");
 }
+
+#[test]
+fn a_knife_bridge_drawn_as_a_gap_in_the_cut_is_closed() {
+    // The flap's bottom edge broken by a 0.8 mm gap.
+    let body = BASE_AND_FLAP
+        .replace("L,1,1,0,0,-40,100,-40\n", "L,1,1,0,0,-40,49.6,-40\nL,1,1,0,50.4,-40,100,-40\n");
+    let imported = import_ok(&cf2(&body), Format::Cf2, &ImportOptions::default());
+    assert_eq!(imported.carton.spec.panels.len(), 2);
+    assert!(
+        imported.warnings.iter().any(|w| w.contains("a 0.80 mm gap in the cut at")),
+        "{:?}",
+        imported.warnings
+    );
+    // Wider than creaseOffset, it is an open outline.
+    let wide =
+        BASE_AND_FLAP.replace("L,1,1,0,0,-40,100,-40\n", "L,1,1,0,0,-40,45,-40\nL,1,1,0,55,-40,100,-40\n");
+    let e = dieline::import(&cf2(&wide), Format::Cf2, &ImportOptions::default()).unwrap_err();
+    assert_eq!(e.code, ImportErrorCode::OpenOutline, "{e}");
+}
