@@ -108,6 +108,18 @@ pub(crate) fn reflex(pts: &[DVec2]) -> Option<usize> {
     (0..n).find(|&k| (pts[k] - pts[(k + n - 1) % n]).perp_dot(pts[(k + 1) % n] - pts[k]) < 0.0)
 }
 
+/// Where the line `from + t·dir` meets the line through `a`–`b`: `(t, u)` with the point at
+/// `a + u·(b − a)`; `None` when they are parallel.
+#[must_use]
+pub(crate) fn ray_meets(from: DVec2, dir: DVec2, a: DVec2, b: DVec2) -> Option<(f64, f64)> {
+    let e = b - a;
+    let denom = dir.perp_dot(e);
+    if denom.abs() < 1e-12 {
+        return None;
+    }
+    Some(((a - from).perp_dot(e) / denom, (a - from).perp_dot(dir) / denom))
+}
+
 /// Where the ray from vertex `k` along `dir` first meets the polygon's boundary: the edge index
 /// (edge j runs from vertex j to j + 1) and the point. Edges at `k` itself are not counted.
 fn ray_hit(pts: &[DVec2], k: usize, dir: DVec2) -> Option<(usize, DVec2)> {
@@ -118,14 +130,7 @@ fn ray_hit(pts: &[DVec2], k: usize, dir: DVec2) -> Option<(usize, DVec2)> {
         if j == k || (j + 1) % n == k {
             continue;
         }
-        let (p, q) = (pts[j], pts[(j + 1) % n]);
-        let e = q - p;
-        let denom = dir.perp_dot(e);
-        if denom.abs() < 1e-12 {
-            continue;
-        }
-        let t = (p - from).perp_dot(e) / denom;
-        let u = (p - from).perp_dot(dir) / denom;
+        let Some((t, u)) = ray_meets(from, dir, pts[j], pts[(j + 1) % n]) else { continue };
         if t > 1e-9 && (-1e-9..=1.0 + 1e-9).contains(&u) && best.is_none_or(|(bt, _, _)| t < bt) {
             best = Some((t, j, from + dir * t));
         }

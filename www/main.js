@@ -60,6 +60,7 @@ function loadSpec(spec, source) {
   state.spec = spec;
   state.carton = carton;
   $('carton-name').textContent = `${carton.name || source} — ${carton.thickness} mm board`;
+  document.body.dataset.source = source;
   const ids = carton.panelIds;
   const creases = carton.spec().creases.map((c) => ({ child: ids.indexOf(c.child), line: c.line }));
   viewer.setCarton(carton.outlines(), creases, carton.thickness);
@@ -129,7 +130,10 @@ function stale(message) {
 
 async function openFile(file) {
   state.file = file;
+  // Only the newest read lands: a re-read for a changed option must not overwrite a newer file.
+  const seq = (state.importSeq = (state.importSeq ?? 0) + 1);
   const text = await file.text();
+  if (seq !== state.importSeq) return;
   const dieline = file.name.match(DIELINE);
   showImportWarnings([]);
   if (dieline) {

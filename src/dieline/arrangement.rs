@@ -151,14 +151,7 @@ fn extend_creases(
             let dir = (p - other).normalize();
             let mut best: Option<f64> = None;
             for &j in &near[k] {
-                let (a, b) = segs[j];
-                let e = b - a;
-                let denom = dir.perp_dot(e);
-                if denom.abs() < 1e-12 {
-                    continue;
-                }
-                let t = (a - p).perp_dot(e) / denom;
-                let u = (a - p).perp_dot(dir) / denom;
+                let Some((t, u)) = crate::geometry::ray_meets(p, dir, segs[j].0, segs[j].1) else { continue };
                 if t > 0.0 && t <= tol.crease_offset && (0.0..=1.0).contains(&u) && best.is_none_or(|b| t < b)
                 {
                     best = Some(t);

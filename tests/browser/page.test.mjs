@@ -240,12 +240,23 @@ test('a real dieline: the board thickness is asked for, the assumptions listed, 
   // No order is valid; the folded box shows why: the corner flaps overlap the side walls.
   await run(page);
   assert.match(await page.textContent('#count'), /^0 valid/);
-  for (const file of ['pinits_becf-12001.dxf', 'pinits_becf-11d01.dxf', 'pinits_becf-1010a.dxf', 'opendieline_rte-default.dxf']) {
-    await page.setInputFiles('#file', { name: file, mimeType: 'application/dxf', buffer: readFileSync(new URL(file, corpus)) });
-    await page.waitForFunction((f) => document.getElementById('carton-name').textContent.startsWith(f), file);
+  // The corpus's other blanks that count 0 (board as the corpus test gives it): each folded box.
+  for (const [file, board] of [
+    ['pinits_becf-12001.dxf', '0.5'], ['pinits_becf-11d01.dxf', '0.5'], ['pinits_becf-1010a.dxf', '0.5'],
+    ['opendieline_rte-default.dxf', '0.5'], ['../cf2/treeDiM_sample.cf2', '3'],
+  ]) {
+    // The board first (leaving the field re-reads the file open now), then the next file.
+    await page.fill('#import-thickness', board);
+    await page.locator('#import-thickness').blur();
+    await page.waitForFunction((t) => document.getElementById('carton-name').textContent.includes(`${t} mm board`), board);
+    const name = file.split('/').pop();
+    await page.evaluate(() => { document.getElementById('carton-name').textContent = ''; });
+    await page.setInputFiles('#file', { name, mimeType: 'text/plain', buffer: readFileSync(new URL(file, corpus)) });
+    await page.waitForFunction(([f, t]) => document.body.dataset.source === f
+      && document.getElementById('carton-name').textContent.includes(`${t} mm board`), [name, board]);
     await page.click('#show-final');
     assert.match(await page.textContent('#fold-label'), /^folded box: .* overlaps /);
-    await shot(page, `folded-${file.replace(/\.dxf$/, '')}`);
+    await shot(page, `folded-${name.replace(/\.(dxf|cf2)$/, '')}`);
   }
   // A FOLD file without a unit is refused until a unit or scale is given.
   const fold = readFileSync(new URL('../fold/rabbitear_panels-zig-zag.fold', corpus));
