@@ -841,11 +841,11 @@ impl Arrangement {
                     let p = self.vertices[w];
                     if cross(dir, p - p0).abs() > 0.01 {
                         return Err(ImportError::new(
-                            E::NotConvex,
+                            E::BadShape,
                             s.source.clone(),
                             format!(
                                 "the creases between two panels are not on one line (this one bends at {}); \
-                                 a crease must be straight between convex panels",
+                                 a crease must be straight",
                                 at(p)
                             ),
                         ));

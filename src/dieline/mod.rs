@@ -180,8 +180,8 @@ pub enum ImportErrorCode {
     Dangling,
     /// A crease closes a loop of panels.
     ClosedLoop,
-    /// A panel is not convex.
-    NotConvex,
+    /// A crease bends between two panels, or an outline crosses itself.
+    BadShape,
     /// The lines make more than one piece, or a hole.
     Disconnected,
     /// Nothing to build: no lines, or no panel.
@@ -206,7 +206,7 @@ impl ImportErrorCode {
             Self::OpenOutline => "open-outline",
             Self::Dangling => "dangling-crease",
             Self::ClosedLoop => "closed-loop",
-            Self::NotConvex => "not-convex",
+            Self::BadShape => "bad-shape",
             Self::Disconnected => "disconnected",
             Self::Empty => "empty",
             Self::TooMany => "too-many",
@@ -248,7 +248,7 @@ impl std::error::Error for ImportError {}
 impl From<SpecError> for ImportError {
     fn from(e: SpecError) -> Self {
         let code = match e.code {
-            crate::model::SpecErrorCode::SelfCrossing => ImportErrorCode::NotConvex,
+            crate::model::SpecErrorCode::SelfCrossing => ImportErrorCode::BadShape,
             crate::model::SpecErrorCode::TooMany => ImportErrorCode::TooMany,
             crate::model::SpecErrorCode::NotATree => ImportErrorCode::ClosedLoop,
             _ => ImportErrorCode::OutOfRange,
