@@ -143,8 +143,9 @@ async function openFile(file) {
       imported = importCarton(text, dieline[1].toLowerCase(), importOptions());
     } catch (e) {
       // A FOLD file without a unit: ask for one, next to the file picker.
-      if (e.code === 'unit') $('import-unit').focus();
-      stale(`${file.name}: ${e.message}`);
+      const ask = e.code === 'unit' ? ' — choose its Unit, or mm/unit, beside the file picker' : '';
+      if (ask) $('import-unit').focus();
+      stale(`${file.name}: ${e.message}${ask}`);
       return;
     }
     const warnings = imported.importWarnings;

@@ -433,23 +433,35 @@ fn arrange_without(
                 }
             }
         }
-        for (c, &(v, e)) in free.iter().enumerate() {
-            // A slit or relief cut is short and straight (or very short); a long or crooked
-            // loose chain is an outline that fails to close.
+        // A slit or relief cut is short and straight (or very short); a long or crooked loose
+        // chain is an outline that fails to close. Every such end is named, the first in file order.
+        let is_slit = |c: usize| {
             let straight = length[c] <= 1.02 * span[c] + snap;
-            let slit = if straight { length[c] <= MAX_SLIT_SHARE * size } else { length[c] <= 0.05 * size };
-            if size == 0.0 || !slit {
-                return Err(ImportError::new(
-                    E::OpenOutline,
-                    src(edges[e].segment),
-                    format!(
-                        "the cut contour is open: this cut ends at {} without meeting another line (within \
-                         {snap} mm), and its loose chain is {:.1} mm long, too long or crooked for a slit; close the outline",
-                        at(vertices[v]),
-                        length[c]
-                    ),
-                ));
-            }
+            size > 0.0 && if straight { length[c] <= MAX_SLIT_SHARE * size } else { length[c] <= 0.05 * size }
+        };
+        let mut open: Vec<usize> = (0..free.len()).filter(|&c| !is_slit(c)).collect();
+        open.sort_by_key(|&c| edges[free[c].1].segment);
+        if let Some(&c) = open.first() {
+            let (v, e) = free[c];
+            let others: Vec<String> = open[1..].iter().take(5).map(|&o| at(vertices[free[o].0])).collect();
+            let also = if others.is_empty() {
+                String::new()
+            } else {
+                format!("; it is open at {} too", others.join(", "))
+            };
+            return Err(ImportError::new(
+                E::OpenOutline,
+                src(edges[e].segment),
+                format!(
+                    "the cut contour is open: this cut ends at {} without meeting another line (within \
+                     {snap} mm), and its loose chain is {:.1} mm long, too long or crooked for a slit{also}; \
+                     close the outline",
+                    at(vertices[v]),
+                    length[c]
+                ),
+            ));
+        }
+        for (c, &(v, e)) in free.iter().enumerate() {
             let what = format!(
                 "the cut {} ends free at {} ({:.1} mm of cut)",
                 src(edges[e].segment),

@@ -262,7 +262,7 @@ test('a real dieline: the board thickness is asked for, the assumptions listed, 
   const fold = readFileSync(new URL('../fold/rabbitear_panels-zig-zag.fold', corpus));
   await page.setInputFiles('#file', { name: 'zig-zag.fold', mimeType: 'application/json', buffer: fold });
   await page.waitForSelector('body[data-state="error"]');
-  assert.match(await page.textContent('#message'), /no length unit/);
+  assert.match(await page.textContent('#message'), /no length unit.*choose its Unit, or mm\/unit, beside the file picker/);
   await page.evaluate(() => { document.getElementById('carton-name').textContent = ''; });
   await page.fill('#import-scale', '100');
   await page.dispatchEvent('#import-scale', 'change');
