@@ -2,7 +2,7 @@
 // each equal to the native CLI's output, and bad or mangled files never trapping the module.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { readFileSync, writeFileSync, mkdtempSync } from 'node:fs';
+import { existsSync, readFileSync, writeFileSync, mkdtempSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { execFileSync } from 'node:child_process';
@@ -26,6 +26,32 @@ test('fixtures import to the same carton as the CLI, with warnings kept', () => 
   const flipped = importCarton(readFileSync(fixture('square-tray.fold'), 'utf8'), 'fold', { flip: true, base: 'base' });
   assert.deepEqual(flipped.spec(), JSON.parse(cli('import', fixture('square-tray.fold'), '--flip', '--base', 'base')));
   flipped.free();
+});
+
+test('files other tools wrote import in wasm exactly as natively, warnings included', (t) => {
+  const corpus = new URL('../shared/real-dielines/corpus/', root);
+  if (!existsSync(corpus)) {
+    t.skip('../shared/real-dielines is absent');
+    return;
+  }
+  const cases = [
+    ['cf2/treeDiM_sample.cf2', { thickness: 3 }, ['--thickness', '3']],
+    ['dxf/pinits_becf-11d01.dxf', { thickness: 0.5 }, ['--thickness', '0.5']],
+    ['dxf/opendieline_rte-default.dxf', {}, []],
+    ['dxf/treeDiM_2429.dxf', { thickness: 3, layers: { 10: 'cut', 20: 'crease' } }, ['--thickness', '3', '--options', join(dir, 'layers.json')]],
+    ['fold/edemaine_cube-cp.fold', { scale: 200 }, ['--scale', '200']],
+  ];
+  writeFileSync(join(dir, 'layers.json'), JSON.stringify({ layers: { 10: 'cut', 20: 'crease' } }));
+  for (const [file, options, args] of cases) {
+    const path = fileURLToPath(new URL(file, corpus));
+    const carton = importCarton(readFileSync(path, 'utf8'), file.split('.').pop(), options);
+    const native = execFileSync(cliPath, ['import', path, ...args], { encoding: 'utf8', stdio: ['ignore', 'pipe', 'pipe'] });
+    assert.deepEqual(carton.spec(), JSON.parse(native), file);
+    assert.ok(carton.importWarnings.length > 0, file);
+    carton.free();
+  }
+  // Without a unit, a unitless FOLD file is refused with the code the page asks on.
+  assert.throws(() => importCarton(readFileSync(new URL('fold/edemaine_cube-cp.fold', corpus), 'utf8'), 'fold'), (e) => e.code === 'unit');
 });
 
 test('every style writes CF2, DXF and FOLD equal to the CLI, and they import back', () => {
