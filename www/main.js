@@ -110,9 +110,26 @@ function showImportWarnings(lines) {
   list.replaceChildren(...lines.map((w) => Object.assign(document.createElement('li'), { textContent: w })));
 }
 
-/** The import options the controls next to the file picker ask for. */
-function importOptions() {
+/**
+ * `name=role` pairs ("10=cut, 20=crease"): DXF layer names or CF2 line-type codes mapped to cut,
+ * crease or ignore, for files whose names the rules do not know. Throws on a malformed pair.
+ */
+function roles(text) {
+  const map = {};
+  for (const pair of text.split(/[,;\s]+/).filter(Boolean)) {
+    const m = pair.match(/^(.+)=(cut|crease|ignore)$/i);
+    if (!m) throw new Error(`roles: "${pair}" is not name=cut, name=crease or name=ignore`);
+    map[m[1]] = m[2].toLowerCase();
+  }
+  return map;
+}
+
+/** The import options the controls next to the file picker ask for, for a file of `format`. */
+function importOptions(format) {
   const o = { flip: $('flip').checked };
+  const map = roles($('import-roles').value);
+  if (Object.keys(map).length && format === 'dxf') o.layers = map;
+  if (Object.keys(map).length && format === 'cf2') o.lineTypes = map;
   const t = $('import-thickness').value;
   if (t !== '') o.thickness = Number(t);
   if ($('import-unit').value) o.unit = $('import-unit').value;
@@ -140,7 +157,8 @@ async function openFile(file) {
     // Dielines become cartons in Rust: panels from the faces of the cut and crease lines.
     let imported;
     try {
-      imported = importCarton(text, dieline[1].toLowerCase(), importOptions());
+      const format = dieline[1].toLowerCase();
+      imported = importCarton(text, format, importOptions(format));
     } catch (e) {
       // A FOLD file without a unit: ask for one, next to the file picker.
       const ask = e.code === 'unit' ? ' — choose its Unit, or mm/unit, beside the file picker' : '';
@@ -169,7 +187,7 @@ async function openFile(file) {
   if (loadSpec(spec, file.name)) document.body.classList.remove('stale');
 }
 // Changing how the file is read re-reads it.
-for (const id of ['flip', 'import-thickness', 'import-unit', 'import-scale']) {
+for (const id of ['flip', 'import-thickness', 'import-unit', 'import-scale', 'import-roles']) {
   $(id).addEventListener('change', () => { if (state.file && DIELINE.test(state.file.name)) openFile(state.file); });
 }
 $('file').addEventListener('change', (e) => {

@@ -258,6 +258,19 @@ test('a real dieline: the board thickness is asked for, the assumptions listed, 
     assert.match(await page.textContent('#fold-label'), /^folded box: .* overlaps /);
     await shot(page, `folded-${name.replace(/\.(dxf|cf2)$/, '')}`);
   }
+  // DXF2Diecut's numeric layers are mapped in the page: refused without, read with the map.
+  const tray = readFileSync(new URL('treeDiM_2429.dxf', corpus));
+  await page.setInputFiles('#file', { name: 'treeDiM_2429.dxf', mimeType: 'application/dxf', buffer: tray });
+  await page.waitForSelector('body[data-state="error"]');
+  assert.match(await page.textContent('#message'), /layers 10, 20 were not recognised/);
+  await page.fill('#import-roles', '10=cut, 20=crease');
+  await page.locator('#import-roles').blur();
+  await page.waitForFunction(() => document.body.dataset.source === 'treeDiM_2429.dxf' && !document.body.classList.contains('stale'));
+  await page.click('#show-final');
+  assert.match(await page.textContent('#fold-label'), /^folded box: .* overlaps /);
+  await shot(page, 'folded-treeDiM_2429');
+  await page.fill('#import-roles', '');
+  await page.locator('#import-roles').blur();
   // A FOLD file without a unit is refused until a unit or scale is given.
   const fold = readFileSync(new URL('../fold/rabbitear_panels-zig-zag.fold', corpus));
   await page.setInputFiles('#file', { name: 'zig-zag.fold', mimeType: 'application/json', buffer: fold });
