@@ -316,13 +316,17 @@ impl<'a> Checker<'a> {
                     .ok_or_else(|| ShrinkError { body: panel.id.clone() })?;
                 solids.push(Solid::prism(&outline, prism_corners(carton, PanelId(i as u16)), e, t - e));
             } else {
-                // A non-convex panel: one rigid body, a prism per convex piece.
+                // A non-convex panel: one rigid body, a prism per convex piece. A piece narrower
+                // than the tolerance (a sliver left by a drawing's 0.01 mm jog) can penetrate
+                // nothing by more than the tolerance across its width, and is skipped.
                 for piece in &panel.pieces {
-                    let outline =
-                        shrink_outline(piece, e).ok_or_else(|| ShrinkError { body: panel.id.clone() })?;
+                    let Some(outline) = shrink_outline(piece, e) else { continue };
                     let nominal =
                         piece.iter().map(|v| v.extend(0.0)).chain(piece.iter().map(|v| v.extend(t)));
                     solids.push(Solid::prism(&outline, nominal.collect(), e, t - e));
+                }
+                if solids.len() == first {
+                    return Err(ShrinkError { body: panel.id.clone() });
                 }
             }
             panel_solids.push(first..solids.len());

@@ -105,7 +105,8 @@ fn near_pairs(segs: &[(DVec2, DVec2)], margin: f64) -> Vec<(usize, usize)> {
 pub struct Tolerances {
     /// Line ends closer than this (mm) meet.
     pub snap: f64,
-    /// A crease that stops this close (mm) to a line is extended to it; a crease this close to a
+    /// A crease that stops this close (mm) to a line is extended to it, and a gap this wide
+    /// between two loose cut ends is closed; with `snapOffsetCreases`, a crease this close to a
     /// parallel cut edge at both ends (a slot end, a shoulder notch) is moved onto it.
     pub crease_offset: f64,
 }
@@ -181,6 +182,10 @@ fn extend_creases(
         .flat_map(|k| [(k, 0, segs[k].0), (k, 1, segs[k].1)])
         .filter(|&(k, _, p)| free(k, p))
         .collect();
+    let mut ends_of: HashMap<usize, Vec<usize>> = HashMap::new();
+    for (i, &(k, _, _)) in ends.iter().enumerate() {
+        ends_of.entry(k).or_default().push(i);
+    }
     let mut taken = vec![false; ends.len()];
     let mut moves = Vec::new();
     for i in 0..ends.len() {
@@ -188,8 +193,10 @@ fn extend_creases(
             continue;
         }
         let (k, end, p) = ends[i];
-        let nearest = (i + 1..ends.len())
-            .filter(|&j| !taken[j] && ends[j].0 != k && near[k].contains(&ends[j].0))
+        let nearest = near[k]
+            .iter()
+            .flat_map(|j| ends_of.get(j).into_iter().flatten().copied())
+            .filter(|&j| j > i && !taken[j])
             .map(|j| (j, ends[j].2.distance(p)))
             .filter(|&(_, d)| d <= tol.crease_offset)
             .min_by(|a, b| a.1.total_cmp(&b.1));
