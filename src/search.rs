@@ -18,7 +18,7 @@ use std::collections::{BinaryHeap, HashMap, HashSet};
 
 use serde::Serialize;
 
-use crate::collision::{CheckMode, CheckOptions, Checker, FoldCollision, DEFAULT_TOLERANCE_ANGLE};
+use crate::collision::{Body, CheckMode, CheckOptions, Checker, FoldCollision, DEFAULT_TOLERANCE_ANGLE};
 use crate::count::Count;
 use crate::kinematics::poses;
 use crate::metrics::{is_aerial_in, metrics_of};
@@ -260,6 +260,19 @@ pub struct BlockedFold {
     pub angle: f64,
 }
 
+/// Two bodies inside each other in the folded carton (every crease at its final angle): while
+/// any pair is, no sequence can be valid, whatever the order — the design, not the order, is at
+/// fault.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FinalOverlap {
+    /// A panel.
+    pub a: String,
+    /// The panel, fixture or `table` it is inside.
+    pub b: String,
+    /// How deep (mm): the nominal bodies' minimum translation distance.
+    pub depth: f64,
+}
+
 /// Search statistics.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "camelCase")]
@@ -311,6 +324,8 @@ pub struct Plan {
     pub sequences: Vec<RankedSequence>,
     /// Folds that fail somewhere, by crease (spec order).
     pub blocked: Vec<BlockedFold>,
+    /// Bodies inside each other in the folded carton; when there are any, the count is 0.
+    pub final_overlaps: Vec<FinalOverlap>,
     /// Work done.
     pub stats: Stats,
 }
@@ -830,6 +845,21 @@ impl<'a, 'p> Search<'a, 'p> {
             })
             .collect();
         self.stats.collision_queries = self.checker.queries;
+        let folded = carton.angles(carton.full_mask());
+        let final_overlaps = self
+            .checker
+            .collisions(&folded)
+            .into_iter()
+            .filter_map(|(a, b)| {
+                let Body::Panel(p) = a else { return None };
+                let depth = self.checker.penetration(&folded, p, b);
+                Some(FinalOverlap {
+                    a: a.name(carton),
+                    b: b.name(carton),
+                    depth: libm::round(depth * 1000.0) / 1000.0,
+                })
+            })
+            .collect();
         let check = match self.options.check.mode {
             CheckMode::Continuous => CheckUsed {
                 mode: "continuous",
@@ -854,6 +884,7 @@ impl<'a, 'p> Search<'a, 'p> {
             check,
             sequences,
             blocked,
+            final_overlaps,
             stats: self.stats,
         }
     }

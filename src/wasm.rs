@@ -87,6 +87,8 @@ export interface Plan {
   check: { mode: "continuous" | "sampled"; toleranceAngle?: number; contactTolerance: number };
   sequences: RankedSequence[];
   blocked: BlockedFold[];
+  /** Bodies inside each other in the folded carton (every crease final); when any, count is "0". */
+  finalOverlaps: { a: string; b: string; depth: number }[];
   stats: PlanStats;
 }
 export interface PanelOutline { id: string; outline: [number, number][]; }

@@ -297,7 +297,9 @@ function showPlan(plan) {
   state.plan = plan;
   state.rows = plan.sequences.map((s) => ({ ...s.metrics, rank: s.rank, order: s.order }));
   const listed = plan.complete ? 'all listed' : `best ${plan.sequences.length} listed`;
-  $('count').textContent = `${plan.count} valid (${listed})`;
+  // No order can help a box whose folded state has panels inside each other: say which.
+  const inside = plan.finalOverlaps.map((o) => `${o.a} and ${o.b} (${o.depth} mm)`).join(', ');
+  $('count').textContent = `${plan.count} valid (${listed})${inside ? ` — folded, these are inside each other: ${inside}` : ''}`;
   $('progress').max = 1;
   $('progress').value = 1;
   $('progress-text').textContent = `${plan.stats.statesExpanded} states, ${plan.stats.transitionsChecked} folds checked in ${Math.round(performance.now() - state.runStarted)} ms`;

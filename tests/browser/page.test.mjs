@@ -239,7 +239,7 @@ test('a real dieline: the board thickness is asked for, the assumptions listed, 
   await page.waitForFunction(() => document.getElementById('carton-name').textContent.includes('0.5 mm board'));
   // No order is valid; the folded box shows why: the corner flaps overlap the side walls.
   await run(page);
-  assert.match(await page.textContent('#count'), /^0 valid/);
+  assert.match(await page.textContent('#count'), /^0 valid .* — folded, these are inside each other: p\d+ and p\d+ \(0\.5 mm\)/);
   // The corpus's other blanks that count 0 (board as the corpus test gives it): each folded box.
   for (const [file, board] of [
     ['pinits_becf-12001.dxf', '0.5'], ['pinits_becf-11d01.dxf', '0.5'], ['pinits_becf-1010a.dxf', '0.5'],

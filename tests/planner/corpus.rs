@@ -4,10 +4,9 @@
 
 use std::path::PathBuf;
 
-use cartonfold::collision::{Body, CheckOptions, Checker};
 use cartonfold::dieline::{self, Format, ImportErrorCode as E, ImportOptions};
+use cartonfold::plan;
 use cartonfold::search::PlanOptions;
-use cartonfold::{plan, Carton};
 use serde_json::json;
 
 /// What a file should give.
@@ -157,20 +156,6 @@ fn corpus() -> Option<PathBuf> {
     dir.is_dir().then_some(dir)
 }
 
-/// The pairs of bodies that penetrate in the carton's final (fully folded) state, with depths.
-fn final_overlaps(c: &Carton) -> Vec<(String, String, f64)> {
-    let angles: Vec<f64> = c.creases.iter().map(|k| k.final_angle).collect();
-    let mut checker = Checker::new(c, CheckOptions::default()).unwrap();
-    let pairs = checker.collisions(&angles);
-    pairs
-        .into_iter()
-        .filter_map(|(a, b)| {
-            let Body::Panel(p) = a else { return None };
-            Some((a.name(c), b.name(c), checker.penetration(&angles, p, b)))
-        })
-        .collect()
-}
-
 #[test]
 fn every_corpus_file_imports_and_plans_or_is_refused_for_its_reason() {
     let Some(dir) = corpus() else {
@@ -196,9 +181,13 @@ fn every_corpus_file_imports_and_plans_or_is_refused_for_its_reason() {
                 match count {
                     None => format!("{panels} panels, {creases} creases (not planned here)"),
                     Some(want) => {
-                        let got = plan(&imp.carton, &PlanOptions::default()).unwrap().count;
+                        let p = plan(&imp.carton, &PlanOptions::default()).unwrap();
+                        let got = p.count;
                         if got.as_deref() != Some(*want) {
                             failures.push(format!("{file}: plan count {got:?}, expected {want}"));
+                        }
+                        if *want != "0" && !p.final_overlaps.is_empty() {
+                            failures.push(format!("{file}: a box that folds cannot overlap when folded"));
                         }
                         format!("{panels} panels, {creases} creases, {got:?} sequences")
                     }
@@ -207,16 +196,18 @@ fn every_corpus_file_imports_and_plans_or_is_refused_for_its_reason() {
             (Overlaps { panels, creases, pairs }, Ok(imp))
                 if imp.carton.panels.len() == *panels && imp.carton.creases.len() == *creases =>
             {
-                let overlaps = final_overlaps(&imp.carton);
-                let deep: Vec<_> = overlaps.iter().filter(|o| o.2 > 0.05).collect();
-                if deep.len() < *pairs {
-                    failures.push(format!("{file}: the folded box has no overlap: {overlaps:?}"));
-                }
+                // The plan names the overlaps of the folded box; each is deeper than the
+                // tolerance, and while there are any no order is valid.
                 let got = plan(&imp.carton, &PlanOptions::default()).unwrap();
+                let deep: Vec<_> = got.final_overlaps.iter().filter(|o| o.depth > 0.05).collect();
+                if deep.len() < *pairs || deep.len() != got.final_overlaps.len() {
+                    failures.push(format!("{file}: the folded box's overlaps: {:?}", got.final_overlaps));
+                }
                 if got.count.as_deref() != Some("0") {
                     failures.push(format!("{file}: plan count {:?}, expected 0", got.count));
                 }
-                let shown: Vec<String> = deep.iter().map(|(a, b, d)| format!("{a}–{b} {d:.2} mm")).collect();
+                let shown: Vec<String> =
+                    deep.iter().map(|o| format!("{}–{} {:.2} mm", o.a, o.b, o.depth)).collect();
                 format!(
                     "{panels} panels, {creases} creases, 0 sequences; folded, these overlap: {}",
                     shown.join(", ")

@@ -364,6 +364,12 @@ fn render_table(plan: &Plan) -> String {
             reach
         );
     }
+    if !plan.final_overlaps.is_empty() {
+        out += "\nfolded, these bodies are inside each other (no order can avoid it):\n";
+        for o in &plan.final_overlaps {
+            out += &format!("  {} and {}: {} mm\n", o.a, o.b, o.depth);
+        }
+    }
     if !plan.blocked.is_empty() {
         out += "\nblocked folds (first contact, smallest folded set):\n";
         for b in &plan.blocked {
