@@ -64,7 +64,9 @@ pub fn read(text: &str, options: &ImportOptions) -> Result<Dieline, ImportError>
     let mut current: Option<String> = None;
     let mut unit = None;
     let mut scale = DVec2::ONE;
+    // The first few records skipped, named, and how many there were in all.
     let mut skipped: Vec<String> = Vec::new();
+    let mut skipped_count = 0usize;
     let lines: Vec<&str> = text.lines().collect();
     let record_of = |raw: &str| raw.split(',').next().unwrap_or("").trim().to_ascii_uppercase();
     let mut k = 0;
@@ -82,7 +84,8 @@ pub fn read(text: &str, options: &ImportOptions) -> Result<Dieline, ImportError>
         if record == "ORDER" {
             let end = (k..lines.len()).find(|&j| {
                 let r = record_of(lines[j]);
-                r == "END" || matches!(r.as_str(), "L" | "A" | "C" | "UM" | "UI" | "LL" | "UR" | "SCALE")
+                // Stopping at the next ORDER too keeps the scans linear in the file's length.
+                matches!(r.as_str(), "END" | "ORDER" | "L" | "A" | "C" | "UM" | "UI" | "LL" | "UR" | "SCALE")
             });
             if let Some(j) = end.filter(|&j| record_of(lines[j]) == "END") {
                 k = j + 1;
@@ -172,13 +175,21 @@ pub fn read(text: &str, options: &ImportOptions) -> Result<Dieline, ImportError>
             }
             // Text (its string on the next line) and anything else that draws no board.
             "T" => {
-                skipped.push(format!("line {line} (text)"));
+                skipped_count += 1;
+                if skipped.len() < 5 {
+                    skipped.push(format!("line {line} (text)"));
+                }
                 let next = lines.get(k).map_or(String::new(), |l| record_of(l));
                 if !matches!(next.as_str(), "L" | "A" | "C" | "T" | "END" | "SUB" | "MAIN" | "$EOF") {
                     k += 1;
                 }
             }
-            _ => skipped.push(format!("line {line} (\"{}\")", fields[0].trim())),
+            _ => {
+                skipped_count += 1;
+                if skipped.len() < 5 {
+                    skipped.push(format!("line {line} (\"{}\")", fields[0].trim()));
+                }
+            }
         }
     }
     if let Some(open) = current {
@@ -194,12 +205,15 @@ pub fn read(text: &str, options: &ImportOptions) -> Result<Dieline, ImportError>
         roles.insert(k.trim().to_owned(), *r);
     }
     let mut d = Dieline { name, ..Dieline::default() };
-    if !skipped.is_empty() {
-        let more = if skipped.len() > 5 { format!(" and {} more", skipped.len() - 5) } else { String::new() };
+    if skipped_count > 0 {
+        let more = if skipped_count > skipped.len() {
+            format!(" and {} more", skipped_count - skipped.len())
+        } else {
+            String::new()
+        };
         d.warnings.push(format!(
-            "{} records that draw no board skipped: {}{more}",
-            skipped.len(),
-            skipped[..skipped.len().min(5)].join(", ")
+            "{skipped_count} records that draw no board skipped: {}{more}",
+            skipped.join(", ")
         ));
     }
     match unit {
