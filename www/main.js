@@ -59,6 +59,7 @@ function loadSpec(spec, source) {
   state.carton?.free();
   state.spec = spec;
   state.carton = carton;
+  document.body.classList.remove('stale');
   $('carton-name').textContent = `${carton.name || source} — ${carton.thickness} mm board`;
   document.body.dataset.source = source;
   const ids = carton.panelIds;
@@ -96,6 +97,8 @@ $('load-preset').addEventListener('click', () => {
     if ($(`p-${k}`).value !== '') params[k] = v;
   }
   try {
+    // A preset replaces the file: the import controls no longer re-read it.
+    state.file = null;
     loadSpec(preset($('preset').value, params), $('preset').value);
   } catch (e) {
     say(`preset: ${e.message}`, true);
@@ -170,7 +173,6 @@ async function openFile(file) {
     const spec = imported.spec();
     imported.free();
     if (loadSpec(spec, file.name)) {
-      document.body.classList.remove('stale');
       $('import-thickness').value = String(spec.thickness);
       showImportWarnings(warnings);
       if (warnings.length) say(`${file.name}: ${warnings.length} assumption(s) or left-out detail(s), listed under the file picker`);
@@ -184,7 +186,7 @@ async function openFile(file) {
     stale(`${file.name}: not JSON (${e.message})`);
     return;
   }
-  if (loadSpec(spec, file.name)) document.body.classList.remove('stale');
+  loadSpec(spec, file.name);
 }
 // Changing how the file is read re-reads it.
 for (const id of ['flip', 'import-thickness', 'import-unit', 'import-scale', 'import-roles']) {
