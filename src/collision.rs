@@ -750,13 +750,19 @@ impl<'a> Checker<'a> {
         hi
     }
 
-    /// How deep panel `a` penetrates body `b` in the state `angles_deg` (mm; 0 when they are
-    /// apart or touch): the nominal prisms' minimum translation distance, exact by the
-    /// separating-axis test over their face normals and edge cross products (for a non-convex
-    /// panel, the deepest of its convex pieces).
-    #[must_use]
-    pub fn penetration(&self, angles_deg: &[f64], a: PanelId, b: Body) -> f64 {
+    /// The pairs that penetrate deeper than the tolerance in the state `angles_deg`, as
+    /// [`collisions`](Self::collisions) finds them, each with how deep (mm): the nominal prisms'
+    /// minimum translation distance, exact by the separating-axis test over their face normals
+    /// and edge cross products (for a non-convex panel, the deepest of its convex pieces).
+    pub fn penetrations(&mut self, angles_deg: &[f64]) -> Vec<(PanelId, Body, f64)> {
         let frames = poses(self.carton, angles_deg);
+        let pairs = self.collisions_at(&frames);
+        pairs.into_iter().map(|(a, b)| (a, b, self.depth(&frames, a, b))).collect()
+    }
+
+    /// How deep panel `a` penetrates body `b` with the bodies at `frames` (see
+    /// [`penetrations`](Self::penetrations)).
+    fn depth(&self, frames: &[Frame], a: PanelId, b: Body) -> f64 {
         let fa = frames[a.index()];
         let nominal = |solid: usize, f: &Frame| -> Vec<DVec3> {
             self.solids[solid].nominal.iter().map(|c| f.point(*c)).collect()
@@ -768,7 +774,7 @@ impl<'a> Checker<'a> {
                 deepest = deepest.max(ca.iter().map(|c| -c.z).fold(0.0, f64::max));
                 continue;
             }
-            let fb = self.frame_of(b, &frames);
+            let fb = self.frame_of(b, frames);
             for sb in self.solids_of(b) {
                 let cb = nominal(sb, &fb);
                 let (x, y) = (&self.solids[sa], &self.solids[sb]);
@@ -795,8 +801,13 @@ impl<'a> Checker<'a> {
     /// The pairs of bodies that penetrate deeper than the tolerance in the state `angles_deg`
     /// (panels joined by a crease are hinged and not tested against each other).
     pub fn collisions(&mut self, angles_deg: &[f64]) -> Vec<(Body, Body)> {
+        let frames = poses(self.carton, angles_deg);
+        self.collisions_at(&frames).into_iter().map(|(a, b)| (Body::Panel(a), b)).collect()
+    }
+
+    /// [`collisions`](Self::collisions) with the bodies at `frames`.
+    fn collisions_at(&mut self, frames: &[Frame]) -> Vec<(PanelId, Body)> {
         let carton = self.carton;
-        let frames = poses(carton, angles_deg);
         let hinged = |i: usize, j: usize| {
             carton.creases.iter().any(|c| {
                 (c.parent.index() == i && c.child.index() == j)
@@ -815,9 +826,9 @@ impl<'a> Checker<'a> {
                 .chain((0..carton.fixtures.len()).map(|f| Body::Fixture(f as u16)))
                 .collect();
             for other in others {
-                let fo = self.frame_of(other, &frames);
+                let fo = self.frame_of(other, frames);
                 if self.panel_overlaps(PanelId(i as u16), &fi, other, &fo) {
-                    out.push((Body::Panel(PanelId(i as u16)), other));
+                    out.push((PanelId(i as u16), other));
                 }
             }
         }

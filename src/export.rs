@@ -325,6 +325,54 @@ pub struct Program {
     pub primitives: Vec<Primitive>,
 }
 
+impl Program {
+    /// What the planner could not verify as safe, one line per primitive, in program order: a
+    /// fold whose tool body hits something, a target outside the envelope, a target below the
+    /// bench surface. Empty when every primitive checked out.
+    #[must_use]
+    pub fn unverified(&self) -> Vec<String> {
+        let mut out = Vec::new();
+        let pose = |crease: &str, what: &str, p: &Pose, out: &mut Vec<String>| {
+            if !p.reachable {
+                out.push(format!("crease {crease}: the {what} target is outside the robot's reach"));
+            }
+            if p.position[2] < 0.0 {
+                let z = round(-p.position[2], 1);
+                out.push(format!("crease {crease}: the {what} target is {z} mm below the bench surface"));
+            }
+        };
+        for p in &self.primitives {
+            match p {
+                Primitive::Approach { crease, pose: q } => pose(crease, "approach", q, &mut out),
+                Primitive::Grasp { crease, pose: q, .. } => pose(crease, "grasp", q, &mut out),
+                Primitive::Retreat { crease, pose: q } => pose(crease, "retreat", q, &mut out),
+                Primitive::Fold { crease, segments, tool_hit, .. } => {
+                    if let Some(hit) = tool_hit {
+                        // RAPID comments stay ASCII.
+                        let hit = hit.replace('°', " deg");
+                        out.push(format!("crease {crease}: the tool body hits {hit} during the fold"));
+                    }
+                    for s in segments {
+                        pose(crease, "fold arc", &s.circle_point, &mut out);
+                        pose(crease, "fold arc", &s.end, &mut out);
+                    }
+                }
+                Primitive::PlaceSupport { crease, pick_approach, pick, place_approach, place, .. } => {
+                    for q in [pick_approach, pick, place_approach, place] {
+                        pose(crease, "L-support", q, &mut out);
+                    }
+                }
+                Primitive::Home { .. }
+                | Primitive::Stabilizer { .. }
+                | Primitive::Release { .. }
+                | Primitive::Wait { .. } => {}
+            }
+        }
+        out.dedup();
+        out
+    }
+}
+
 fn round(v: f64, digits: i32) -> f64 {
     let k = 10f64.powi(digits);
     let r = libm::round(v * k) / k;
@@ -723,6 +771,18 @@ pub fn rapid(program: &Program) -> String {
     let of = &h.work_object.object_frame;
     let mut out = String::new();
     let _ = writeln!(out, "MODULE CartonFold");
+    // Never silently unsafe: what the planner could not verify heads the module.
+    let unverified = program.unverified();
+    if !unverified.is_empty() {
+        let _ = writeln!(
+            out,
+            "  ! WARNING: NOT VERIFIED SAFE. Check these {} points before running:",
+            unverified.len()
+        );
+        for line in &unverified {
+            let _ = writeln!(out, "  !   {line}");
+        }
+    }
     let _ = writeln!(
         out,
         "  ! {} — carton \"{}\", sequence {}",

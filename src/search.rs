@@ -18,7 +18,7 @@ use std::collections::{BinaryHeap, HashMap, HashSet};
 
 use serde::Serialize;
 
-use crate::collision::{Body, CheckMode, CheckOptions, Checker, FoldCollision, DEFAULT_TOLERANCE_ANGLE};
+use crate::collision::{CheckMode, CheckOptions, Checker, FoldCollision, DEFAULT_TOLERANCE_ANGLE};
 use crate::count::Count;
 use crate::kinematics::poses;
 use crate::metrics::{is_aerial_in, metrics_of};
@@ -848,16 +848,12 @@ impl<'a, 'p> Search<'a, 'p> {
         let folded = carton.angles(carton.full_mask());
         let final_overlaps = self
             .checker
-            .collisions(&folded)
+            .penetrations(&folded)
             .into_iter()
-            .filter_map(|(a, b)| {
-                let Body::Panel(p) = a else { return None };
-                let depth = self.checker.penetration(&folded, p, b);
-                Some(FinalOverlap {
-                    a: a.name(carton),
-                    b: b.name(carton),
-                    depth: libm::round(depth * 1000.0) / 1000.0,
-                })
+            .map(|(a, b, depth)| FinalOverlap {
+                a: carton.panels[a.index()].id.clone(),
+                b: b.name(carton),
+                depth: libm::round(depth * 1000.0) / 1000.0,
             })
             .collect();
         let check = match self.options.check.mode {

@@ -7,7 +7,6 @@ use glam::DVec2;
 
 use super::{Dieline, ImportError, ImportErrorCode as E, ImportOptions, Role, MAX_SPLITS};
 pub(crate) use crate::geometry::inside;
-use crate::geometry::reflex;
 use crate::model::{CartonSpec, CreaseSpec, PanelSpec, CARTON_FORMAT, MAX_CREASES};
 
 /// A vertex loop closer than this (mm) to the chord of its neighbours is dropped from an outline.
@@ -613,7 +612,11 @@ fn arrange_without(
                          blank must be one piece: import each piece alone{}",
                         outside.len() + 1,
                         at(p),
-                        if links_none(&edges) { ", and draw its fold lines as creases" } else { "" }
+                        if edges.iter().all(|e| e.role != Role::Crease) {
+                            ", and draw its fold lines as creases"
+                        } else {
+                            ""
+                        }
                     ),
                 ));
             }
@@ -624,10 +627,9 @@ fn arrange_without(
             ));
             holes.extend(piece.iter().map(|&e| edges[e].segment));
         }
-        let mut warnings = hole_warnings;
         let mut without = arrange_without(dieline, tol, &holes)?;
-        warnings.append(&mut without.warnings);
-        without.warnings = warnings;
+        hole_warnings.append(&mut without.warnings);
+        without.warnings = hole_warnings;
         return Ok(without);
     }
     let outer = outer.first().copied();
@@ -677,11 +679,6 @@ fn arrange_without(
         return Err(ImportError::new(E::Empty, "", "the lines enclose no region"));
     }
     Ok(Arrangement { vertices, edges, faces, warnings })
-}
-
-/// Whether no edge is a crease (a drawing of cuts only).
-fn links_none(edges: &[Edge]) -> bool {
-    edges.iter().all(|e| e.role != Role::Crease)
 }
 
 /// The creases between one pair of panels, merged.
@@ -884,27 +881,21 @@ impl Arrangement {
                     link.id.clone_from(&s.id);
                 }
             }
+            // Touching pieces merge into runs; the first of the longest runs is the line.
             runs.sort_by(|x, y| x.0.total_cmp(&y.0));
-            let mut best: Option<(f64, DVec2, f64, DVec2)> = None;
-            let mut current: Option<(f64, DVec2, f64, DVec2)> = None;
+            let mut merged: Vec<(f64, DVec2, f64, DVec2)> = Vec::new();
             for r in runs {
-                current = match current {
-                    Some(c) if r.0 <= c.2 + 1e-6 => Some(if r.2 > c.2 { (c.0, c.1, r.2, r.3) } else { c }),
-                    Some(c) => {
-                        if best.is_none_or(|b| c.2 - c.0 > b.2 - b.0 + 1e-9) {
-                            best = Some(c);
+                match merged.last_mut() {
+                    Some(c) if r.0 <= c.2 + 1e-6 => {
+                        if r.2 > c.2 {
+                            (c.2, c.3) = (r.2, r.3);
                         }
-                        Some(r)
                     }
-                    None => Some(r),
-                };
-            }
-            if let Some(c) = current {
-                if best.is_none_or(|b| c.2 - c.0 > b.2 - b.0 + 1e-9) {
-                    best = Some(c);
+                    _ => merged.push(r),
                 }
             }
-            if let Some((_, a, _, b)) = best {
+            let longest = merged.into_iter().reduce(|b, r| if r.2 - r.0 > b.2 - b.0 + 1e-9 { r } else { b });
+            if let Some((_, a, _, b)) = longest {
                 link.a = a;
                 link.b = b;
             }
@@ -943,29 +934,29 @@ impl Arrangement {
             let d = (l.b - l.a).normalize();
             d.perp_dot(m.a - l.a).abs() <= 0.01 && d.perp_dot(m.b - l.a).abs() <= 0.01
         };
-        let mut strip_links: Vec<Vec<usize>> = vec![Vec::new(); self.faces.len()];
+        // Each face's links, and the face across a link.
+        let mut face_links: Vec<Vec<usize>> = vec![Vec::new(); self.faces.len()];
         for (k, l) in links.iter().enumerate() {
-            strip_links[l.faces[0]].push(k);
-            strip_links[l.faces[1]].push(k);
+            face_links[l.faces[0]].push(k);
+            face_links[l.faces[1]].push(k);
         }
         let other =
             |k: usize, f: usize| if links[k].faces[0] == f { links[k].faces[1] } else { links[k].faces[0] };
+        let length = |f: usize| face_links[f].iter().map(|&k| links[k].a.distance(links[k].b)).sum::<f64>();
         let mut skipped_link = vec![false; links.len()];
         let mut dropped: HashSet<usize> = HashSet::new();
         for &s in &panels {
-            let [k1, k2] = strip_links[s][..] else { continue };
+            let [k1, k2] = face_links[s][..] else { continue };
             let (x, y) = (other(k1, s), other(k2, s));
             if x == y || dropped.contains(&s) {
                 continue;
             }
-            let length =
-                |f: usize| strip_links[f].iter().map(|&k| links[k].a.distance(links[k].b)).sum::<f64>();
             // The strips parallel to s: the same two neighbours along the same two lines.
             let twins: Vec<usize> = panels
                 .iter()
                 .copied()
                 .filter(|&t| t != s && !dropped.contains(&t))
-                .filter(|&t| match strip_links[t][..] {
+                .filter(|&t| match face_links[t][..] {
                     [m1, m2] => {
                         let (tx, ty) = (other(m1, t), other(m2, t));
                         let (mx, my) = if tx == x { (m1, m2) } else { (m2, m1) };
@@ -989,7 +980,7 @@ impl Arrangement {
             for f in std::iter::once(s).chain(twins) {
                 if f != keep {
                     dropped.insert(f);
-                    for &k in &strip_links[f] {
+                    for &k in &face_links[f] {
                         skipped_link[k] = true;
                     }
                     let first = self.vertices[self.faces[f].vertices[0]];
@@ -998,7 +989,7 @@ impl Arrangement {
                          interrupted by a cut-out: it folds with the longest piece and is left out",
                         at(first),
                         self.faces[f].area,
-                        links[strip_links[f][0]].source
+                        links[face_links[f][0]].source
                     ));
                 }
             }
@@ -1056,11 +1047,8 @@ impl Arrangement {
             (None, Some(id)) => find(id).unwrap_or_else(|| largest(&self.faces, &panels)),
             (None, None) => largest(&self.faces, &panels),
         };
-        let mut adjacent: Vec<Vec<usize>> = vec![Vec::new(); self.faces.len()];
-        for (k, l) in links.iter().enumerate().filter(|(k, _)| !skipped_link[*k]) {
-            adjacent[l.faces[0]].push(k);
-            adjacent[l.faces[1]].push(k);
-        }
+        let adjacent: Vec<Vec<usize>> =
+            face_links.iter().map(|ks| ks.iter().copied().filter(|&k| !skipped_link[k]).collect()).collect();
         let mut up: Vec<Option<usize>> = vec![None; self.faces.len()];
         let mut seen = vec![false; self.faces.len()];
         let mut used = vec![false; links.len()];
@@ -1070,7 +1058,7 @@ impl Arrangement {
         let mut queue = VecDeque::from([base]);
         while let Some(f) = queue.pop_front() {
             for &k in &adjacent[f] {
-                let g = if links[k].faces[0] == f { links[k].faces[1] } else { links[k].faces[0] };
+                let g = other(k, f);
                 if seen[g] {
                     continue;
                 }
@@ -1095,7 +1083,7 @@ impl Arrangement {
             let path = |mut x: usize| {
                 let mut p = vec![x];
                 while let Some(l) = up[x] {
-                    x = if links[l].faces[0] == x { links[l].faces[1] } else { links[l].faces[0] };
+                    x = other(l, x);
                     p.push(x);
                 }
                 p
@@ -1128,15 +1116,6 @@ impl Arrangement {
         let mut panel_specs = Vec::with_capacity(order.len());
         for &f in &order {
             let pts = self.outline(f);
-            if let Some(k) = reflex(&pts) {
-                let pieces = crate::geometry::convex_pieces(&pts).len();
-                warnings.push(format!(
-                    "panel {} is not convex (at {}, {:.0} mm²): planned as one rigid body of {pieces} convex pieces",
-                    pname(f),
-                    at(pts[k]),
-                    self.faces[f].area,
-                ));
-            }
             panel_specs.push(PanelSpec { id: pname(f), outline: pts.iter().map(|p| [p.x, p.y]).collect() });
         }
 

@@ -211,7 +211,7 @@ pub fn read(text: &str, options: &ImportOptions) -> Result<Dieline, ImportError>
         } else {
             String::new()
         };
-        d.warnings.push(format!(
+        d.left_out.push(format!(
             "{skipped_count} records that draw no board skipped: {}{more}",
             skipped.join(", ")
         ));
@@ -227,7 +227,7 @@ pub fn read(text: &str, options: &ImportOptions) -> Result<Dieline, ImportError>
     let mut calls = 0;
     expand(&blocks, "\u{0}main", &top, "", &roles, &mut d, &mut ignored, &mut stack, &mut calls)?;
     for (t, n) in ignored {
-        d.warnings.push(format!("line type {t} ({n} lines) ignored: map it in lineTypes to use it"));
+        d.left_out.push(format!("line type {t} ({n} lines) ignored: map it in lineTypes to use it"));
     }
     Ok(d)
 }

@@ -248,7 +248,7 @@ pub fn read(text: &str, options: &ImportOptions) -> Result<Dieline, ImportError>
     let ignored = std::mem::take(&mut reader.ignored);
     let mut d = reader.dieline;
     for (layer, n) in &ignored {
-        d.warnings.push(format!(
+        d.left_out.push(format!(
             "layer {layer} ({n} entities) has no cut or crease role: ignored (map it in layers or colors)"
         ));
     }

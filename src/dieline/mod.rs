@@ -302,6 +302,9 @@ pub struct Dieline {
     pub unit: FileUnit,
     /// Where the file labels this frame a folded form (FOLD `frame_classes`), if it does.
     pub folded_form: Option<String>,
+    /// What the reader did not read (layers or line types without a role, records that draw no
+    /// board): warnings, and named again in a refusal, where they are often the reason.
+    pub left_out: Vec<String>,
 }
 
 /// What a file says of its length unit.
@@ -506,35 +509,32 @@ pub fn build(mut dieline: Dieline, options: &ImportOptions) -> Result<Imported, 
         }
     }
     let tol = Tolerances { snap, crease_offset: crease_offset.max(snap) };
-    // A refusal also names what the reader left out: an ignored layer is often the reason.
-    let left_out: Vec<String> =
-        warnings.iter().filter(|w| w.contains("ignored") || w.contains("skipped")).cloned().collect();
-    let with_left_out = |mut e: ImportError| {
-        if !left_out.is_empty() && !e.message.contains("(also: ") {
+    let left_out = std::mem::take(&mut dieline.left_out);
+    let folded_form = dieline.folded_form.take();
+    // A refusal also names what the reader left out, and a frame that calls itself a folded form
+    // (it may still be a flat crease pattern: some files are labelled so) says so when it fails.
+    let explain = |mut e: ImportError| {
+        if !left_out.is_empty() {
             e.message = format!("{} (also: {})", e.message, left_out.join("; "));
         }
-        e
-    };
-    let folded_form = dieline.folded_form.take();
-    // A frame that calls itself a folded form may still be a flat crease pattern (some files
-    // are labelled so); only when it fails as one is the label the reason.
-    let as_folded = |e: ImportError| match &folded_form {
-        Some(at) => ImportError::new(
-            ImportErrorCode::Unsupported,
-            at.clone(),
-            format!(
-                "the frame is a folded form (frame_classes names foldedForm), and as a crease pattern: {e}; \
-                 import the flat crease pattern, not a folded form"
+        match &folded_form {
+            Some(at) => ImportError::new(
+                ImportErrorCode::Unsupported,
+                at.clone(),
+                format!(
+                    "the frame is a folded form (frame_classes names foldedForm), and as a crease pattern: \
+                     {e}; import the flat crease pattern, not a folded form"
+                ),
             ),
-        ),
-        None => e,
+            None => e,
+        }
     };
-    let with_left_out = |e: ImportError| as_folded(with_left_out(e));
+    warnings.extend(left_out.iter().cloned());
     if let Some(at) = &folded_form {
         warnings
             .push(format!("{at} names the frame a folded form, but it lies flat: read as a crease pattern"));
     }
-    let mut arrangement = arrange(&dieline, tol).map_err(with_left_out)?;
+    let mut arrangement = arrange(&dieline, tol).map_err(explain)?;
     // Asked to, creases drawn off the panel edge at both ends (by a slot end, a shoulder notch)
     // move onto it; each move may uncover another, a few rounds at most.
     let rounds = if options.snap_offset_creases { 8 } else { 0 };
@@ -544,11 +544,10 @@ pub fn build(mut dieline: Dieline, options: &ImportOptions) -> Result<Imported, 
             break;
         }
         for (segments, delta) in steps {
-            let s = &mut dieline.segments[segments[0]];
             warnings.push(format!(
                 "the crease {} sits {:.2} mm off the panel edge at both ends (a slot end or shoulder notch): \
                  moved onto the edge",
-                s.source,
+                dieline.segments[segments[0]].source,
                 delta.length()
             ));
             for k in segments {
@@ -556,12 +555,24 @@ pub fn build(mut dieline: Dieline, options: &ImportOptions) -> Result<Imported, 
                 dieline.segments[k].b += delta;
             }
         }
-        arrangement = arrange(&dieline, tol).map_err(with_left_out)?;
+        arrangement = arrange(&dieline, tol).map_err(explain)?;
     }
     warnings.extend(arrangement.warnings.iter().cloned());
     // Validation (at most 64 creases among the rest) is the model's, errors mapped by code.
-    let spec = arrangement.carton(&dieline, options, thickness, &mut warnings).map_err(with_left_out)?;
-    let carton = Carton::from_spec(spec).map_err(|e| with_left_out(e.into()))?;
+    let spec = arrangement.carton(&dieline, options, thickness, &mut warnings).map_err(explain)?;
+    let carton = Carton::from_spec(spec).map_err(|e| explain(e.into()))?;
+    // A non-convex panel (an L-shaped flap, a locking tab) is one rigid body of the model's
+    // convex pieces.
+    for p in carton.panels.iter().filter(|p| p.pieces.len() > 1) {
+        let at = crate::geometry::reflex(&p.outline)
+            .map_or(String::new(), |k| format!("at {}, ", arrangement::at(p.outline[k])));
+        warnings.push(format!(
+            "panel {} is not convex ({at}{:.0} mm²): planned as one rigid body of {} convex pieces",
+            p.id,
+            0.5 * crate::geometry::area2(&p.outline),
+            p.pieces.len()
+        ));
+    }
     Ok(Imported { carton, warnings })
 }
 

@@ -230,3 +230,30 @@ fn without_a_robot_the_export_uses_the_papers_cell_and_says_so() {
     assert_eq!(program.header.provenance.cell, "paper default");
     assert_eq!(program.header.robot.variant, "CRB 15000-5/0.95");
 }
+
+#[test]
+fn what_the_export_cannot_verify_heads_the_rapid_module() {
+    // Paper-tray's first row under the paper's ranking: the liner's fold drags the tool through
+    // the front wall, and one retreat ends below the bench.
+    let c = with_paper_cell("paper-tray");
+    let program = best_program(&c, vec![Criterion::AerialFolds, Criterion::MaxDim]);
+    let unverified = program.unverified();
+    let hits =
+        program.primitives.iter().filter(|p| matches!(p, Primitive::Fold { tool_clear: false, .. })).count();
+    assert!(hits > 0, "this export has a tool collision to report");
+    assert_eq!(
+        unverified.iter().filter(|l| l.contains("the tool body hits")).count(),
+        hits,
+        "{unverified:?}"
+    );
+    assert!(unverified.iter().any(|l| l.contains("mm below the bench surface")), "{unverified:?}");
+    let text = rapid(&program);
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("MODULE CartonFold"));
+    let head = lines.next().unwrap_or_default();
+    assert!(head.starts_with("  ! WARNING: NOT VERIFIED SAFE"), "{head}");
+    for line in &unverified {
+        assert!(text.contains(&format!("  !   {line}\n")), "{line}");
+    }
+    assert!(unverified.iter().all(|l| l.is_ascii()));
+}

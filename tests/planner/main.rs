@@ -663,10 +663,16 @@ fn a_non_convex_panel_collides_with_every_piece() {
     assert_eq!(p.blocked.len(), 2, "{:?}", p.blocked);
     assert_eq!(plan(&spec(false), &PlanOptions::default()).unwrap().count.as_deref(), Some("1"));
     // Folded, the two overlap by the board's thickness, measured on the nominal shapes.
-    let checker = Checker::new(&c, CheckOptions::default()).unwrap();
-    let depth =
-        checker.penetration(&[180.0, 180.0], cartonfold::PanelId(2), Body::Panel(cartonfold::PanelId(1)));
+    let mut checker = Checker::new(&c, CheckOptions::default()).unwrap();
+    let overlaps = checker.penetrations(&[180.0, 180.0]);
+    assert_eq!(overlaps.len(), 1, "{overlaps:?}");
+    let (a, b, depth) = overlaps[0];
+    assert_eq!((a.index(), b), (1, Body::Panel(cartonfold::PanelId(2))));
     assert!((depth - 2.0).abs() < 1e-6, "{depth}");
+    // The plan names them: no order can fold this design.
+    let named: Vec<(&str, &str, f64)> =
+        p.final_overlaps.iter().map(|o| (o.a.as_str(), o.b.as_str(), o.depth)).collect();
+    assert_eq!(named, [("L", "F", 2.0)]);
 }
 
 mod corpus;

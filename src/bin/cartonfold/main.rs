@@ -228,24 +228,13 @@ fn import_options(flags: &mut Flags) -> Result<ImportOptions, String> {
         let angles: BTreeMap<String, f64> = read_json(&path)?;
         options.angles.extend(angles);
     }
-    if let Some(base) = flags.take("base") {
-        options.base = Some(base);
-    }
-    if let Some(t) = flags.number("thickness")? {
-        options.thickness = Some(t);
-    }
-    if let Some(s) = flags.number("snap")? {
-        options.snap = Some(s);
-    }
-    if let Some(u) = flags.take("unit") {
-        options.unit = Some(u);
-    }
-    if let Some(k) = flags.number("scale")? {
-        options.scale = Some(k);
-    }
-    if let Some(d) = flags.number("crease-offset")? {
-        options.crease_offset = Some(d);
-    }
+    // A flag overrides the options file.
+    options.base = flags.take("base").or(options.base);
+    options.unit = flags.take("unit").or(options.unit);
+    options.thickness = flags.number("thickness")?.or(options.thickness);
+    options.snap = flags.number("snap")?.or(options.snap);
+    options.scale = flags.number("scale")?.or(options.scale);
+    options.crease_offset = flags.number("crease-offset")?.or(options.crease_offset);
     options.flip |= flags.switch("--flip");
     options.snap_offset_creases |= flags.switch("--snap-offset-creases");
     Ok(options)
@@ -298,6 +287,9 @@ fn export(
     let rank_by: Vec<String> = plan.rank_by.iter().map(|s| (*s).to_owned()).collect();
     let program = cartonfold::export::gofa_program(carton, &chosen.order, Some(pick), &rank_by)
         .map_err(|e| e.to_string())?;
+    for line in program.unverified() {
+        eprintln!("cartonfold: warning: the exported program is not verified safe: {line}");
+    }
     if let Some(path) = gofa {
         let text = serde_json::to_string_pretty(&program).map_err(|e| e.to_string())? + "\n";
         std::fs::write(path, text).map_err(|e| format!("{path}: {e}"))?;
