@@ -37,6 +37,7 @@ use parry3d::shape::{Cuboid, SupportMap};
 
 use crate::kinematics::{crease_axis, poses, prism_corners, Frame};
 use crate::model::{Carton, CreaseId, PanelId};
+use crate::work::Meter;
 
 /// The default contact tolerance (mm).
 pub const DEFAULT_CONTACT_TOLERANCE: f64 = 0.05;
@@ -294,6 +295,9 @@ pub struct Checker<'a> {
     simplex: VoronoiSimplex,
     /// Narrow-phase queries made so far (separation tests and analytic table tests).
     pub queries: u64,
+    /// The work spent, its budget and the progress hook ([`Meter::unlimited`] unless set): once
+    /// it halts, every check returns at once with a meaningless verdict the caller discards.
+    pub meter: Meter<'a>,
 }
 
 impl<'a> Checker<'a> {
@@ -354,6 +358,7 @@ impl<'a> Checker<'a> {
             tool_solid,
             simplex: VoronoiSimplex::new(),
             queries: 0,
+            meter: Meter::unlimited(),
         })
     }
 
@@ -397,6 +402,11 @@ impl<'a> Checker<'a> {
         cb: &[DVec3],
     ) -> Option<Plane> {
         self.queries += 1;
+        let corners = (ca.len() + cb.len()) as u64;
+        // GJK: a dozen support points of each body at most, each a pass over its corners.
+        if !self.meter.spend(12 * corners) {
+            return Some(Plane { normal: DVec3::Z, level: 0.0 });
+        }
         let rel = to_pose(&fa.inverse().then_local(fb));
         let (g1, g2) = (self.solids[a].support_map(), self.solids[b].support_map());
         // Start GJK from the direction between the bodies' corner centroids (in a's frame).
@@ -427,6 +437,7 @@ impl<'a> Checker<'a> {
         // The separating-axis test: face normals of either body, then (only when no face
         // separates them clearly) edge-edge cross products.
         let (sa, sb) = (&self.solids[a], &self.solids[b]);
+        self.meter.spend((sa.normals.len() + sb.normals.len()) as u64 * corners);
         for n in sa.normals.iter().map(|n| fa.vector(*n)).chain(sb.normals.iter().map(|n| fb.vector(*n))) {
             consider(n, &mut best);
         }
@@ -434,6 +445,10 @@ impl<'a> Checker<'a> {
             return best.map(|(_, p)| p);
         }
         for x in sa.edges.iter().map(|e| fa.vector(*e)) {
+            // Metered per edge of a: two 1,000-vertex panels take 10⁹ units here.
+            if !self.meter.spend(sb.edges.len() as u64 * corners) {
+                return Some(Plane { normal: DVec3::Z, level: 0.0 });
+            }
             for y in sb.edges.iter().map(|e| fb.vector(*e)) {
                 consider(x.cross(y), &mut best);
             }
@@ -446,6 +461,7 @@ impl<'a> Checker<'a> {
     fn overlaps(&mut self, a: usize, fa: &Frame, other: Body, fb: &Frame) -> bool {
         if other == Body::Table {
             self.queries += 1;
+            self.meter.spend(self.solids[a].nominal.len() as u64);
             let tol = self.options.contact_tolerance;
             return self.solids[a].nominal.iter().any(|c| fa.point(*c).z < -tol);
         }
@@ -512,18 +528,25 @@ impl<'a> Checker<'a> {
             let offset = f64::from(k) * step;
             let a = if offset >= span { a1 } else { a0 + dir * offset };
             angles[c.index()] = a;
+            // Posing a panel costs about ten corner projections.
+            if !self.meter.spend(10 * carton.panels.len() as u64) {
+                return Ok(());
+            }
             let frames = poses(carton, &angles);
             for &(m, other) in &pairs {
                 let fm = frames[m.index()];
                 let fo = self.frame_of(other, &frames);
                 for piece in self.panel_solids[m.index()].clone() {
                     if other != Body::Table {
+                        let corners = self.solids[piece].nominal.len()
+                            + self.solids_of(other).map(|o| self.solids[o].nominal.len()).sum::<usize>();
+                        self.meter.spend(2 * corners as u64);
                         let box_m = self.nominal_aabb(piece, &fm);
                         if !self.solids_of(other).any(|o| box_m.overlaps(&self.nominal_aabb(o, &fo), 0.0)) {
                             continue;
                         }
                     }
-                    if self.overlaps(piece, &fm, other, &fo) {
+                    if self.overlaps(piece, &fm, other, &fo) && self.meter.halted().is_none() {
                         return Err(FoldCollision { crease: c, moving: m, other, angle: a });
                     }
                 }
@@ -568,6 +591,9 @@ impl<'a> Checker<'a> {
             let mut limit = (p1 - p0).abs().to_radians();
             let mut hit: Option<(Mover, Body)> = None;
             for &(m, other) in pairs {
+                if self.meter.halted().is_some() {
+                    return None;
+                }
                 let f0 = m.frame(&frames);
                 let fo = self.frame_of(other, &frames);
                 for solid in self.mover_solids(m) {
@@ -646,6 +672,7 @@ impl<'a> Checker<'a> {
         limit: f64,
     ) -> Option<f64> {
         self.queries += 1;
+        self.meter.spend(self.solids[m].nominal.len() as u64);
         let tol = self.options.contact_tolerance;
         self.solids[m]
             .nominal
@@ -695,11 +722,19 @@ impl<'a> Checker<'a> {
         let (mut phi, mut safe) = (0.0f64, 0.0f64);
         let mut now = Vec::with_capacity(start.len());
         loop {
+            // The corners turned, and each one's wave against the new plane.
+            if !self.meter.spend(2 * start.len() as u64) {
+                return None;
+            }
             let turn = Frame::about_axis(centre, omega, phi);
             let fm = turn.then_local(&f0);
             now.clear();
             now.extend(start.iter().map(|p| turn.point(*p)));
-            let Some(plane) = self.separate(m, &fm, &now, o, &fo, &fixed) else {
+            let plane = self.separate(m, &fm, &now, o, &fo, &fixed);
+            if self.meter.halted().is_some() {
+                return None;
+            }
+            let Some(plane) = plane else {
                 return Some(self.refine(&start, &f0, m, o, &fo, &fixed, centre, omega, safe, phi));
             };
             if phi >= limit {
@@ -737,6 +772,9 @@ impl<'a> Checker<'a> {
         }
         let mut now = Vec::with_capacity(start.len());
         while hi - lo > 1e-7 {
+            if !self.meter.spend(start.len() as u64) {
+                return hi;
+            }
             let mid = 0.5 * (lo + hi);
             let turn = Frame::about_axis(centre, omega, mid);
             now.clear();
@@ -762,7 +800,7 @@ impl<'a> Checker<'a> {
 
     /// How deep panel `a` penetrates body `b` with the bodies at `frames` (see
     /// [`penetrations`](Self::penetrations)).
-    fn depth(&self, frames: &[Frame], a: PanelId, b: Body) -> f64 {
+    fn depth(&mut self, frames: &[Frame], a: PanelId, b: Body) -> f64 {
         let fa = frames[a.index()];
         let nominal = |solid: usize, f: &Frame| -> Vec<DVec3> {
             self.solids[solid].nominal.iter().map(|c| f.point(*c)).collect()
@@ -778,6 +816,10 @@ impl<'a> Checker<'a> {
             for sb in self.solids_of(b) {
                 let cb = nominal(sb, &fb);
                 let (x, y) = (&self.solids[sa], &self.solids[sb]);
+                let axes_count = x.normals.len() + y.normals.len() + x.edges.len() * y.edges.len();
+                if !self.meter.spend(axes_count as u64 * (ca.len() + cb.len()) as u64) {
+                    return deepest;
+                }
                 let mut axes: Vec<DVec3> = x.normals.iter().map(|n| fa.vector(*n)).collect();
                 axes.extend(y.normals.iter().map(|n| fb.vector(*n)));
                 for ea in x.edges.iter().map(|e| fa.vector(*e)) {

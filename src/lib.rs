@@ -34,6 +34,7 @@ pub mod robot;
 pub mod search;
 #[cfg(target_arch = "wasm32")]
 mod wasm;
+pub mod work;
 
 pub use collision::{Body, CheckMode, CheckOptions, Checker, FoldCollision};
 pub use model::{Carton, CartonSpec, CreaseId, PanelId, SpecError, SpecErrorCode};

@@ -22,7 +22,7 @@ pub const ON_OUTLINE_TOLERANCE: f64 = 0.01;
 /// The largest accepted length or thickness (mm): a 100 m blank is a typo, not a carton.
 pub const MAX_LENGTH: f64 = 100_000.0;
 /// The most vertices a panel outline may have (bounds the work of its checks).
-pub const MAX_OUTLINE_VERTICES: usize = 1_000;
+pub const MAX_OUTLINE_VERTICES: usize = 1_024;
 
 /// A carton as written in JSON (`cartonfold/carton@1`): lengths in mm, angles in degrees.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -25,6 +25,7 @@ use crate::metrics::{is_aerial_in, metrics_of};
 use crate::model::{Carton, CreaseId};
 use crate::rank::{quantize, Criterion, Terms};
 use crate::reach::fold_reach;
+use crate::work::{Halt, Hook, Meter, DEFAULT_BUDGET, UNITS_PER_SECOND};
 
 /// The plan format tag.
 pub const PLAN_FORMAT: &str = "cartonfold/plan@1";
@@ -34,6 +35,11 @@ pub const MIN_TOLERANCE_ANGLE: f64 = 0.001;
 pub const MAX_LISTED: usize = 1_000_000;
 /// The most folded sets a memo search may hold.
 pub const MAX_STATES: usize = 1 << 22;
+/// The most states the sampled check tests in one fold's sweep.
+pub const MAX_SAMPLES: f64 = 20_000.0;
+/// The smallest contact tolerance accepted (mm): below it, rounding in the poses of a 1 m blank
+/// (about 10⁻¹³ mm) would read as penetration.
+pub const MIN_CONTACT_TOLERANCE: f64 = 1e-6;
 
 /// Which search runs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -68,8 +74,10 @@ pub struct PlanOptions {
     pub mode: SearchMode,
     /// The collision check.
     pub check: CheckOptions,
-    /// The most folded sets the memo search may hold.
+    /// The most folded sets the memo search may hold, or tree nodes the tree search expands.
     pub max_states: usize,
+    /// The most work units the plan may spend (see [`crate::work`]).
+    pub budget: u64,
 }
 
 impl Default for PlanOptions {
@@ -81,6 +89,7 @@ impl Default for PlanOptions {
             mode: SearchMode::Memo,
             check: CheckOptions::default(),
             max_states: 1 << 18,
+            budget: DEFAULT_BUDGET,
         }
     }
 }
@@ -103,8 +112,10 @@ pub struct PlanOptionsSpec {
     pub tolerance_angle: Option<f64>,
     /// Penetration that still counts as touching (mm).
     pub contact_tolerance: Option<f64>,
-    /// The most folded sets the memo search may hold.
+    /// The most folded sets the memo search may hold (tree: nodes it expands).
     pub max_states: Option<usize>,
+    /// The most work units the plan may spend.
+    pub budget: Option<u64>,
 }
 
 /// Ranking criteria as a list or a comma-separated string.
@@ -134,6 +145,7 @@ impl PlanOptionsSpec {
         o.top = self.top.unwrap_or(o.top);
         o.max_sequences = self.max_sequences.unwrap_or(o.max_sequences);
         o.max_states = self.max_states.unwrap_or(o.max_states);
+        o.budget = self.budget.unwrap_or(o.budget);
         o.mode = match self.mode.as_deref() {
             None | Some("memo") => SearchMode::Memo,
             Some("tree") => SearchMode::Tree,
@@ -183,7 +195,7 @@ impl std::fmt::Display for PlanError {
 impl std::error::Error for PlanError {}
 
 /// What a running search reports.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "camelCase")]
 pub struct Progress {
     /// States (folded sets, or tree nodes) expanded so far.
@@ -192,6 +204,10 @@ pub struct Progress {
     pub states_total: u64,
     /// Complete sequences found so far (memo: known once the search ends).
     pub sequences_found: u64,
+    /// Work units spent so far (see [`crate::work`]).
+    pub work: u64,
+    /// The plan's budget of work units.
+    pub budget: u64,
 }
 
 /// A ranked sequence's costs.
@@ -283,6 +299,8 @@ pub struct Stats {
     pub transitions_checked: u64,
     /// Narrow-phase collision queries made.
     pub collision_queries: u64,
+    /// Work units spent (see [`crate::work`]).
+    pub work: u64,
 }
 
 /// The check a plan used.
@@ -356,31 +374,61 @@ pub fn plan_with_progress(
     options: &PlanOptions,
     progress: &mut dyn FnMut(Progress) -> bool,
 ) -> Result<Plan, PlanError> {
-    let checker = checker_for(carton, options)?;
-    let mut search = Search::new(carton, options, checker, progress);
-    let outcome = match options.mode {
-        SearchMode::Memo => search.memo(),
-        SearchMode::Tree => search.tree(),
+    let checker = checker_for(carton, options, Some(Box::new(|p| progress(p))))?;
+    let mut search = Search::new(carton, options, checker);
+    // The folded box first: an overlap there explains a count of 0, and is cheap to find.
+    let final_overlaps = search.final_overlaps();
+    let outcome = match search.checker.meter.halted() {
+        Some(Halt::OverBudget) => Outcome::OverBudget,
+        Some(Halt::Cancelled) => Outcome::Cancelled { listed: Vec::new() },
+        None => match options.mode {
+            SearchMode::Memo => search.memo(),
+            SearchMode::Tree => search.tree(),
+        },
     };
     let (count, listed) = match outcome {
         Outcome::Done { count, listed } => (Some(count), listed),
         Outcome::Cancelled { listed } => (None, listed),
         Outcome::TooManyStates => {
+            let what = match options.mode {
+                SearchMode::Memo => "folded sets",
+                SearchMode::Tree => "tree nodes",
+            };
             return Err(PlanError::new(
                 "options.maxStates",
-                format!("the search needs more than {} folded sets; raise maxStates", options.max_states),
-            ))
+                format!("the search needs more than {} {what}; raise maxStates", options.max_states),
+            ));
         }
+        Outcome::OverBudget => return Err(over_budget(options.budget)),
     };
-    Ok(search.finish(count, listed))
+    Ok(search.finish(count, listed, final_overlaps))
+}
+
+/// The error of a plan that needs more work than its budget.
+fn over_budget(budget: u64) -> PlanError {
+    PlanError::new(
+        "options.budget",
+        format!(
+            "the plan needs more than {budget} work units (about {:.1} s of work); raise budget, or \
+             plan a simpler check (fewer vertices on curved edges, a coarser toleranceAngle)",
+            budget as f64 / UNITS_PER_SECOND as f64
+        ),
+    )
 }
 
 /// Validates `options` and builds the collision checker.
-fn checker_for<'a>(carton: &'a Carton, options: &PlanOptions) -> Result<Checker<'a>, PlanError> {
+fn checker_for<'a>(
+    carton: &'a Carton,
+    options: &PlanOptions,
+    hook: Option<Hook<'a>>,
+) -> Result<Checker<'a>, PlanError> {
     let bad = |path: &str, message: String| PlanError { path: format!("options.{path}"), message };
     let tol = options.check.contact_tolerance;
-    if !tol.is_finite() || tol <= 0.0 {
-        return Err(bad("contactTolerance", format!("{tol} mm must be a positive number")));
+    if !tol.is_finite() || tol < MIN_CONTACT_TOLERANCE {
+        return Err(bad(
+            "contactTolerance",
+            format!("{tol} mm must be a number ≥ {MIN_CONTACT_TOLERANCE} mm"),
+        ));
     }
     if let CheckMode::Sampled { step_deg } = options.check.mode {
         if !step_deg.is_finite() || !(MIN_TOLERANCE_ANGLE..=360.0).contains(&step_deg) {
@@ -389,6 +437,29 @@ fn checker_for<'a>(carton: &'a Carton, options: &PlanOptions) -> Result<Checker<
                 format!("{step_deg}° must be in [{MIN_TOLERANCE_ANGLE}, 360]"),
             ));
         }
+        // The samples of the widest sweep, bounded before any is tested.
+        let widest = carton
+            .folded_creases()
+            .map(|c| &carton.creases[c.index()])
+            .max_by(|a, b| (a.final_angle - a.initial).abs().total_cmp(&(b.final_angle - b.initial).abs()));
+        if let Some(crease) = widest {
+            let span = (crease.final_angle - crease.initial).abs();
+            if span / step_deg > MAX_SAMPLES {
+                return Err(bad(
+                    "toleranceAngle",
+                    format!(
+                        "{step_deg}° takes {:.0} samples over crease \"{}\"'s {span}° sweep; at most {MAX_SAMPLES} \
+                         (a step of at least {:.4}°)",
+                        (span / step_deg).ceil(),
+                        crease.id,
+                        span / MAX_SAMPLES
+                    ),
+                ));
+            }
+        }
+    }
+    if options.budget == 0 {
+        return Err(bad("budget", "0 work units cannot plan anything".to_owned()));
     }
     // Listing and state budgets bound memory: a wasm instance that runs out of it traps.
     if options.max_sequences > MAX_LISTED {
@@ -407,12 +478,15 @@ fn checker_for<'a>(carton: &'a Carton, options: &PlanOptions) -> Result<Checker<
             "outOfReach needs a robot: add cell.robot to the carton (or a cell)".to_owned(),
         ));
     }
-    Checker::new(carton, options.check).map_err(|e| {
+    let mut checker = Checker::new(carton, options.check).map_err(|e| {
         bad(
             "contactTolerance",
             format!("{tol} mm is too large for \"{}\": it must be under half the smallest size", e.body),
         )
-    })
+    })?;
+    checker.meter = Meter::new(options.budget, hook);
+    checker.meter.progress.budget = options.budget;
+    Ok(checker)
 }
 
 /// What the paper's tree search does on a carton, counted exactly over the folded-set graph
@@ -432,14 +506,14 @@ pub struct TreeWork {
 /// # Errors
 /// Returns a [`PlanError`] for unusable options or too many folded sets.
 pub fn tree_work(carton: &Carton, options: &PlanOptions) -> Result<TreeWork, PlanError> {
-    let checker = checker_for(carton, options)?;
-    let mut keep_going = |_| true;
-    let mut search = Search::new(carton, options, checker, &mut keep_going);
-    let graph = search.explore().map_err(|_| {
-        PlanError::new(
+    let checker = checker_for(carton, options, None)?;
+    let mut search = Search::new(carton, options, checker);
+    let graph = search.explore().map_err(|stop| match stop {
+        Stop::OverBudget => over_budget(options.budget),
+        _ => PlanError::new(
             "options.maxStates",
             format!("the search needs more than {} folded sets", options.max_states),
-        )
+        ),
     })?;
     let n = search.active.len() as u64;
     let mut paths = vec![Count::zero(); graph.states.len()];
@@ -492,12 +566,33 @@ impl Graph {
 enum Stop {
     Cancelled,
     TooManyStates,
+    OverBudget,
+}
+
+impl From<Halt> for Stop {
+    fn from(h: Halt) -> Self {
+        match h {
+            Halt::Cancelled => Stop::Cancelled,
+            Halt::OverBudget => Stop::OverBudget,
+        }
+    }
 }
 
 enum Outcome {
     Done { count: Count, listed: Vec<(Terms, Vec<CreaseId>)> },
     Cancelled { listed: Vec<(Terms, Vec<CreaseId>)> },
     TooManyStates,
+    OverBudget,
+}
+
+impl Outcome {
+    fn of(stop: Stop, listed: Vec<(Terms, Vec<CreaseId>)>) -> Self {
+        match stop {
+            Stop::Cancelled => Outcome::Cancelled { listed },
+            Stop::TooManyStates => Outcome::TooManyStates,
+            Stop::OverBudget => Outcome::OverBudget,
+        }
+    }
 }
 
 /// The smallest failing example of one crease, and how many folded sets it fails in.
@@ -507,11 +602,10 @@ struct Blocked {
     states: u64,
 }
 
-struct Search<'a, 'p> {
+struct Search<'a> {
     carton: &'a Carton,
     options: &'a PlanOptions,
     checker: Checker<'a>,
-    progress: &'p mut dyn FnMut(Progress) -> bool,
     active: Vec<CreaseId>,
     full: u64,
     /// Position of each crease id in string order, for tie-breaking keys.
@@ -520,7 +614,6 @@ struct Search<'a, 'p> {
     failed: HashSet<(CreaseId, u64)>,
     stats: Stats,
     limit: usize,
-    stop: bool,
 }
 
 /// The folded set's order key: states with fewer folds first, then by mask.
@@ -528,13 +621,8 @@ fn example_key(mask: u64) -> (u32, u64) {
     (mask.count_ones(), mask)
 }
 
-impl<'a, 'p> Search<'a, 'p> {
-    fn new(
-        carton: &'a Carton,
-        options: &'a PlanOptions,
-        checker: Checker<'a>,
-        progress: &'p mut dyn FnMut(Progress) -> bool,
-    ) -> Self {
+impl<'a> Search<'a> {
+    fn new(carton: &'a Carton, options: &'a PlanOptions, checker: Checker<'a>) -> Self {
         let active: Vec<CreaseId> = carton.folded_creases().collect();
         let mut by_id: Vec<usize> = (0..carton.creases.len()).collect();
         by_id.sort_by(|&a, &b| carton.creases[a].id.cmp(&carton.creases[b].id));
@@ -546,7 +634,6 @@ impl<'a, 'p> Search<'a, 'p> {
             carton,
             options,
             checker,
-            progress,
             full: carton.full_mask(),
             active,
             id_rank,
@@ -554,14 +641,22 @@ impl<'a, 'p> Search<'a, 'p> {
             failed: HashSet::new(),
             stats: Stats::default(),
             limit: options.top.min(options.max_sequences),
-            stop: false,
         }
+    }
+
+    /// Why the work stopped, if it did.
+    fn halted(&self) -> Option<Stop> {
+        self.checker.meter.halted().map(Stop::from)
     }
 
     /// CC(S, u) with bookkeeping.
     fn check(&mut self, mask: u64, c: CreaseId) -> bool {
         self.stats.transitions_checked += 1;
-        match self.checker.check_fold(mask, c) {
+        let verdict = self.checker.check_fold(mask, c);
+        if self.checker.meter.halted().is_some() {
+            return false;
+        }
+        match verdict {
             Ok(()) => true,
             Err(collision) => {
                 let entry = self.blocked.entry(c).or_insert(Blocked { example: mask, collision, states: 0 });
@@ -579,7 +674,8 @@ impl<'a, 'p> Search<'a, 'p> {
     }
 
     /// The per-fold cost terms of every fold from state `mask`, and the state's figures.
-    fn terms(&self, mask: u64) -> (Terms, Vec<bool>) {
+    fn terms(&mut self, mask: u64) -> (Terms, Vec<bool>) {
+        self.checker.meter.spend(4 * self.carton.panels.len() as u64);
         let frames = poses(self.carton, &self.carton.angles(mask));
         let aerial = self
             .carton
@@ -606,10 +702,10 @@ impl<'a, 'p> Search<'a, 'p> {
         order.iter().map(|c| self.id_rank[c.index()]).collect()
     }
 
-    fn report(&mut self, done: u64, total: u64, found: u64) {
-        if !(self.progress)(Progress { states_done: done, states_total: total, sequences_found: found }) {
-            self.stop = true;
-        }
+    /// Passes the search's position to the meter's next progress call.
+    fn at(&mut self, done: u64, total: u64, found: u64) {
+        let p = &mut self.checker.meter.progress;
+        (p.states_done, p.states_total, p.sequences_found) = (done, total, found);
     }
 
     /// Every folded set reachable from the flat blank, breadth first: a fold adds one crease,
@@ -627,7 +723,14 @@ impl<'a, 'p> Search<'a, 'p> {
             let mut out = Vec::new();
             for k in 0..self.active.len() {
                 let c = self.active[k];
-                if mask & c.bit() != 0 || !self.check(mask, c) {
+                if mask & c.bit() != 0 {
+                    continue;
+                }
+                let ok = self.check(mask, c);
+                if let Some(stop) = self.halted() {
+                    return Err(stop);
+                }
+                if !ok {
                     continue;
                 }
                 let child = mask | c.bit();
@@ -645,12 +748,11 @@ impl<'a, 'p> Search<'a, 'p> {
             if states.len() > self.options.max_states {
                 return Err(Stop::TooManyStates);
             }
-            if next % 16 == 0 || next == states.len() {
-                self.report(next as u64, states.len() as u64, 0);
-                if self.stop {
-                    return Err(Stop::Cancelled);
-                }
-            }
+            self.at(next as u64, states.len() as u64, 0);
+        }
+        self.checker.meter.report();
+        if let Some(stop) = self.halted() {
+            return Err(stop);
         }
         Ok(Graph { states, terms, edges })
     }
@@ -658,8 +760,7 @@ impl<'a, 'p> Search<'a, 'p> {
     fn memo(&mut self) -> Outcome {
         let graph = match self.explore() {
             Ok(g) => g,
-            Err(Stop::Cancelled) => return Outcome::Cancelled { listed: Vec::new() },
-            Err(Stop::TooManyStates) => return Outcome::TooManyStates,
+            Err(stop) => return Outcome::of(stop, Vec::new()),
         };
         // Backward over the DAG: the number of completions (Eq. 9's valid sequences) and the
         // lexicographically cheapest completion of every folded set.
@@ -674,6 +775,10 @@ impl<'a, 'p> Search<'a, 'p> {
             }
             let mut w = Count::zero();
             let mut b: Option<Terms> = None;
+            // Each fold adds a count of up to n digits.
+            if !self.checker.meter.spend(graph.edges[i].len() as u64 * (1 + ways.len() as u64 / 4096)) {
+                return Outcome::of(self.halted().unwrap_or(Stop::Cancelled), Vec::new());
+            }
             for &f in &graph.edges[i] {
                 let j = f.next as usize;
                 w.add(&ways[j]);
@@ -688,13 +793,19 @@ impl<'a, 'p> Search<'a, 'p> {
             best[i] = b;
         }
         let count = ways[0].clone();
-        let listed = self.best_first(&graph, &best);
-        Outcome::Done { count, listed }
+        match self.best_first(&graph, &best) {
+            Ok(listed) => Outcome::Done { count, listed },
+            Err(stop) => Outcome::of(stop, Vec::new()),
+        }
     }
 
     /// Lists the best `limit` sequences in exact rank order: A* over the state DAG with the exact
     /// cost-to-go as heuristic pops complete sequences in (cost, id order) order.
-    fn best_first(&self, graph: &Graph, best: &[Option<Terms>]) -> Vec<(Terms, Vec<CreaseId>)> {
+    fn best_first(
+        &mut self,
+        graph: &Graph,
+        best: &[Option<Terms>],
+    ) -> Result<Vec<(Terms, Vec<CreaseId>)>, Stop> {
         struct Entry<'r> {
             f: Terms,
             key: Vec<u8>,
@@ -719,9 +830,10 @@ impl<'a, 'p> Search<'a, 'p> {
                 self.f.cmp_by(o.f, self.rank).then_with(|| self.key.cmp(&o.key))
             }
         }
-        let rank = &self.options.rank[..];
+        let options: &'a PlanOptions = self.options;
+        let rank = &options.rank[..];
         let mut out = Vec::new();
-        let Some(h0) = best[0] else { return out };
+        let Some(h0) = best[0] else { return Ok(out) };
         let mut heap = BinaryHeap::new();
         heap.push(Reverse(Entry {
             f: h0,
@@ -734,6 +846,11 @@ impl<'a, 'p> Search<'a, 'p> {
         while let Some(Reverse(e)) = heap.pop() {
             if out.len() >= self.limit {
                 break;
+            }
+            // The popped entry's order and key are copied once per fold out of it.
+            let n = self.active.len() as u64;
+            if !self.checker.meter.spend(n * (1 + graph.edges[e.state].len() as u64)) {
+                return Err(self.halted().unwrap_or(Stop::Cancelled));
             }
             if e.order.len() == self.active.len() {
                 out.push((e.g, e.order));
@@ -748,21 +865,20 @@ impl<'a, 'p> Search<'a, 'p> {
                 heap.push(Reverse(Entry { f: g.plus(h), key: self.key(&order), g, state: j, order, rank }));
             }
         }
-        out
+        Ok(out)
     }
 
     fn tree(&mut self) -> Outcome {
         let mut top: BinaryHeap<(TopKey<'a>, Vec<CreaseId>)> = BinaryHeap::new();
         let mut count = 0u64;
         let mut order = Vec::new();
-        self.dfs(0, Terms::default(), &mut order, &mut top, &mut count);
+        let stopped = self.dfs(0, Terms::default(), &mut order, &mut top, &mut count).err();
         let mut listed: Vec<(TopKey<'a>, Vec<CreaseId>)> = top.into_vec();
         listed.sort();
         let listed = listed.into_iter().map(|(k, o)| (k.g, o)).collect();
-        if self.stop {
-            Outcome::Cancelled { listed }
-        } else {
-            Outcome::Done { count: Count::from(count), listed }
+        match stopped {
+            Some(stop) => Outcome::of(stop, listed),
+            None => Outcome::Done { count: Count::from(count), listed },
         }
     }
 
@@ -773,10 +889,7 @@ impl<'a, 'p> Search<'a, 'p> {
         order: &mut Vec<CreaseId>,
         top: &mut BinaryHeap<(TopKey<'a>, Vec<CreaseId>)>,
         count: &mut u64,
-    ) {
-        if self.stop {
-            return;
-        }
+    ) -> Result<(), Stop> {
         if mask == self.full {
             *count += 1;
             let options: &'a PlanOptions = self.options;
@@ -787,32 +900,58 @@ impl<'a, 'p> Search<'a, 'p> {
                 top.pop();
                 top.push((key, order.clone()));
             }
-            return;
+            return Ok(());
         }
         self.stats.states_expanded += 1;
-        if self.stats.states_expanded % 64 == 0 {
-            let n = self.stats.states_expanded;
-            self.report(n, n, *count);
-            if self.stop {
-                return;
-            }
+        let n = self.stats.states_expanded;
+        if n > self.options.max_states as u64 {
+            return Err(Stop::TooManyStates);
         }
+        self.at(n, n, *count);
         let (state_terms, aerial) = self.terms(mask);
         for k in 0..self.active.len() {
             let c = self.active[k];
-            if mask & c.bit() != 0 || !self.check(mask, c) {
+            if mask & c.bit() != 0 {
+                continue;
+            }
+            let ok = self.check(mask, c);
+            if let Some(stop) = self.halted() {
+                return Err(stop);
+            }
+            if !ok {
                 continue;
             }
             let mut t = state_terms;
             t.0[2] = i128::from(aerial[c.index()]);
             t.0[3] = i128::from(self.out_of_reach(mask, c));
             order.push(c);
-            self.dfs(mask | c.bit(), g.plus(t), order, top, count);
+            self.dfs(mask | c.bit(), g.plus(t), order, top, count)?;
             order.pop();
         }
+        Ok(())
     }
 
-    fn finish(mut self, count: Option<Count>, listed: Vec<(Terms, Vec<CreaseId>)>) -> Plan {
+    /// The bodies inside each other in the folded carton.
+    fn final_overlaps(&mut self) -> Vec<FinalOverlap> {
+        let carton = self.carton;
+        let folded = carton.angles(carton.full_mask());
+        self.checker
+            .penetrations(&folded)
+            .into_iter()
+            .map(|(a, b, depth)| FinalOverlap {
+                a: carton.panels[a.index()].id.clone(),
+                b: b.name(carton),
+                depth: libm::round(depth * 1000.0) / 1000.0,
+            })
+            .collect()
+    }
+
+    fn finish(
+        mut self,
+        count: Option<Count>,
+        listed: Vec<(Terms, Vec<CreaseId>)>,
+        final_overlaps: Vec<FinalOverlap>,
+    ) -> Plan {
         let carton = self.carton;
         let ids = |mask: u64| -> Vec<String> {
             (0..carton.creases.len())
@@ -845,17 +984,7 @@ impl<'a, 'p> Search<'a, 'p> {
             })
             .collect();
         self.stats.collision_queries = self.checker.queries;
-        let folded = carton.angles(carton.full_mask());
-        let final_overlaps = self
-            .checker
-            .penetrations(&folded)
-            .into_iter()
-            .map(|(a, b, depth)| FinalOverlap {
-                a: carton.panels[a.index()].id.clone(),
-                b: b.name(carton),
-                depth: libm::round(depth * 1000.0) / 1000.0,
-            })
-            .collect();
+        self.stats.work = self.checker.meter.used();
         let check = match self.options.check.mode {
             CheckMode::Continuous => CheckUsed {
                 mode: "continuous",

@@ -5,7 +5,7 @@ use std::collections::{HashMap, HashSet, VecDeque};
 
 use glam::DVec2;
 
-use super::{Dieline, ImportError, ImportErrorCode as E, ImportOptions, Role, MAX_SPLITS};
+use super::{Dieline, ImportError, ImportErrorCode as E, ImportOptions, Role, MAX_NEAR_PAIRS, MAX_SPLITS};
 pub(crate) use crate::geometry::inside;
 use crate::model::{CartonSpec, CreaseSpec, PanelSpec, CARTON_FORMAT, MAX_CREASES};
 
@@ -77,26 +77,58 @@ fn round3(v: f64) -> f64 {
 }
 
 /// Pairs of segment indices whose boxes, grown by `margin`, overlap (a sweep along x).
-fn near_pairs(segs: &[(DVec2, DVec2)], margin: f64) -> Vec<(usize, usize)> {
+fn near_pairs(segs: &[(DVec2, DVec2)], margin: f64) -> Result<Vec<(usize, usize)>, usize> {
     let mut order: Vec<usize> = (0..segs.len()).collect();
     let lo = |i: usize| segs[i].0.x.min(segs[i].1.x);
     let hi = |i: usize| segs[i].0.x.max(segs[i].1.x);
     order.sort_by(|&i, &j| lo(i).total_cmp(&lo(j)).then(i.cmp(&j)));
     let mut out = Vec::new();
+    // Candidates examined, near or not: a column of lines all spanning one x range costs as much.
+    let mut examined = 0usize;
     for (k, &i) in order.iter().enumerate() {
         let (ylo, yhi) = (segs[i].0.y.min(segs[i].1.y), segs[i].0.y.max(segs[i].1.y));
         for &j in &order[k + 1..] {
             if lo(j) > hi(i) + margin {
                 break;
             }
+            examined += 1;
             let (jlo, jhi) = (segs[j].0.y.min(segs[j].1.y), segs[j].0.y.max(segs[j].1.y));
             if jlo <= yhi + margin && ylo <= jhi + margin {
                 out.push((i.min(j), i.max(j)));
             }
+            if out.len() > MAX_NEAR_PAIRS || examined > 8 * MAX_NEAR_PAIRS {
+                return Err(i);
+            }
         }
     }
     out.sort_unstable();
-    out
+    Ok(out)
+}
+
+/// The error for a dieline whose lines lie near each other in more than [`MAX_NEAR_PAIRS`] pairs.
+fn too_many_pairs(source: String) -> ImportError {
+    ImportError::new(
+        E::TooMany,
+        source,
+        format!(
+            "more than {MAX_NEAR_PAIRS} pairs of lines lie within the snap distance of each other (lines \
+             drawn over each other many times?); this is not a carton blank"
+        ),
+    )
+}
+
+/// Drops exact repeats of a line (same role, same ends within 10⁻⁶ mm, either direction) from
+/// `kept`; how many were dropped.
+fn drop_repeats(dieline: &Dieline, kept: &mut Vec<usize>) -> usize {
+    let q = |p: DVec2| ((p.x * 1e6).round() as i64, (p.y * 1e6).round() as i64);
+    let mut seen = HashSet::new();
+    let before = kept.len();
+    kept.retain(|&i| {
+        let s = &dieline.segments[i];
+        let (a, b) = (q(s.a), q(s.b));
+        seen.insert((s.role == Role::Crease, a.min(b), a.max(b)))
+    });
+    before - kept.len()
 }
 
 /// How close lines must be to meet, and how far a crease may miss the outline.
@@ -127,12 +159,13 @@ fn extend_creases(
     kept: &[usize],
     segs: &mut [(DVec2, DVec2)],
     tol: Tolerances,
-) -> Vec<String> {
+) -> Result<Vec<String>, ImportError> {
     let mut warnings = Vec::new();
     if tol.crease_offset <= tol.snap {
-        return warnings;
+        return Ok(warnings);
     }
-    let pairs = near_pairs(segs, tol.crease_offset);
+    let pairs = near_pairs(segs, tol.crease_offset)
+        .map_err(|i| too_many_pairs(dieline.segments[kept[i]].source.clone()))?;
     let mut near: Vec<Vec<usize>> = vec![Vec::new(); segs.len()];
     for &(i, j) in &pairs {
         near[i].push(j);
@@ -218,7 +251,7 @@ fn extend_creases(
             segs[k].1 = q;
         }
     }
-    warnings
+    Ok(warnings)
 }
 
 /// [`arrange`] leaving out the segments in `skip` (the holes found on a first pass).
@@ -231,16 +264,21 @@ fn arrange_without(
     let src = |i: usize| dieline.segments[i].source.clone();
     // Segments shorter than the snap distance are kept: their ends merge into one vertex below,
     // so a curve drawn in many tiny pieces stays closed.
-    let kept: Vec<usize> = (0..dieline.segments.len())
+    let mut kept: Vec<usize> = (0..dieline.segments.len())
         .filter(|&i| !skip.contains(&i) && dieline.segments[i].a.distance(dieline.segments[i].b) > 1e-9)
         .collect();
     if kept.is_empty() {
         return Err(ImportError::new(E::Empty, "", "the file has no cut or crease lines"));
     }
+    let repeats = drop_repeats(dieline, &mut kept);
     let mut segs: Vec<(DVec2, DVec2)> =
         kept.iter().map(|&i| (dieline.segments[i].a, dieline.segments[i].b)).collect();
-    let mut warnings = extend_creases(dieline, &kept, &mut segs, tol);
-    let pairs = near_pairs(&segs, snap);
+    let mut warnings = extend_creases(dieline, &kept, &mut segs, tol)?;
+    if repeats > 0 {
+        warnings
+            .push(format!("{repeats} lines drawn exactly over another line of the same kind were read once"));
+    }
+    let pairs = near_pairs(&segs, snap).map_err(|i| too_many_pairs(src(kept[i])))?;
 
     // An end that stops just short of (or just past) another line is moved onto it.
     let mut moves: Vec<[Option<(f64, DVec2)>; 2]> = vec![[None, None]; segs.len()];

@@ -248,10 +248,15 @@ fn expand(
     for item in items {
         match item {
             Item::Line { line_type, a, b, line } => {
+                d.walk(|| format!("line {line}{context}"))?;
                 let role = role_of(roles, line_type, ignored);
+                if role == Role::Ignore {
+                    continue;
+                }
                 d.push(transform.apply(*a), transform.apply(*b), role, &format!("line {line}{context}"))?;
             }
             Item::Arc { line_type, a, b, centre, ccw, line } => {
+                d.walk(|| format!("line {line}{context}"))?;
                 let role = role_of(roles, line_type, ignored);
                 let source = format!("line {line}{context}");
                 if role == Role::Crease {
@@ -271,6 +276,7 @@ fn expand(
                 }
             }
             Item::Call { name, at, angle, scale, line } => {
+                d.walk(|| format!("line {line}{context}"))?;
                 if !blocks.contains_key(name) {
                     return Err(ImportError::new(
                         E::Syntax,

@@ -377,6 +377,7 @@ impl Reader<'_> {
         inherit: Option<(&str, Option<i64>)>,
         depth: usize,
     ) -> Result<(), ImportError> {
+        self.dieline.walk(|| label.to_owned())?;
         let mut layer = r.text(8).unwrap_or("0").to_owned();
         let mut colour = match r.number(62, label)? {
             None => None,

@@ -40,6 +40,12 @@ pub const MAX_SEGMENTS: usize = 20_000;
 pub const MAX_CALLS: usize = 100_000;
 /// The most points where lines meet or cross (bounds the arrangement's memory).
 pub const MAX_SPLITS: usize = 200_000;
+/// The most items (lines, arcs, entities: drawn or ignored) a file may expand to through its SUB
+/// calls or block INSERTs: ignored items cost work too.
+pub const MAX_WALKED: usize = 200_000;
+/// The most pairs of lines lying near each other the arrangement examines (bounds its work and
+/// memory before any split point is found: a pile of coincident lines makes no split points).
+pub const MAX_NEAR_PAIRS: usize = 2_000_000;
 /// The largest text accepted as a dieline file (bytes).
 pub const MAX_FILE_BYTES: usize = 16 << 20;
 
@@ -305,6 +311,8 @@ pub struct Dieline {
     /// What the reader did not read (layers or line types without a role, records that draw no
     /// board): warnings, and named again in a refusal, where they are often the reason.
     pub left_out: Vec<String>,
+    /// Items expanded so far (see [`MAX_WALKED`]).
+    pub(crate) walked: usize,
 }
 
 /// What a file says of its length unit.
@@ -322,6 +330,22 @@ pub enum FileUnit {
 }
 
 impl Dieline {
+    /// Counts one item the reader expands (drawn or not); more than [`MAX_WALKED`] are refused.
+    pub(crate) fn walk(&mut self, source: impl FnOnce() -> String) -> Result<(), ImportError> {
+        self.walked += 1;
+        if self.walked > MAX_WALKED {
+            return Err(ImportError::new(
+                ImportErrorCode::TooMany,
+                source(),
+                format!(
+                    "the file expands to more than {MAX_WALKED} lines and entities (ignored ones \
+                     included) through its calls and inserts; this is not a single carton blank"
+                ),
+            ));
+        }
+        Ok(())
+    }
+
     /// Adds segment `a`–`b`; a dieline with more than [`MAX_SEGMENTS`] pieces is refused.
     pub(crate) fn push(&mut self, a: DVec2, b: DVec2, role: Role, source: &str) -> Result<(), ImportError> {
         if role == Role::Ignore {

@@ -7,6 +7,7 @@ use std::path::PathBuf;
 use cartonfold::dieline::{self, Format, ImportErrorCode as E, ImportOptions};
 use cartonfold::plan;
 use cartonfold::search::PlanOptions;
+use cartonfold::work::DEFAULT_BUDGET;
 use serde_json::json;
 
 /// What a file should give.
@@ -198,7 +199,8 @@ fn every_corpus_file_imports_and_plans_or_is_refused_for_its_reason() {
             {
                 // The plan names the overlaps of the folded box; each is deeper than the
                 // tolerance, and while there are any no order is valid.
-                let got = plan(&imp.carton, &PlanOptions::default()).unwrap();
+                let ample = PlanOptions { budget: 40 * DEFAULT_BUDGET, ..PlanOptions::default() };
+                let got = plan(&imp.carton, &ample).unwrap();
                 let deep: Vec<_> = got.final_overlaps.iter().filter(|o| o.depth > 0.05).collect();
                 if deep.len() < *pairs || deep.len() != got.final_overlaps.len() {
                     failures.push(format!("{file}: the folded box's overlaps: {:?}", got.final_overlaps));

@@ -5,6 +5,7 @@ use std::collections::BTreeMap;
 
 use cartonfold::dieline::{self, cf2, dxf, fold, Format, ImportErrorCode, ImportOptions};
 use cartonfold::search::PlanOptions;
+use cartonfold::work::DEFAULT_BUDGET;
 use cartonfold::{plan, preset, presets, Carton, CartonSpec, PresetParams};
 use glam::DVec2;
 
@@ -70,7 +71,9 @@ fn every_style_round_trips_through_cf2_dxf_and_fold_to_the_same_carton_and_plan(
     for info in presets() {
         let spec = preset(info.name, &PresetParams::default()).unwrap();
         let original = validated(&spec);
-        let reference = plan(&original, &PlanOptions::default()).unwrap();
+        // FEFCO 0427 spends about 1.1 × 10⁹ units, beyond the default budget.
+        let ample = PlanOptions { budget: 40 * DEFAULT_BUDGET, ..PlanOptions::default() };
+        let reference = plan(&original, &ample).unwrap();
         for format in [Format::Fold, Format::Cf2, Format::Dxf] {
             let text = write(&spec, format);
             let what = format!("{} via {format:?}", info.name);
@@ -117,7 +120,7 @@ fn every_style_round_trips_through_cf2_dxf_and_fold_to_the_same_carton_and_plan(
             }
 
             // The same plan: count, and the top sequence once named back.
-            let got = plan(&imported, &PlanOptions::default()).unwrap();
+            let got = plan(&imported, &ample).unwrap();
             assert_eq!(got.count, reference.count, "{what}");
             let back: BTreeMap<&str, &str> = cmap.iter().map(|(a, b)| (b.as_str(), a.as_str())).collect();
             let top: Vec<&str> = got.sequences[0].order.iter().map(|id| back[id.as_str()]).collect();

@@ -3,6 +3,7 @@
 use cartonfold::collision::{CheckMode, CheckOptions, Checker};
 use cartonfold::kinematics::{centres, connectivity, dimensions, poses};
 use cartonfold::search::PlanOptions;
+use cartonfold::work::DEFAULT_BUDGET;
 use cartonfold::{plan, preset, Body, Carton, Criterion, PresetParams, SearchMode, SpecErrorCode};
 use serde_json::{json, Value};
 
@@ -182,7 +183,8 @@ fn memo_and_tree_searches_give_the_same_plan() {
         let c = preset_carton(name);
         for rank in [vec![Criterion::AerialFolds, Criterion::MaxDim], vec![Criterion::Volume]] {
             let memo = PlanOptions { rank: rank.clone(), top: 300, ..PlanOptions::default() };
-            let tree = PlanOptions { mode: SearchMode::Tree, ..memo.clone() };
+            // The tree search of the tray spends about 1.4 × 10⁹ units, beyond the default budget.
+            let tree = PlanOptions { mode: SearchMode::Tree, budget: 40 * DEFAULT_BUDGET, ..memo.clone() };
             let (a, b) = (plan(&c, &memo).unwrap(), plan(&c, &tree).unwrap());
             assert_eq!(a.count, b.count, "{name}");
             assert_eq!(a.sequences, b.sequences, "{name}");

@@ -57,6 +57,11 @@ fn blocked_by(
     }))
 }
 
+/// Plan options with no work budget: the bench measures the work, it does not bound it.
+fn unbounded() -> PlanOptions {
+    PlanOptions { budget: u64::MAX, ..PlanOptions::default() }
+}
+
 pub fn run(quick: bool) -> Result<String, String> {
     let reps = if quick { 1 } else { 5 };
     let mut search = String::from(
@@ -71,7 +76,7 @@ pub fn run(quick: bool) -> Result<String, String> {
     let mut native = Vec::new();
     for name in ["paper-tray", "tray", "lidded-tray"] {
         let carton = preset_carton(name, None)?;
-        let options = PlanOptions::default();
+        let options = unbounded();
         let work = tree_work(&carton, &options).map_err(|e| e.to_string())?;
         let (memo_time, memo) = timed(reps, || plan(&carton, &options));
         let memo = memo.map_err(|e| e.to_string())?;
@@ -161,7 +166,7 @@ fn dieline_table(reps: usize) -> Result<String, String> {
     );
     for info in cartonfold::presets() {
         let carton = preset_carton(info.name, None)?;
-        let (plan_time, reference) = timed(reps.min(3), || plan(&carton, &PlanOptions::default()));
+        let (plan_time, reference) = timed(reps.min(3), || plan(&carton, &unbounded()));
         let reference = reference.map_err(|e| e.to_string())?;
         for format in [Format::Cf2, Format::Dxf, Format::Fold] {
             let text = dieline::write(&carton, format);
@@ -171,7 +176,7 @@ fn dieline_table(reps: usize) -> Result<String, String> {
             let options = same_angles(&carton, &first.carton.spec);
             let (t, imported) = timed(reps, || dieline::import(&text, format, &options));
             let imported = imported.map_err(|e| e.to_string())?.carton;
-            let count = plan(&imported, &PlanOptions::default()).map_err(|e| e.to_string())?.count;
+            let count = plan(&imported, &unbounded()).map_err(|e| e.to_string())?.count;
             out += &format!(
                 "{:<16} {:>7} {:>10} {:>9}  {:<6} {:>9} {:>9} {:>12.4}  {}\n",
                 info.name,

@@ -20,7 +20,7 @@ usage:
                   [IMPORT OPTIONS] [--fold out.fold]
                   [--rank aerial,maxDim,volume] [--top K] [--max-sequences N]
                   [--mode memo|tree] [--check continuous|sampled] [--tolerance-angle DEG]
-                  [--contact-tolerance MM] [--max-states N] [--table]
+                  [--contact-tolerance MM] [--max-states N] [--budget UNITS] [--table]
                   [--cell (paper | cell.json)] [--gofa out.json] [--rapid out.mod] [--pick RANK]
   cartonfold bench [--quick]
 
@@ -39,7 +39,8 @@ plan prints cartonfold/plan@1 JSON on stdout (--table: a ranked table instead); 
 the sequence ranked --pick as a multi-frame FOLD animation.
 --cell replaces the carton's cell (paper: the paper's cell placed for this blank);
 --gofa/--rapid write the sequence ranked --pick (default 1) as a GoFa program.
-Lengths in mm, angles in degrees. Bad input exits with code 2.";
+--budget bounds a plan's work in counted units (default 400000000, about 1.3 s here; the
+error says when a plan needs more). Lengths in mm, angles in degrees. Bad input exits with code 2.";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -327,6 +328,7 @@ fn plan_options(flags: &mut Flags) -> Result<PlanOptions, String> {
         tolerance_angle: flags.number("tolerance-angle")?,
         contact_tolerance: flags.number("contact-tolerance")?,
         max_states: flags.number("max-states")?,
+        budget: flags.number("budget")?,
     };
     spec.to_options().map_err(|e| e.to_string())
 }

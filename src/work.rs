@@ -1,0 +1,121 @@
+//! Counted work: the budget that bounds a plan, and the clock of its progress reports.
+//!
+//! A plan's cost is measured in **work units**, not seconds, so the same input stops at the same
+//! point on every machine, native or wasm, loaded or idle. One unit is about one corner projected
+//! onto an axis (a dot product and a compare): the separation test spends one per corner per
+//! axis it tries, a sweep step one per corner it advances, a folded set or tree node one per
+//! panel it poses, the count and the ranked listing one per fold they walk. The collision check
+//! dominates every real plan, so the units follow its cost closely; on this project's reference
+//! machine a plan spends about [`UNITS_PER_SECOND`] native (wasm runs about 1.3× slower).
+//!
+//! The meter calls the progress hook every [`TICK`] units, wherever the work is — inside a
+//! single fold check, a separation test of two 1,000-vertex panels, or a sampled sweep — so a
+//! cancel is seen within a few milliseconds of work, and the search stops at the budget with an
+//! error naming it, before any more work is done.
+
+use crate::search::Progress;
+
+/// Work units a plan may spend by default: about 1.3 s on the reference machine, enough for every
+/// preset but the 14-crease FEFCO 0427 in the memo search.
+pub const DEFAULT_BUDGET: u64 = 400_000_000;
+/// Units between two progress calls (about a millisecond of work).
+pub const TICK: u64 = 300_000;
+/// What the reference machine spends per second, native (measured by `cartonfold bench`).
+pub const UNITS_PER_SECOND: u64 = 300_000_000;
+
+/// Why metered work stopped before its end.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Halt {
+    /// The progress hook returned `false`.
+    Cancelled,
+    /// The budget is spent.
+    OverBudget,
+}
+
+/// The hook a meter calls every [`TICK`] units: `false` cancels.
+pub type Hook<'a> = Box<dyn FnMut(Progress) -> bool + 'a>;
+
+/// Counts work units against a budget and calls a progress hook at a fixed rate of work.
+pub struct Meter<'a> {
+    used: u64,
+    budget: u64,
+    next_tick: u64,
+    hook: Option<Hook<'a>>,
+    /// What the search has reached, passed on with each call of the hook.
+    pub progress: Progress,
+    halt: Option<Halt>,
+}
+
+impl std::fmt::Debug for Meter<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Meter")
+            .field("used", &self.used)
+            .field("budget", &self.budget)
+            .field("halt", &self.halt)
+            .finish_non_exhaustive()
+    }
+}
+
+impl<'a> Meter<'a> {
+    /// A meter with no budget and no hook (checks outside a plan: an export, a single state).
+    #[must_use]
+    pub fn unlimited() -> Self {
+        Self::new(u64::MAX, None)
+    }
+
+    /// A meter stopping at `budget` units, calling `hook` every [`TICK`] units.
+    #[must_use]
+    pub fn new(budget: u64, hook: Option<Hook<'a>>) -> Self {
+        Meter { used: 0, budget, next_tick: TICK, hook, progress: Progress::default(), halt: None }
+    }
+
+    /// Spends `units`; `false` once the work must stop (cancelled or over budget), and from then on.
+    #[inline]
+    pub fn spend(&mut self, units: u64) -> bool {
+        self.used = self.used.saturating_add(units);
+        if self.used >= self.next_tick {
+            self.tick();
+        }
+        self.halt.is_none()
+    }
+
+    /// Calls the hook now (and sets the next call [`TICK`] units on).
+    pub fn report(&mut self) {
+        self.next_tick = self.used.saturating_add(TICK);
+        if self.halt.is_none() && self.used > self.budget {
+            self.halt = Some(Halt::OverBudget);
+        }
+        if self.halt.is_some() {
+            return;
+        }
+        self.progress.work = self.used;
+        if let Some(hook) = &mut self.hook {
+            if !hook(self.progress) {
+                self.halt = Some(Halt::Cancelled);
+            }
+        }
+    }
+
+    #[cold]
+    fn tick(&mut self) {
+        self.report();
+    }
+
+    /// Why the work stopped, if it did.
+    #[must_use]
+    pub fn halted(&self) -> Option<Halt> {
+        self.halt
+    }
+
+    /// Units spent so far.
+    #[must_use]
+    pub fn used(&self) -> u64 {
+        self.used
+    }
+
+    /// The budget.
+    #[must_use]
+    pub fn budget(&self) -> u64 {
+        self.budget
+    }
+}
