@@ -374,7 +374,7 @@ pub fn plan_with_progress(
     options: &PlanOptions,
     progress: &mut dyn FnMut(Progress) -> bool,
 ) -> Result<Plan, PlanError> {
-    let checker = checker_for(carton, options, Some(Box::new(|p| progress(p))))?;
+    let checker = checker_for(carton, options, Some(Box::new(progress)))?;
     let mut search = Search::new(carton, options, checker);
     // The folded box first: an overlap there explains a count of 0, and is cheap to find.
     let final_overlaps = search.final_overlaps();

@@ -3,7 +3,7 @@
 //! serializer (plain objects, `null`, no `Map`), so `JSON.stringify` is lossless and equals the
 //! CLI's JSON. Errors are real `Error` objects carrying `.code` and `.path`.
 
-use js_sys::{Array, Float32Array, Function, Object, Reflect};
+use js_sys::{Float32Array, Function, Reflect};
 use serde::de::DeserializeOwned;
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
@@ -61,8 +61,12 @@ export interface PlanOptions {
   toleranceAngle?: number;
   contactTolerance?: number;
   maxStates?: number;
+  /** The most work units the plan may spend (default 4e8, about 1.3 s native); over it, the plan
+   *  throws with path `options.budget`. */
+  budget?: number;
 }
-export interface Progress { statesDone: number; statesTotal: number; sequencesFound: number; }
+/** Called every few milliseconds of work (every 300,000 units), inside fold checks too. */
+export interface Progress { statesDone: number; statesTotal: number; sequencesFound: number; work: number; budget: number; }
 /** Return `false` to cancel the search. */
 export type ProgressCallback = (progress: Progress) => boolean | void;
 
@@ -72,7 +76,7 @@ export interface BlockedFold {
   crease: string; states: number; folded: string[];
   moving: string; other: string; angle: number;
 }
-export interface PlanStats { statesExpanded: number; transitionsChecked: number; collisionQueries: number; }
+export interface PlanStats { statesExpanded: number; transitionsChecked: number; collisionQueries: number; work: number; }
 /** `cartonfold/plan@1`, equal to the CLI's JSON. */
 export interface Plan {
   format: "cartonfold/plan@1";
@@ -169,7 +173,8 @@ export interface ImportOptions {
   /** Move creases drawn up to creaseOffset off the panel edge onto it (off: they are the board's allowance). */
   snapOffsetCreases?: boolean;
 }
-/** Every error thrown by this module is an `Error` with these fields. */
+/** Every error thrown by this module is an `Error` with these fields; an argument of the wrong
+ *  type (a number for a string, a value whose getter throws) is `code: "bad-argument"`. */
 export interface CartonfoldError extends Error { code: string; path: string; }
 "#;
 
@@ -196,29 +201,89 @@ fn to_js<T: Serialize + ?Sized>(value: &T) -> Result<JsValue, JsValue> {
         .map_err(|e| error("internal", "", &e.to_string()))
 }
 
-/// Deserializes `value` with field paths; `prefix` names the argument (`options`, `params`).
-///
-/// serde-wasm-bindgen reads only the fields a struct declares, so unknown fields would pass
-/// silently; the value goes through its JSON text instead, parsed by the same code as the CLI's
-/// files, which sees every key and reports the same paths and messages. JSON has no NaN or
-/// Infinity (`JSON.stringify` writes them as null), so those are found first.
-fn from_js<T: DeserializeOwned>(value: JsValue, prefix: &str) -> Result<T, JsValue> {
-    let join = |inner: &str| match (prefix.is_empty(), matches!(inner, "" | "." | "?")) {
+/// The marker the JSON replacer puts in place of a NaN or infinite number (JSON has neither).
+const NON_FINITE: &str = "\u{0}cartonfold:non-finite:";
+
+/// The JSON text of a JS argument, read by `JSON.stringify` alone: getters and Proxy traps run
+/// inside it, and whatever they throw comes back here as a value — nothing ever unwinds through
+/// the Rust frames (which would leave a carton borrowed and, after enough of them, the instance
+/// dead). NaN and infinities are marked by the replacer, then reported with their path.
+fn json_text(value: &JsValue, prefix: &str) -> Result<String, JsValue> {
+    let replacer =
+        Closure::<dyn FnMut(JsValue, JsValue) -> JsValue>::new(|_key: JsValue, v: JsValue| {
+            match v.as_f64() {
+                Some(x) if !x.is_finite() => JsValue::from_str(&format!("{NON_FINITE}{x}")),
+                _ => v,
+            }
+        });
+    let text = match js_sys::JSON::stringify_with_replacer(value, replacer.as_ref()) {
+        Ok(t) if t.length() as usize > MAX_ARGUMENT_CHARS => {
+            return Err(error(
+                "too-many",
+                prefix,
+                &format!("more than {MAX_ARGUMENT_CHARS} characters of JSON"),
+            ))
+        }
+        Ok(t) => t.as_string(),
+        Err(thrown) => {
+            let why = thrown
+                .dyn_ref::<js_sys::Error>()
+                .map_or_else(|| "a value it holds threw".to_owned(), |e| String::from(e.message()));
+            return Err(error("bad-argument", prefix, &format!("cannot be read as JSON: {why}")));
+        }
+    };
+    let Some(text) = text else {
+        return Err(error(
+            "bad-argument",
+            prefix,
+            "expected a JSON value (no functions, symbols or undefined)",
+        ));
+    };
+    if text.contains("\\u0000cartonfold:non-finite:") {
+        if let Ok(v) = serde_json::from_str::<serde_json::Value>(&text) {
+            if let Some((at, x)) = first_non_finite(&v, String::new()) {
+                let path = join(prefix, &at);
+                return Err(error("not-finite", &path, &format!("{x} is not a finite number")));
+            }
+        }
+    }
+    Ok(text)
+}
+
+/// `prefix` (the argument's name) joined to a path inside it.
+fn join(prefix: &str, inner: &str) -> String {
+    match (prefix.is_empty(), matches!(inner, "" | "." | "?")) {
         (_, true) => prefix.to_owned(),
         (true, false) => inner.to_owned(),
         (false, false) if inner.starts_with('[') => format!("{prefix}{inner}"),
         (false, false) => format!("{prefix}.{inner}"),
-    };
-    let mut at = String::new();
-    if let Some(x) = first_non_finite(&value, &mut at, 0) {
-        return Err(error("not-finite", &join(&at), &format!("{x} is not a finite number")));
     }
-    let Some(text) = js_sys::JSON::stringify(&value).ok().and_then(|t| t.as_string()) else {
-        return Err(error("syntax", prefix, "expected a JSON value (no functions, cycles or undefined)"));
-    };
+}
+
+/// The path and text of the first marked non-finite number in `v`.
+fn first_non_finite(v: &serde_json::Value, at: String) -> Option<(String, String)> {
+    match v {
+        serde_json::Value::String(s) => s.strip_prefix(NON_FINITE).map(|x| (at, x.to_owned())),
+        serde_json::Value::Array(items) => {
+            items.iter().enumerate().find_map(|(i, item)| first_non_finite(item, format!("{at}[{i}]")))
+        }
+        serde_json::Value::Object(map) => map.iter().find_map(|(k, item)| {
+            first_non_finite(item, if at.is_empty() { k.clone() } else { format!("{at}.{k}") })
+        }),
+        _ => None,
+    }
+}
+
+/// Deserializes `value` with field paths; `prefix` names the argument (`options`, `params`).
+///
+/// serde-wasm-bindgen reads only the fields a struct declares, so unknown fields would pass
+/// silently; the value goes through its JSON text instead ([`json_text`]), parsed by the same
+/// code as the CLI's files, which sees every key and reports the same paths and messages.
+fn from_js<T: DeserializeOwned>(value: &JsValue, prefix: &str) -> Result<T, JsValue> {
+    let text = json_text(value, prefix)?;
     let de = &mut serde_json::Deserializer::from_str(&text);
     serde_path_to_error::deserialize(de).map_err(|e| {
-        let path = join(&e.path().to_string());
+        let path = join(prefix, &e.path().to_string());
         // Positions in our own re-serialised text would only mislead.
         let message = e.into_inner().to_string();
         let message = message.split(" at line ").next().unwrap_or(&message);
@@ -226,39 +291,40 @@ fn from_js<T: DeserializeOwned>(value: JsValue, prefix: &str) -> Result<T, JsVal
     })
 }
 
-/// The path of the first NaN or infinite number inside a JS value, and the number.
-fn first_non_finite(v: &JsValue, path: &mut String, depth: u32) -> Option<f64> {
-    if let Some(x) = v.as_f64() {
-        return (!x.is_finite()).then_some(x);
+/// An optional object argument: `None` for undefined or null.
+fn optional<T: DeserializeOwned>(value: &JsValue, prefix: &str) -> Result<Option<T>, JsValue> {
+    if value.is_undefined() || value.is_null() {
+        Ok(None)
+    } else {
+        from_js(value, prefix).map(Some)
     }
-    if depth > 32 {
-        return None;
-    }
-    let len = path.len();
-    if Array::is_array(v) {
-        for (i, item) in Array::from(v).iter().enumerate() {
-            path.push_str(&format!("[{i}]"));
-            if let Some(x) = first_non_finite(&item, path, depth + 1) {
-                return Some(x);
-            }
-            path.truncate(len);
-        }
-    } else if v.is_object() {
-        for entry in Object::entries(v.unchecked_ref::<Object>()).iter() {
-            let entry = Array::from(&entry);
-            let key = entry.get(0).as_string().unwrap_or_default();
-            if len > 0 {
-                path.push('.');
-            }
-            path.push_str(&key);
-            if let Some(x) = first_non_finite(&entry.get(1), path, depth + 1) {
-                return Some(x);
-            }
-            path.truncate(len);
-        }
-    }
-    None
 }
+
+/// A string argument, refused by type before its characters are copied (the generated glue
+/// would read any other value as a string and run off the end of the module's memory).
+fn text(value: &JsValue, name: &str, limit: usize) -> Result<String, JsValue> {
+    if !value.is_string() {
+        return Err(error("bad-argument", name, &format!("expected a string, got {}", type_name(value))));
+    }
+    let chars = value.unchecked_ref::<js_sys::JsString>().length() as usize;
+    if chars > limit {
+        return Err(error("too-many", name, &format!("{chars} characters; at most {limit} are read")));
+    }
+    Ok(value.as_string().unwrap_or_default())
+}
+
+/// `typeof value`, for messages (`typeof` never throws, even on a revoked Proxy).
+fn type_name(value: &JsValue) -> String {
+    if value.is_null() {
+        "null".to_owned()
+    } else {
+        value.js_typeof().as_string().unwrap_or_default()
+    }
+}
+
+/// The most characters of JSON an argument object may have (a carton of 64 panels of 1,024
+/// vertices is under 2 MB).
+const MAX_ARGUMENT_CHARS: usize = 16 << 20;
 
 /// A validated carton, kept on the Rust side so the page can scrub angles cheaply.
 #[wasm_bindgen(js_name = Carton)]
@@ -274,9 +340,10 @@ impl JsCarton {
     pub fn new(
         #[wasm_bindgen(unchecked_param_type = "CartonSpec | string")] spec: JsValue,
     ) -> Result<JsCarton, JsValue> {
-        let carton = match spec.as_string() {
-            Some(text) => model::Carton::from_json(&text),
-            None => model::Carton::from_spec(from_js(spec, "")?),
+        let carton = if spec.is_string() {
+            model::Carton::from_json(&text(&spec, "spec", MAX_ARGUMENT_CHARS)?)
+        } else {
+            model::Carton::from_spec(from_js(&spec, "")?)
         }
         .map_err(|e| spec_error(&e))?;
         Ok(JsCarton { carton, warnings: Vec::new() })
@@ -291,9 +358,9 @@ impl JsCarton {
     /// The blank as a dieline file: `"fold"` (a FOLD crease pattern), `"cf2"` or `"dxf"`.
     pub fn dieline(
         &self,
-        #[wasm_bindgen(unchecked_param_type = "DielineFormat")] format: &str,
+        #[wasm_bindgen(unchecked_param_type = "DielineFormat")] format: JsValue,
     ) -> Result<String, JsValue> {
-        let format = Format::parse(format).map_err(|e| import_error(&e))?;
+        let format = Format::parse(&text(&format, "format", 16)?).map_err(|e| import_error(&e))?;
         Ok(dieline::write(&self.carton, format))
     }
 
@@ -304,7 +371,7 @@ impl JsCarton {
         &self,
         #[wasm_bindgen(unchecked_param_type = "string[]")] order: JsValue,
     ) -> Result<String, JsValue> {
-        let order: Vec<String> = from_js(order, "order")?;
+        let order: Vec<String> = from_js(&order, "order")?;
         dieline::fold::frames(&self.carton, &order).map_err(|e| import_error(&e))
     }
 
@@ -385,18 +452,29 @@ impl JsCarton {
     /// The pairs of bodies (panel, fixture or `table` ids) that penetrate deeper than the contact
     /// tolerance at `angles`.
     #[wasm_bindgen(skip_typescript)]
-    pub fn collisions(&self, angles: JsValue, contact_tolerance: Option<f64>) -> Result<JsValue, JsValue> {
+    pub fn collisions(&self, angles: JsValue, contact_tolerance: JsValue) -> Result<JsValue, JsValue> {
         let angles = self.angles(angles)?;
+        let contact_tolerance = if contact_tolerance.is_undefined() || contact_tolerance.is_null() {
+            None
+        } else {
+            Some(contact_tolerance.as_f64().ok_or_else(|| {
+                error(
+                    "bad-argument",
+                    "contactTolerance",
+                    &format!("expected a number, got {}", type_name(&contact_tolerance)),
+                )
+            })?)
+        };
         let options = CheckOptions {
             contact_tolerance: contact_tolerance.unwrap_or(CheckOptions::default().contact_tolerance),
             ..CheckOptions::default()
         };
         let tol = options.contact_tolerance;
-        if !tol.is_finite() || tol <= 0.0 {
+        if !tol.is_finite() || tol < search::MIN_CONTACT_TOLERANCE {
             return Err(error(
                 "out-of-range",
                 "contactTolerance",
-                &format!("{tol} mm must be a positive number"),
+                &format!("{tol} mm must be a number ≥ {} mm", search::MIN_CONTACT_TOLERANCE),
             ));
         }
         let mut checker = Checker::new(&self.carton, options).map_err(|e| {
@@ -413,11 +491,19 @@ impl JsCarton {
     /// Plans the carton: the same `cartonfold/plan@1` content as the CLI. `onProgress` is called
     /// regularly; returning `false` cancels and the plan comes back with `cancelled: true`.
     #[wasm_bindgen(skip_typescript)]
-    pub fn plan(&self, options: JsValue, on_progress: Option<Function>) -> Result<JsValue, JsValue> {
-        let spec: PlanOptionsSpec = if options.is_undefined() || options.is_null() {
-            PlanOptionsSpec::default()
+    pub fn plan(&self, options: JsValue, on_progress: JsValue) -> Result<JsValue, JsValue> {
+        let spec: PlanOptionsSpec = optional(&options, "options")?.unwrap_or_default();
+        // `typeof` alone decides (an `instanceof` would run a Proxy's trap).
+        let on_progress: Option<Function> = if on_progress.is_undefined() || on_progress.is_null() {
+            None
+        } else if on_progress.is_function() {
+            Some(on_progress.unchecked_into())
         } else {
-            from_js(options, "options")?
+            return Err(error(
+                "bad-argument",
+                "onProgress",
+                &format!("expected a function, got {}", type_name(&on_progress)),
+            ));
         };
         let options = spec.to_options().map_err(|e| error("bad-option", &e.path, &e.message))?;
         let mut thrown: Option<JsValue> = None;
@@ -465,20 +551,20 @@ impl JsCarton {
         &self,
         #[wasm_bindgen(unchecked_param_type = "CellSpec")] cell: JsValue,
     ) -> Result<JsCarton, JsValue> {
-        let spec: CellSpec = from_js(cell, "cell")?;
+        let spec: CellSpec = from_js(&cell, "cell")?;
         let carton = self.carton.with_cell(spec).map_err(|e| spec_error(&e))?;
         Ok(JsCarton { carton, warnings: self.warnings.clone() })
     }
 
     fn program(&self, order: JsValue, cell: JsValue) -> Result<export::Program, JsValue> {
-        let order: Vec<String> = from_js(order, "order")?;
+        let order: Vec<String> = from_js(&order, "order")?;
         let with;
-        let carton = if cell.is_undefined() || cell.is_null() {
-            &self.carton
-        } else {
-            let spec: CellSpec = from_js(cell, "cell")?;
-            with = self.carton.with_cell(spec).map_err(|e| spec_error(&e))?;
-            &with
+        let carton = match optional::<CellSpec>(&cell, "cell")? {
+            None => &self.carton,
+            Some(spec) => {
+                with = self.carton.with_cell(spec).map_err(|e| spec_error(&e))?;
+                &with
+            }
         };
         export::gofa_program(carton, &order, None, &[]).map_err(|e| error("bad-order", &e.path, &e.message))
     }
@@ -486,42 +572,58 @@ impl JsCarton {
     /// Reads an angle argument: undefined or null (the flat blank), an array or typed array in
     /// crease order, or an object keyed by crease id (missing creases stay at their initial angle).
     fn angles(&self, value: JsValue) -> Result<Vec<f64>, JsValue> {
+        use serde_json::Value;
         let creases = &self.carton.creases;
         let mut out: Vec<f64> = creases.iter().map(|c| c.initial).collect();
         if value.is_undefined() || value.is_null() {
             return Ok(out);
         }
-        let given: Vec<(usize, f64)> = if Array::is_array(&value)
-            || value.is_instance_of::<js_sys::Float64Array>()
-            || value.is_instance_of::<Float32Array>()
-        {
-            let list = Array::from(&value);
-            if list.length() as usize != creases.len() {
-                return Err(error(
-                    "out-of-range",
-                    "angles",
-                    &format!("{} angles for {} creases", list.length(), creases.len()),
-                ));
-            }
-            list.iter().enumerate().map(|(i, v)| (i, v.as_f64().unwrap_or(f64::NAN))).collect()
-        } else if value.is_object() {
-            let mut pairs = Vec::new();
-            for entry in Object::entries(value.unchecked_ref::<Object>()).iter() {
-                let entry = Array::from(&entry);
-                let id = entry.get(0).as_string().unwrap_or_default();
-                let i = self.carton.crease_by_id(&id).ok_or_else(|| {
-                    error("unknown-id", &format!("angles.{id}"), &format!("unknown crease \"{id}\""))
-                })?;
-                pairs.push((i.index(), entry.get(1).as_f64().unwrap_or(f64::NAN)));
-            }
-            pairs
-        } else {
-            return Err(error(
-                "syntax",
-                "angles",
-                "expected an array of angles or an object keyed by crease id",
-            ));
+        // A typed array's JSON is an object keyed "0", "1", …: read it as the list it is
+        // (`ArrayBuffer.isView` reads an internal slot and runs no trap).
+        let view = js_sys::ArrayBuffer::is_view(&value);
+        let parsed: Value = serde_json::from_str(&json_text(&value, "angles")?)
+            .map_err(|e| error("syntax", "angles", &e.to_string()))?;
+        let number = |v: &Value, at: &str| -> Result<f64, JsValue> {
+            v.as_f64()
+                .ok_or_else(|| error("out-of-range", at, &format!("{v} is not an angle in [-180, 180]")))
         };
+        let mut given = Vec::new();
+        match parsed {
+            Value::Array(items) => {
+                if items.len() != creases.len() {
+                    let m = format!("{} angles for {} creases", items.len(), creases.len());
+                    return Err(error("out-of-range", "angles", &m));
+                }
+                for (i, v) in items.iter().enumerate() {
+                    given.push((i, number(v, &format!("angles[{i}]"))?));
+                }
+            }
+            Value::Object(map) if view => {
+                if map.len() != creases.len() {
+                    let m = format!("{} angles for {} creases", map.len(), creases.len());
+                    return Err(error("out-of-range", "angles", &m));
+                }
+                for i in 0..creases.len() {
+                    let v = map.get(&i.to_string()).unwrap_or(&Value::Null);
+                    given.push((i, number(v, &format!("angles[{i}]"))?));
+                }
+            }
+            Value::Object(map) => {
+                for (id, v) in &map {
+                    let i = self.carton.crease_by_id(id).ok_or_else(|| {
+                        error("unknown-id", &format!("angles.{id}"), &format!("unknown crease \"{id}\""))
+                    })?;
+                    given.push((i.index(), number(v, &format!("angles.{id}"))?));
+                }
+            }
+            _ => {
+                return Err(error(
+                    "syntax",
+                    "angles",
+                    "expected an array of angles or an object keyed by crease id",
+                ))
+            }
+        }
         for (i, a) in given {
             if !a.is_finite() || a.abs() > 180.0 {
                 let path = format!("angles[{i}]");
@@ -537,17 +639,14 @@ impl JsCarton {
 /// reader skipped or guessed. Errors name the line, entity, panel or option at fault (`.path`).
 #[wasm_bindgen(js_name = importCarton)]
 pub fn import_carton(
-    text: &str,
-    #[wasm_bindgen(unchecked_param_type = "DielineFormat")] format: &str,
+    #[wasm_bindgen(unchecked_param_type = "string")] file: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "DielineFormat")] format: JsValue,
     #[wasm_bindgen(unchecked_param_type = "ImportOptions")] options: JsValue,
 ) -> Result<JsCarton, JsValue> {
-    let format = Format::parse(format).map_err(|e| import_error(&e))?;
-    let options: ImportOptions = if options.is_undefined() || options.is_null() {
-        ImportOptions::default()
-    } else {
-        from_js(options, "options")?
-    };
-    let imported = dieline::import(text, format, &options).map_err(|e| import_error(&e))?;
+    let file = text(&file, "text", dieline::MAX_FILE_BYTES)?;
+    let format = Format::parse(&text(&format, "format", 16)?).map_err(|e| import_error(&e))?;
+    let options: ImportOptions = optional(&options, "options")?.unwrap_or_default();
+    let imported = dieline::import(&file, format, &options).map_err(|e| import_error(&e))?;
     Ok(JsCarton { carton: imported.carton, warnings: imported.warnings })
 }
 
@@ -560,15 +659,12 @@ pub fn presets() -> Result<JsValue, JsValue> {
 /// Builds preset `name` (see `presets()`) with optional sizes.
 #[wasm_bindgen(unchecked_return_type = "CartonSpec")]
 pub fn preset(
-    name: &str,
+    #[wasm_bindgen(unchecked_param_type = "string")] name: JsValue,
     #[wasm_bindgen(unchecked_param_type = "PresetParams")] params: JsValue,
 ) -> Result<JsValue, JsValue> {
-    let params: PresetParams = if params.is_undefined() || params.is_null() {
-        PresetParams::default()
-    } else {
-        from_js(params, "params")?
-    };
-    let spec = presets::preset(name, &params).map_err(|e| error("bad-preset", &e.path, &e.message))?;
+    let name = text(&name, "name", 64)?;
+    let params: PresetParams = optional(&params, "params")?.unwrap_or_default();
+    let spec = presets::preset(&name, &params).map_err(|e| error("bad-preset", &e.path, &e.message))?;
     to_js(&spec)
 }
 

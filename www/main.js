@@ -211,13 +211,17 @@ function newWorker() {
   state.worker?.terminate();
   state.worker = new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });
   state.worker.onmessage = onWorker;
-  state.worker.onerror = (e) => { say(`search failed: ${e.message}`, true); newWorker(); };
+  state.worker.onerror = (e) => { say(`search failed: ${e.message}`, true); setState('idle'); newWorker(); };
 }
+
+// The page's worker plans with a budget far above the library's default (about 1.3 s of work):
+// here a plan shows its progress and can be cancelled, so the budget only stops a runaway.
+const PAGE_BUDGET = 60 * 4e8;
 newWorker();
 
 function options() {
   const rank = [0, 1, 2].map((i) => $(`rank-${i}`).value).filter((v, i, a) => v && a.indexOf(v) === i);
-  const o = { rank, top: Number($('top').value) || 100, mode: $('mode').value, check: $('check').value };
+  const o = { rank, top: Number($('top').value) || 100, mode: $('mode').value, check: $('check').value, budget: PAGE_BUDGET };
   if (o.check === 'sampled') o.toleranceAngle = Number($('tol-angle').value);
   return o;
 }
@@ -227,6 +231,7 @@ function run() {
   clearResults();
   state.flag = typeof SharedArrayBuffer === 'function' && crossOriginIsolated ? new SharedArrayBuffer(4) : null;
   state.runStarted = performance.now();
+  state.run = (state.run ?? 0) + 1;
   state.firstRowMs = null;
   setState('planning');
   say('');
@@ -239,8 +244,12 @@ function cancel() {
   if (document.body.dataset.state !== 'planning') return;
   if (state.flag) {
     Atomics.store(new Int32Array(state.flag), 0, 1);
-    // The worker answers at its next progress call; if it does not, replace it.
-    setTimeout(() => { if (document.body.dataset.state === 'planning') { newWorker(); cancelled(); } }, 300);
+    // The worker answers at its next progress call (a few ms of work away); if it does not,
+    // replace it — unless a new run has started meanwhile.
+    const run = state.run;
+    setTimeout(() => {
+      if (state.run === run && document.body.dataset.state === 'planning') { newWorker(); cancelled(); }
+    }, 300);
   } else {
     newWorker();
     cancelled();
@@ -258,8 +267,14 @@ function onWorker({ data }) {
     $('progress').max = Math.max(1, data.statesTotal);
     $('progress').value = data.statesDone;
     $('progress-text').textContent = `${data.statesDone} / ${data.statesTotal} states, ${data.sequencesFound} sequences`;
+  } else if (data.type === 'trap') {
+    // The module trapped: its instance is dead, so the worker is replaced by a fresh one.
+    say(`the planner stopped (${data.message}); it was restarted: try again or report the carton`, true);
+    setState('idle');
+    newWorker();
   } else if (data.type === 'error') {
     say(`${data.path ? '' : 'search: '}${data.message}`, true);
+    setState('idle');
   } else if (data.type === 'done') {
     if (data.plan.cancelled) {
       cancelled();

@@ -28,8 +28,13 @@ self.onmessage = async ({ data }) => {
     });
     self.postMessage({ type: 'done', plan });
   } catch (e) {
+    if (e instanceof WebAssembly.RuntimeError) {
+      // A trap leaves the instance unusable: say so, and let the page start a new worker.
+      self.postMessage({ type: 'trap', message: e.message });
+      return;
+    }
     self.postMessage({ type: 'error', message: e.message, path: e.path ?? '', code: e.code ?? 'error' });
   } finally {
-    carton?.free();
+    try { carton?.free(); } catch { /* a trapped instance cannot free */ }
   }
 };

@@ -113,7 +113,7 @@ test('each bad-input class throws an Error naming the field', () => {
   throwsWith(() => c.plan({ colour: 1 }), 'options.colour', 'syntax');
   throwsWith(() => c.plan({ check: 'sampled', toleranceAngle: 0 }), 'options.toleranceAngle', 'bad-option');
   throwsWith(() => c.poses([1, 2]), 'angles', 'out-of-range');
-  throwsWith(() => c.poses([NaN]), 'angles[0]', 'out-of-range');
+  throwsWith(() => c.poses([NaN]), 'angles[0]', 'not-finite');
   throwsWith(() => c.poses({ lid: 3 }), 'angles.lid', 'unknown-id');
   c.free();
 });
@@ -141,8 +141,8 @@ test('progress is reported and returning false cancels', () => {
   assert.equal(done.cancelled, false);
   assert.ok(seen.length > 10, `${seen.length} progress calls`);
   for (const p of seen) {
-    assert.deepEqual(Object.keys(p), ['statesDone', 'statesTotal', 'sequencesFound']);
-    assert.ok(p.statesDone <= p.statesTotal);
+    assert.deepEqual(Object.keys(p), ['statesDone', 'statesTotal', 'sequencesFound', 'work', 'budget']);
+    assert.ok(p.statesDone <= p.statesTotal && p.work <= p.budget + 300_000);
   }
   let calls = 0;
   const cancelled = c.plan({}, () => ++calls < 5);
