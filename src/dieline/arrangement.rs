@@ -905,7 +905,8 @@ impl Arrangement {
                         ));
                     }
                 }
-                if let Some(angle) = s.angle.filter(|a| *a != 0.0) {
+                // Readers give an angle only where the file sets one (0° only for a named flat crease).
+                if let Some(angle) = s.angle {
                     if link.angle.is_some_and(|b| b != angle) {
                         return Err(ImportError::new(
                             E::BadOption,

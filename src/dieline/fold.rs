@@ -157,10 +157,15 @@ pub fn read(text: &str) -> Result<Dieline, ImportError> {
         let (u, v) = (vertex(&uv[0], &here)?, vertex(&uv[1], &here)?);
         let which = at(&format!("edges_assignment[{k}]"));
         let letter = assignment[k].as_str().ok_or_else(|| syntax(&which, "expected a letter"))?;
+        let id =
+            ids.and_then(|i| i.get(k)).and_then(Value::as_str).filter(|s| !s.is_empty()).map(str::to_owned);
         let (role, default) = match letter {
             "B" | "b" | "C" | "c" => (Role::Cut, None),
             "V" | "v" | "U" | "u" => (Role::Crease, Some(90.0)),
             "M" | "m" => (Role::Crease, Some(-90.0)),
+            // A flat fold is a crease only where the file names it one of ours (a crease left
+            // at 0°, as cartonfold writes it); elsewhere F lines are drawing aids.
+            "F" | "f" if id.is_some() => (Role::Crease, Some(0.0)),
             "F" | "f" | "J" | "j" => (Role::Ignore, None),
             _ => {
                 return Err(ImportError::new(
@@ -184,8 +189,6 @@ pub fn read(text: &str) -> Result<Dieline, ImportError> {
                 angle = Some(a);
             }
         }
-        let id =
-            ids.and_then(|i| i.get(k)).and_then(Value::as_str).filter(|s| !s.is_empty()).map(str::to_owned);
         if d.segments.len() >= super::MAX_SEGMENTS {
             return Err(ImportError::new(E::TooMany, here, "too many edges"));
         }
