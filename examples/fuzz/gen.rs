@@ -294,7 +294,8 @@ fn change_numbers(rng: &mut Rng, line: &str) -> String {
             out.push(',');
         }
         if field.trim().parse::<f64>().is_ok() && rng.chance(0.5) {
-            let wild: &str = rng.pick(&["0", "-1", "1e308", "NaN", "inf", "1e-300", "360", "99999999", "-0"]);
+            let wild: &str =
+                *rng.pick::<&str>(&["0", "-1", "1e308", "NaN", "inf", "1e-300", "360", "99999999", "-0"]);
             out.push_str(wild);
         } else {
             out.push_str(field);
