@@ -287,6 +287,9 @@ pub fn mutate_text(rng: &mut Rng, text: &str) -> String {
     out
 }
 
+/// What a mutated number field of a dieline may read.
+const WILD_NUMBERS: [&str; 9] = ["0", "-1", "1e308", "NaN", "inf", "1e-300", "360", "99999999", "-0"];
+
 fn change_numbers(rng: &mut Rng, line: &str) -> String {
     let mut out = String::new();
     for (i, field) in line.split(',').enumerate() {
@@ -294,9 +297,7 @@ fn change_numbers(rng: &mut Rng, line: &str) -> String {
             out.push(',');
         }
         if field.trim().parse::<f64>().is_ok() && rng.chance(0.5) {
-            let wild: &str =
-                *rng.pick::<&str>(&["0", "-1", "1e308", "NaN", "inf", "1e-300", "360", "99999999", "-0"]);
-            out.push_str(wild);
+            out.push_str(WILD_NUMBERS[rng.below(WILD_NUMBERS.len())]);
         } else {
             out.push_str(field);
         }
