@@ -3,7 +3,7 @@
 //! serializer (plain objects, `null`, no `Map`), so `JSON.stringify` is lossless and equals the
 //! CLI's JSON. Errors are real `Error` objects carrying `.code` and `.path`.
 
-use js_sys::{Float32Array, Function, Reflect};
+use js_sys::{Array, Float32Array, Function, Reflect};
 use serde::de::DeserializeOwned;
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
@@ -61,7 +61,7 @@ export interface PlanOptions {
   toleranceAngle?: number;
   contactTolerance?: number;
   maxStates?: number;
-  /** The most work units the plan may spend (default 4e8, about 1.3 s native); over it, the plan
+  /** The most work units the plan may spend (default 3e8, about a second native, 1.4 s in wasm); over it, the plan
    *  throws with path `options.budget`. */
   budget?: number;
 }
@@ -204,40 +204,41 @@ fn to_js<T: Serialize + ?Sized>(value: &T) -> Result<JsValue, JsValue> {
 /// The marker the JSON replacer puts in place of a NaN or infinite number (JSON has neither).
 const NON_FINITE: &str = "\u{0}cartonfold:non-finite:";
 
-/// The JSON text of a JS argument, read by `JSON.stringify` alone: getters and Proxy traps run
-/// inside it, and whatever they throw comes back here as a value — nothing ever unwinds through
-/// the Rust frames (which would leave a carton borrowed and, after enough of them, the instance
-/// dead). NaN and infinities are marked by the replacer, then reported with their path.
+// The one JS helper: `JSON.stringify` inside a JS try/catch, so that nothing a getter, a Proxy
+// trap, a `toJSON` or a stack overflow (20,000 nested arrays) throws ever unwinds through a Rust
+// frame — it would leave a carton borrowed and, after enough of them, the instance dead. A
+// replacer written in Rust would itself run inside the recursion, so it is JS too.
+#[wasm_bindgen(inline_js = r#"
+export function cartonfoldReadJson(value, limit) {
+  let text;
+  try {
+    text = JSON.stringify(value, (key, v) =>
+      typeof v === 'number' && !Number.isFinite(v) ? '\u0000cartonfold:non-finite:' + v : v);
+  } catch (e) {
+    let why = 'a value it holds threw';
+    try { if (e instanceof Error) why = String(e.message); } catch { /* a hostile error */ }
+    return ['bad-argument', 'cannot be read as JSON: ' + why];
+  }
+  if (typeof text !== 'string') {
+    return ['bad-argument', 'expected a JSON value (no functions, symbols or undefined)'];
+  }
+  if (text.length > limit) return ['too-many', 'more than ' + limit + ' characters of JSON'];
+  return text;
+}
+"#)]
+extern "C" {
+    #[wasm_bindgen(js_name = cartonfoldReadJson)]
+    fn read_json(value: &JsValue, limit: u32) -> JsValue;
+}
+
+/// The JSON text of a JS argument (see `read_json`); NaN and infinities, which JSON cannot
+/// carry, are marked by the replacer, then reported with their path.
 fn json_text(value: &JsValue, prefix: &str) -> Result<String, JsValue> {
-    let replacer =
-        Closure::<dyn FnMut(JsValue, JsValue) -> JsValue>::new(|_key: JsValue, v: JsValue| {
-            match v.as_f64() {
-                Some(x) if !x.is_finite() => JsValue::from_str(&format!("{NON_FINITE}{x}")),
-                _ => v,
-            }
-        });
-    let text = match js_sys::JSON::stringify_with_replacer(value, replacer.as_ref()) {
-        Ok(t) if t.length() as usize > MAX_ARGUMENT_CHARS => {
-            return Err(error(
-                "too-many",
-                prefix,
-                &format!("more than {MAX_ARGUMENT_CHARS} characters of JSON"),
-            ))
-        }
-        Ok(t) => t.as_string(),
-        Err(thrown) => {
-            let why = thrown
-                .dyn_ref::<js_sys::Error>()
-                .map_or_else(|| "a value it holds threw".to_owned(), |e| String::from(e.message()));
-            return Err(error("bad-argument", prefix, &format!("cannot be read as JSON: {why}")));
-        }
-    };
-    let Some(text) = text else {
-        return Err(error(
-            "bad-argument",
-            prefix,
-            "expected a JSON value (no functions, symbols or undefined)",
-        ));
+    let read = read_json(value, MAX_ARGUMENT_CHARS as u32);
+    let Some(text) = read.as_string() else {
+        let failed: Array = read.unchecked_into();
+        let (code, message) = (failed.get(0).as_string(), failed.get(1).as_string());
+        return Err(error(&code.unwrap_or_default(), prefix, &message.unwrap_or_default()));
     };
     if text.contains("\\u0000cartonfold:non-finite:") {
         if let Ok(v) = serde_json::from_str::<serde_json::Value>(&text) {

@@ -15,12 +15,13 @@
 
 use crate::search::Progress;
 
-/// Work units a plan may spend by default: about 1.3 s on the reference machine, enough for every
-/// preset but the 14-crease FEFCO 0427 in the memo search.
-pub const DEFAULT_BUDGET: u64 = 400_000_000;
+/// Work units a plan may spend by default: about a second native on the reference machine (1.4 s
+/// in wasm) — the paper tray, the tray, the telescope tray and the lidded tray plan within it;
+/// FEFCO 0201 and 0427, or the lidded tray ranked by reach, need a larger `budget`.
+pub const DEFAULT_BUDGET: u64 = 300_000_000;
 /// Units between two progress calls (about a millisecond of work).
 pub const TICK: u64 = 300_000;
-/// What the reference machine spends per second, native (measured by `cartonfold bench`).
+/// What the reference machine spends per second, native (about 210 M/s in wasm under node).
 pub const UNITS_PER_SECOND: u64 = 300_000_000;
 
 /// Why metered work stopped before its end.

@@ -214,9 +214,10 @@ function newWorker() {
   state.worker.onerror = (e) => { say(`search failed: ${e.message}`, true); setState('idle'); newWorker(); };
 }
 
-// The page's worker plans with a budget far above the library's default (about 1.3 s of work):
-// here a plan shows its progress and can be cancelled, so the budget only stops a runaway.
-const PAGE_BUDGET = 60 * 4e8;
+// The page's worker plans with a budget far above the library's default (about a second of
+// work): here a plan shows its progress and can be cancelled, so the budget only stops a runaway
+// (about two minutes of work in wasm).
+const PAGE_BUDGET = 80 * 3e8;
 newWorker();
 
 function options() {

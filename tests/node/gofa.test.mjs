@@ -18,6 +18,8 @@ const schema = JSON.parse(readFileSync(new URL('schema/gofa-program.schema.json'
 const validate = new Ajv2020({ allErrors: true, strict: true }).compile(schema);
 const canonical = (v) => JSON.stringify(JSON.parse(JSON.stringify(v)));
 const presets = ['paper-tray', 'tray', 'lidded-tray'];
+// The lidded tray ranked by reach spends about 3.5e8 work units, past the default budget.
+const BUDGET = 1.2e9;
 
 function assertValid(program, what) {
   const ok = validate(program);
@@ -31,7 +33,7 @@ test('every CLI export of every preset validates against the schema', () => {
       for (const [rank, pick] of [['aerial,maxDim', '1'], ['outOfReach,aerial,maxDim', '1'], ['volume', '3']]) {
         const out = join(dir, `${name}.json`);
         const mod = join(dir, `${name}.mod`);
-        cli('plan', `preset:${name}`, '--cell', 'paper', '--rank', rank, '--top', '3', '--pick', pick, '--gofa', out, '--rapid', mod);
+        cli('plan', `preset:${name}`, '--cell', 'paper', '--rank', rank, '--top', '3', '--pick', pick, '--budget', String(BUDGET), '--gofa', out, '--rapid', mod);
         const program = JSON.parse(readFileSync(out, 'utf8'));
         assertValid(program, `${name} ${rank}`);
         assert.equal(program.header.provenance.rank, Number(pick));
@@ -52,8 +54,8 @@ test('the JS API exports the same programs and plans by reach like the CLI', () 
   for (const name of presets) {
     const plain = new Carton(preset(name));
     const carton = plain.withCell(plain.paperCell());
-    const plan = carton.plan({ rank: ['outOfReach', 'aerial', 'maxDim'], top: 5 });
-    const native = JSON.parse(cli('plan', `preset:${name}`, '--cell', 'paper', '--rank', 'outOfReach,aerial,maxDim', '--top', '5'));
+    const plan = carton.plan({ rank: ['outOfReach', 'aerial', 'maxDim'], top: 5, budget: BUDGET });
+    const native = JSON.parse(cli('plan', `preset:${name}`, '--cell', 'paper', '--rank', 'outOfReach,aerial,maxDim', '--top', '5', '--budget', String(BUDGET)));
     assert.equal(canonical(plan), canonical(native), name);
     const order = plan.sequences[0].order;
     const program = carton.gofaProgram(order);
@@ -62,7 +64,7 @@ test('the JS API exports the same programs and plans by reach like the CLI', () 
     const dir = mkdtempSync(join(tmpdir(), 'cartonfold-'));
     try {
       const out = join(dir, 'p.json');
-      cli('plan', `preset:${name}`, '--cell', 'paper', '--rank', 'outOfReach,aerial,maxDim', '--top', '1', '--gofa', out);
+      cli('plan', `preset:${name}`, '--cell', 'paper', '--rank', 'outOfReach,aerial,maxDim', '--top', '1', '--budget', String(BUDGET), '--gofa', out);
       const native = JSON.parse(readFileSync(out, 'utf8'));
       assert.equal(canonical(program.primitives), canonical(native.primitives), `${name}: primitives`);
       assert.equal(canonical(program.header.robot), canonical(native.header.robot));

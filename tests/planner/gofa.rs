@@ -5,6 +5,7 @@ use cartonfold::export::{gofa_program, rapid, Primitive, Program};
 use cartonfold::kinematics::poses;
 use cartonfold::reach::grasp_local;
 use cartonfold::search::PlanOptions;
+use cartonfold::work::DEFAULT_BUDGET;
 use cartonfold::{plan, preset, Carton, Criterion, PresetParams, SpecErrorCode};
 use serde_json::Value;
 
@@ -14,7 +15,9 @@ fn with_paper_cell(name: &str) -> Carton {
 }
 
 fn best_program(c: &Carton, rank: Vec<Criterion>) -> Program {
-    let p = plan(c, &PlanOptions { rank, top: 1, ..PlanOptions::default() }).unwrap();
+    // The lidded tray ranked by reach spends about 3.5 × 10⁸ units, past the default budget.
+    let p =
+        plan(c, &PlanOptions { rank, top: 1, budget: 4 * DEFAULT_BUDGET, ..PlanOptions::default() }).unwrap();
     gofa_program(
         c,
         &p.sequences[0].order,

@@ -39,7 +39,7 @@ plan prints cartonfold/plan@1 JSON on stdout (--table: a ranked table instead); 
 the sequence ranked --pick as a multi-frame FOLD animation.
 --cell replaces the carton's cell (paper: the paper's cell placed for this blank);
 --gofa/--rapid write the sequence ranked --pick (default 1) as a GoFa program.
---budget bounds a plan's work in counted units (default 400000000, about 1.3 s here; the
+--budget bounds a plan's work in counted units (default 300000000, about a second here; the
 error says when a plan needs more). Lengths in mm, angles in degrees. Bad input exits with code 2.";
 
 fn main() -> ExitCode {
