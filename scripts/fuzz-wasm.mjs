@@ -136,7 +136,7 @@ export function fuzz(api, memory, { count = 2000, seed = 1 } = {}) {
       if (kind === 0) throw new CallbackError('stop');
       if (kind === 1) return calls < 3;
       if (kind === 2 && carton) { try { carton.free(); } catch { /* re-entrant free is refused */ } }
-      if (kind === 3 && carton) { try { carton.plan({ top: 1, budget: 1e5 }); } catch { /* re-entrant plan */ } }
+      if (kind === 3 && carton && calls <= 3) { try { carton.plan({ top: 1, budget: 1e5 }); } catch { /* re-entrant plan */ } }
       return true;
     };
   };

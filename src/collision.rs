@@ -437,8 +437,11 @@ impl<'a> Checker<'a> {
         // The separating-axis test: face normals of either body, then (only when no face
         // separates them clearly) edge-edge cross products.
         let (sa, sb) = (&self.solids[a], &self.solids[b]);
-        self.meter.spend((sa.normals.len() + sb.normals.len()) as u64 * corners);
         for n in sa.normals.iter().map(|n| fa.vector(*n)).chain(sb.normals.iter().map(|n| fb.vector(*n))) {
+            // Metered per axis: a 1,000-vertex prism has a thousand face normals.
+            if !self.meter.spend(corners) {
+                return Some(Plane { normal: DVec3::Z, level: 0.0 });
+            }
             consider(n, &mut best);
         }
         if best.is_some_and(|(g, _)| g > GJK_TRUSTED_GAP) {
@@ -583,6 +586,8 @@ impl<'a> Checker<'a> {
         let mut angles = carton.angles(folded);
         for (p0, p1) in pieces {
             angles[c.index()] = p0;
+            // Posing every panel costs about ten corner projections each; listing the pairs, one.
+            self.meter.spend((10 * carton.panels.len() + pairs.len()) as u64);
             let frames = poses(carton, &angles);
             let axis = crease_axis(carton, c, if p0 != 0.0 { p0 } else { p1 });
             let parent = frames[crease.parent.index()];
@@ -698,6 +703,8 @@ impl<'a> Checker<'a> {
         limit: f64,
     ) -> Option<f64> {
         let (f0, fo) = (*f0, *fo);
+        // The broad phase below: both bodies' corners placed, their extents and the radius.
+        self.meter.spend(5 * (self.solids[m].corners.len() + self.solids[o].corners.len()) as u64);
         let start = self.corners_at(m, &f0);
         let fixed = self.corners_at(o, &fo);
         // Apart along the axis: a rotation about ω never changes a body's extent along ω.

@@ -614,6 +614,9 @@ struct Search<'a> {
     failed: HashSet<(CreaseId, u64)>,
     stats: Stats,
     limit: usize,
+    /// The work of posing a state and measuring its terms: ten units per panel posed, two per
+    /// prism corner boxed, one per outline vertex tested for an aerial fold.
+    state_units: u64,
 }
 
 /// The folded set's order key: states with fewer folds first, then by mask.
@@ -641,6 +644,7 @@ impl<'a> Search<'a> {
             failed: HashSet::new(),
             stats: Stats::default(),
             limit: options.top.min(options.max_sequences),
+            state_units: carton.panels.iter().map(|p| 10 + 5 * p.outline.len() as u64).sum(),
         }
     }
 
@@ -675,7 +679,7 @@ impl<'a> Search<'a> {
 
     /// The per-fold cost terms of every fold from state `mask`, and the state's figures.
     fn terms(&mut self, mask: u64) -> (Terms, Vec<bool>) {
-        self.checker.meter.spend(4 * self.carton.panels.len() as u64);
+        self.checker.meter.spend(self.state_units);
         let frames = poses(self.carton, &self.carton.angles(mask));
         let aerial = self
             .carton

@@ -307,8 +307,8 @@ fn change_numbers(rng: &mut Rng, line: &str) -> String {
 
 /// Writes `spec` as a `format` dieline and reads it back (first as a user would, then with the
 /// base and angles named by the imported ids): `Err` says what did not come back the same —
-/// the panels' outlines, the creases' lines, panels and angles.
-pub fn round_trip(spec: &CartonSpec, format: Format) -> Result<(), String> {
+/// the panels' outlines, the creases' lines, panels and angles; `Ok` holds the carton read back.
+pub fn round_trip(spec: &CartonSpec, format: Format) -> Result<Carton, String> {
     let original = Carton::from_spec(spec.clone()).map_err(|e| format!("not valid: {e}"))?;
     let text = dieline::write(&original, format);
     let first = dieline::import(
@@ -395,5 +395,5 @@ pub fn round_trip(spec: &CartonSpec, format: Format) -> Result<(), String> {
             ));
         }
     }
-    Ok(())
+    Ok(back)
 }

@@ -4,8 +4,11 @@
 //! random carton written as CF2, DXF and FOLD reads back the same).
 //!
 //! ```text
-//! cargo run --release --example fuzz -- [--secs N | --count N] [--seed S]
+//! cargo run --profile fuzz --example fuzz -- [--secs N | --count N] [--seed S]
 //! ```
+//!
+//! (The `fuzz` profile is the release profile with unwinding; under `--release`, which aborts
+//! on a panic, a panic ends the run with the input's number and seed printed.)
 //!
 //! Every input runs under `catch_unwind`, timed, with the heap's peak measured by a counting
 //! allocator. It prints the inputs run per kind, panics, round-trip failures, the slowest input
@@ -32,6 +35,8 @@ struct Counting;
 
 static HELD: AtomicUsize = AtomicUsize::new(0);
 static PEAK: AtomicUsize = AtomicUsize::new(0);
+/// The input being run, for a panic that aborts.
+static CURRENT: AtomicUsize = AtomicUsize::new(0);
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
@@ -237,7 +242,12 @@ fn main() {
     let seed = flag("--seed").unwrap_or(1);
     let seeds = seeds();
     let mut rng = Rng::new(seed);
-    std::panic::set_hook(Box::new(|_| {}));
+    // Quiet for a caught panic; where panics abort (`--release`), say which input it was.
+    std::panic::set_hook(Box::new(move |info| {
+        if cfg!(panic = "abort") {
+            eprintln!("fuzz: panic on input {} of seed {seed}: {info}", CURRENT.load(Ordering::Relaxed));
+        }
+    }));
     let started = Instant::now();
     let mut per_kind = [0u64; KINDS.len()];
     let mut time_of_kind = [Duration::ZERO; KINDS.len()];
@@ -249,6 +259,7 @@ fn main() {
     let out_dir = concat!(env!("CARGO_MANIFEST_DIR"), "/artifacts/fuzz");
     let mut n = 0u64;
     while n < count && secs.is_none_or(|s| started.elapsed() < Duration::from_secs(s)) {
+        CURRENT.store(n as usize, Ordering::Relaxed);
         let k = rng.below(KINDS.len());
         let kind = KINDS[k];
         // Each input gets its own stream, so a saved input replays from (seed, n) alone.

@@ -680,3 +680,5 @@ fn a_non_convex_panel_collides_with_every_piece() {
 mod corpus;
 mod dieline;
 mod gofa;
+mod robustness;
+mod roundtrip;
