@@ -41,13 +41,23 @@ export class Viewer {
 
     new ResizeObserver(() => this.resize()).observe(container);
     this.resize();
+    // Rendered on demand: when a method below changed the scene, or the camera moved (the
+    // controls report it, damping included). An idle page costs no frames, so it answers at once
+    // (a software-GL frame of a large carton takes tens of milliseconds).
+    this.dirty = true;
     const loop = () => {
-      this.controls.update();
-      this.renderer.render(this.scene, this.camera);
-      this.labels.render(this.scene, this.camera);
+      if (this.controls.update() || this.dirty) {
+        this.dirty = false;
+        this.renderer.render(this.scene, this.camera);
+        this.labels.render(this.scene, this.camera);
+      }
       requestAnimationFrame(loop);
     };
     requestAnimationFrame(loop);
+    for (const name of ['resize', 'setCarton', 'layoutTable', 'frame', 'setPoses', 'highlight', 'setCell', 'setTool']) {
+      const method = this[name];
+      this[name] = (...args) => { this.dirty = true; return method.apply(this, args); };
+    }
   }
 
   resize() {

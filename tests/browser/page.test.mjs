@@ -202,6 +202,36 @@ test('the layout works in a narrow window', async () => {
   await context.close();
 });
 
+test('a plan of the 1,003-vertex flap (robustness D3) is cancelled within 100 ms at any point', async (t) => {
+  const d3 = new URL('../shared/robustness/d3-outline-1003-vertices.json', root);
+  if (!existsSync(d3)) {
+    t.skip('../shared/robustness is absent');
+    return;
+  }
+  const { page, errors, context } = await open();
+  await page.setInputFiles('#file', { name: 'd3.json', mimeType: 'application/json', buffer: readFileSync(d3) });
+  await page.waitForFunction(() => document.body.dataset.source === 'd3.json');
+  const answers = [];
+  // Early (the folded box's overlaps, the first separation tests), then deep in the search.
+  for (const wait of [5, 60, 400, 1500]) {
+    await page.click('#run');
+    await page.waitForSelector('body[data-state="planning"]');
+    await page.waitForTimeout(wait);
+    const elapsed = await page.evaluate(() => new Promise((ok) => {
+      const t0 = performance.now();
+      new MutationObserver(() => { if (document.body.dataset.state === 'idle') ok(performance.now() - t0); })
+        .observe(document.body, { attributes: true, attributeFilter: ['data-state'] });
+      document.getElementById('cancel').click();
+    }));
+    answers.push(elapsed);
+    assert.equal(await page.textContent('#progress-text'), 'cancelled');
+  }
+  console.log(`# D3 cancel answered in ${answers.map((a) => a.toFixed(0)).join(', ')} ms (after 5, 60, 400, 1500 ms of planning)`);
+  for (const a of answers) assert.ok(a < 100, `${answers.join(', ')} ms`);
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
 test('no request leaves the page origin', () => {
   assert.ok(requests.length > 5);
   const foreign = requests.filter((u) => !u.startsWith(origin) && !u.startsWith('blob:') && !u.startsWith('data:'));
