@@ -23,6 +23,8 @@ pub const ON_OUTLINE_TOLERANCE: f64 = 0.01;
 pub const MAX_LENGTH: f64 = 100_000.0;
 /// The most vertices a panel outline may have (bounds the work of its checks).
 pub const MAX_OUTLINE_VERTICES: usize = 1_024;
+/// The most bytes of JSON a carton spec may have.
+pub const MAX_JSON_BYTES: usize = 16 << 20;
 
 /// A carton as written in JSON (`cartonfold/carton@1`): lengths in mm, angles in degrees.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -278,6 +280,15 @@ impl Carton {
     /// # Errors
     /// Returns a [`SpecError`] naming the first offending field.
     pub fn from_json(text: &str) -> Result<Self, SpecError> {
+        // 65 panels of 1,024 vertices are about 2 MB of JSON: more is not a carton, and is
+        // refused before it is parsed.
+        if text.len() > MAX_JSON_BYTES {
+            return Err(err(
+                SpecErrorCode::TooMany,
+                "",
+                format!("{} bytes of JSON; a carton spec has at most {MAX_JSON_BYTES}", text.len()),
+            ));
+        }
         let de = &mut serde_json::Deserializer::from_str(text);
         let spec: CartonSpec = serde_path_to_error::deserialize(de).map_err(|e| {
             let path = e.path().to_string();
