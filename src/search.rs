@@ -677,6 +677,25 @@ impl<'a> Search<'a> {
         }
     }
 
+    /// The creases that fold without collision from the state `mask`, each checked once.
+    fn valid_folds(&mut self, mask: u64) -> Result<Vec<CreaseId>, Stop> {
+        let mut valid = Vec::new();
+        for k in 0..self.active.len() {
+            let c = self.active[k];
+            if mask & c.bit() != 0 {
+                continue;
+            }
+            let ok = self.check(mask, c);
+            if let Some(stop) = self.halted() {
+                return Err(stop);
+            }
+            if ok {
+                valid.push(c);
+            }
+        }
+        Ok(valid)
+    }
+
     /// The per-fold cost terms of every fold from state `mask`, and the state's figures.
     fn terms(&mut self, mask: u64) -> (Terms, Vec<bool>) {
         self.checker.meter.spend(self.state_units);
@@ -725,18 +744,7 @@ impl<'a> Search<'a> {
             let mask = states[next];
             let (state_terms, aerial) = self.terms(mask);
             let mut out = Vec::new();
-            for k in 0..self.active.len() {
-                let c = self.active[k];
-                if mask & c.bit() != 0 {
-                    continue;
-                }
-                let ok = self.check(mask, c);
-                if let Some(stop) = self.halted() {
-                    return Err(stop);
-                }
-                if !ok {
-                    continue;
-                }
+            for c in self.valid_folds(mask)? {
                 let child = mask | c.bit();
                 let id = *index.entry(child).or_insert_with(|| {
                     states.push(child);
@@ -913,18 +921,7 @@ impl<'a> Search<'a> {
         }
         self.at(n, n, *count);
         let (state_terms, aerial) = self.terms(mask);
-        for k in 0..self.active.len() {
-            let c = self.active[k];
-            if mask & c.bit() != 0 {
-                continue;
-            }
-            let ok = self.check(mask, c);
-            if let Some(stop) = self.halted() {
-                return Err(stop);
-            }
-            if !ok {
-                continue;
-            }
+        for c in self.valid_folds(mask)? {
             let mut t = state_terms;
             t.0[2] = i128::from(aerial[c.index()]);
             t.0[3] = i128::from(self.out_of_reach(mask, c));

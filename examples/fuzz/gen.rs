@@ -356,14 +356,8 @@ pub fn round_trip(spec: &CartonSpec, format: Format) -> Result<Carton, String> {
     }
     let mut angles = BTreeMap::new();
     for c in &original.creases {
-        let d = first
-            .creases
-            .iter()
-            .find(|d| {
-                (close(c.start, d.start) && close(c.end, d.end))
-                    || (close(c.start, d.end) && close(c.end, d.start))
-            })
-            .ok_or_else(|| format!("{format:?}: no crease on crease {}'s line", c.id))?;
+        let d =
+            crease_on(&first, c).ok_or_else(|| format!("{format:?}: no crease on crease {}'s line", c.id))?;
         angles.insert(d.id.clone(), c.final_angle);
     }
     let options = ImportOptions {
@@ -376,14 +370,8 @@ pub fn round_trip(spec: &CartonSpec, format: Format) -> Result<Carton, String> {
         .map_err(|e| format!("{format:?}: second import: {e}"))?
         .carton;
     for c in &original.creases {
-        let k = back
-            .creases
-            .iter()
-            .find(|k| {
-                (close(c.start, k.start) && close(c.end, k.end))
-                    || (close(c.start, k.end) && close(c.end, k.start))
-            })
-            .ok_or_else(|| format!("{format:?}: no crease on crease {}'s line", c.id))?;
+        let k =
+            crease_on(&back, c).ok_or_else(|| format!("{format:?}: no crease on crease {}'s line", c.id))?;
         let (p, q) = (&original.panels[c.parent.index()].id, &original.panels[c.child.index()].id);
         if back.panels[k.parent.index()].id != panels[p] || back.panels[k.child.index()].id != panels[q] {
             return Err(format!("{format:?}: crease {} joins other panels", c.id));
@@ -396,4 +384,12 @@ pub fn round_trip(spec: &CartonSpec, format: Format) -> Result<Carton, String> {
         }
     }
     Ok(back)
+}
+
+/// The crease of `carton` on the line of crease `c` (either direction, within 10⁻⁶ mm).
+fn crease_on<'c>(carton: &'c Carton, c: &cartonfold::model::Crease) -> Option<&'c cartonfold::model::Crease> {
+    let close = |a: DVec2, b: DVec2| a.distance(b) < 1e-6;
+    carton.creases.iter().find(|d| {
+        (close(c.start, d.start) && close(c.end, d.end)) || (close(c.start, d.end) && close(c.end, d.start))
+    })
 }
