@@ -409,8 +409,8 @@ fn over_budget(budget: u64) -> PlanError {
     PlanError::new(
         "options.budget",
         format!(
-            "the plan needs more than {budget} work units (about {:.1} s of work); raise budget, or \
-             plan a simpler check (fewer vertices on curved edges, a coarser toleranceAngle)",
+            "the plan needs more than {budget} work units (about {:.1} s of work); raise budget \
+             (every {UNITS_PER_SECOND} units is about a second more)",
             budget as f64 / UNITS_PER_SECOND as f64
         ),
     )
