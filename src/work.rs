@@ -67,7 +67,8 @@ impl<'a> Meter<'a> {
     /// A meter stopping at `budget` units, calling `hook` every [`TICK`] units.
     #[must_use]
     pub fn new(budget: u64, hook: Option<Hook<'a>>) -> Self {
-        Meter { used: 0, budget, next_tick: TICK, hook, progress: Progress::default(), halt: None }
+        let next_tick = TICK.min(budget.saturating_add(1));
+        Meter { used: 0, budget, next_tick, hook, progress: Progress::default(), halt: None }
     }
 
     /// Spends `units`; `false` once the work must stop (cancelled or over budget), and from then on.
@@ -82,7 +83,8 @@ impl<'a> Meter<'a> {
 
     /// Calls the hook now (and sets the next call [`TICK`] units on).
     pub fn report(&mut self) {
-        self.next_tick = self.used.saturating_add(TICK);
+        // The next call comes a tick on, or where the budget is crossed if that is sooner.
+        self.next_tick = self.used.saturating_add(TICK).min(self.budget.saturating_add(1));
         if self.halt.is_none() && self.used > self.budget {
             self.halt = Some(Halt::OverBudget);
         }
@@ -118,5 +120,35 @@ impl<'a> Meter<'a> {
     #[must_use]
     pub fn budget(&self) -> u64 {
         self.budget
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_hook_runs_every_tick_and_the_budget_stops_the_spend_that_crosses_it() {
+        let mut calls = Vec::new();
+        let mut meter = Meter::new(
+            10 * TICK,
+            Some(Box::new(|p: Progress| {
+                calls.push(p.work);
+                true
+            })),
+        );
+        while meter.spend(1000) {}
+        assert_eq!(meter.halted(), Some(Halt::OverBudget));
+        assert_eq!(meter.used(), 10 * TICK + 1000);
+        drop(meter);
+        assert_eq!(calls, (1..=10).map(|k| k * TICK).collect::<Vec<_>>());
+
+        let mut small = Meter::new(1_500, None);
+        assert!(small.spend(1_000));
+        assert!(!small.spend(1_000), "a budget below a tick still stops where it is crossed");
+        let mut cancelled = Meter::new(u64::MAX, Some(Box::new(|_| false)));
+        assert!(cancelled.spend(TICK - 1));
+        assert!(!cancelled.spend(1));
+        assert_eq!(cancelled.halted(), Some(Halt::Cancelled));
     }
 }
