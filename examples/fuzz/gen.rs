@@ -251,9 +251,7 @@ pub fn mutate_text(rng: &mut Rng, text: &str) -> String {
                 let line = lines[k].clone();
                 // Up to 20,000 copies, and up to 20 MB: past the readers' 16 MiB bound, no further.
                 let n = (*rng.pick(&[1, 2, 10, 1000, 20_000])).min(20_000_000 / (line.len() + 1));
-                for _ in 0..n {
-                    lines.insert(k, line.clone());
-                }
+                lines.splice(k..k, std::iter::repeat_n(line, n));
             }
             2 => {
                 let j = rng.below(lines.len());

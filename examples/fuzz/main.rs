@@ -145,8 +145,22 @@ fn plan_and_export(rng: &mut Rng, carton: &Carton, options: &Value) {
     }
 }
 
+/// An input as text (to replay it), and when the library started on it: the time an input
+/// takes is the library's, not the generator's.
+struct Input {
+    text: String,
+    started: Instant,
+}
+
+impl Input {
+    fn set(&mut self, text: String) {
+        self.text = text;
+        self.started = Instant::now();
+    }
+}
+
 /// One input of `kind`; `Err` for a property failure (a round trip).
-fn run_one(kind: &str, rng: &mut Rng, seeds: &Seeds, saved: &mut String) -> Result<(), String> {
+fn run_one(kind: &str, rng: &mut Rng, seeds: &Seeds, saved: &mut Input) -> Result<(), String> {
     match kind {
         "spec" => {
             let spec = if rng.chance(0.5) { rng.pick(&seeds.specs).clone() } else { random_carton(rng, 10) };
@@ -155,7 +169,7 @@ fn run_one(kind: &str, rng: &mut Rng, seeds: &Seeds, saved: &mut String) -> Resu
                 mutate_json(rng, &mut v);
             }
             let text = v.to_string();
-            *saved = text.clone();
+            saved.set(text.clone());
             if let Ok(c) = Carton::from_json(&text) {
                 if rng.chance(0.2) {
                     plan_and_export(rng, &c, &json!({ "top": 3 }));
@@ -168,7 +182,7 @@ fn run_one(kind: &str, rng: &mut Rng, seeds: &Seeds, saved: &mut String) -> Resu
         "options" => {
             let carton = carton_from(rng, seeds);
             let options = random_options(rng);
-            *saved = format!("{}\n{options}", serde_json::to_string(&carton.spec).unwrap());
+            saved.set(format!("{}\n{options}", serde_json::to_string(&carton.spec).unwrap()));
             plan_and_export(rng, &carton, &options);
         }
         "cell" => {
@@ -177,7 +191,7 @@ fn run_one(kind: &str, rng: &mut Rng, seeds: &Seeds, saved: &mut String) -> Resu
             for _ in 0..1 + rng.below(3) {
                 mutate_json(rng, &mut v);
             }
-            *saved = format!("{}\n{v}", serde_json::to_string(&carton.spec).unwrap());
+            saved.set(format!("{}\n{v}", serde_json::to_string(&carton.spec).unwrap()));
             if let Ok(cell) = serde_json::from_value::<CellSpec>(v) {
                 if let Ok(with) = carton.with_cell(cell) {
                     let rank = if rng.chance(0.5) { "outOfReach,aerial" } else { "aerial,maxDim" };
@@ -192,7 +206,7 @@ fn run_one(kind: &str, rng: &mut Rng, seeds: &Seeds, saved: &mut String) -> Resu
             if rng.chance(0.7) {
                 mutate_json(rng, &mut v);
             }
-            *saved = format!("{}\n{v}", serde_json::to_string(&carton.spec).unwrap());
+            saved.set(format!("{}\n{v}", serde_json::to_string(&carton.spec).unwrap()));
             if let Ok(order) = serde_json::from_value::<Vec<String>>(v) {
                 ids = order;
             }
@@ -213,7 +227,7 @@ fn run_one(kind: &str, rng: &mut Rng, seeds: &Seeds, saved: &mut String) -> Resu
             if rng.chance(0.5) {
                 mutate_json(rng, &mut options);
             }
-            *saved = format!("{format:?}\n{options}\n{text}");
+            saved.set(format!("{format:?}\n{options}\n{text}"));
             let Ok(options) = serde_json::from_value::<ImportOptions>(options) else { return Ok(()) };
             if let Ok(imported) = dieline::import(&text, format, &options) {
                 if rng.chance(0.1) {
@@ -223,7 +237,7 @@ fn run_one(kind: &str, rng: &mut Rng, seeds: &Seeds, saved: &mut String) -> Resu
         }
         _ => {
             let spec = random_carton(rng, 8);
-            *saved = serde_json::to_string(&spec).unwrap();
+            saved.set(serde_json::to_string(&spec).unwrap());
             for format in [Format::Cf2, Format::Dxf, Format::Fold] {
                 round_trip(&spec, format)?;
             }
@@ -264,12 +278,11 @@ fn main() {
         let kind = KINDS[k];
         // Each input gets its own stream, so a saved input replays from (seed, n) alone.
         let mut input_rng = Rng::new(rng.next());
-        let mut saved = String::new();
+        let mut saved = Input { text: String::new(), started: Instant::now() };
         let held = HELD.load(Ordering::Relaxed);
         PEAK.store(held, Ordering::Relaxed);
-        let t = Instant::now();
         let result = catch_unwind(AssertUnwindSafe(|| run_one(kind, &mut input_rng, &seeds, &mut saved)));
-        let took = t.elapsed();
+        let took = saved.started.elapsed();
         let grew = PEAK.load(Ordering::Relaxed).saturating_sub(held);
         per_kind[k] += 1;
         time_of_kind[k] += took;
@@ -282,9 +295,9 @@ fn main() {
         // The first few of each finding, each at most 1 MB (a bigger one replays from its seed).
         let mut keep = |what: &str| {
             kept += 1;
-            if kept <= 30 && saved.len() <= 1 << 20 {
+            if kept <= 30 && saved.text.len() <= 1 << 20 {
                 let _ = std::fs::create_dir_all(out_dir);
-                let _ = std::fs::write(format!("{out_dir}/{what}-seed{seed}-{n}-{kind}.txt"), &saved);
+                let _ = std::fs::write(format!("{out_dir}/{what}-seed{seed}-{n}-{kind}.txt"), &saved.text);
             }
         };
         match result {
