@@ -35,6 +35,8 @@ pub const MIN_TOLERANCE_ANGLE: f64 = 0.001;
 pub const MAX_LISTED: usize = 1_000_000;
 /// The most folded sets a memo search may hold.
 pub const MAX_STATES: usize = 1 << 22;
+/// The largest budget a plan's options may ask for: 2⁵³ units.
+pub const MAX_BUDGET: u64 = 1 << 53;
 /// The most states the sampled check tests in one fold's sweep.
 pub const MAX_SAMPLES: f64 = 20_000.0;
 /// The smallest contact tolerance accepted (mm): below it, rounding in the poses of a 1 m blank
@@ -146,6 +148,11 @@ impl PlanOptionsSpec {
         o.max_sequences = self.max_sequences.unwrap_or(o.max_sequences);
         o.max_states = self.max_states.unwrap_or(o.max_states);
         o.budget = self.budget.unwrap_or(o.budget);
+        // Progress reports carry the budget to JavaScript, whose numbers are exact up to 2⁵³
+        // (about a year of work).
+        if o.budget > MAX_BUDGET {
+            return Err(PlanError::new("options.budget", format!("{} is beyond {MAX_BUDGET}", o.budget)));
+        }
         o.mode = match self.mode.as_deref() {
             None | Some("memo") => SearchMode::Memo,
             Some("tree") => SearchMode::Tree,

@@ -131,12 +131,14 @@ fn d7_a_sampled_check_too_fine_for_its_sweeps_is_refused_before_any_sample() {
 }
 
 #[test]
-fn a_contact_tolerance_below_a_nanometre_is_refused() {
+fn a_contact_tolerance_below_a_nanometre_and_a_budget_beyond_2_53_are_refused() {
     let carton = Carton::from_spec(preset("paper-tray", &PresetParams::default()).unwrap()).unwrap();
     let at = |tol: f64| {
         let spec = PlanOptionsSpec { contact_tolerance: Some(tol), ..PlanOptionsSpec::default() };
         plan(&carton, &spec.to_options().unwrap())
     };
     assert_eq!(at(1e-300).unwrap_err().path, "options.contactTolerance");
+    let huge = PlanOptionsSpec { budget: Some(u64::MAX), ..PlanOptionsSpec::default() };
+    assert_eq!(huge.to_options().unwrap_err().path, "options.budget");
     assert_eq!(at(1e-6).unwrap().count.as_deref(), Some("2352"));
 }
