@@ -891,7 +891,9 @@ impl<'a> Search<'a> {
         let mut top: BinaryHeap<(TopKey<'a>, Vec<CreaseId>)> = BinaryHeap::new();
         let mut count = 0u64;
         let mut order = Vec::new();
-        let stopped = self.dfs(0, Terms::default(), &mut order, &mut top, &mut count).err();
+        // A halt inside the last reach verdict leaves no later check to see it: ask the meter too.
+        let stopped =
+            self.dfs(0, Terms::default(), &mut order, &mut top, &mut count).err().or_else(|| self.halted());
         let mut listed: Vec<(TopKey<'a>, Vec<CreaseId>)> = top.into_vec();
         listed.sort();
         let listed = listed.into_iter().map(|(k, o)| (k.g, o)).collect();
