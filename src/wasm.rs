@@ -323,9 +323,8 @@ fn type_name(value: &JsValue) -> String {
     }
 }
 
-/// The most characters of JSON an argument object may have (a carton of 64 panels of 1,024
-/// vertices is under 2 MB).
-const MAX_ARGUMENT_CHARS: usize = 16 << 20;
+/// The most characters of JSON an argument may have: a carton spec's bound, for every argument.
+const MAX_ARGUMENT_CHARS: usize = model::MAX_JSON_BYTES;
 
 /// A validated carton, kept on the Rust side so the page can scrub angles cheaply.
 #[wasm_bindgen(js_name = Carton)]

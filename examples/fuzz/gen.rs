@@ -303,6 +303,49 @@ fn change_numbers(rng: &mut Rng, line: &str) -> String {
     out
 }
 
+/// Two points within 10⁻⁶ mm.
+fn close(a: DVec2, b: DVec2) -> bool {
+    a.distance(b) < 1e-6
+}
+
+/// Original id → imported id.
+pub type IdMap = BTreeMap<String, String>;
+
+/// The imported panel and crease ids of each original one, matched by geometry (a panel by its
+/// vertex centroid, a crease by its line, either direction).
+pub fn match_ids(original: &Carton, imported: &Carton) -> Result<(IdMap, IdMap), String> {
+    let centre = |c: &Carton, i: usize| {
+        let o = &c.panels[i].outline;
+        o.iter().copied().sum::<DVec2>() / o.len() as f64
+    };
+    let mut panels = BTreeMap::new();
+    for (i, p) in original.panels.iter().enumerate() {
+        let j = (0..imported.panels.len())
+            .find(|&j| close(centre(original, i), centre(imported, j)))
+            .ok_or_else(|| format!("no imported panel at panel {}'s place", p.id))?;
+        panels.insert(p.id.clone(), imported.panels[j].id.clone());
+    }
+    let mut creases = BTreeMap::new();
+    for c in &original.creases {
+        let d =
+            crease_on(imported, c).ok_or_else(|| format!("no imported crease on crease {}'s line", c.id))?;
+        creases.insert(c.id.clone(), d.id.clone());
+    }
+    Ok((panels, creases))
+}
+
+/// A panel's outline vertices, rounded to 10⁻⁶ mm and sorted (equal for the same polygon
+/// whatever vertex it starts at).
+pub fn vertices(c: &Carton, panel: usize) -> Vec<[i64; 2]> {
+    let mut v: Vec<[i64; 2]> = c.panels[panel]
+        .outline
+        .iter()
+        .map(|p| [(p.x * 1e6).round() as i64, (p.y * 1e6).round() as i64])
+        .collect();
+    v.sort_unstable();
+    v
+}
+
 /// Writes `spec` as a `format` dieline and reads it back (first as a user would, then with the
 /// base and angles named by the imported ids): `Err` says what did not come back the same —
 /// the panels' outlines, the creases' lines, panels and angles; `Ok` holds the carton read back.
@@ -316,11 +359,6 @@ pub fn round_trip(spec: &CartonSpec, format: Format) -> Result<Carton, String> {
     )
     .map_err(|e| format!("{format:?}: import: {e}"))?
     .carton;
-    let close = |a: DVec2, b: DVec2| a.distance(b) < 1e-6;
-    let centre = |c: &Carton, i: usize| {
-        let o = &c.panels[i].outline;
-        o.iter().copied().sum::<DVec2>() / o.len() as f64
-    };
     if first.panels.len() != original.panels.len() || first.creases.len() != original.creases.len() {
         return Err(format!(
             "{format:?}: {} panels and {} creases came back as {} and {}",
@@ -330,34 +368,14 @@ pub fn round_trip(spec: &CartonSpec, format: Format) -> Result<Carton, String> {
             first.creases.len()
         ));
     }
-    let mut panels = BTreeMap::new();
-    for i in 0..original.panels.len() {
-        let j = (0..first.panels.len())
-            .find(|&j| close(centre(&original, i), centre(&first, j)))
-            .ok_or_else(|| format!("{format:?}: no panel at panel {}'s place", original.panels[i].id))?;
-        let mut a: Vec<[i64; 2]> = original.panels[i]
-            .outline
-            .iter()
-            .map(|p| [(p.x * 1e5).round() as i64, (p.y * 1e5).round() as i64])
-            .collect();
-        let mut b: Vec<[i64; 2]> = first.panels[j]
-            .outline
-            .iter()
-            .map(|p| [(p.x * 1e5).round() as i64, (p.y * 1e5).round() as i64])
-            .collect();
-        a.sort_unstable();
-        b.sort_unstable();
-        if a != b {
-            return Err(format!("{format:?}: panel {} has other vertices", original.panels[i].id));
+    let (panels, creases) = match_ids(&original, &first).map_err(|e| format!("{format:?}: {e}"))?;
+    for (i, p) in original.panels.iter().enumerate() {
+        let j = first.panel_by_id(&panels[&p.id]).map_or(usize::MAX, |j| j.index());
+        if vertices(&original, i) != vertices(&first, j) {
+            return Err(format!("{format:?}: panel {} has other vertices", p.id));
         }
-        panels.insert(original.panels[i].id.clone(), first.panels[j].id.clone());
     }
-    let mut angles = BTreeMap::new();
-    for c in &original.creases {
-        let d =
-            crease_on(&first, c).ok_or_else(|| format!("{format:?}: no crease on crease {}'s line", c.id))?;
-        angles.insert(d.id.clone(), c.final_angle);
-    }
+    let angles = original.creases.iter().map(|c| (creases[&c.id].clone(), c.final_angle)).collect();
     let options = ImportOptions {
         base: Some(panels[&spec.base].clone()),
         angles,
@@ -386,7 +404,6 @@ pub fn round_trip(spec: &CartonSpec, format: Format) -> Result<Carton, String> {
 
 /// The crease of `carton` on the line of crease `c` (either direction, within 10⁻⁶ mm).
 fn crease_on<'c>(carton: &'c Carton, c: &cartonfold::model::Crease) -> Option<&'c cartonfold::model::Crease> {
-    let close = |a: DVec2, b: DVec2| a.distance(b) < 1e-6;
     carton.creases.iter().find(|d| {
         (close(c.start, d.start) && close(c.end, d.end)) || (close(c.start, d.end) && close(c.end, d.start))
     })

@@ -3,6 +3,7 @@
 
 use std::collections::BTreeMap;
 
+use crate::gen::vertices;
 use cartonfold::dieline::{self, cf2, dxf, fold, Format, ImportErrorCode, ImportOptions};
 use cartonfold::search::PlanOptions;
 use cartonfold::work::DEFAULT_BUDGET;
@@ -23,47 +24,9 @@ fn write(spec: &CartonSpec, format: Format) -> String {
     dieline::write(&validated(spec), format)
 }
 
-fn close(a: DVec2, b: DVec2) -> bool {
-    a.distance(b) < 1e-6
-}
-
 /// The imported panel and crease ids of each original one, matched by geometry.
 fn match_ids(original: &Carton, imported: &Carton) -> (BTreeMap<String, String>, BTreeMap<String, String>) {
-    let centre = |c: &Carton, i: usize| {
-        let o = &c.panels[i].outline;
-        o.iter().copied().sum::<DVec2>() / o.len() as f64
-    };
-    let mut panels = BTreeMap::new();
-    for (i, p) in original.panels.iter().enumerate() {
-        let j = (0..imported.panels.len())
-            .find(|&j| close(centre(original, i), centre(imported, j)))
-            .unwrap_or_else(|| panic!("no imported panel at panel {}'s place", p.id));
-        panels.insert(p.id.clone(), imported.panels[j].id.clone());
-    }
-    let mut creases = BTreeMap::new();
-    for c in &original.creases {
-        let k = imported
-            .creases
-            .iter()
-            .find(|d| {
-                (close(c.start, d.start) && close(c.end, d.end))
-                    || (close(c.start, d.end) && close(c.end, d.start))
-            })
-            .unwrap_or_else(|| panic!("no imported crease on crease {}'s line", c.id));
-        creases.insert(c.id.clone(), k.id.clone());
-    }
-    (panels, creases)
-}
-
-/// Sorted outline vertices, rounded to 1e-6 mm.
-fn vertices(c: &Carton, panel: usize) -> Vec<[i64; 2]> {
-    let mut v: Vec<[i64; 2]> = c.panels[panel]
-        .outline
-        .iter()
-        .map(|p| [(p.x * 1e6).round() as i64, (p.y * 1e6).round() as i64])
-        .collect();
-    v.sort_unstable();
-    v
+    crate::gen::match_ids(original, imported).unwrap_or_else(|e| panic!("{e}"))
 }
 
 #[test]

@@ -679,6 +679,9 @@ fn a_non_convex_panel_collides_with_every_piece() {
 
 mod corpus;
 mod dieline;
+/// The fuzzer's generator and round-trip checks, shared with `examples/fuzz`.
+#[path = "../../examples/fuzz/gen.rs"]
+mod gen;
 mod gofa;
 mod robustness;
 mod roundtrip;

@@ -5,8 +5,7 @@ use cartonfold::dieline::Format;
 use cartonfold::search::PlanOptions;
 use cartonfold::{plan, Carton};
 
-#[path = "../../examples/fuzz/gen.rs"]
-mod gen;
+use crate::gen;
 
 #[test]
 fn random_cartons_read_back_from_every_dieline_format_to_the_same_plan() {
