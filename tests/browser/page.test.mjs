@@ -202,12 +202,8 @@ test('the layout works in a narrow window', async () => {
   await context.close();
 });
 
-test('a plan of the 1,003-vertex flap (robustness D3) is cancelled within 100 ms at any point', async (t) => {
-  const d3 = new URL('../shared/robustness/d3-outline-1003-vertices.json', root);
-  if (!existsSync(d3)) {
-    t.skip('../shared/robustness is absent');
-    return;
-  }
+const d3 = new URL('../shared/robustness/d3-outline-1003-vertices.json', root);
+test('a plan of the 1,003-vertex flap (robustness D3) is cancelled within 100 ms at any point', { skip: !existsSync(d3) && '../shared/robustness is absent' }, async () => {
   const { page, errors, context } = await open();
   await page.setInputFiles('#file', { name: 'd3.json', mimeType: 'application/json', buffer: readFileSync(d3) });
   await page.waitForFunction(() => document.body.dataset.source === 'd3.json');
@@ -238,12 +234,8 @@ test('no request leaves the page origin', () => {
   assert.deepEqual(foreign, []);
 });
 
-test('a real dieline: the board thickness is asked for, the assumptions listed, the folded box shown', async (t) => {
-  const corpus = new URL('../shared/real-dielines/corpus/dxf/', root);
-  if (!existsSync(corpus)) {
-    t.skip('../shared/real-dielines is absent');
-    return;
-  }
+const corpus = new URL('../shared/real-dielines/corpus/dxf/', root);
+test('a real dieline: the board thickness is asked for, the assumptions listed, the folded box shown', { skip: !existsSync(corpus) && '../shared/real-dielines is absent' }, async () => {
   const { page, errors, context } = await open();
   const name = 'pinits_becf-12001.dxf';
   const buffer = readFileSync(new URL(name, corpus));
