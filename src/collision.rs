@@ -37,6 +37,7 @@ use parry3d::shape::{Cuboid, SupportMap};
 
 use crate::kinematics::{crease_axis, poses, prism_corners, Frame};
 use crate::model::{Carton, CreaseId, PanelId};
+use crate::relevance::{Contact, Relevance};
 use crate::work::Meter;
 
 /// The default contact tolerance (mm).
@@ -229,6 +230,63 @@ impl Mover {
     }
 }
 
+/// A state's panel poses and the nominal box of every panel and fixture solid in it (see
+/// [`Checker::view`]).
+#[derive(Clone, Debug)]
+pub struct View {
+    folded: u64,
+    frames: Vec<Frame>,
+    /// Indexed like the checker's solids (panels' pieces, then fixtures).
+    boxes: Vec<Aabb>,
+}
+
+impl View {
+    /// The folded set.
+    #[must_use]
+    pub fn folded(&self) -> u64 {
+        self.folded
+    }
+
+    /// Every panel's pose.
+    #[must_use]
+    pub fn frames(&self) -> &[Frame] {
+        &self.frames
+    }
+}
+
+/// One rotation of a fold's sweep: from crease angle `from`, `limit` radians about the axis
+/// through `centre` along unit `omega`.
+#[derive(Clone, Debug)]
+struct Turn {
+    from: f64,
+    /// The direction of the crease angle's change (±1).
+    sign: f64,
+    /// The poses at the turn's start, when they are not the view's own.
+    frames: Option<Vec<Frame>>,
+    centre: DVec3,
+    omega: DVec3,
+    limit: f64,
+}
+
+impl Turn {
+    fn frames<'v>(&'v self, view: &'v View) -> &'v [Frame] {
+        self.frames.as_deref().unwrap_or(&view.frames)
+    }
+}
+
+/// A moving solid at the start of a turn: its corners, its extent along the axis and the
+/// cylinder about the axis it stays in.
+#[derive(Clone, Debug)]
+struct Swept {
+    solid: usize,
+    frame: Frame,
+    start: Vec<DVec3>,
+    lo: f64,
+    hi: f64,
+    r_max: f64,
+    cylinder: Aabb,
+}
+
 /// A plane keeping two bodies apart: every moving corner has `x · normal < level`, every static
 /// corner `x · normal ≥ level`.
 #[derive(Clone, Copy, Debug)]
@@ -295,6 +353,10 @@ pub struct Checker<'a> {
     simplex: VoronoiSimplex,
     /// Narrow-phase queries made so far (separation tests and analytic table tests).
     pub queries: u64,
+    /// Pair sweeps made (pair verdicts not answered by the pair cache).
+    pub pair_sweeps: u64,
+    /// The relevance caches (see [`crate::relevance`]); `None` sweeps every fold.
+    pub cache: Option<Relevance>,
     /// The work spent, its budget and the progress hook ([`Meter::unlimited`] unless set): once
     /// it halts, every check returns at once with a meaningless verdict the caller discards.
     pub meter: Meter<'a>,
@@ -358,6 +420,8 @@ impl<'a> Checker<'a> {
             tool_solid,
             simplex: VoronoiSimplex::new(),
             queries: 0,
+            pair_sweeps: 0,
+            cache: None,
             meter: Meter::unlimited(),
         })
     }
@@ -507,23 +571,255 @@ impl<'a> Checker<'a> {
         pairs
     }
 
+    /// The poses of the state where the creases in `folded` are folded and the nominal box of
+    /// every panel and fixture solid in it: computed once, shared by every fold checked from it.
+    pub fn view(&mut self, folded: u64) -> View {
+        let carton = self.carton;
+        let frames = poses(carton, &carton.angles(folded));
+        let corners: usize = self.solids[..self.tool_solid].iter().map(|s| s.nominal.len()).sum();
+        self.meter.spend((10 * carton.panels.len() + 2 * corners) as u64);
+        let mut boxes = Vec::with_capacity(self.tool_solid);
+        for (p, range) in self.panel_solids.iter().enumerate() {
+            boxes.extend(range.clone().map(|s| self.nominal_aabb(s, &frames[p])));
+        }
+        let first_fixture = self.tool_solid - carton.fixtures.len();
+        boxes.extend(
+            self.fixture_frames.iter().enumerate().map(|(f, fr)| self.nominal_aabb(first_fixture + f, fr)),
+        );
+        View { folded, frames, boxes }
+    }
+
     /// CC(S, u): folds crease `c` from the state where the creases in `folded` are folded.
     ///
     /// # Errors
     /// Returns the first contact along the sweep.
     pub fn check_fold(&mut self, folded: u64, c: CreaseId) -> Result<(), FoldCollision> {
-        match self.options.mode {
-            CheckMode::Continuous => self.check_continuous(folded, c),
-            CheckMode::Sampled { step_deg } => self.check_sampled(folded, c, step_deg),
-        }
+        let view = self.view(folded);
+        self.check_fold_in(&view, c)
     }
 
-    fn check_sampled(&mut self, folded: u64, c: CreaseId, step: f64) -> Result<(), FoldCollision> {
+    /// [`check_fold`](Self::check_fold) from the state `view` shows.
+    ///
+    /// # Errors
+    /// Returns the first contact along the sweep.
+    pub fn check_fold_in(&mut self, view: &View, c: CreaseId) -> Result<(), FoldCollision> {
+        let carton = self.carton;
+        let moved = carton.moved[c.index()];
+        let movers: Vec<Mover> = (0..carton.panels.len())
+            .filter(|&p| moved & (1u128 << p) != 0)
+            .map(|p| Mover::Panel(PanelId(p as u16)))
+            .collect();
+        let turns = self.turns(view, c);
+        let swept = self.sweeps(view, &turns, &movers);
+        let candidates = self.candidates(moved, &swept, view);
+        if let Some(hit) = self.cache.as_mut().and_then(|r| r.fold(view.folded, c, candidates)) {
+            return hit;
+        }
+        let verdict = match self.options.mode {
+            CheckMode::Continuous => self.first_contact(view, c, &turns, &swept, candidates),
+            CheckMode::Sampled { step_deg } => self.check_sampled(view, c, step_deg, candidates),
+        };
+        if self.meter.halted().is_none() {
+            if let Some(r) = self.cache.as_mut() {
+                r.keep_fold(view.folded, c, candidates, verdict);
+            }
+        }
+        verdict
+    }
+
+    /// The rotations of crease `c`'s sweep from `view`'s state: one, or two when it passes 0°
+    /// (the pivot changes side there).
+    fn turns(&mut self, view: &View, c: CreaseId) -> Vec<Turn> {
         let carton = self.carton;
         let crease = &carton.creases[c.index()];
         let (a0, a1) = (crease.initial, crease.final_angle);
+        let pieces: Vec<(f64, f64)> = if a0 * a1 < 0.0 { vec![(a0, 0.0), (0.0, a1)] } else { vec![(a0, a1)] };
+        pieces
+            .into_iter()
+            .map(|(p0, p1)| {
+                // The first turn starts in the state itself; a second one at 0°, posed anew.
+                let frames = (p0 != a0).then(|| {
+                    self.meter.spend(10 * carton.panels.len() as u64);
+                    let mut angles = carton.angles(view.folded);
+                    angles[c.index()] = p0;
+                    poses(carton, &angles)
+                });
+                let axis = crease_axis(carton, c, if p0 != 0.0 { p0 } else { p1 });
+                let parent = frames.as_deref().unwrap_or(&view.frames)[crease.parent.index()];
+                Turn {
+                    from: p0,
+                    sign: (p1 - p0).signum(),
+                    centre: parent.point(axis.point),
+                    omega: parent.vector(axis.direction) * (p1 - p0).signum(),
+                    limit: (p1 - p0).abs().to_radians(),
+                    frames,
+                }
+            })
+            .collect()
+    }
+
+    /// Every mover's solids placed at the start of every turn, with their swept cylinders:
+    /// `[turn][mover][solid]`.
+    fn sweeps(&mut self, view: &View, turns: &[Turn], movers: &[Mover]) -> Vec<Vec<Vec<Swept>>> {
+        turns
+            .iter()
+            .map(|turn| {
+                movers
+                    .iter()
+                    .map(|&m| {
+                        let f0 = m.frame(turn.frames(view));
+                        self.mover_solids(m).map(|s| self.swept(turn, s, f0)).collect()
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// Solid `solid` at `f0` and the cylinder it sweeps in `turn`.
+    fn swept(&mut self, turn: &Turn, solid: usize, f0: Frame) -> Swept {
+        self.meter.spend(5 * self.solids[solid].corners.len() as u64);
+        let start = self.corners_at(solid, &f0);
+        let (centre, omega) = (turn.centre, turn.omega);
+        // A rotation about ω never changes a body's extent along ω ...
+        let (lo, hi) = extent(&start, omega);
+        // ... and keeps it inside a cylinder about the axis.
+        let r_max = start
+            .iter()
+            .map(|p| (*p - centre).reject_from_normalized(omega).length())
+            .fold(0.0, |m, r| if r > m { r } else { m });
+        let (e0, e1) = (centre + omega * (lo - centre.dot(omega)), centre + omega * (hi - centre.dot(omega)));
+        let spread =
+            DVec3::from((DVec3::ONE - omega * omega).max(DVec3::ZERO).to_array().map(f64::sqrt)) * r_max;
+        let cylinder = Aabb { min: e0.min(e1) - spread, max: e0.max(e1) + spread };
+        Swept { solid, frame: f0, start, lo, hi, r_max, cylinder }
+    }
+
+    /// The broad phase of a fold: the static panels (those not in `moved`) with a solid whose
+    /// box meets some moving solid's swept cylinder, as a bit mask over panels. No other panel
+    /// can be touched.
+    fn candidates(&mut self, moved: u128, swept: &[Vec<Vec<Swept>>], view: &View) -> u128 {
+        let tol = self.options.contact_tolerance;
+        let cylinders: Vec<&Aabb> = swept.iter().flatten().flatten().map(|s| &s.cylinder).collect();
+        let mut out = 0u128;
+        for (p, range) in self.panel_solids.iter().enumerate() {
+            if moved & (1u128 << p) != 0 {
+                continue;
+            }
+            self.meter.spend((cylinders.len() * range.len()) as u64);
+            let boxes = &view.boxes[range.clone()];
+            if cylinders.iter().any(|c| boxes.iter().any(|b| c.overlaps(b, tol))) {
+                out |= 1u128 << p;
+            }
+        }
+        out
+    }
+
+    /// The continuous check's verdict: every pair's first contact over the whole sweep (from
+    /// the pair cache when there is one), the earliest of them (the first pair on a tie).
+    fn first_contact(
+        &mut self,
+        view: &View,
+        c: CreaseId,
+        turns: &[Turn],
+        swept: &[Vec<Vec<Swept>>],
+        candidates: u128,
+    ) -> Result<(), FoldCollision> {
         let pairs = self.pairs(c);
-        let mut angles = carton.angles(folded);
+        self.meter.spend((pairs.len() * turns.len()) as u64);
+        let moved = self.carton.moved[c.index()];
+        let mut first: Option<(Contact, PanelId, Body)> = None;
+        for (m, other) in pairs {
+            if let Body::Panel(o) = other {
+                if candidates & (1u128 << o.index()) == 0 {
+                    continue;
+                }
+            }
+            if self.meter.halted().is_some() {
+                return Ok(());
+            }
+            // The mover's place among the moving panels (panel index order).
+            let slot = (moved & ((1u128 << m.index()) - 1)).count_ones() as usize;
+            let contact = match self.cache.as_mut().and_then(|r| r.pair(view.folded, c, m, other)) {
+                Some(v) => v,
+                None => {
+                    self.pair_sweeps += 1;
+                    let v = self.pair_contact(view, turns, swept, slot, other);
+                    if self.meter.halted().is_none() {
+                        if let Some(r) = self.cache.as_mut() {
+                            r.keep_pair(view.folded, c, m, other, v);
+                        }
+                    }
+                    v
+                }
+            };
+            if let Some(k) = contact {
+                if first.is_none_or(|(f, _, _)| k.before(f)) {
+                    first = Some((k, m, other));
+                }
+            }
+        }
+        match first {
+            None => Ok(()),
+            Some((k, moving, other)) => {
+                let t = &turns[usize::from(k.turn)];
+                Err(FoldCollision { crease: c, moving, other, angle: t.from + t.sign * k.phi.to_degrees() })
+            }
+        }
+    }
+
+    /// The first contact of mover `slot` with body `other` over every turn of the sweep.
+    fn pair_contact(
+        &mut self,
+        view: &View,
+        turns: &[Turn],
+        swept: &[Vec<Vec<Swept>>],
+        slot: usize,
+        other: Body,
+    ) -> Option<Contact> {
+        for (k, turn) in turns.iter().enumerate() {
+            let fo = self.frame_of(other, turn.frames(view));
+            let mut best: Option<f64> = None;
+            for sw in &swept[k][slot] {
+                let found = if other == Body::Table {
+                    self.table_contact(&sw.frame, sw.solid, turn.centre, turn.omega, turn.limit)
+                } else {
+                    self.solids_of(other)
+                        .filter_map(|o| self.sweep_pair(sw, o, &fo, &view.boxes[o], turn))
+                        .min_by(f64::total_cmp)
+                };
+                if let Some(phi) = found {
+                    if best.is_none_or(|b| phi < b) {
+                        best = Some(phi);
+                    }
+                }
+                if self.meter.halted().is_some() {
+                    return None;
+                }
+            }
+            if let Some(phi) = best {
+                return Some(Contact { turn: k as u8, phi });
+            }
+        }
+        None
+    }
+
+    fn check_sampled(
+        &mut self,
+        view: &View,
+        c: CreaseId,
+        step: f64,
+        candidates: u128,
+    ) -> Result<(), FoldCollision> {
+        let carton = self.carton;
+        let crease = &carton.creases[c.index()];
+        let (a0, a1) = (crease.initial, crease.final_angle);
+        // Panels outside every swept cylinder are outside every sampled pose's box too.
+        let pairs: Vec<(PanelId, Body)> = self
+            .pairs(c)
+            .into_iter()
+            .filter(|(_, other)| !matches!(other, Body::Panel(o) if candidates & (1u128 << o.index()) == 0))
+            .collect();
+        let mut angles = carton.angles(view.folded);
         let span = (a1 - a0).abs();
         let dir = (a1 - a0).signum();
         let mut k = 1u32;
@@ -561,69 +857,6 @@ impl<'a> Checker<'a> {
         }
     }
 
-    fn check_continuous(&mut self, folded: u64, c: CreaseId) -> Result<(), FoldCollision> {
-        let pairs: Vec<(Mover, Body)> =
-            self.pairs(c).into_iter().map(|(m, b)| (Mover::Panel(m), b)).collect();
-        match self.sweep(folded, c, &pairs) {
-            None => Ok(()),
-            Some((Mover::Panel(moving), other, angle)) => {
-                Err(FoldCollision { crease: c, moving, other, angle })
-            }
-            Some((Mover::Tool { holder, .. }, other, angle)) => {
-                Err(FoldCollision { crease: c, moving: holder, other, angle })
-            }
-        }
-    }
-
-    /// Sweeps every (mover, static body) pair through the fold of `c` from the state `folded`;
-    /// the first contact along the sweep (the crease angle in degrees).
-    fn sweep(&mut self, folded: u64, c: CreaseId, pairs: &[(Mover, Body)]) -> Option<(Mover, Body, f64)> {
-        let carton = self.carton;
-        let crease = &carton.creases[c.index()];
-        let (a0, a1) = (crease.initial, crease.final_angle);
-        // The pivot changes side at 0°, so a sweep through 0° is two rotations.
-        let pieces: Vec<(f64, f64)> = if a0 * a1 < 0.0 { vec![(a0, 0.0), (0.0, a1)] } else { vec![(a0, a1)] };
-        let mut angles = carton.angles(folded);
-        for (p0, p1) in pieces {
-            angles[c.index()] = p0;
-            // Posing every panel costs about ten corner projections each; listing the pairs, one.
-            self.meter.spend((10 * carton.panels.len() + pairs.len()) as u64);
-            let frames = poses(carton, &angles);
-            let axis = crease_axis(carton, c, if p0 != 0.0 { p0 } else { p1 });
-            let parent = frames[crease.parent.index()];
-            let centre = parent.point(axis.point);
-            let omega = parent.vector(axis.direction) * (p1 - p0).signum();
-            let mut limit = (p1 - p0).abs().to_radians();
-            let mut hit: Option<(Mover, Body)> = None;
-            for &(m, other) in pairs {
-                if self.meter.halted().is_some() {
-                    return None;
-                }
-                let f0 = m.frame(&frames);
-                let fo = self.frame_of(other, &frames);
-                for solid in self.mover_solids(m) {
-                    let found = if other == Body::Table {
-                        self.table_contact(&f0, solid, centre, omega, limit)
-                    } else {
-                        self.solids_of(other)
-                            .filter_map(|o| self.sweep_pair(solid, &f0, o, &fo, centre, omega, limit))
-                            .min_by(f64::total_cmp)
-                    };
-                    if let Some(phi) = found {
-                        if phi < limit || hit.is_none() {
-                            limit = phi;
-                            hit = Some((m, other));
-                        }
-                    }
-                }
-            }
-            if let Some((m, other)) = hit {
-                return Some((m, other, p0 + (p1 - p0).signum() * limit.to_degrees()));
-            }
-        }
-        None
-    }
-
     fn mover_solids(&self, m: Mover) -> std::ops::Range<usize> {
         match m {
             Mover::Panel(p) => self.panel_solids[p.index()].clone(),
@@ -648,21 +881,38 @@ impl<'a> Checker<'a> {
         let carton = self.carton;
         let moved = carton.moved[c.index()];
         let tool = Mover::Tool { holder, attach };
-        let frames = poses(carton, &carton.angles(folded));
-        let at_start = tool.frame(&frames);
-        let mut pairs = vec![(tool, Body::Table)];
-        for (j, fo) in frames.iter().copied().enumerate() {
+        let view = self.view(folded);
+        let at_start = tool.frame(&view.frames);
+        let mut others = vec![Body::Table];
+        for (j, fo) in view.frames.iter().copied().enumerate() {
             let other = Body::Panel(PanelId(j as u16));
             if moved & (1u128 << j) == 0 {
-                pairs.push((tool, other));
+                others.push(other);
             } else if j != holder.index() && self.overlaps(self.tool_solid, &at_start, other, &fo) {
                 return Err((other, carton.creases[c.index()].initial));
             }
         }
-        pairs.extend((0..carton.fixtures.len()).map(|f| (tool, Body::Fixture(f as u16))));
-        match self.sweep(folded, c, &pairs) {
+        others.extend((0..carton.fixtures.len()).map(|f| Body::Fixture(f as u16)));
+        let turns = self.turns(&view, c);
+        let swept = self.sweeps(&view, &turns, &[tool]);
+        self.meter.spend((others.len() * turns.len()) as u64);
+        let mut first: Option<(Contact, Body)> = None;
+        for other in others {
+            if self.meter.halted().is_some() {
+                return Ok(());
+            }
+            if let Some(k) = self.pair_contact(&view, &turns, &swept, 0, other) {
+                if first.is_none_or(|(f, _)| k.before(f)) {
+                    first = Some((k, other));
+                }
+            }
+        }
+        match first {
             None => Ok(()),
-            Some((_, other, angle)) => Err((other, angle)),
+            Some((k, other)) => {
+                let t = &turns[usize::from(k.turn)];
+                Err((other, t.from + t.sign * k.phi.to_degrees()))
+            }
         }
     }
 
@@ -686,45 +936,23 @@ impl<'a> Checker<'a> {
             .min_by(f64::total_cmp)
     }
 
-    /// Conservative advancement of moving solid `m` (at `f0`) against static solid `o` (at `fo`)
-    /// over turns [0, limit] about the axis (`centre`, unit `omega`); the first turn of contact.
+    /// Conservative advancement of the swept solid `sw` against static solid `o` (at `fo`, its
+    /// nominal box `obox`) over the turn; the first turn angle of contact.
     ///
     /// Each step takes a separating plane and advances to the first turn at which a moving
     /// corner reaches it, in closed form; until then the plane keeps the pair apart.
-    #[allow(clippy::too_many_arguments)]
-    fn sweep_pair(
-        &mut self,
-        m: usize,
-        f0: &Frame,
-        o: usize,
-        fo: &Frame,
-        centre: DVec3,
-        omega: DVec3,
-        limit: f64,
-    ) -> Option<f64> {
-        let (f0, fo) = (*f0, *fo);
-        // The broad phase below: both bodies' corners placed, their extents and the radius.
-        self.meter.spend(5 * (self.solids[m].corners.len() + self.solids[o].corners.len()) as u64);
-        let start = self.corners_at(m, &f0);
-        let fixed = self.corners_at(o, &fo);
-        // Apart along the axis: a rotation about ω never changes a body's extent along ω.
-        let (lo, hi) = extent(&start, omega);
+    fn sweep_pair(&mut self, sw: &Swept, o: usize, fo: &Frame, obox: &Aabb, turn: &Turn) -> Option<f64> {
+        let (centre, omega, limit) = (turn.centre, turn.omega, turn.limit);
+        if !sw.cylinder.overlaps(obox, self.options.contact_tolerance) {
+            return None;
+        }
+        self.meter.spend(5 * self.solids[o].corners.len() as u64);
+        let fixed = self.corners_at(o, fo);
         let (olo, ohi) = extent(&fixed, omega);
-        if hi < olo || ohi < lo {
+        if sw.hi < olo || ohi < sw.lo {
             return None;
         }
-        // Broad phase: the moving panel stays inside a cylinder about the axis.
-        let r_max = start
-            .iter()
-            .map(|p| (*p - centre).reject_from_normalized(omega).length())
-            .fold(0.0, |m, r| if r > m { r } else { m });
-        let (e0, e1) = (centre + omega * (lo - centre.dot(omega)), centre + omega * (hi - centre.dot(omega)));
-        let spread =
-            DVec3::from((DVec3::ONE - omega * omega).max(DVec3::ZERO).to_array().map(f64::sqrt)) * r_max;
-        let cylinder = Aabb { min: e0.min(e1) - spread, max: e0.max(e1) + spread };
-        if !cylinder.overlaps(&self.nominal_aabb(o, &fo), self.options.contact_tolerance) {
-            return None;
-        }
+        let (m, f0, fo, start, r_max) = (sw.solid, sw.frame, *fo, &sw.start, sw.r_max);
         let min_step = MIN_STEP_TRAVEL / r_max.max(1e-9);
         let (mut phi, mut safe) = (0.0f64, 0.0f64);
         let mut now = Vec::with_capacity(start.len());
@@ -742,7 +970,7 @@ impl<'a> Checker<'a> {
                 return None;
             }
             let Some(plane) = plane else {
-                return Some(self.refine(&start, &f0, m, o, &fo, &fixed, centre, omega, safe, phi));
+                return Some(self.refine(start, &f0, m, o, &fo, &fixed, centre, omega, safe, phi));
             };
             if phi >= limit {
                 return None;

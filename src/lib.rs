@@ -30,6 +30,7 @@ pub mod model;
 pub mod presets;
 pub mod rank;
 pub mod reach;
+pub mod relevance;
 pub mod robot;
 pub mod search;
 #[cfg(target_arch = "wasm32")]

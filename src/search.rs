@@ -18,13 +18,13 @@ use std::collections::{BinaryHeap, HashMap, HashSet};
 
 use serde::Serialize;
 
-use crate::collision::{CheckMode, CheckOptions, Checker, FoldCollision, DEFAULT_TOLERANCE_ANGLE};
+use crate::collision::{CheckMode, CheckOptions, Checker, FoldCollision, View, DEFAULT_TOLERANCE_ANGLE};
 use crate::count::Count;
-use crate::kinematics::poses;
 use crate::metrics::{is_aerial_in, metrics_of};
 use crate::model::{Carton, CreaseId};
 use crate::rank::{quantize, Criterion, Terms};
 use crate::reach::fold_reach;
+use crate::relevance::Relevance;
 use crate::work::{Halt, Hook, Meter, DEFAULT_BUDGET, UNITS_PER_SECOND};
 
 /// The plan format tag.
@@ -80,6 +80,9 @@ pub struct PlanOptions {
     pub max_states: usize,
     /// The most work units the plan may spend (see [`crate::work`]).
     pub budget: u64,
+    /// Whether fold and pair verdicts are cached on the creases they depend on (see
+    /// [`crate::relevance`]); the plan is the same either way.
+    pub relevance: bool,
 }
 
 impl Default for PlanOptions {
@@ -92,6 +95,7 @@ impl Default for PlanOptions {
             check: CheckOptions::default(),
             max_states: 1 << 18,
             budget: DEFAULT_BUDGET,
+            relevance: true,
         }
     }
 }
@@ -118,6 +122,8 @@ pub struct PlanOptionsSpec {
     pub max_states: Option<usize>,
     /// The most work units the plan may spend.
     pub budget: Option<u64>,
+    /// Whether verdicts are cached on the creases they depend on (default true).
+    pub relevance: Option<bool>,
 }
 
 /// Ranking criteria as a list or a comma-separated string.
@@ -148,6 +154,7 @@ impl PlanOptionsSpec {
         o.max_sequences = self.max_sequences.unwrap_or(o.max_sequences);
         o.max_states = self.max_states.unwrap_or(o.max_states);
         o.budget = self.budget.unwrap_or(o.budget);
+        o.relevance = self.relevance.unwrap_or(o.relevance);
         // Progress reports carry the budget to JavaScript, whose numbers are exact up to 2⁵³
         // (about a year of work).
         if o.budget > MAX_BUDGET {
@@ -304,6 +311,12 @@ pub struct Stats {
     pub states_expanded: u64,
     /// Fold checks CC(S, u) made.
     pub transitions_checked: u64,
+    /// Fold checks answered from the fold cache (see [`crate::relevance`]).
+    pub fold_cache_hits: u64,
+    /// Pair verdicts the fold checks needed after the broad phase.
+    pub pair_verdicts: u64,
+    /// Pair verdicts answered from the pair cache.
+    pub pair_cache_hits: u64,
     /// Narrow-phase collision queries made.
     pub collision_queries: u64,
     /// Work units spent (see [`crate::work`]).
@@ -492,6 +505,9 @@ fn checker_for<'a>(
         )
     })?;
     checker.meter = Meter::new(options.budget, hook);
+    if options.relevance {
+        checker.cache = Some(Relevance::new(carton));
+    }
     checker.meter.progress.budget = options.budget;
     Ok(checker)
 }
@@ -661,9 +677,10 @@ impl<'a> Search<'a> {
     }
 
     /// CC(S, u) with bookkeeping.
-    fn check(&mut self, mask: u64, c: CreaseId) -> bool {
+    fn check(&mut self, view: &View, c: CreaseId) -> bool {
+        let mask = view.folded();
         self.stats.transitions_checked += 1;
-        let verdict = self.checker.check_fold(mask, c);
+        let verdict = self.checker.check_fold_in(view, c);
         if self.checker.meter.halted().is_some() {
             return false;
         }
@@ -685,14 +702,15 @@ impl<'a> Search<'a> {
     }
 
     /// The creases that fold without collision from the state `mask`, each checked once.
-    fn valid_folds(&mut self, mask: u64) -> Result<Vec<CreaseId>, Stop> {
+    fn valid_folds(&mut self, view: &View) -> Result<Vec<CreaseId>, Stop> {
+        let mask = view.folded();
         let mut valid = Vec::new();
         for k in 0..self.active.len() {
             let c = self.active[k];
             if mask & c.bit() != 0 {
                 continue;
             }
-            let ok = self.check(mask, c);
+            let ok = self.check(view, c);
             if let Some(stop) = self.halted() {
                 return Err(stop);
             }
@@ -703,18 +721,20 @@ impl<'a> Search<'a> {
         Ok(valid)
     }
 
-    /// The per-fold cost terms of every fold from state `mask`, and the state's figures.
-    fn terms(&mut self, mask: u64) -> (Terms, Vec<bool>) {
+    /// The state `mask` posed, its figures and whether each fold from it is aerial.
+    fn terms(&mut self, mask: u64) -> (View, Terms, Vec<bool>) {
         self.checker.meter.spend(self.state_units);
-        let frames = poses(self.carton, &self.carton.angles(mask));
+        let view = self.checker.view(mask);
+        let frames = view.frames();
         let aerial = self
             .carton
             .creases
             .iter()
             .enumerate()
-            .map(|(i, _)| is_aerial_in(self.carton, &frames, CreaseId(i as u8)))
+            .map(|(i, _)| is_aerial_in(self.carton, frames, CreaseId(i as u8)))
             .collect();
-        (state_terms(self.carton, &frames), aerial)
+        let terms = state_terms(self.carton, frames);
+        (view, terms, aerial)
     }
 
     /// Whether the cell's robot cannot execute folding `c` from `mask` (false without a robot).
@@ -749,9 +769,9 @@ impl<'a> Search<'a> {
         let mut next = 0;
         while next < states.len() {
             let mask = states[next];
-            let (state_terms, aerial) = self.terms(mask);
+            let (view, state_terms, aerial) = self.terms(mask);
             let mut out = Vec::new();
-            for c in self.valid_folds(mask)? {
+            for c in self.valid_folds(&view)? {
                 let child = mask | c.bit();
                 let id = *index.entry(child).or_insert_with(|| {
                     states.push(child);
@@ -929,8 +949,8 @@ impl<'a> Search<'a> {
             return Err(Stop::TooManyStates);
         }
         self.at(n, n, *count);
-        let (state_terms, aerial) = self.terms(mask);
-        for c in self.valid_folds(mask)? {
+        let (view, state_terms, aerial) = self.terms(mask);
+        for c in self.valid_folds(&view)? {
             let mut t = state_terms;
             t.0[2] = i128::from(aerial[c.index()]);
             t.0[3] = i128::from(self.out_of_reach(mask, c));
@@ -994,6 +1014,11 @@ impl<'a> Search<'a> {
             })
             .collect();
         self.stats.collision_queries = self.checker.queries;
+        if let Some(r) = &self.checker.cache {
+            self.stats.fold_cache_hits = r.stats.fold_hits;
+            self.stats.pair_cache_hits = r.stats.pair_hits;
+        }
+        self.stats.pair_verdicts = self.checker.pair_sweeps + self.stats.pair_cache_hits;
         self.stats.work = self.checker.meter.used();
         let check = match self.options.check.mode {
             CheckMode::Continuous => CheckUsed {

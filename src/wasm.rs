@@ -64,6 +64,8 @@ export interface PlanOptions {
   /** The most work units the plan may spend (default 3e8, about a second native, 1.4 s in wasm); over it, the plan
    *  throws with path `options.budget`. */
   budget?: number;
+  /** Cache fold and pair verdicts on the creases they depend on (default true); the plan is the same either way. */
+  relevance?: boolean;
 }
 /** Called every few milliseconds of work (every 300,000 units), inside fold checks too. */
 export interface Progress { statesDone: number; statesTotal: number; sequencesFound: number; work: number; budget: number; }
@@ -76,7 +78,11 @@ export interface BlockedFold {
   crease: string; states: number; folded: string[];
   moving: string; other: string; angle: number;
 }
-export interface PlanStats { statesExpanded: number; transitionsChecked: number; collisionQueries: number; work: number; }
+export interface PlanStats {
+  statesExpanded: number; transitionsChecked: number;
+  foldCacheHits: number; pairVerdicts: number; pairCacheHits: number;
+  collisionQueries: number; work: number;
+}
 /** `cartonfold/plan@1`, equal to the CLI's JSON. */
 export interface Plan {
   format: "cartonfold/plan@1";

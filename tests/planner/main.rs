@@ -683,5 +683,6 @@ mod dieline;
 #[path = "../../examples/fuzz/gen.rs"]
 mod gen;
 mod gofa;
+mod relevance;
 mod robustness;
 mod roundtrip;

@@ -20,7 +20,7 @@ usage:
                   [IMPORT OPTIONS] [--fold out.fold]
                   [--rank aerial,maxDim,volume] [--top K] [--max-sequences N]
                   [--mode memo|tree] [--check continuous|sampled] [--tolerance-angle DEG]
-                  [--contact-tolerance MM] [--max-states N] [--budget UNITS] [--table]
+                  [--contact-tolerance MM] [--max-states N] [--budget UNITS] [--no-relevance] [--table]
                   [--cell (paper | cell.json)] [--gofa out.json] [--rapid out.mod] [--pick RANK]
   cartonfold bench [--quick]
 
@@ -329,6 +329,7 @@ fn plan_options(flags: &mut Flags) -> Result<PlanOptions, String> {
         contact_tolerance: flags.number("contact-tolerance")?,
         max_states: flags.number("max-states")?,
         budget: flags.number("budget")?,
+        relevance: flags.switch("no-relevance").then_some(false),
     };
     spec.to_options().map_err(|e| e.to_string())
 }

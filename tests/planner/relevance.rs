@@ -1,0 +1,81 @@
+//! The relevance caches are exact: a cached verdict equals a direct check, and plans are the
+//! same with the caches on and off.
+
+use cartonfold::collision::{CheckMode, CheckOptions, Checker};
+use cartonfold::relevance::Relevance;
+use cartonfold::search::PlanOptions;
+use cartonfold::{plan, preset, Carton, CreaseId, PresetParams, SearchMode};
+
+use crate::gen::{random_carton, Rng};
+
+fn presets() -> Vec<Carton> {
+    ["paper-tray", "tray", "lidded-tray", "fefco-0201", "fefco-0427", "telescope-tray"]
+        .iter()
+        .map(|n| Carton::from_spec(preset(n, &PresetParams::default()).unwrap()).unwrap())
+        .collect()
+}
+
+/// Checks `states` random folded sets of `carton` with and without the caches, every unfolded
+/// crease from each; returns the fold and pair cache hits.
+fn compare(carton: &Carton, check: CheckOptions, rng: &mut Rng, states: usize) -> (u64, u64) {
+    let mut cached = Checker::new(carton, check).unwrap();
+    cached.cache = Some(Relevance::new(carton));
+    let mut direct = Checker::new(carton, check).unwrap();
+    let active: Vec<CreaseId> = carton.folded_creases().collect();
+    for _ in 0..states {
+        // Sets of every size, not only reachable ones: the keys must hold in any state.
+        let p = rng.range(0.0, 1.0);
+        let mask = active.iter().filter(|_| rng.chance(p)).fold(0, |m, c| m | c.bit());
+        for &c in &active {
+            if mask & c.bit() != 0 {
+                continue;
+            }
+            let (a, b) = (cached.check_fold(mask, c), direct.check_fold(mask, c));
+            assert_eq!(a, b, "{}: folding {} from {mask:#x}", carton.name, carton.creases[c.index()].id);
+        }
+    }
+    let stats = cached.cache.as_ref().unwrap().stats;
+    (stats.fold_hits, stats.pair_hits)
+}
+
+#[test]
+fn a_cached_verdict_equals_a_direct_check() {
+    let mut rng = Rng::new(0x0e1e_7a4c_e000_0001);
+    let continuous = CheckOptions::default();
+    let sampled = CheckOptions { mode: CheckMode::Sampled { step_deg: 2.0 }, ..continuous };
+    let mut hits = (0, 0);
+    for carton in presets() {
+        let (f, p) = compare(&carton, continuous, &mut rng, 160);
+        hits = (hits.0 + f, hits.1 + p);
+        compare(&carton, sampled, &mut rng, 20);
+    }
+    for _ in 0..40 {
+        let carton = Carton::from_spec(random_carton(&mut rng, 10)).unwrap();
+        let (f, p) = compare(&carton, continuous, &mut rng, 40);
+        hits = (hits.0 + f, hits.1 + p);
+    }
+    // The comparison means something only when the caches answer.
+    assert!(hits.0 > 1000 && hits.1 > 10_000, "fold hits {}, pair hits {}", hits.0, hits.1);
+}
+
+#[test]
+fn plans_are_the_same_with_relevance_on_and_off() {
+    let mut rng = Rng::new(0x0e1e_7a4c_e000_0002);
+    let mut cartons: Vec<Carton> = presets().into_iter().filter(|c| c.creases.len() <= 12).collect();
+    cartons.extend((0..30).map(|_| Carton::from_spec(random_carton(&mut rng, 8)).unwrap()));
+    for carton in &cartons {
+        for mode in [SearchMode::Memo, SearchMode::Tree] {
+            if mode == SearchMode::Tree && carton.creases.len() > 8 {
+                continue;
+            }
+            let on = PlanOptions { top: 200, mode, budget: u64::MAX >> 11, ..PlanOptions::default() };
+            let off = PlanOptions { relevance: false, ..on.clone() };
+            let (a, b) = (plan(carton, &on).unwrap(), plan(carton, &off).unwrap());
+            assert_eq!(a.count, b.count, "{}", carton.name);
+            assert_eq!(a.sequences, b.sequences, "{}", carton.name);
+            assert_eq!(a.blocked, b.blocked, "{}", carton.name);
+            assert_eq!(a.stats.transitions_checked, b.stats.transitions_checked);
+            assert!(a.stats.collision_queries <= b.stats.collision_queries);
+        }
+    }
+}
