@@ -19,9 +19,15 @@ pub struct StateMetrics {
 /// The bounding-box figures of the state whose panel poses are `frames`.
 #[must_use]
 pub fn metrics_of(carton: &Carton, frames: &[Frame]) -> StateMetrics {
+    metrics_of_panels(carton, frames, |_| true)
+}
+
+/// [`metrics_of`] for the box around the panels `include` picks (by index) only.
+#[must_use]
+pub fn metrics_of_panels(carton: &Carton, frames: &[Frame], include: impl Fn(usize) -> bool) -> StateMetrics {
     let mut lo = glam::DVec3::splat(f64::INFINITY);
     let mut hi = glam::DVec3::splat(f64::NEG_INFINITY);
-    for (i, f) in frames.iter().enumerate() {
+    for (i, f) in frames.iter().enumerate().filter(|(i, _)| include(*i)) {
         for c in prism_corners(carton, PanelId(i as u16)) {
             let p = f.point(c);
             lo = lo.min(p);
@@ -38,6 +44,11 @@ pub fn metrics_of(carton: &Carton, frames: &[Frame]) -> StateMetrics {
 #[must_use]
 pub fn is_aerial_in(carton: &Carton, frames: &[Frame], c: CreaseId) -> bool {
     let child = carton.creases[c.index()].child;
-    let frame = frames[child.index()];
+    is_aerial_at(carton, &frames[child.index()], child)
+}
+
+/// Whether panel `child` posed at `frame` does not lie with its whole outside face on the table.
+#[must_use]
+pub fn is_aerial_at(carton: &Carton, frame: &Frame, child: PanelId) -> bool {
     carton.panels[child.index()].outline.iter().any(|v| frame.point(v.extend(0.0)).z.abs() > ON_TABLE)
 }

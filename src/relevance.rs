@@ -79,17 +79,24 @@ pub struct Relevance {
     pub stats: CacheStats,
 }
 
+/// Per panel of `carton`: the creases on its path from the base (the creases that place it).
+#[must_use]
+pub fn placing(carton: &Carton) -> Vec<u64> {
+    let mut placing = vec![0u64; carton.panels.len()];
+    for &p in &carton.order {
+        if let Some(c) = carton.panels[p.index()].parent_crease {
+            let parent = carton.creases[c.index()].parent;
+            placing[p.index()] = placing[parent.index()] | c.bit();
+        }
+    }
+    placing
+}
+
 impl Relevance {
     /// Empty caches for `carton`.
     #[must_use]
     pub fn new(carton: &Carton) -> Self {
-        let mut placing = vec![0u64; carton.panels.len()];
-        for &p in &carton.order {
-            if let Some(c) = carton.panels[p.index()].parent_crease {
-                let parent = carton.creases[c.index()].parent;
-                placing[p.index()] = placing[parent.index()] | c.bit();
-            }
-        }
+        let placing = placing(carton);
         let moving = (0..carton.creases.len())
             .map(|c| {
                 let moved = carton.moved[c];

@@ -20,8 +20,11 @@ use serde::Serialize;
 
 use crate::collision::{CheckMode, CheckOptions, Checker, FoldCollision, View, DEFAULT_TOLERANCE_ANGLE};
 use crate::count::Count;
-use crate::metrics::{is_aerial_in, metrics_of};
-use crate::model::{Carton, CreaseId};
+use glam::DVec3;
+
+use crate::kinematics::{crease_frame, prism_corners, Frame};
+use crate::metrics::{is_aerial_at, is_aerial_in, metrics_of};
+use crate::model::{Carton, CreaseId, PanelId};
 use crate::rank::{quantize, Criterion, Terms};
 use crate::reach::fold_reach;
 use crate::relevance::Relevance;
@@ -39,6 +42,12 @@ pub const MAX_STATES: usize = 1 << 22;
 pub const MAX_BUDGET: u64 = 1 << 53;
 /// The most states the sampled check tests in one fold's sweep.
 pub const MAX_SAMPLES: f64 = 20_000.0;
+/// The bounded best-first search holds at most this many waiting prefixes per folded set that
+/// `maxStates` allows (a prefix is about a tenth of a set's memory).
+pub const PREFIXES_PER_STATE: usize = 8;
+/// The open search's bound poses a crease's child both ways for at most this many of its other
+/// unfolded creases (2⁴ poses).
+pub const AERIAL_BOUND_CREASES: u32 = 4;
 /// The smallest contact tolerance accepted (mm): below it, rounding in the poses of a 1 m blank
 /// (about 10⁻¹³ mm) would read as penetration.
 pub const MIN_CONTACT_TOLERANCE: f64 = 1e-6;
@@ -83,6 +92,10 @@ pub struct PlanOptions {
     /// Whether fold and pair verdicts are cached on the creases they depend on (see
     /// [`crate::relevance`]); the plan is the same either way.
     pub relevance: bool,
+    /// Whether the memo search counts every valid sequence (visiting every reachable folded
+    /// set); without, it finds the top K by a bounded best-first search and leaves the count
+    /// unknown. It does that anyway when the sets outnumber `max_states`.
+    pub count: bool,
 }
 
 impl Default for PlanOptions {
@@ -96,6 +109,7 @@ impl Default for PlanOptions {
             max_states: 1 << 18,
             budget: DEFAULT_BUDGET,
             relevance: true,
+            count: true,
         }
     }
 }
@@ -124,6 +138,8 @@ pub struct PlanOptionsSpec {
     pub budget: Option<u64>,
     /// Whether verdicts are cached on the creases they depend on (default true).
     pub relevance: Option<bool>,
+    /// Whether every valid sequence is counted (default true).
+    pub count: Option<bool>,
 }
 
 /// Ranking criteria as a list or a comma-separated string.
@@ -155,6 +171,7 @@ impl PlanOptionsSpec {
         o.max_states = self.max_states.unwrap_or(o.max_states);
         o.budget = self.budget.unwrap_or(o.budget);
         o.relevance = self.relevance.unwrap_or(o.relevance);
+        o.count = self.count.unwrap_or(o.count);
         // Progress reports carry the budget to JavaScript, whose numbers are exact up to 2⁵³
         // (about a year of work).
         if o.budget > MAX_BUDGET {
@@ -346,12 +363,18 @@ pub struct Plan {
     pub carton: String,
     /// The creases in the sequence (spec order).
     pub creases: Vec<String>,
-    /// The exact number of valid sequences, as decimal digits; `None` when cancelled.
+    /// The exact number of valid sequences, as decimal digits; `None` when cancelled or when
+    /// the carton has too many folded sets to count (see `count_unknown`).
     pub count: Option<String>,
     /// Whether `sequences` lists every valid sequence.
     pub complete: bool,
     /// Whether the search was cancelled (the rest is partial).
     pub cancelled: bool,
+    /// Why the count is not known when the search was not cancelled: the carton has more
+    /// folded sets than `maxStates`, so the best sequences were found without visiting them
+    /// all. `sequences` are still the exact top K; `blocked` covers the sets visited.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub count_unknown: Option<String>,
     /// The ranking criteria, most important first.
     pub rank_by: Vec<&'static str>,
     /// `memo` or `tree`.
@@ -406,9 +429,10 @@ pub fn plan_with_progress(
             SearchMode::Tree => search.tree(),
         },
     };
-    let (count, listed) = match outcome {
-        Outcome::Done { count, listed } => (Some(count), listed),
-        Outcome::Cancelled { listed } => (None, listed),
+    let (count, listed, why) = match outcome {
+        Outcome::Done { count, listed } => (Some(count), listed, None),
+        Outcome::Open { listed, why } => (None, listed, Some(why)),
+        Outcome::Cancelled { listed } => (None, listed, None),
         Outcome::TooManyStates => {
             let what = match options.mode {
                 SearchMode::Memo => "folded sets",
@@ -419,9 +443,19 @@ pub fn plan_with_progress(
                 format!("the search needs more than {} {what}; raise maxStates", options.max_states),
             ));
         }
+        Outcome::TooManyPrefixes => {
+            return Err(PlanError::new(
+                "options.maxStates",
+                format!(
+                    "the best-first search needs more than {} waiting sequence prefixes ({PREFIXES_PER_STATE} per \
+                     folded set that maxStates allows); raise maxStates, or ask for fewer sequences (top)",
+                    PREFIXES_PER_STATE * options.max_states
+                ),
+            ));
+        }
         Outcome::OverBudget => return Err(over_budget(options.budget)),
     };
-    Ok(search.finish(count, listed, final_overlaps))
+    Ok(search.finish(count, why, listed, final_overlaps))
 }
 
 /// The error of a plan that needs more work than its budget.
@@ -589,6 +623,8 @@ impl Graph {
 enum Stop {
     Cancelled,
     TooManyStates,
+    /// The best-first search's heap outgrew [`PREFIXES_PER_STATE`] × `max_states`.
+    TooManyPrefixes,
     OverBudget,
 }
 
@@ -602,9 +638,20 @@ impl From<Halt> for Stop {
 }
 
 enum Outcome {
-    Done { count: Count, listed: Vec<(Terms, Vec<CreaseId>)> },
-    Cancelled { listed: Vec<(Terms, Vec<CreaseId>)> },
+    Done {
+        count: Count,
+        listed: Vec<(Terms, Vec<CreaseId>)>,
+    },
+    /// The lattice was too large to count: the top K are exact, the count is unknown.
+    Open {
+        listed: Vec<(Terms, Vec<CreaseId>)>,
+        why: String,
+    },
+    Cancelled {
+        listed: Vec<(Terms, Vec<CreaseId>)>,
+    },
     TooManyStates,
+    TooManyPrefixes,
     OverBudget,
 }
 
@@ -613,9 +660,33 @@ impl Outcome {
         match stop {
             Stop::Cancelled => Outcome::Cancelled { listed },
             Stop::TooManyStates => Outcome::TooManyStates,
+            Stop::TooManyPrefixes => Outcome::TooManyPrefixes,
             Stop::OverBudget => Outcome::OverBudget,
         }
     }
+}
+
+/// Whether a fold is aerial, over the states in which it can happen.
+enum Aerial {
+    /// In every one.
+    Always,
+    /// In every one but where the child's other path creases are all unfolded.
+    UnlessFlat,
+    /// Otherwise.
+    Mixed,
+}
+
+/// A folded set the open search has reached.
+struct OpenState {
+    mask: u64,
+    terms: Terms,
+    aerial: Vec<bool>,
+    /// The lower bound on every completion's cost.
+    bound: Terms,
+    /// The valid folds, once expanded: crease, the fold's cost terms, the set it leads to.
+    folds: Option<Vec<(CreaseId, Terms, usize)>>,
+    /// The prefixes expanded here.
+    pops: usize,
 }
 
 /// The smallest failing example of one crease, and how many folded sets it fails in.
@@ -633,6 +704,11 @@ struct Search<'a> {
     full: u64,
     /// Position of each crease id in string order, for tie-breaking keys.
     id_rank: Vec<u8>,
+    /// Per panel: the creases on its path from the base, as a mask and in order from the base.
+    placing: Vec<u64>,
+    paths: Vec<Vec<CreaseId>>,
+    /// Per panel: the creases hinged on it.
+    children: Vec<Vec<CreaseId>>,
     blocked: HashMap<CreaseId, Blocked>,
     failed: HashSet<(CreaseId, u64)>,
     stats: Stats,
@@ -663,6 +739,29 @@ impl<'a> Search<'a> {
             full: carton.full_mask(),
             active,
             id_rank,
+            placing: crate::relevance::placing(carton),
+            paths: carton
+                .panels
+                .iter()
+                .map(|p| {
+                    let mut path = Vec::new();
+                    let mut at = p.parent_crease;
+                    while let Some(c) = at {
+                        path.push(c);
+                        at = carton.panels[carton.creases[c.index()].parent.index()].parent_crease;
+                    }
+                    path.reverse();
+                    path
+                })
+                .collect(),
+            children: (0..carton.panels.len())
+                .map(|p| {
+                    (0..carton.creases.len())
+                        .filter(|&c| carton.creases[c].parent.index() == p)
+                        .map(|c| CreaseId(c as u8))
+                        .collect()
+                })
+                .collect(),
             blocked: HashMap::new(),
             failed: HashSet::new(),
             stats: Stats::default(),
@@ -797,8 +896,25 @@ impl<'a> Search<'a> {
     }
 
     fn memo(&mut self) -> Outcome {
+        if !self.options.count {
+            return match self.open() {
+                Ok(listed) => Outcome::Open { listed, why: "not counted (count: false)".to_owned() },
+                Err(stop) => Outcome::of(stop, Vec::new()),
+            };
+        }
         let graph = match self.explore() {
             Ok(g) => g,
+            Err(Stop::TooManyStates) => {
+                let why = format!(
+                    "the carton has more than {} folded sets (maxStates): the best sequences were found by a \
+                     bounded best-first search without visiting them all",
+                    self.options.max_states
+                );
+                return match self.open() {
+                    Ok(listed) => Outcome::Open { listed, why },
+                    Err(stop) => Outcome::of(stop, Vec::new()),
+                };
+            }
             Err(stop) => return Outcome::of(stop, Vec::new()),
         };
         // Backward over the DAG: the number of completions (Eq. 9's valid sequences) and the
@@ -907,6 +1023,300 @@ impl<'a> Search<'a> {
         Ok(out)
     }
 
+    /// The top K without the whole lattice: A* over sequence prefixes with an admissible bound
+    /// ([`Search::bound`]), folded sets discovered and expanded only as the search reaches them.
+    /// A set is expanded for at most K prefixes: a later prefix reaching it costs at least as
+    /// much as each of the K before it (same bound, popped later), so with any completion it is
+    /// beaten by K sequences. Complete sequences pop in exact (cost, id order) order.
+    fn open(&mut self) -> Result<Vec<(Terms, Vec<CreaseId>)>, Stop> {
+        struct Entry<'r> {
+            f: Terms,
+            key: Vec<u8>,
+            g: Terms,
+            state: usize,
+            order: Vec<CreaseId>,
+            rank: &'r [Criterion],
+        }
+        impl PartialEq for Entry<'_> {
+            fn eq(&self, o: &Self) -> bool {
+                self.cmp(o) == Ordering::Equal
+            }
+        }
+        impl Eq for Entry<'_> {}
+        impl PartialOrd for Entry<'_> {
+            fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+                Some(self.cmp(o))
+            }
+        }
+        impl Ord for Entry<'_> {
+            fn cmp(&self, o: &Self) -> Ordering {
+                self.f.cmp_by(o.f, self.rank).then_with(|| self.key.cmp(&o.key))
+            }
+        }
+        let options: &'a PlanOptions = self.options;
+        let rank = &options.rank[..];
+        let mut states: Vec<OpenState> = Vec::new();
+        let mut index: HashMap<u64, usize> = HashMap::new();
+        let mut out = Vec::new();
+        let root = self.open_state(0);
+        let mut heap = BinaryHeap::new();
+        heap.push(Reverse(Entry {
+            f: root.bound,
+            key: Vec::new(),
+            g: Terms::default(),
+            state: 0,
+            order: Vec::new(),
+            rank,
+        }));
+        states.push(root);
+        index.insert(0, 0);
+        let n = self.active.len();
+        let mut expanded = 0u64;
+        while let Some(Reverse(e)) = heap.pop() {
+            if out.len() >= self.limit {
+                break;
+            }
+            if !self.checker.meter.spend(n as u64 * 4) {
+                return Err(self.halted().unwrap_or(Stop::Cancelled));
+            }
+            if e.order.len() == n {
+                out.push((e.g, e.order));
+                continue;
+            }
+            if states[e.state].pops >= self.limit {
+                continue;
+            }
+            states[e.state].pops += 1;
+            if states[e.state].folds.is_none() {
+                let mask = states[e.state].mask;
+                let view = self.checker.view(mask);
+                let mut folds = Vec::new();
+                for c in self.valid_folds(&view)? {
+                    let child = mask | c.bit();
+                    let j = match index.get(&child) {
+                        Some(&j) => j,
+                        None => {
+                            let info = self.open_state(child);
+                            states.push(info);
+                            index.insert(child, states.len() - 1);
+                            if states.len() > self.options.max_states {
+                                return Err(Stop::TooManyStates);
+                            }
+                            states.len() - 1
+                        }
+                    };
+                    let mut t = states[e.state].terms;
+                    t.0[2] = i128::from(states[e.state].aerial[c.index()]);
+                    t.0[3] = i128::from(self.out_of_reach(mask, c));
+                    folds.push((c, t, j));
+                }
+                if let Some(stop) = self.halted() {
+                    return Err(stop);
+                }
+                states[e.state].folds = Some(folds);
+                expanded += 1;
+                self.stats.states_expanded = expanded;
+                self.at(expanded, states.len() as u64, out.len() as u64);
+            }
+            let folds = states[e.state].folds.clone().unwrap_or_default();
+            // Every waiting prefix holds its order: the heap is bounded too.
+            if heap.len() + folds.len() > PREFIXES_PER_STATE * self.options.max_states {
+                return Err(Stop::TooManyPrefixes);
+            }
+            if !self.checker.meter.spend((n * folds.len()) as u64) {
+                return Err(self.halted().unwrap_or(Stop::Cancelled));
+            }
+            for (c, t, j) in folds {
+                let g = e.g.plus(t);
+                let mut order = e.order.clone();
+                order.push(c);
+                let f = g.plus(states[j].bound);
+                heap.push(Reverse(Entry { f, key: self.key(&order), g, state: j, order, rank }));
+            }
+        }
+        self.checker.meter.report();
+        Ok(out)
+    }
+
+    /// A folded set as the open search keeps it: its figures, its aerial folds and its bound.
+    fn open_state(&mut self, mask: u64) -> OpenState {
+        let (view, terms, aerial) = self.terms(mask);
+        let bound = self.bound(&view, terms, &aerial);
+        OpenState { mask, terms, aerial, bound, folds: None, pops: 0 }
+    }
+
+    /// A lower bound on the cost of every completion of the state `view` shows (its own figures
+    /// `terms`) — lexicographically, criterion by criterion in rank order, each bound holding for
+    /// every completion that ties the bounds of the criteria before it (a completion that does
+    /// not tie them is worse anyway):
+    ///
+    /// - aerial folds: the unfolded creases whose fold is aerial whichever of the child's other
+    ///   unfolded path creases have folded by then (its pose composed for each, at most
+    ///   [`AERIAL_BOUND_CREASES`] of them; more count as not known). A crease whose child is on
+    ///   the table only while all of those are unfolded is *tight*: in a completion with no more
+    ///   aerial folds than the bound, it folds before every one of its unfolded ancestors.
+    /// - volume and MaxDim: the state's own figure for its next fold; for the state after m more
+    ///   folds, a panel that has not moved keeps its pose, so the box holds the *settled* panels
+    ///   (every crease from the base folded or never moving) and each unmoved panel. Moving a set
+    ///   of panels takes at least the folds of a tree cover (each moved panel has a folded crease
+    ///   on its path; when aerial folds rank earlier, folding a crease first takes its tight
+    ///   descendants): so after m folds some panel among the first j by box figure has not
+    ///   moved, for the least j whose cover needs more than m folds.
+    /// - out of reach: 0.
+    fn bound(&mut self, view: &View, terms: Terms, aerial: &[bool]) -> Terms {
+        let mask = view.folded();
+        let open = self.full & !mask;
+        let rest = open.count_ones();
+        if rest == 0 {
+            return Terms::default();
+        }
+        let carton = self.carton;
+        let mut known_aerial = 0;
+        let mut tight = 0u64;
+        for k in 0..self.active.len() {
+            let c = self.active[k];
+            if open & c.bit() == 0 {
+                continue;
+            }
+            let child = carton.creases[c.index()].child;
+            let others = self.placing[child.index()] & open & !c.bit();
+            if others == 0 {
+                known_aerial += i128::from(aerial[c.index()]);
+            } else if others.count_ones() <= AERIAL_BOUND_CREASES {
+                match self.aerial_cases(child, mask, others) {
+                    Aerial::Always => known_aerial += 1,
+                    Aerial::UnlessFlat => tight |= c.bit(),
+                    Aerial::Mixed => {}
+                }
+            }
+        }
+        let mut out = Terms([terms.0[0], terms.0[1], known_aerial, 0]);
+        let rank = &self.options.rank;
+        let aerial_at = rank.iter().position(|&c| c == Criterion::AerialFolds);
+        // Each panel's box, from its prism corners as the state's figures take them.
+        self.checker.meter.spend(self.state_units);
+        let frames = view.frames();
+        let boxes: Vec<(DVec3, DVec3)> = (0..carton.panels.len())
+            .map(|i| {
+                let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+                for c in prism_corners(carton, PanelId(i as u16)) {
+                    let p = frames[i].point(c);
+                    lo = lo.min(p);
+                    hi = hi.max(p);
+                }
+                (lo, hi)
+            })
+            .collect();
+        let settled: Vec<bool> = (0..carton.panels.len()).map(|p| self.placing[p] & open == 0).collect();
+        let hull = boxes
+            .iter()
+            .zip(&settled)
+            .filter(|(_, &s)| s)
+            .fold((DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)), |(lo, hi), (b, _)| {
+                (lo.min(b.0), hi.max(b.1))
+            });
+        for (slot, criterion) in [(0, Criterion::Volume), (1, Criterion::MaxDim)] {
+            let Some(at) = rank.iter().position(|&c| c == criterion) else { continue };
+            let tight_here = if aerial_at.is_some_and(|a| a < at) { tight } else { 0 };
+            let figure = |lo: DVec3, hi: DVec3| {
+                let size = hi - lo;
+                quantize(if slot == 0 { size.x * size.y * size.z } else { size.max_element() })
+            };
+            let base = figure(hull.0, hull.1);
+            let mut unmoved: Vec<(i128, usize)> = (0..carton.panels.len())
+                .filter(|&p| !settled[p])
+                .map(|p| (figure(hull.0.min(boxes[p].0), hull.1.max(boxes[p].1)), p))
+                .collect();
+            unmoved.sort_by(|a, b| b.0.cmp(&a.0).then(a.1.cmp(&b.1)));
+            self.checker.meter.spend((unmoved.len() * unmoved.len() * 2) as u64);
+            // The folds to move the first j panels, for j = 1, 2, ...
+            let below = self.tight_below(tight_here);
+            let mut chosen = 0u128;
+            let mut covers = Vec::with_capacity(unmoved.len());
+            for &(_, p) in &unmoved {
+                chosen |= 1u128 << p;
+                covers.push(self.cover(carton.base, chosen, open, &below));
+            }
+            let mut j = 0;
+            for m in 1..rest {
+                while j < covers.len() && covers[j] <= m {
+                    j += 1;
+                }
+                out.0[slot] += unmoved.get(j).map_or(base, |&(v, _)| v.max(base));
+            }
+        }
+        out
+    }
+
+    /// Per crease: how many `tight` creases lie below it (in its child's subtree).
+    fn tight_below(&self, tight: u64) -> Vec<u32> {
+        let carton = self.carton;
+        let mut below = vec![0u32; carton.creases.len()];
+        // Children before parents: the reverse of the parent-first panel order.
+        for &p in carton.order.iter().rev() {
+            let Some(c) = carton.panels[p.index()].parent_crease else { continue };
+            let mut n = 0;
+            for &d in &self.children[p.index()] {
+                n += below[d.index()] + u32::from(tight & d.bit() != 0);
+            }
+            below[c.index()] = n;
+        }
+        below
+    }
+
+    /// The fewest folds that move every panel in `chosen` below panel `q`: each needs a folded
+    /// crease on its path, and folding crease x takes `below[x]` folds before it.
+    fn cover(&self, q: PanelId, chosen: u128, open: u64, below: &[u32]) -> u32 {
+        const NEVER: u32 = u32::MAX / 4;
+        let carton = self.carton;
+        let mut total = 0u32;
+        for &y in &self.children[q.index()] {
+            let child = carton.creases[y.index()].child;
+            let under = if chosen & (1u128 << child.index()) != 0 {
+                NEVER
+            } else {
+                self.cover(child, chosen, open, below)
+            };
+            let here = if open & y.bit() != 0 { 1 + below[y.index()] } else { NEVER };
+            total = total.saturating_add(under.min(here)).min(NEVER);
+        }
+        total
+    }
+
+    /// How the fold of the crease above `child` is, over every state that folds some of
+    /// `others` (unfolded creases on its path) on top of `mask`: its pose composed for each.
+    fn aerial_cases(&mut self, child: PanelId, mask: u64, others: u64) -> Aerial {
+        let carton = self.carton;
+        let path = &self.paths[child.index()];
+        self.checker.meter.spend((path.len() as u64 + 5) << others.count_ones());
+        // Every subset of `others`, as the bits of a counter spread over them.
+        let bits: Vec<u64> = (0..64).map(|k| 1u64 << k).filter(|b| others & b != 0).collect();
+        let mut flat_only = true;
+        let mut always = true;
+        for combo in 0..1u64 << bits.len() {
+            let extra =
+                bits.iter().enumerate().filter(|(k, _)| combo & (1 << k) != 0).fold(0, |m, (_, b)| m | b);
+            let folded = mask | extra;
+            let frame = path.iter().fold(Frame::IDENTITY, |f, &k| {
+                let crease = &carton.creases[k.index()];
+                let angle = if folded & k.bit() != 0 { crease.final_angle } else { crease.initial };
+                f.then_local(&crease_frame(carton, k, angle))
+            });
+            let up = is_aerial_at(carton, &frame, child);
+            always &= up;
+            if combo != 0 {
+                flat_only &= up;
+            }
+        }
+        if always {
+            Aerial::Always
+        } else if flat_only {
+            Aerial::UnlessFlat
+        } else {
+            Aerial::Mixed
+        }
+    }
+
     fn tree(&mut self) -> Outcome {
         let mut top: BinaryHeap<(TopKey<'a>, Vec<CreaseId>)> = BinaryHeap::new();
         let mut count = 0u64;
@@ -979,6 +1389,7 @@ impl<'a> Search<'a> {
     fn finish(
         mut self,
         count: Option<Count>,
+        count_unknown: Option<String>,
         listed: Vec<(Terms, Vec<CreaseId>)>,
         final_overlaps: Vec<FinalOverlap>,
     ) -> Plan {
@@ -1036,7 +1447,8 @@ impl<'a> Search<'a> {
             format: PLAN_FORMAT,
             carton: carton.name.clone(),
             creases: self.active.iter().map(|c| carton.creases[c.index()].id.clone()).collect(),
-            cancelled: count.is_none(),
+            cancelled: count.is_none() && count_unknown.is_none(),
+            count_unknown,
             count: count.map(|c| c.to_string()),
             complete,
             rank_by: self.options.rank.iter().map(|c| c.name()).collect(),

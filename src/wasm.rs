@@ -66,6 +66,10 @@ export interface PlanOptions {
   budget?: number;
   /** Cache fold and pair verdicts on the creases they depend on (default true); the plan is the same either way. */
   relevance?: boolean;
+  /** Count every valid sequence (default true). `false` finds the exact top K by a bounded best-first search
+   *  without visiting every folded set, and leaves `count` null with `countUnknown` saying why; so does a carton
+   *  with more folded sets than `maxStates`. */
+  count?: boolean;
 }
 /** Called every few milliseconds of work (every 300,000 units), inside fold checks too. */
 export interface Progress { statesDone: number; statesTotal: number; sequencesFound: number; work: number; budget: number; }
@@ -92,6 +96,8 @@ export interface Plan {
   count: string | null;
   complete: boolean;
   cancelled: boolean;
+  /** Why `count` is null in a plan that was not cancelled; the sequences are still the exact top K. */
+  countUnknown?: string;
   rankBy: string[];
   mode: "memo" | "tree";
   check: { mode: "continuous" | "sampled"; toleranceAngle?: number; contactTolerance: number };

@@ -79,3 +79,44 @@ fn plans_are_the_same_with_relevance_on_and_off() {
         }
     }
 }
+
+#[test]
+fn the_bounded_best_first_search_lists_the_exact_top_k() {
+    use cartonfold::Criterion::{AerialFolds, MaxDim, Volume};
+    let mut rng = Rng::new(0x0e1e_7a4c_e000_0003);
+    let mut cartons: Vec<Carton> = presets().into_iter().filter(|c| c.creases.len() <= 12).collect();
+    cartons.extend((0..40).map(|_| Carton::from_spec(random_carton(&mut rng, 9)).unwrap()));
+    let (mut counted_sets, mut open_sets) = (0, 0);
+    for carton in &cartons {
+        for rank in
+            [vec![AerialFolds, MaxDim], vec![Volume], vec![MaxDim, AerialFolds], vec![AerialFolds, Volume]]
+        {
+            let counted = PlanOptions { rank, top: 25, budget: u64::MAX >> 11, ..PlanOptions::default() };
+            let open = PlanOptions { count: false, ..counted.clone() };
+            let (a, b) = (plan(carton, &counted).unwrap(), plan(carton, &open).unwrap());
+            assert_eq!(a.sequences, b.sequences, "{} by {:?}", carton.name, counted.rank);
+            assert_eq!((b.count, b.cancelled), (None, false));
+            assert!(b.count_unknown.is_some());
+            (counted_sets, open_sets) =
+                (counted_sets + a.stats.states_expanded, open_sets + b.stats.states_expanded);
+        }
+    }
+    // The bound prunes: the searches expand fewer folded sets than the lattices hold.
+    assert!(open_sets * 2 < counted_sets, "{open_sets} of {counted_sets}");
+}
+
+#[test]
+fn a_carton_with_more_folded_sets_than_max_states_still_gets_its_top_k() {
+    let carton = Carton::from_spec(preset("lidded-tray", &PresetParams::default()).unwrap()).unwrap();
+    let full = plan(&carton, &PlanOptions { top: 10, ..PlanOptions::default() }).unwrap();
+    // 4,096 folded sets; the bounded search holds fewer than 3,000 sets and prefixes.
+    let small = plan(&carton, &PlanOptions { top: 10, max_states: 3000, ..PlanOptions::default() }).unwrap();
+    assert_eq!(small.sequences, full.sequences);
+    assert_eq!(small.count, None);
+    assert!(
+        small.count_unknown.as_deref().is_some_and(|w| w.contains("maxStates")),
+        "{:?}",
+        small.count_unknown
+    );
+    assert!(full.count_unknown.is_none() && full.count.is_some());
+}

@@ -20,7 +20,7 @@ usage:
                   [IMPORT OPTIONS] [--fold out.fold]
                   [--rank aerial,maxDim,volume] [--top K] [--max-sequences N]
                   [--mode memo|tree] [--check continuous|sampled] [--tolerance-angle DEG]
-                  [--contact-tolerance MM] [--max-states N] [--budget UNITS] [--no-relevance] [--table]
+                  [--contact-tolerance MM] [--max-states N] [--budget UNITS] [--no-relevance] [--no-count] [--table]
                   [--cell (paper | cell.json)] [--gofa out.json] [--rapid out.mod] [--pick RANK]
   cartonfold bench [--quick]
 
@@ -63,7 +63,8 @@ struct Flags {
     switches: Vec<String>,
 }
 
-const SWITCHES: [&str; 4] = ["--table", "--quick", "--flip", "--snap-offset-creases"];
+const SWITCHES: [&str; 6] =
+    ["--table", "--quick", "--flip", "--snap-offset-creases", "--no-relevance", "--no-count"];
 
 impl Flags {
     fn parse(args: &[String]) -> Result<Self, String> {
@@ -329,7 +330,8 @@ fn plan_options(flags: &mut Flags) -> Result<PlanOptions, String> {
         contact_tolerance: flags.number("contact-tolerance")?,
         max_states: flags.number("max-states")?,
         budget: flags.number("budget")?,
-        relevance: flags.switch("no-relevance").then_some(false),
+        relevance: flags.switch("--no-relevance").then_some(false),
+        count: flags.switch("--no-count").then_some(false),
     };
     spec.to_options().map_err(|e| e.to_string())
 }
