@@ -1,25 +1,50 @@
 // Times the WebAssembly planner under node for `cartonfold bench`, which prints it beside the
-// native times it measures in the same run. Prints one JSON object on stdout.
+// native times it measures in the same run. Takes one JSON argument, { reps, cases? }: without
+// cases it plans the presets paper-tray, tray and lidded-tray; each case is { name, spec,
+// options } (a carton spec and JS plan options), and `memory` is the instance's linear memory
+// after its plans (it only grows: with one case per process, that plan's peak). Prints one JSON
+// object on stdout. `warm: false` skips the warm-up plan (for plans timed once).
 import { readFileSync } from 'node:fs';
 import { gzipSync } from 'node:zlib';
 import { initSync, Carton, preset } from '../www/pkg/cartonfold.js';
 
-const reps = Number(process.argv[2] ?? 5);
+const request = JSON.parse(process.argv[2] ?? '{}');
+const reps = Number(request.reps ?? 5);
 const bytes = readFileSync(new URL('../www/pkg/cartonfold_bg.wasm', import.meta.url));
-initSync({ module: bytes });
 
 const median = (xs) => xs.sort((a, b) => a - b)[Math.floor(xs.length / 2)];
-const plans = [];
-for (const name of ['paper-tray', 'tray', 'lidded-tray']) {
-  const carton = new Carton(preset(name));
-  carton.plan(); // warm up: compile tiers, grow memory
+const warm = request.warm ?? true;
+const time = (carton, options) => {
+  if (warm) carton.plan(options); // warm up: compile tiers, grow memory
   const runs = [];
   for (let i = 0; i < reps; i++) {
     const start = performance.now();
-    carton.plan();
+    carton.plan(options);
     runs.push(performance.now() - start);
   }
-  plans.push({ name, ms: median(runs) });
-  carton.free();
+  return median(runs);
+};
+
+if (!request.cases) {
+  initSync({ module: bytes });
+  const plans = [];
+  for (const name of ['paper-tray', 'tray', 'lidded-tray']) {
+    const carton = new Carton(preset(name));
+    plans.push({ name, ms: time(carton, undefined) });
+    carton.free();
+  }
+  console.log(JSON.stringify({ wasmBytes: bytes.length, gzipBytes: gzipSync(bytes, { level: 9 }).length, plans }));
+} else {
+  const wasm = initSync({ module: bytes });
+  const cases = [];
+  for (const { name, spec, options } of request.cases) {
+    const carton = new Carton(spec);
+    try {
+      cases.push({ name, ms: time(carton, options), memory: wasm.memory.buffer.byteLength });
+    } catch (e) {
+      cases.push({ name, error: `(${e.path ?? e.message})` });
+    }
+    carton.free();
+  }
+  console.log(JSON.stringify({ cases }));
 }
-console.log(JSON.stringify({ wasmBytes: bytes.length, gzipBytes: gzipSync(bytes, { level: 9 }).length, plans }));

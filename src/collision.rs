@@ -238,6 +238,8 @@ pub struct View {
     frames: Vec<Frame>,
     /// Indexed like the checker's solids (panels' pieces, then fixtures).
     boxes: Vec<Aabb>,
+    /// Each panel's prism box (its outline at z = 0 and z = t).
+    panel_boxes: Vec<Aabb>,
 }
 
 impl View {
@@ -251,6 +253,25 @@ impl View {
     #[must_use]
     pub fn frames(&self) -> &[Frame] {
         &self.frames
+    }
+
+    /// The box around the panels `include` picks (by index): its low and high corners.
+    #[must_use]
+    pub fn hull(&self, include: impl Fn(usize) -> bool) -> (DVec3, DVec3) {
+        let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+        for (i, b) in self.panel_boxes.iter().enumerate() {
+            if include(i) {
+                lo = lo.min(b.min);
+                hi = hi.max(b.max);
+            }
+        }
+        (lo, hi)
+    }
+
+    /// Panel `p`'s prism box: its low and high corners.
+    #[must_use]
+    pub fn panel_box(&self, p: usize) -> (DVec3, DVec3) {
+        (self.panel_boxes[p].min, self.panel_boxes[p].max)
     }
 }
 
@@ -295,8 +316,9 @@ struct Plane {
     level: f64,
 }
 
+/// An axis-aligned box (mm).
 #[derive(Clone, Copy, Debug)]
-struct Aabb {
+pub struct Aabb {
     min: DVec3,
     max: DVec3,
 }
@@ -586,7 +608,25 @@ impl<'a> Checker<'a> {
         boxes.extend(
             self.fixture_frames.iter().enumerate().map(|(f, fr)| self.nominal_aabb(first_fixture + f, fr)),
         );
-        View { folded, frames, boxes }
+        // A convex panel's one solid has the prism's corners; a cut panel's box is taken from its
+        // outline, as the state's figures take it.
+        let t = carton.thickness;
+        let panel_boxes = self
+            .panel_solids
+            .iter()
+            .enumerate()
+            .map(|(p, range)| {
+                if carton.panels[p].pieces.len() == 1 {
+                    boxes[range.start]
+                } else {
+                    let outline = &carton.panels[p].outline;
+                    Aabb::of(
+                        outline.iter().flat_map(|v| [v.extend(0.0), v.extend(t)]).map(|c| frames[p].point(c)),
+                    )
+                }
+            })
+            .collect();
+        View { folded, frames, boxes, panel_boxes }
     }
 
     /// CC(S, u): folds crease `c` from the state where the creases in `folded` are folded.
@@ -605,16 +645,48 @@ impl<'a> Checker<'a> {
     pub fn check_fold_in(&mut self, view: &View, c: CreaseId) -> Result<(), FoldCollision> {
         let carton = self.carton;
         let moved = carton.moved[c.index()];
-        let movers: Vec<Mover> = (0..carton.panels.len())
-            .filter(|&p| moved & (1u128 << p) != 0)
-            .map(|p| Mover::Panel(PanelId(p as u16)))
-            .collect();
-        let turns = self.turns(view, c);
-        let swept = self.sweeps(view, &turns, &movers);
-        let candidates = self.candidates(moved, &swept, view);
+        let movers = || -> Vec<Mover> {
+            (0..carton.panels.len())
+                .filter(|&p| moved & (1u128 << p) != 0)
+                .map(|p| Mover::Panel(PanelId(p as u16)))
+                .collect()
+        };
+        // The broad phase first, from cached cylinders where the moving panels stood the same.
+        let tol = self.options.contact_tolerance;
+        let cached =
+            self.cache.as_ref().and_then(|r| r.cylinders(view.folded, c)).map(|cylinders| {
+                (candidates(&self.panel_solids, moved, cylinders, view, tol), cylinders.len())
+            });
+        let (candidates, mut sweeps) = match cached {
+            Some((candidates, n)) => {
+                self.meter.spend((n * self.panel_solids.len()) as u64);
+                (candidates, None)
+            }
+            None => {
+                let turns = self.turns(view, c);
+                let swept = self.sweeps(view, &turns, &movers());
+                let cylinders: Vec<Aabb> = swept.iter().flatten().flatten().map(|s| s.cylinder).collect();
+                self.meter.spend((cylinders.len() * self.panel_solids.len()) as u64);
+                let found = candidates(&self.panel_solids, moved, &cylinders, view, tol);
+                if self.meter.halted().is_none() {
+                    if let Some(r) = self.cache.as_mut() {
+                        r.keep_cylinders(view.folded, c, cylinders);
+                    }
+                }
+                (found, Some((turns, swept)))
+            }
+        };
         if let Some(hit) = self.cache.as_mut().and_then(|r| r.fold(view.folded, c, candidates)) {
             return hit;
         }
+        let (turns, swept) = match sweeps.take() {
+            Some(ts) => ts,
+            None => {
+                let turns = self.turns(view, c);
+                let swept = self.sweeps(view, &turns, &movers());
+                (turns, swept)
+            }
+        };
         let verdict = match self.options.mode {
             CheckMode::Continuous => self.first_contact(view, c, &turns, &swept, candidates),
             CheckMode::Sampled { step_deg } => self.check_sampled(view, c, step_deg, candidates),
@@ -692,26 +764,6 @@ impl<'a> Checker<'a> {
             DVec3::from((DVec3::ONE - omega * omega).max(DVec3::ZERO).to_array().map(f64::sqrt)) * r_max;
         let cylinder = Aabb { min: e0.min(e1) - spread, max: e0.max(e1) + spread };
         Swept { solid, frame: f0, start, lo, hi, r_max, cylinder }
-    }
-
-    /// The broad phase of a fold: the static panels (those not in `moved`) with a solid whose
-    /// box meets some moving solid's swept cylinder, as a bit mask over panels. No other panel
-    /// can be touched.
-    fn candidates(&mut self, moved: u128, swept: &[Vec<Vec<Swept>>], view: &View) -> u128 {
-        let tol = self.options.contact_tolerance;
-        let cylinders: Vec<&Aabb> = swept.iter().flatten().flatten().map(|s| &s.cylinder).collect();
-        let mut out = 0u128;
-        for (p, range) in self.panel_solids.iter().enumerate() {
-            if moved & (1u128 << p) != 0 {
-                continue;
-            }
-            self.meter.spend((cylinders.len() * range.len()) as u64);
-            let boxes = &view.boxes[range.clone()];
-            if cylinders.iter().any(|c| boxes.iter().any(|b| c.overlaps(b, tol))) {
-                out |= 1u128 << p;
-            }
-        }
-        out
     }
 
     /// The continuous check's verdict: every pair's first contact over the whole sweep (from
@@ -1111,6 +1163,31 @@ impl<'a> Checker<'a> {
         }
         out
     }
+}
+
+/// The broad phase of a fold: the static panels (those not in `moved`) with a solid whose box
+/// in `view` meets one of the moving solids' swept `cylinders`, as a bit mask over panels. No
+/// other panel can be touched.
+fn candidates(
+    panel_solids: &[std::ops::Range<usize>],
+    moved: u128,
+    cylinders: &[Aabb],
+    view: &View,
+    tol: f64,
+) -> u128 {
+    let all = Aabb::of(cylinders.iter().flat_map(|c| [c.min, c.max]));
+    let mut out = 0u128;
+    for (p, range) in panel_solids.iter().enumerate() {
+        // A panel's box holds its solids' boxes; the cylinders' box holds the cylinders.
+        if moved & (1u128 << p) != 0 || !all.overlaps(&view.panel_boxes[p], tol) {
+            continue;
+        }
+        let boxes = &view.boxes[range.clone()];
+        if cylinders.iter().any(|c| boxes.iter().any(|b| c.overlaps(b, tol))) {
+            out |= 1u128 << p;
+        }
+    }
+    out
 }
 
 /// The extent of `points` along unit `d`.

@@ -1,6 +1,6 @@
 //! The paper's per-state and per-fold costs (Eq. 10–15).
 
-use crate::kinematics::{prism_corners, Frame};
+use crate::kinematics::Frame;
 use crate::model::{Carton, CreaseId, PanelId};
 
 /// A corner within this height (mm) of the table rests on it.
@@ -27,11 +27,15 @@ pub fn metrics_of(carton: &Carton, frames: &[Frame]) -> StateMetrics {
 pub fn metrics_of_panels(carton: &Carton, frames: &[Frame], include: impl Fn(usize) -> bool) -> StateMetrics {
     let mut lo = glam::DVec3::splat(f64::INFINITY);
     let mut hi = glam::DVec3::splat(f64::NEG_INFINITY);
+    let t = carton.thickness;
     for (i, f) in frames.iter().enumerate().filter(|(i, _)| include(*i)) {
-        for c in prism_corners(carton, PanelId(i as u16)) {
-            let p = f.point(c);
-            lo = lo.min(p);
-            hi = hi.max(p);
+        // The prism's corners: the outline at z = 0 and at z = t.
+        for v in &carton.panels[i].outline {
+            for z in [0.0, t] {
+                let p = f.point(v.extend(z));
+                lo = lo.min(p);
+                hi = hi.max(p);
+            }
         }
     }
     let size = hi - lo;

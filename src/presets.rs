@@ -118,7 +118,7 @@ pub fn presets() -> Vec<PresetInfo> {
 /// # Errors
 /// Returns the unknown name or the parameter that cannot make a box.
 pub fn preset(name: &str, params: &PresetParams) -> Result<CartonSpec, PresetError> {
-    let info = PRESETS.iter().find(|p| p.name == name).ok_or_else(|| PresetError {
+    let info = PRESETS.iter().chain(&BENCH_CARTONS).find(|p| p.name == name).ok_or_else(|| PresetError {
         path: "name".to_owned(),
         message: format!(
             "unknown preset \"{name}\" (expected {})",
@@ -139,6 +139,10 @@ pub fn preset(name: &str, params: &PresetParams) -> Result<CartonSpec, PresetErr
         "lidded-tray" => tray(size, true),
         "fefco-0201" => fefco_0201(size),
         "fefco-0427" => fefco_0427(size),
+        "square-box" => polygon_box(size, 4, name),
+        "pentagon-box" => polygon_box(size, 5, name),
+        "hex-box" => polygon_box(size, 6, name),
+        "octagon-box" => polygon_box(size, 8, name),
         _ => telescope_tray(size),
     })
 }
@@ -452,5 +456,115 @@ fn telescope_tray(s: Size) -> CartonSpec {
     b.panel("left-back", "left-back", "left", [lx0, y1, lx1, y1 + flap], [[lx0, y1], [lx1, y1]], 90.0);
     b.panel("right-front", "right-front", "right", [rx0, y0 - flap, rx1, y0], [[rx0, y0], [rx1, y0]], 90.0);
     b.panel("right-back", "right-back", "right", [rx0, y1, rx1, y1 + flap], [[rx0, y1], [rx1, y1]], 90.0);
+    b.finish()
+}
+
+/// The larger cartons of the benchmark (`cartonfold bench`): regular polygon boxes whose walls
+/// have a glue tab and a rolled rim, 4 creases a side (less the closing tab past four sides). [`preset`] builds them by name like
+/// the styles; [`presets`] lists only the styles.
+pub const BENCH_CARTONS: [PresetInfo; 4] = [
+    PresetInfo {
+        name: "square-box",
+        description: "A square box of side L: four walls of height H, a glue tab on one end of each that folds inside the next wall, and every wall's rim rolled over inward (a strip and an inner layer) trapping the tab (16 creases; W is not used)",
+        creases: 16,
+        defaults: [200.0, 200.0, 80.0, 2.0],
+    },
+    PresetInfo {
+        name: "pentagon-box",
+        description: "The square box's construction on a regular pentagon of side L, the last wall without a tab: a rigid tab turning by 72° cannot close the ring (19 creases; W is not used)",
+        creases: 19,
+        defaults: [160.0, 160.0, 70.0, 2.0],
+    },
+    PresetInfo {
+        name: "hex-box",
+        description: "The pentagon box's construction on a regular hexagon of side L (23 creases; W is not used)",
+        creases: 23,
+        defaults: [120.0, 120.0, 70.0, 2.0],
+    },
+    PresetInfo {
+        name: "octagon-box",
+        description: "The pentagon box's construction on a regular octagon of side L (31 creases; W is not used)",
+        creases: 31,
+        defaults: [100.0, 100.0, 70.0, 2.0],
+    },
+];
+
+/// A regular `n`-gon box of side `s.l` and wall height `s.h`: per side a wall (90°), a glue tab
+/// on the wall's end (turning by the exterior angle θ = 360°/n to lie inside the next wall), a
+/// rim strip t + 2G wide (90°) and an inner layer H − 2G high (90°): the roll-over leaves t + 2G
+/// between the layers, where the neighbour's tab lies with G to spare on each side.
+///
+/// The tabs close the ring only on a square: turning by θ < 90°, the last wall's tab (or that
+/// wall itself) sweeps through the first wall whatever the order — a real box flexes the board
+/// there — so from five sides on the last wall has none, and stops at its corner.
+///
+/// Allowances: a wall stops e = (t + G)/sin θ short of the corner its tab turns at, so the
+/// turned tab lies G inside the next wall; strips stop (t + 3G)/sin θ and inner layers
+/// (2t + 3G)/sin θ short of either corner, so neighbouring rims clear each other and the tabs;
+/// in the flat blank a tab is cut G clear of the next wall along a line parallel to it.
+fn polygon_box(s: Size, n: usize, name: &str) -> CartonSpec {
+    use std::f64::consts::PI;
+    let (side, h, t, g) = (s.l, s.h, s.t, CLEARANCE);
+    let mut b = Blank::new(format!("{name} {}x{}", s.l, s.h), t);
+    let theta = 2.0 * PI / n as f64;
+    let (sin, cos) = (libm::sin(theta), libm::cos(theta));
+    let r = side / (2.0 * libm::sin(PI / n as f64));
+    let vertex = |k: usize| {
+        let phi = theta * k as f64 - PI / 2.0 - PI / n as f64;
+        glam::DVec2::new(r * libm::cos(phi), r * libm::sin(phi))
+    };
+    let round = |p: glam::DVec2| [libm::round(p.x * 1e6) / 1e6, libm::round(p.y * 1e6) / 1e6];
+    b.panels[0].outline = (0..n).map(|k| round(vertex(k))).collect();
+    let e = (t + g) / sin;
+    let strip = t + 2.0 * g;
+    let (cs, ci) = ((t + 3.0 * g) / sin, (2.0 * t + 3.0 * g) / sin);
+    let tab = (0.25 * side).min(30.0);
+    for k in 0..n {
+        let v0 = vertex(k);
+        let d = (vertex((k + 1) % n) - v0) / side;
+        let out = glam::DVec2::new(d.y, -d.x);
+        // (u along the edge from its first corner, w outward) to the blank's xy.
+        let at = |u: f64, w: f64| round(v0 + d * u + out * w);
+        let quad = |u0: f64, u1: f64, w0: f64, w1: f64| vec![at(u0, w0), at(u1, w0), at(u1, w1), at(u0, w1)];
+        let id = |part: &str| format!("{part}{}", k + 1);
+        let closing = k + 1 == n;
+        let tabbed = !closing || n == 4;
+        let end = if tabbed { side - e } else { side };
+        let mut add = |part: &str, parent: &str, outline: Vec<[f64; 2]>, line: [[f64; 2]; 2], angle: f64| {
+            b.panels.push(PanelSpec { id: id(part), outline });
+            b.creases.push(CreaseSpec {
+                id: id(part),
+                parent: parent.to_owned(),
+                child: id(part),
+                line,
+                initial: 0.0,
+                final_angle: angle,
+            });
+        };
+        add("wall", "base", quad(0.0, end, 0.0, h), [at(0.0, 0.0), at(end, 0.0)], 90.0);
+        // The tab's far edge runs G clear of the next wall's side: u − side ≤ (w sin θ − G)/cos θ.
+        let reach = |w: f64| if cos > 1e-9 { (side + (w * sin - g) / cos).min(end + tab) } else { end + tab };
+        let (w0, w1) = (g, h - g);
+        let mut outline = vec![at(end, w0), at(reach(w0), w0)];
+        if reach(w1) > reach(w0) + 1e-9 && reach(w0) < end + tab {
+            let w_cap = if cos > 1e-9 { ((end + tab - side) * cos + g) / sin } else { w0 };
+            if w_cap > w0 && w_cap < w1 {
+                outline.push(at(end + tab, w_cap));
+            }
+        }
+        outline.extend([at(reach(w1), w1), at(end, w1)]);
+        if tabbed {
+            add("tab", &id("wall"), outline, [at(end, w0), at(end, w1)], 360.0 / n as f64);
+        }
+        add("strip", &id("wall"), quad(cs, end - cs, h, h + strip), [at(cs, h), at(end - cs, h)], 90.0);
+        let top = h + strip;
+        add(
+            "inner",
+            &id("strip"),
+            quad(ci, end - ci, top, top + h - 2.0 * g),
+            [at(ci, top), at(end - ci, top)],
+            90.0,
+        );
+    }
     b.finish()
 }

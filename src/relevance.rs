@@ -21,8 +21,9 @@
 //! With the caches off (`relevance: false`) every fold is swept; the plan is the same.
 
 use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
 
-use crate::collision::{Body, FoldCollision};
+use crate::collision::{Aabb, Body, FoldCollision};
 use crate::model::{Carton, CreaseId, PanelId};
 
 /// Where along a fold's sweep a contact happens: the turn (a sweep through 0° has two), then
@@ -39,6 +40,49 @@ impl Contact {
         self.turn < other.turn || (self.turn == other.turn && self.phi < other.phi)
     }
 }
+
+/// A hasher for the caches' small integer keys: a multiply-rotate per word (the std hasher's
+/// SipHash guards against adversarial keys, which folded-set masks are not, at several times
+/// the cost). Deterministic, so lookups do not depend on a random seed either.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct WordHasher(u64);
+
+impl Hasher for WordHasher {
+    fn write(&mut self, bytes: &[u8]) {
+        for chunk in bytes.chunks(8) {
+            let mut word = [0u8; 8];
+            word[..chunk.len()].copy_from_slice(chunk);
+            self.write_u64(u64::from_le_bytes(word));
+        }
+    }
+    fn write_u8(&mut self, n: u8) {
+        self.write_u64(u64::from(n));
+    }
+    fn write_u16(&mut self, n: u16) {
+        self.write_u64(u64::from(n));
+    }
+    fn write_u32(&mut self, n: u32) {
+        self.write_u64(u64::from(n));
+    }
+    fn write_u64(&mut self, n: u64) {
+        self.0 = (self.0.rotate_left(5) ^ n).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+    fn write_u128(&mut self, n: u128) {
+        self.write_u64(n as u64);
+        self.write_u64((n >> 64) as u64);
+    }
+    fn write_usize(&mut self, n: usize) {
+        self.write_u64(n as u64);
+    }
+    fn finish(&self) -> u64 {
+        self.0
+    }
+}
+
+/// A `HashMap` with [`WordHasher`].
+pub type WordMap<K, V> = HashMap<K, V, BuildHasherDefault<WordHasher>>;
+/// A `HashSet` with [`WordHasher`].
+pub type WordSet<K> = std::collections::HashSet<K, BuildHasherDefault<WordHasher>>;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 struct FoldKey {
@@ -73,8 +117,10 @@ pub struct Relevance {
     placing: Vec<u64>,
     /// Per crease: the creases that place its moving panels (its ancestors, itself, its subtree).
     moving: Vec<u64>,
-    folds: HashMap<FoldKey, Result<(), FoldCollision>>,
-    pairs: HashMap<PairKey, Option<Contact>>,
+    folds: WordMap<FoldKey, Result<(), FoldCollision>>,
+    pairs: WordMap<PairKey, Option<Contact>>,
+    /// Per (crease, folded set restricted to `moving`): the cylinders its moving solids sweep.
+    cylinders: WordMap<(CreaseId, u64), Vec<Aabb>>,
     /// Hits and lookups so far.
     pub stats: CacheStats,
 }
@@ -103,7 +149,14 @@ impl Relevance {
                 (0..carton.panels.len()).filter(|&p| moved & (1u128 << p) != 0).fold(0, |m, p| m | placing[p])
             })
             .collect();
-        Self { placing, moving, folds: HashMap::new(), pairs: HashMap::new(), stats: CacheStats::default() }
+        Self {
+            placing,
+            moving,
+            folds: WordMap::default(),
+            pairs: WordMap::default(),
+            cylinders: WordMap::default(),
+            stats: CacheStats::default(),
+        }
     }
 
     fn fold_key(&self, folded: u64, c: CreaseId, candidates: u128) -> FoldKey {
@@ -174,6 +227,16 @@ impl Relevance {
     ) {
         let key = self.pair_key(folded, c, moving, other);
         self.pairs.insert(key, v);
+    }
+
+    /// The cached cylinders swept by crease `c`'s moving solids from `folded`.
+    pub(crate) fn cylinders(&self, folded: u64, c: CreaseId) -> Option<&[Aabb]> {
+        self.cylinders.get(&(c, folded & self.moving[c.index()])).map(Vec::as_slice)
+    }
+
+    /// Records the cylinders of crease `c` from `folded`.
+    pub(crate) fn keep_cylinders(&mut self, folded: u64, c: CreaseId, cylinders: Vec<Aabb>) {
+        self.cylinders.insert((c, folded & self.moving[c.index()]), cylinders);
     }
 
     /// Entries held (folds, pairs).

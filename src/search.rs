@@ -14,7 +14,7 @@
 //! Both give the same plan: the same count, the same ranked list, the same blocked folds.
 
 use std::cmp::{Ordering, Reverse};
-use std::collections::{BinaryHeap, HashMap, HashSet};
+use std::collections::{BinaryHeap, HashMap};
 
 use serde::Serialize;
 
@@ -22,12 +22,12 @@ use crate::collision::{CheckMode, CheckOptions, Checker, FoldCollision, View, DE
 use crate::count::Count;
 use glam::DVec3;
 
-use crate::kinematics::{crease_frame, prism_corners, Frame};
+use crate::kinematics::{crease_frame, Frame};
 use crate::metrics::{is_aerial_at, is_aerial_in, metrics_of};
 use crate::model::{Carton, CreaseId, PanelId};
 use crate::rank::{quantize, Criterion, Terms};
 use crate::reach::fold_reach;
-use crate::relevance::Relevance;
+use crate::relevance::{Relevance, WordMap};
 use crate::work::{Halt, Hook, Meter, DEFAULT_BUDGET, UNITS_PER_SECOND};
 
 /// The plan format tag.
@@ -43,8 +43,8 @@ pub const MAX_BUDGET: u64 = 1 << 53;
 /// The most states the sampled check tests in one fold's sweep.
 pub const MAX_SAMPLES: f64 = 20_000.0;
 /// The bounded best-first search holds at most this many waiting prefixes per folded set that
-/// `maxStates` allows (a prefix is about a tenth of a set's memory).
-pub const PREFIXES_PER_STATE: usize = 8;
+/// `maxStates` allows (a prefix takes about the memory of a set in the counting search).
+pub const PREFIXES_PER_STATE: usize = 1;
 /// The open search's bound poses a crease's child both ways for at most this many of its other
 /// unfolded creases (2⁴ poses).
 pub const AERIAL_BOUND_CREASES: u32 = 4;
@@ -447,8 +447,8 @@ pub fn plan_with_progress(
             return Err(PlanError::new(
                 "options.maxStates",
                 format!(
-                    "the best-first search needs more than {} waiting sequence prefixes ({PREFIXES_PER_STATE} per \
-                     folded set that maxStates allows); raise maxStates, or ask for fewer sequences (top)",
+                    "the best-first search needs more than {} waiting sequence prefixes (maxStates bounds them \
+                     too); raise maxStates, or ask for fewer sequences (top)",
                     PREFIXES_PER_STATE * options.max_states
                 ),
             ));
@@ -680,7 +680,8 @@ enum Aerial {
 struct OpenState {
     mask: u64,
     terms: Terms,
-    aerial: Vec<bool>,
+    /// The aerial folds out of it, by crease bit.
+    aerial: u64,
     /// The lower bound on every completion's cost.
     bound: Terms,
     /// The valid folds, once expanded: crease, the fold's cost terms, the set it leads to.
@@ -710,7 +711,7 @@ struct Search<'a> {
     /// Per panel: the creases hinged on it.
     children: Vec<Vec<CreaseId>>,
     blocked: HashMap<CreaseId, Blocked>,
-    failed: HashSet<(CreaseId, u64)>,
+    failed: crate::relevance::WordSet<(CreaseId, u64)>,
     stats: Stats,
     limit: usize,
     /// The work of posing a state and measuring its terms: ten units per panel posed, two per
@@ -763,7 +764,7 @@ impl<'a> Search<'a> {
                 })
                 .collect(),
             blocked: HashMap::new(),
-            failed: HashSet::new(),
+            failed: crate::relevance::WordSet::default(),
             stats: Stats::default(),
             limit: options.top.min(options.max_sequences),
             state_units: carton.panels.iter().map(|p| 10 + 5 * p.outline.len() as u64).sum(),
@@ -832,7 +833,10 @@ impl<'a> Search<'a> {
             .enumerate()
             .map(|(i, _)| is_aerial_in(self.carton, frames, CreaseId(i as u8)))
             .collect();
-        let terms = state_terms(self.carton, frames);
+        // The state's box, from the view's panel boxes (the same corners metrics_of takes).
+        let (lo, hi) = view.hull(|_| true);
+        let size = hi - lo;
+        let terms = Terms([quantize(size.x * size.y * size.z), quantize(size.max_element()), 0, 0]);
         (view, terms, aerial)
     }
 
@@ -860,7 +864,7 @@ impl<'a> Search<'a> {
     /// Every folded set reachable from the flat blank, breadth first: a fold adds one crease,
     /// so sets appear in order of size and every fold leads to a later index.
     fn explore(&mut self) -> Result<Graph, Stop> {
-        let mut index: HashMap<u64, usize> = HashMap::new();
+        let mut index: WordMap<u64, usize> = WordMap::default();
         let mut states: Vec<u64> = vec![0];
         index.insert(0, 0);
         let mut edges: Vec<Vec<Fold>> = Vec::new();
@@ -1056,7 +1060,7 @@ impl<'a> Search<'a> {
         let options: &'a PlanOptions = self.options;
         let rank = &options.rank[..];
         let mut states: Vec<OpenState> = Vec::new();
-        let mut index: HashMap<u64, usize> = HashMap::new();
+        let mut index: WordMap<u64, usize> = WordMap::default();
         let mut out = Vec::new();
         let root = self.open_state(0);
         let mut heap = BinaryHeap::new();
@@ -1076,7 +1080,9 @@ impl<'a> Search<'a> {
             if out.len() >= self.limit {
                 break;
             }
-            if !self.checker.meter.spend(n as u64 * 4) {
+            // A pop sifts a heap of prefixes that each hold their order and key (measured: about
+            // 12 units per crease of the order keeps the budget's "a second" here).
+            if !self.checker.meter.spend(n as u64 * 12) {
                 return Err(self.halted().unwrap_or(Stop::Cancelled));
             }
             if e.order.len() == n {
@@ -1106,7 +1112,7 @@ impl<'a> Search<'a> {
                         }
                     };
                     let mut t = states[e.state].terms;
-                    t.0[2] = i128::from(states[e.state].aerial[c.index()]);
+                    t.0[2] = i128::from(states[e.state].aerial & c.bit() != 0);
                     t.0[3] = i128::from(self.out_of_reach(mask, c));
                     folds.push((c, t, j));
                 }
@@ -1123,10 +1129,14 @@ impl<'a> Search<'a> {
             if heap.len() + folds.len() > PREFIXES_PER_STATE * self.options.max_states {
                 return Err(Stop::TooManyPrefixes);
             }
-            if !self.checker.meter.spend((n * folds.len()) as u64) {
+            if !self.checker.meter.spend((12 * n * folds.len()) as u64) {
                 return Err(self.halted().unwrap_or(Stop::Cancelled));
             }
             for (c, t, j) in folds {
+                // A set already expanded for K prefixes takes no more.
+                if states[j].pops >= self.limit {
+                    continue;
+                }
                 let g = e.g.plus(t);
                 let mut order = e.order.clone();
                 order.push(c);
@@ -1142,6 +1152,7 @@ impl<'a> Search<'a> {
     fn open_state(&mut self, mask: u64) -> OpenState {
         let (view, terms, aerial) = self.terms(mask);
         let bound = self.bound(&view, terms, &aerial);
+        let aerial = aerial.iter().enumerate().filter(|(_, &a)| a).fold(0, |m, (i, _)| m | (1u64 << i));
         OpenState { mask, terms, aerial, bound, folds: None, pops: 0 }
     }
 
@@ -1193,28 +1204,10 @@ impl<'a> Search<'a> {
         let mut out = Terms([terms.0[0], terms.0[1], known_aerial, 0]);
         let rank = &self.options.rank;
         let aerial_at = rank.iter().position(|&c| c == Criterion::AerialFolds);
-        // Each panel's box, from its prism corners as the state's figures take them.
-        self.checker.meter.spend(self.state_units);
-        let frames = view.frames();
-        let boxes: Vec<(DVec3, DVec3)> = (0..carton.panels.len())
-            .map(|i| {
-                let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
-                for c in prism_corners(carton, PanelId(i as u16)) {
-                    let p = frames[i].point(c);
-                    lo = lo.min(p);
-                    hi = hi.max(p);
-                }
-                (lo, hi)
-            })
-            .collect();
+        // Each panel's box, as the state's figures take it.
+        let boxes: Vec<(DVec3, DVec3)> = (0..carton.panels.len()).map(|p| view.panel_box(p)).collect();
         let settled: Vec<bool> = (0..carton.panels.len()).map(|p| self.placing[p] & open == 0).collect();
-        let hull = boxes
-            .iter()
-            .zip(&settled)
-            .filter(|(_, &s)| s)
-            .fold((DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)), |(lo, hi), (b, _)| {
-                (lo.min(b.0), hi.max(b.1))
-            });
+        let hull = view.hull(|p| settled[p]);
         for (slot, criterion) in [(0, Criterion::Volume), (1, Criterion::MaxDim)] {
             let Some(at) = rank.iter().position(|&c| c == criterion) else { continue };
             let tight_here = if aerial_at.is_some_and(|a| a < at) { tight } else { 0 };
@@ -1228,7 +1221,8 @@ impl<'a> Search<'a> {
                 .map(|p| (figure(hull.0.min(boxes[p].0), hull.1.max(boxes[p].1)), p))
                 .collect();
             unmoved.sort_by(|a, b| b.0.cmp(&a.0).then(a.1.cmp(&b.1)));
-            self.checker.meter.spend((unmoved.len() * unmoved.len() * 2) as u64);
+            // A cover is a pass over the crease tree, one per unmoved panel.
+            self.checker.meter.spend((unmoved.len() * (carton.creases.len() + 1) * 6) as u64);
             // The folds to move the first j panels, for j = 1, 2, ...
             let below = self.tight_below(tight_here);
             let mut chosen = 0u128;
@@ -1288,7 +1282,7 @@ impl<'a> Search<'a> {
     fn aerial_cases(&mut self, child: PanelId, mask: u64, others: u64) -> Aerial {
         let carton = self.carton;
         let path = &self.paths[child.index()];
-        self.checker.meter.spend((path.len() as u64 + 5) << others.count_ones());
+        self.checker.meter.spend((6 * path.len() as u64 + 6) << others.count_ones());
         // Every subset of `others`, as the bits of a counter spread over them.
         let bits: Vec<u64> = (0..64).map(|k| 1u64 << k).filter(|b| others & b != 0).collect();
         let mut flat_only = true;

@@ -222,7 +222,10 @@ newWorker();
 
 function options() {
   const rank = [0, 1, 2].map((i) => $(`rank-${i}`).value).filter((v, i, a) => v && a.indexOf(v) === i);
-  const o = { rank, top: Number($('top').value) || 100, mode: $('mode').value, check: $('check').value, budget: PAGE_BUDGET };
+  const o = {
+    rank, top: Number($('top').value) || 100, mode: $('mode').value, check: $('check').value,
+    relevance: $('relevance').checked, budget: PAGE_BUDGET,
+  };
   if (o.check === 'sampled') o.toleranceAngle = Number($('tol-angle').value);
   return o;
 }

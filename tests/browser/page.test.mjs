@@ -207,6 +207,9 @@ test('a plan of the 1,003-vertex flap (robustness D3) is cancelled within 100 ms
   const { page, errors, context } = await open();
   await page.setInputFiles('#file', { name: 'd3.json', mimeType: 'application/json', buffer: readFileSync(d3) });
   await page.waitForFunction(() => document.body.dataset.source === 'd3.json');
+  // Reusing verdicts plans D3 in about a second: sweep every fold, as before the caches, so the
+  // plan is still running at each cancel.
+  await page.uncheck('#relevance');
   const answers = [];
   // Early (the folded box's overlaps, the first separation tests), then deep in the search.
   for (const wait of [5, 60, 400, 1500]) {
@@ -214,6 +217,8 @@ test('a plan of the 1,003-vertex flap (robustness D3) is cancelled within 100 ms
     await page.waitForSelector('body[data-state="planning"]');
     await page.waitForTimeout(wait);
     const elapsed = await page.evaluate(() => new Promise((ok) => {
+      // A plan that has already ended fails the test instead of waiting for ever.
+      if (document.body.dataset.state !== 'planning') ok(Infinity);
       const t0 = performance.now();
       new MutationObserver(() => { if (document.body.dataset.state === 'idle') ok(performance.now() - t0); })
         .observe(document.body, { attributes: true, attributeFilter: ['data-state'] });

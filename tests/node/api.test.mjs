@@ -125,6 +125,10 @@ test('plan equals the native CLI JSON', () => {
     ['paper-tray', { mode: 'tree', top: 50 }, ['--mode', 'tree', '--top', '50']],
     ['tray', { check: 'sampled', toleranceAngle: 2, top: 20 }, ['--check', 'sampled', '--tolerance-angle', '2', '--top', '20']],
     ['lidded-tray', {}, []],
+    // The bounded best-first search (count unknown), the relevance caches off, a bench carton.
+    ['lidded-tray', { count: false, rank: 'aerial,volume', top: 30 }, ['--no-count', '--rank', 'aerial,volume', '--top', '30']],
+    ['tray', { relevance: false, top: 40 }, ['--no-relevance', '--top', '40']],
+    ['square-box', { top: 10 }, ['--top', '10']],
   ]) {
     const c = new Carton(preset(name));
     const plan = c.plan(options);

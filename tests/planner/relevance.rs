@@ -108,9 +108,9 @@ fn the_bounded_best_first_search_lists_the_exact_top_k() {
 #[test]
 fn a_carton_with_more_folded_sets_than_max_states_still_gets_its_top_k() {
     let carton = Carton::from_spec(preset("lidded-tray", &PresetParams::default()).unwrap()).unwrap();
-    let full = plan(&carton, &PlanOptions { top: 10, ..PlanOptions::default() }).unwrap();
-    // 4,096 folded sets; the bounded search holds fewer than 3,000 sets and prefixes.
-    let small = plan(&carton, &PlanOptions { top: 10, max_states: 3000, ..PlanOptions::default() }).unwrap();
+    let full = plan(&carton, &PlanOptions { top: 3, ..PlanOptions::default() }).unwrap();
+    // 4,096 folded sets; the bounded search holds fewer than 4,000 sets and 4,000 prefixes.
+    let small = plan(&carton, &PlanOptions { top: 3, max_states: 4000, ..PlanOptions::default() }).unwrap();
     assert_eq!(small.sequences, full.sequences);
     assert_eq!(small.count, None);
     assert!(

@@ -119,9 +119,10 @@ pub fn run(quick: bool) -> Result<String, String> {
         checks += &compare_checks(&format!("{name} t={THIN_BOARD}"), &thin, &thin_work.transitions, reps)?;
     }
     let wasm = wasm_table(&native, reps);
+    let scale = scale_table(reps)?;
     let dielines = dieline_table(reps)?;
     Ok(format!(
-        "{search}{checks}{wasm}{dielines}\n\
+        "{search}{checks}{wasm}{scale}{dielines}\n\
          'measured' tree checks come from running the tree search; 'counted' ones are exact counts of\n\
          what it would do (every collision-free prefix times the creases it tries next), summed over\n\
          the folded-set graph. Times are medians of {reps} back-to-back runs on this machine.\n"
@@ -228,12 +229,7 @@ fn same_angles(original: &Carton, imported: &cartonfold::CartonSpec) -> cartonfo
 /// measured moments before, and the module's size.
 fn wasm_table(native: &[(&str, Duration)], reps: usize) -> String {
     let mut out = String::from("\nthe same memo plans in WebAssembly under node vs native\n");
-    let run = std::process::Command::new("node").arg("scripts/bench-wasm.mjs").arg(reps.to_string()).output();
-    let parsed = match run {
-        Ok(o) if o.status.success() => serde_json::from_slice::<serde_json::Value>(&o.stdout).ok(),
-        _ => None,
-    };
-    let Some(v) = parsed else {
+    let Some(v) = run_wasm(&serde_json::json!({ "reps": reps })) else {
         return out
             + "  (skipped: build the package with scripts/build-wasm and run from the repository root)\n";
     };
@@ -254,4 +250,149 @@ fn wasm_table(native: &[(&str, Duration)], reps: usize) -> String {
         kb("wasmBytes"),
         kb("gzipBytes")
     )
+}
+
+/// Today's memo search (relevance off) is run beside the relevance search when it makes at most
+/// this many fold checks; past it the table gives its fold checks (the same transitions) only.
+const PLAIN_RUN_LIMIT: u64 = 200_000;
+
+/// A carton of the scale table: where it comes from and how it is planned.
+struct ScaleCase {
+    name: String,
+    carton: Carton,
+    options: PlanOptions,
+    /// The options as the JS API takes them, for the wasm run.
+    js_options: serde_json::Value,
+}
+
+/// The cartons of the scale table: fefco-0427, the polygon boxes of 16 to 31 creases and, when
+/// `../shared` is there, the 30-crease hex box of the dieline corpus.
+fn scale_cases() -> Result<Vec<ScaleCase>, String> {
+    // Counting is bounded by 40 s of work, the best-first search of the boxes it cannot count by 5 s.
+    let budget = 40 * cartonfold::work::UNITS_PER_SECOND;
+    let counted = |top: usize| PlanOptions { top, budget, max_states: 1 << 22, ..PlanOptions::default() };
+    let open = |top: usize| PlanOptions { count: false, budget: budget / 8, ..counted(top) };
+    let js = |o: &PlanOptions| serde_json::json!({ "top": o.top, "budget": o.budget, "maxStates": o.max_states, "count": o.count });
+    let mut cases = Vec::new();
+    for (name, options) in [
+        ("fefco-0427", counted(10)),
+        ("square-box", counted(10)),
+        ("pentagon-box", counted(10)),
+        ("hex-box", open(10)),
+        ("octagon-box", open(10)),
+    ] {
+        let carton = preset_carton(name, None)?;
+        cases.push(ScaleCase { name: name.to_owned(), carton, js_options: js(&options), options });
+    }
+    let corpus = std::path::Path::new("../shared/real-dielines/corpus/fold/rabbitear_hex-box-new.fold");
+    match std::fs::read_to_string(corpus) {
+        Ok(text) => {
+            use cartonfold::dieline::{self, Format, ImportOptions};
+            let options =
+                ImportOptions { scale: Some(0.5), thickness: Some(0.5), ..ImportOptions::default() };
+            let carton = dieline::import(&text, Format::Fold, &options).map_err(|e| e.to_string())?.carton;
+            let options = open(10);
+            cases.push(ScaleCase {
+                name: "corpus hex box".to_owned(),
+                carton,
+                js_options: js(&options),
+                options,
+            });
+        }
+        Err(_) => eprintln!("bench: ../shared is not here; the corpus hex box row is skipped"),
+    }
+    Ok(cases)
+}
+
+/// The scale table: the relevance search (fold and pair caches, broad phase) against today's
+/// memo search (relevance off) on larger cartons, native and wasm, measured in one run.
+fn scale_table(reps: usize) -> Result<String, String> {
+    let mut out = String::from(
+        "\nlarger cartons: the relevance search vs today's memo search (relevance off), top 10\n\
+         carton           creases  count          sets      fold checks  cache hits  queries   queries   native      today's     time     wasm (node)  wasm/    wasm\n\
+         \x20                                                                          (relevance) (today's) (relevance) memo       ratio                 native   memory\n",
+    );
+    for case in &scale_cases()? {
+        // One node process per carton: wasm memory only grows, so the instance's memory after
+        // the plan is that plan's peak.
+        // A plan over two seconds is timed once, in wasm too.
+        let (first, mut planned) = timed(1, || cartonfold::plan(&case.carton, &case.options));
+        let mut t = first;
+        let long = first.as_secs_f64() > 2.0;
+        if !long && reps > 1 {
+            (t, planned) = timed(reps.min(3), || cartonfold::plan(&case.carton, &case.options));
+        }
+        let spec =
+            serde_json::json!({ "name": case.name, "spec": case.carton.spec, "options": case.js_options });
+        let wasm_reps = if long { 1 } else { reps.min(3) };
+        let wasm = run_wasm(&serde_json::json!({ "reps": wasm_reps, "warm": !long, "cases": [spec] }));
+        let (count, sets, checks, hits, queries, native) = match planned {
+            Ok(p) => (
+                p.count.clone().unwrap_or_else(|| "unknown".to_owned()),
+                p.stats.states_expanded.to_string(),
+                p.stats.transitions_checked,
+                p.stats.fold_cache_hits,
+                p.stats.collision_queries.to_string(),
+                ms(t),
+            ),
+            Err(e) => (format!("({})", e.path), "—".into(), 0, 0, "—".into(), format!("{} (refused)", ms(t))),
+        };
+        let plain = PlanOptions { relevance: false, ..case.options.clone() };
+        let (today_queries, today, ratio) = if checks > 0 && checks <= PLAIN_RUN_LIMIT {
+            let (tp, p) = timed(1, || cartonfold::plan(&case.carton, &plain));
+            let q = p.map(|p| p.stats.collision_queries.to_string()).unwrap_or_else(|e| e.path);
+            (q, ms(tp), format!("{:.0}×", tp.as_secs_f64() / t.as_secs_f64()))
+        } else {
+            ("not run".to_owned(), "—".to_owned(), "—".to_owned())
+        };
+        let w = wasm
+            .as_ref()
+            .and_then(|v| v["cases"].as_array()?.iter().find(|w| w["name"] == case.name.as_str()).cloned());
+        let (wasm_ms, wasm_ratio, memory) = match w {
+            Some(w) if w["ms"].is_number() => {
+                let wm = w["ms"].as_f64().unwrap_or(0.0);
+                (
+                    format!("{wm:.1} ms"),
+                    format!("{:.2}×", wm / (t.as_secs_f64() * 1e3)),
+                    format!("{:.0} MiB", w["memory"].as_f64().unwrap_or(0.0) / 1048576.0),
+                )
+            }
+            Some(w) => (w["error"].as_str().unwrap_or("failed").to_owned(), "—".into(), "—".into()),
+            None => ("(no wasm)".into(), "—".into(), "—".into()),
+        };
+        out += &format!(
+            "{:<16} {:>7}  {:<13} {:>7} {:>14} {:>11}  {:>9} {:>9}  {:>10}  {:>10}  {:>7}  {:>11}  {:>6}  {:>7}\n",
+            case.name,
+            case.carton.folded_creases().count(),
+            count,
+            sets,
+            checks,
+            hits,
+            queries,
+            today_queries,
+            native,
+            today,
+            ratio,
+            wasm_ms,
+            wasm_ratio,
+            memory
+        );
+    }
+    Ok(out
+        + "'today's memo' is the same search with the relevance caches and broad phase off (the memo search\n\
+           before them); it makes the same fold checks, each a full sweep. 'count unknown': planned with\n\
+           count: false (the bounded best-first search); a refusal names the option that stopped it.\n")
+}
+
+/// Runs `scripts/bench-wasm.mjs` with `request` (JSON) and returns what it prints, if it ran.
+fn run_wasm(request: &serde_json::Value) -> Option<serde_json::Value> {
+    let run = std::process::Command::new("node")
+        .arg("scripts/bench-wasm.mjs")
+        .arg(request.to_string())
+        .output()
+        .ok()?;
+    if !run.status.success() {
+        return None;
+    }
+    serde_json::from_slice(&run.stdout).ok()
 }
