@@ -104,8 +104,6 @@ struct PairKey {
 pub struct CacheStats {
     /// Fold checks answered from the fold cache.
     pub fold_hits: u64,
-    /// Pair verdicts needed after the broad phase (cached or swept).
-    pub pair_verdicts: u64,
     /// Pair verdicts answered from the pair cache.
     pub pair_hits: u64,
 }
@@ -210,7 +208,6 @@ impl Relevance {
         moving: PanelId,
         other: Body,
     ) -> Option<Option<Contact>> {
-        self.stats.pair_verdicts += 1;
         let hit = self.pairs.get(&self.pair_key(folded, c, moving, other)).copied();
         self.stats.pair_hits += u64::from(hit.is_some());
         hit
@@ -237,11 +234,5 @@ impl Relevance {
     /// Records the cylinders of crease `c` from `folded`.
     pub(crate) fn keep_cylinders(&mut self, folded: u64, c: CreaseId, cylinders: Vec<Aabb>) {
         self.cylinders.insert((c, folded & self.moving[c.index()]), cylinders);
-    }
-
-    /// Entries held (folds, pairs).
-    #[must_use]
-    pub fn len(&self) -> (usize, usize) {
-        (self.folds.len(), self.pairs.len())
     }
 }
