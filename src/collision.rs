@@ -293,6 +293,11 @@ impl Turn {
     fn frames<'v>(&'v self, view: &'v View) -> &'v [Frame] {
         self.frames.as_deref().unwrap_or(&view.frames)
     }
+
+    /// The crease angle (degrees) at `phi` radians into the turn.
+    fn angle(&self, phi: f64) -> f64 {
+        self.from + self.sign * phi.to_degrees()
+    }
 }
 
 /// A moving solid at the start of a turn: its corners, its extent along the axis and the
@@ -812,10 +817,12 @@ impl<'a> Checker<'a> {
         }
         match first {
             None => Ok(()),
-            Some((k, moving, other)) => {
-                let t = &turns[usize::from(k.turn)];
-                Err(FoldCollision { crease: c, moving, other, angle: t.from + t.sign * k.phi.to_degrees() })
-            }
+            Some((k, moving, other)) => Err(FoldCollision {
+                crease: c,
+                moving,
+                other,
+                angle: turns[usize::from(k.turn)].angle(k.phi),
+            }),
         }
     }
 
@@ -961,10 +968,7 @@ impl<'a> Checker<'a> {
         }
         match first {
             None => Ok(()),
-            Some((k, other)) => {
-                let t = &turns[usize::from(k.turn)];
-                Err((other, t.from + t.sign * k.phi.to_degrees()))
-            }
+            Some((k, other)) => Err((other, turns[usize::from(k.turn)].angle(k.phi))),
         }
     }
 

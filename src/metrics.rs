@@ -16,19 +16,22 @@ pub struct StateMetrics {
     pub max_dim: f64,
 }
 
+impl StateMetrics {
+    /// The figures of the box from `lo` to `hi`.
+    #[must_use]
+    pub fn of_box(lo: glam::DVec3, hi: glam::DVec3) -> Self {
+        let size = hi - lo;
+        StateMetrics { volume: size.x * size.y * size.z, max_dim: size.max_element() }
+    }
+}
+
 /// The bounding-box figures of the state whose panel poses are `frames`.
 #[must_use]
 pub fn metrics_of(carton: &Carton, frames: &[Frame]) -> StateMetrics {
-    metrics_of_panels(carton, frames, |_| true)
-}
-
-/// [`metrics_of`] for the box around the panels `include` picks (by index) only.
-#[must_use]
-pub fn metrics_of_panels(carton: &Carton, frames: &[Frame], include: impl Fn(usize) -> bool) -> StateMetrics {
     let mut lo = glam::DVec3::splat(f64::INFINITY);
     let mut hi = glam::DVec3::splat(f64::NEG_INFINITY);
     let t = carton.thickness;
-    for (i, f) in frames.iter().enumerate().filter(|(i, _)| include(*i)) {
+    for (i, f) in frames.iter().enumerate() {
         // The prism's corners: the outline at z = 0 and at z = t.
         for v in &carton.panels[i].outline {
             for z in [0.0, t] {
@@ -38,8 +41,7 @@ pub fn metrics_of_panels(carton: &Carton, frames: &[Frame], include: impl Fn(usi
             }
         }
     }
-    let size = hi - lo;
-    StateMetrics { volume: size.x * size.y * size.z, max_dim: size.max_element() }
+    StateMetrics::of_box(lo, hi)
 }
 
 /// a(S_t, u_t) (Eq. 14): whether folding `c` from the state whose panel poses are `frames` is an

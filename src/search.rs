@@ -23,7 +23,7 @@ use crate::count::Count;
 use glam::DVec3;
 
 use crate::kinematics::{crease_frame, Frame};
-use crate::metrics::{is_aerial_at, is_aerial_in, metrics_of};
+use crate::metrics::{is_aerial_at, is_aerial_in, metrics_of, StateMetrics};
 use crate::model::{Carton, CreaseId, PanelId};
 use crate::rank::{quantize, Criterion, Terms};
 use crate::reach::fold_reach;
@@ -273,7 +273,11 @@ impl Metrics {
 /// own terms (aerial, out of reach) are left at 0.
 #[must_use]
 pub fn state_terms(carton: &Carton, frames: &[crate::kinematics::Frame]) -> Terms {
-    let m = metrics_of(carton, frames);
+    metrics_terms(metrics_of(carton, frames))
+}
+
+/// [`state_terms`] of a state's box figures.
+fn metrics_terms(m: StateMetrics) -> Terms {
     Terms([quantize(m.volume), quantize(m.max_dim), 0, 0])
 }
 
@@ -835,8 +839,7 @@ impl<'a> Search<'a> {
             .collect();
         // The state's box, from the view's panel boxes (the same corners metrics_of takes).
         let (lo, hi) = view.hull(|_| true);
-        let size = hi - lo;
-        let terms = Terms([quantize(size.x * size.y * size.z), quantize(size.max_element()), 0, 0]);
+        let terms = metrics_terms(StateMetrics::of_box(lo, hi));
         (view, terms, aerial)
     }
 
@@ -965,36 +968,12 @@ impl<'a> Search<'a> {
         graph: &Graph,
         best: &[Option<Terms>],
     ) -> Result<Vec<(Terms, Vec<CreaseId>)>, Stop> {
-        struct Entry<'r> {
-            f: Terms,
-            key: Vec<u8>,
-            g: Terms,
-            state: usize,
-            order: Vec<CreaseId>,
-            rank: &'r [Criterion],
-        }
-        impl PartialEq for Entry<'_> {
-            fn eq(&self, o: &Self) -> bool {
-                self.cmp(o) == Ordering::Equal
-            }
-        }
-        impl Eq for Entry<'_> {}
-        impl PartialOrd for Entry<'_> {
-            fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-                Some(self.cmp(o))
-            }
-        }
-        impl Ord for Entry<'_> {
-            fn cmp(&self, o: &Self) -> Ordering {
-                self.f.cmp_by(o.f, self.rank).then_with(|| self.key.cmp(&o.key))
-            }
-        }
         let options: &'a PlanOptions = self.options;
         let rank = &options.rank[..];
         let mut out = Vec::new();
         let Some(h0) = best[0] else { return Ok(out) };
         let mut heap = BinaryHeap::new();
-        heap.push(Reverse(Entry {
+        heap.push(Reverse(Prefix {
             f: h0,
             key: Vec::new(),
             g: Terms::default(),
@@ -1021,7 +1000,7 @@ impl<'a> Search<'a> {
                 let g = e.g.plus(graph.fold_terms(e.state, f));
                 let mut order = e.order.clone();
                 order.push(f.crease);
-                heap.push(Reverse(Entry { f: g.plus(h), key: self.key(&order), g, state: j, order, rank }));
+                heap.push(Reverse(Prefix { f: g.plus(h), key: self.key(&order), g, state: j, order, rank }));
             }
         }
         Ok(out)
@@ -1033,30 +1012,6 @@ impl<'a> Search<'a> {
     /// much as each of the K before it (same bound, popped later), so with any completion it is
     /// beaten by K sequences. Complete sequences pop in exact (cost, id order) order.
     fn open(&mut self) -> Result<Vec<(Terms, Vec<CreaseId>)>, Stop> {
-        struct Entry<'r> {
-            f: Terms,
-            key: Vec<u8>,
-            g: Terms,
-            state: usize,
-            order: Vec<CreaseId>,
-            rank: &'r [Criterion],
-        }
-        impl PartialEq for Entry<'_> {
-            fn eq(&self, o: &Self) -> bool {
-                self.cmp(o) == Ordering::Equal
-            }
-        }
-        impl Eq for Entry<'_> {}
-        impl PartialOrd for Entry<'_> {
-            fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-                Some(self.cmp(o))
-            }
-        }
-        impl Ord for Entry<'_> {
-            fn cmp(&self, o: &Self) -> Ordering {
-                self.f.cmp_by(o.f, self.rank).then_with(|| self.key.cmp(&o.key))
-            }
-        }
         let options: &'a PlanOptions = self.options;
         let rank = &options.rank[..];
         let mut states: Vec<OpenState> = Vec::new();
@@ -1064,7 +1019,7 @@ impl<'a> Search<'a> {
         let mut out = Vec::new();
         let root = self.open_state(0);
         let mut heap = BinaryHeap::new();
-        heap.push(Reverse(Entry {
+        heap.push(Reverse(Prefix {
             f: root.bound,
             key: Vec::new(),
             g: Terms::default(),
@@ -1141,7 +1096,7 @@ impl<'a> Search<'a> {
                 let mut order = e.order.clone();
                 order.push(c);
                 let f = g.plus(states[j].bound);
-                heap.push(Reverse(Entry { f, key: self.key(&order), g, state: j, order, rank }));
+                heap.push(Reverse(Prefix { f, key: self.key(&order), g, state: j, order, rank }));
             }
         }
         self.checker.meter.report();
@@ -1211,10 +1166,7 @@ impl<'a> Search<'a> {
         for (slot, criterion) in [(0, Criterion::Volume), (1, Criterion::MaxDim)] {
             let Some(at) = rank.iter().position(|&c| c == criterion) else { continue };
             let tight_here = if aerial_at.is_some_and(|a| a < at) { tight } else { 0 };
-            let figure = |lo: DVec3, hi: DVec3| {
-                let size = hi - lo;
-                quantize(if slot == 0 { size.x * size.y * size.z } else { size.max_element() })
-            };
+            let figure = |lo: DVec3, hi: DVec3| metrics_terms(StateMetrics::of_box(lo, hi)).0[slot];
             let base = figure(hull.0, hull.1);
             let mut unmoved: Vec<(i128, usize)> = (0..carton.panels.len())
                 .filter(|&p| !settled[p])
@@ -1453,6 +1405,39 @@ impl<'a> Search<'a> {
             final_overlaps,
             stats: self.stats,
         }
+    }
+}
+
+/// A sequence prefix waiting in a best-first search's heap, ordered by its bound `f` over
+/// `rank`, then by its crease-id key (the final tie-break).
+struct Prefix<'r> {
+    f: Terms,
+    key: Vec<u8>,
+    /// Its own cost so far.
+    g: Terms,
+    /// The folded set it reaches.
+    state: usize,
+    order: Vec<CreaseId>,
+    rank: &'r [Criterion],
+}
+
+impl PartialEq for Prefix<'_> {
+    fn eq(&self, o: &Self) -> bool {
+        self.cmp(o) == Ordering::Equal
+    }
+}
+
+impl Eq for Prefix<'_> {}
+
+impl PartialOrd for Prefix<'_> {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+
+impl Ord for Prefix<'_> {
+    fn cmp(&self, o: &Self) -> Ordering {
+        self.f.cmp_by(o.f, self.rank).then_with(|| self.key.cmp(&o.key))
     }
 }
 
