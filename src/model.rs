@@ -289,11 +289,7 @@ impl Carton {
                 format!("{} bytes of JSON; a carton spec has at most {MAX_JSON_BYTES}", text.len()),
             ));
         }
-        let de = &mut serde_json::Deserializer::from_str(text);
-        let spec: CartonSpec = serde_path_to_error::deserialize(de).map_err(|e| {
-            let path = e.path().to_string();
-            syntax_error(&path, &e.into_inner().to_string())
-        })?;
+        let spec: CartonSpec = crate::json::from_str(text).map_err(syntax_error)?;
         Self::from_spec(spec)
     }
 
@@ -355,17 +351,9 @@ impl Carton {
     }
 }
 
-/// A deserialisation error at `path`; a missing field is named in the path itself.
-pub(crate) fn syntax_error(path: &str, message: &str) -> SpecError {
-    // serde_path_to_error writes "." for the document itself and "?" where it has no position.
-    let path = if path == "." || path == "?" { "" } else { path };
-    let missing = message.strip_prefix("missing field `").and_then(|m| m.split('`').next());
-    let path = match missing {
-        Some(field) if path.is_empty() => field.to_owned(),
-        Some(field) => format!("{path}.{field}"),
-        None => path.to_owned(),
-    };
-    SpecError::new(SpecErrorCode::Syntax, path, message)
+/// A document that is not a spec, as a spec error at the same path.
+pub(crate) fn syntax_error(e: crate::json::JsonError) -> SpecError {
+    SpecError::new(SpecErrorCode::Syntax, e.path, e.message)
 }
 
 fn outline_extents(panels: &[Panel]) -> (DVec2, DVec2) {

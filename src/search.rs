@@ -143,13 +143,37 @@ pub struct PlanOptionsSpec {
 }
 
 /// Ranking criteria as a list or a comma-separated string.
-#[derive(Clone, Debug, PartialEq, serde::Deserialize)]
-#[serde(untagged)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum RankSpec {
     /// `["aerial", "maxDim"]`
     List(Vec<String>),
     /// `"aerial,maxDim"`
     Text(String),
+}
+
+/// A string or a list of strings, read by one visitor: serde reports a mistake where it is
+/// (an untagged enum would buffer the value and report it after the enclosing object).
+impl<'de> serde::Deserialize<'de> for RankSpec {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct Visitor;
+        impl<'de> serde::de::Visitor<'de> for Visitor {
+            type Value = RankSpec;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("criteria: a list of names, or one comma-separated string")
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<RankSpec, E> {
+                Ok(RankSpec::Text(v.to_owned()))
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<RankSpec, A::Error> {
+                let mut names = Vec::new();
+                while let Some(name) = seq.next_element::<String>()? {
+                    names.push(name);
+                }
+                Ok(RankSpec::List(names))
+            }
+        }
+        deserializer.deserialize_any(Visitor)
+    }
 }
 
 impl PlanOptionsSpec {

@@ -294,13 +294,9 @@ fn first_non_finite(v: &serde_json::Value, at: String) -> Option<(String, String
 /// code as the CLI's files, which sees every key and reports the same paths and messages.
 fn from_js<T: DeserializeOwned>(value: &JsValue, prefix: &str) -> Result<T, JsValue> {
     let text = json_text(value, prefix)?;
-    let de = &mut serde_json::Deserializer::from_str(&text);
-    serde_path_to_error::deserialize(de).map_err(|e| {
-        let path = join(prefix, &e.path().to_string());
-        // Positions in our own re-serialised text would only mislead.
-        let message = e.into_inner().to_string();
-        let message = message.split(" at line ").next().unwrap_or(&message);
-        spec_error(&model::syntax_error(&path, message))
+    crate::json::from_str(&text).map_err(|e| {
+        let path = join(prefix, &e.path);
+        spec_error(&model::syntax_error(crate::json::JsonError { path, ..e }))
     })
 }
 

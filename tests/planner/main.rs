@@ -683,6 +683,7 @@ mod dieline;
 #[path = "../../examples/fuzz/gen.rs"]
 mod gen;
 mod gofa;
+mod json;
 mod relevance;
 mod robustness;
 mod roundtrip;

@@ -217,8 +217,7 @@ fn load(source: &str, flags: &mut Flags) -> Result<Carton, String> {
 /// Reads a JSON file into `T`, naming the field at fault.
 fn read_json<T: serde::de::DeserializeOwned>(path: &str) -> Result<T, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
-    let de = &mut serde_json::Deserializer::from_str(&text);
-    serde_path_to_error::deserialize(de).map_err(|e| format!("{path}: {}: {}", e.path(), e.inner()))
+    cartonfold::json::from_str(&text).map_err(|e| format!("{path}: {e}"))
 }
 
 fn import_options(flags: &mut Flags) -> Result<ImportOptions, String> {
@@ -308,9 +307,7 @@ fn with_cell(carton: &Carton, source: &str) -> Result<Carton, String> {
         paper_cell(carton)
     } else {
         let text = std::fs::read_to_string(source).map_err(|e| format!("{source}: {e}"))?;
-        let de = &mut serde_json::Deserializer::from_str(&text);
-        let spec: CellSpec = serde_path_to_error::deserialize(de)
-            .map_err(|e| format!("{source}: {}: {}", e.path(), e.inner()))?;
+        let spec: CellSpec = cartonfold::json::from_str(&text).map_err(|e| format!("{source}: {e}"))?;
         if spec.format.as_deref() != Some(CELL_FORMAT) {
             return Err(format!("{source}: format: expected \"{CELL_FORMAT}\""));
         }
