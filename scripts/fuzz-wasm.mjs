@@ -111,7 +111,7 @@ function mutateText(r, text) {
  * Runs `count` inputs from `seed`; returns the figures (and never throws for an input).
  * `api` is the package module, `memory` its WebAssembly.Memory.
  */
-export function fuzz(api, memory, { count = 2000, seed = 1 } = {}) {
+export async function fuzz(api, memory, { count = 2000, seed = 1 } = {}) {
   const { Carton, importCarton, preset, presets } = api;
   const r = rng(seed);
   const names = presets().map((p) => p.name);
@@ -119,7 +119,7 @@ export function fuzz(api, memory, { count = 2000, seed = 1 } = {}) {
   const texts = [];
   for (const n of ['paper-tray', 'tray', 'telescope-tray']) {
     const c = new Carton(preset(n));
-    for (const f of ['cf2', 'dxf', 'fold']) texts.push([f, c.dieline(f)]);
+    for (const f of ['cf2', 'dxf', 'fold']) texts.push([f, await c.dieline(f)]);
     c.free();
   }
   const figures = { inputs: 0, traps: 0, glue: 0, ok: 0, refused: 0, harness: 0, slowest: 0, slowestWhat: '', memoryBefore: memory.buffer.byteLength, firstGlue: [] };
@@ -148,7 +148,7 @@ export function fuzz(api, memory, { count = 2000, seed = 1 } = {}) {
       const text = r.chance(0.8) ? mutateText(r, t) : hostile(r);
       const format = r.chance(0.9) ? f : hostile(r);
       const options = r.chance(0.5) ? { thickness: 1, unit: 'mm' } : mutate(r, { thickness: 1, snap: 0.1 });
-      return () => importCarton(text, format, options).free();
+      return async () => (await importCarton(text, format, options)).free();
     }],
     ['preset', () => {
       const name = r.chance(0.5) ? r.pick(names) : hostile(r);
@@ -171,7 +171,7 @@ export function fuzz(api, memory, { count = 2000, seed = 1 } = {}) {
         } finally { try { c.free(); } catch { /* freed by the callback */ } }
       };
     }],
-    ['methods', () => {
+    ['methods', async () => {
       const spec = r.pick(specs);
       const c0 = new Carton(spec);
       const ids = c0.creaseIds;
@@ -183,16 +183,16 @@ export function fuzz(api, memory, { count = 2000, seed = 1 } = {}) {
       const other = r.chance(0.5) ? mutate(r, cell) : hostile(r);
       const tol = r.chance(0.5) ? 0.05 : hostile(r);
       const format = r.chance(0.5) ? r.pick(['cf2', 'dxf', 'fold']) : hostile(r);
-      return () => {
+      return async () => {
         const c = new Carton(spec);
         try {
           if (m === 0) c.poses(angles);
           else if (m === 1) c.centres(angles);
           else if (m === 2) c.collisions(angles, tol);
-          else if (m === 3) c.gofaProgram(order, r.chance(0.5) ? undefined : other);
-          else if (m === 4) c.rapid(order);
-          else if (m === 5) c.foldFrames(order);
-          else if (m === 6) c.dieline(format);
+          else if (m === 3) await c.gofaProgram(order, r.chance(0.5) ? undefined : other);
+          else if (m === 4) await c.rapid(order);
+          else if (m === 5) await c.foldFrames(order);
+          else if (m === 6) await c.dieline(format);
           else if (m === 7) c.withCell(other).free();
           else { c.spec(); c.outlines(); c.connectivity(); c.dimensions(); }
         } finally { c.free(); }
@@ -202,10 +202,10 @@ export function fuzz(api, memory, { count = 2000, seed = 1 } = {}) {
   for (let i = 0; i < count; i++) {
     const [what, make] = r.pick(inputs);
     let run;
-    try { run = make(); } catch { figures.harness++; continue; }
+    try { run = await make(); } catch { figures.harness++; continue; }
     const t0 = performance.now();
     try {
-      run();
+      await run();
       figures.ok++;
     } catch (e) {
       if (e instanceof WebAssembly.RuntimeError) {
@@ -233,10 +233,12 @@ export function fuzz(api, memory, { count = 2000, seed = 1 } = {}) {
 
 if (process.argv[1] === fileURLToPath(import.meta.url)) {
   const arg = (name, d) => { const i = process.argv.indexOf(name); return i > 0 ? Number(process.argv[i + 1]) : d; };
-  const api = await import(new URL('cartonfold.js', pkgUrl));
-  const wasm = api.initSync({ module: readFileSync(new URL('cartonfold_bg.wasm', pkgUrl)) });
+  const api = await import(new URL('node.js', pkgUrl));
+  // The planner instance the node entry made (initSync returns it).
+  const { initSync } = await import(new URL('cartonfold.js', pkgUrl));
+  const wasm = initSync({ module: readFileSync(new URL('cartonfold_bg.wasm', pkgUrl)) });
   const t0 = performance.now();
-  const f = fuzz(api, wasm.memory, { count: arg('--count', 2000), seed: arg('--seed', 1) });
+  const f = await fuzz(api, wasm.memory, { count: arg('--count', 2000), seed: arg('--seed', 1) });
   const s = (performance.now() - t0) / 1000;
   console.log(`fuzz-wasm: seed ${arg('--seed', 1)}, ${f.inputs} inputs in ${s.toFixed(1)} s (${(f.inputs / s).toFixed(0)}/s)`);
   console.log(`  returned ${f.ok}, refused with the package's Error ${f.refused}`);

@@ -1,16 +1,13 @@
-// Serves the planner page on 127.0.0.1: www/ at /, three.js from node_modules at
-// /node_modules/three/. Same-origin only; cross-origin isolated (COOP/COEP) so the page can
-// share a cancel flag with its worker. `node scripts/serve.mjs [port]` prints the URL.
+// Serves the planner page (www/, as scripts/build-wasm leaves it) on 127.0.0.1. Any static
+// server serves the page; this one adds the COOP/COEP headers that make it cross-origin
+// isolated, so a cancel stops the worker's plan in place instead of replacing the worker. `node scripts/serve.mjs [port]` prints the URL.
 import { createServer } from 'node:http';
 import { readFile, stat } from 'node:fs/promises';
 import { extname, join, normalize, sep } from 'node:path';
 import { fileURLToPath } from 'node:url';
 
 const root = fileURLToPath(new URL('..', import.meta.url));
-const mounts = [
-  ['/node_modules/three/', join(root, 'node_modules', 'three')],
-  ['/', join(root, 'www')],
-];
+const mounts = [['/', join(root, 'www')]];
 const types = {
   '.html': 'text/html; charset=utf-8', '.js': 'text/javascript; charset=utf-8', '.mjs': 'text/javascript; charset=utf-8',
   '.css': 'text/css; charset=utf-8', '.json': 'application/json', '.wasm': 'application/wasm', '.svg': 'image/svg+xml',

@@ -1,5 +1,7 @@
-// The planner page: state, controls, the worker client, results, animation, downloads.
-import init, { Carton, importCarton, preset, presets, robotVariants } from './pkg/cartonfold.js';
+// The planner page: state, controls, the search in the package's worker, results, animation,
+// downloads.
+import init, { Carton, importCarton, preset, presets, robotVariants } from './pkg/index.js';
+import { CartonfoldWorker } from './pkg/worker.js';
 import { Viewer } from './viewer.js';
 
 const $ = (id) => document.getElementById(id);
@@ -10,7 +12,7 @@ const AERIAL_COLOURS = ['#1f9d55', '#d4a72c', '#e5484d', '#8e4ec6', '#444'];
 const state = {
   spec: null, carton: null, planCarton: null, cell: null, variant: null,
   plan: null, rows: [], sort: { key: 'rank', dir: 1 }, selected: null, program: null,
-  t: 0, playing: false, worker: null, flag: null, runStarted: 0, firstRowMs: null,
+  t: 0, playing: false, search: null, runStarted: 0, firstRowMs: null,
 };
 
 function setState(s) {
@@ -24,7 +26,7 @@ function say(text, isError = false) {
   if (isError) setState('error');
 }
 
-await init({ module_or_path: new URL('./pkg/cartonfold_bg.wasm', import.meta.url) });
+await init();
 const viewer = new Viewer($('view'));
 const variants = robotVariants();
 
@@ -161,7 +163,11 @@ async function openFile(file) {
     let imported;
     try {
       const format = dieline[1].toLowerCase();
-      imported = importCarton(text, format, importOptions(format));
+      imported = await importCarton(text, format, importOptions(format));
+      if (seq !== state.importSeq) {
+        imported.free();
+        return;
+      }
     } catch (e) {
       // A FOLD file without a unit: ask for one, next to the file picker.
       const ask = e.code === 'unit' ? ' — choose its Unit, or mm/unit, beside the file picker' : '';
@@ -207,19 +213,14 @@ view.addEventListener('drop', (e) => {
 });
 
 // ---- search in the worker -------------------------------------------------------------------
-function newWorker() {
-  state.worker?.terminate();
-  state.worker = new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });
-  state.worker.onmessage = onWorker;
-  state.worker.onerror = (e) => { say(`search failed: ${e.message}`, true); setState('idle'); newWorker(); };
-}
+// The package's worker client: each run is one request with its own AbortController, so a
+// cancel can only ever stop the run it was pressed for.
+const planner = new CartonfoldWorker();
 
 // The page's worker plans with a budget far above the library's default (about a second of
 // work): here a plan shows its progress and can be cancelled, so the budget only stops a runaway
 // (about two minutes of work in wasm).
 const PAGE_BUDGET = 80 * 3e8;
-newWorker();
-
 function options() {
   const rank = [0, 1, 2].map((i) => $(`rank-${i}`).value).filter((v, i, a) => v && a.indexOf(v) === i);
   const o = {
@@ -230,34 +231,43 @@ function options() {
   return o;
 }
 
-function run() {
+async function run() {
   if (document.body.dataset.state === 'planning' || !state.carton || document.body.classList.contains('stale')) return;
   clearResults();
-  state.flag = typeof SharedArrayBuffer === 'function' && crossOriginIsolated ? new SharedArrayBuffer(4) : null;
   state.runStarted = performance.now();
-  state.run = (state.run ?? 0) + 1;
   state.firstRowMs = null;
   setState('planning');
   say('');
   $('progress').removeAttribute('value');
   $('progress-text').textContent = 'starting…';
-  state.worker.postMessage({ spec: state.spec, cell: $('cell').checked ? state.cell : null, options: options(), flag: state.flag });
+  const search = (state.search = new AbortController());
+  try {
+    const plan = await planner.plan(state.spec, {
+      cell: $('cell').checked ? state.cell : undefined,
+      options: options(),
+      signal: search.signal,
+      onProgress: showProgress,
+      progressInterval: 40,
+    });
+    if (state.search !== search) return;
+    state.search = null;
+    if (plan.cancelled) cancelled();
+    else showPlan(plan);
+  } catch (e) {
+    if (search.signal.aborted || state.search !== search) return;
+    state.search = null;
+    // A trap kills the worker's instance; the client has started a fresh one.
+    if (e.code === 'trap') say(`the planner stopped (${e.message}); it was restarted: try again or report the carton`, true);
+    else say(`${e.path ? '' : 'search: '}${e.message}`, true);
+    setState('idle');
+  }
 }
 
 function cancel() {
   if (document.body.dataset.state !== 'planning') return;
-  if (state.flag) {
-    Atomics.store(new Int32Array(state.flag), 0, 1);
-    // The worker answers at its next progress call (a few ms of work away); if it does not,
-    // replace it — unless a new run has started meanwhile.
-    const run = state.run;
-    setTimeout(() => {
-      if (state.run === run && document.body.dataset.state === 'planning') { newWorker(); cancelled(); }
-    }, 300);
-  } else {
-    newWorker();
-    cancelled();
-  }
+  state.search?.abort();
+  state.search = null;
+  cancelled();
 }
 
 function cancelled() {
@@ -266,26 +276,10 @@ function cancelled() {
   $('progress-text').textContent = 'cancelled';
 }
 
-function onWorker({ data }) {
-  if (data.type === 'progress') {
-    $('progress').max = Math.max(1, data.statesTotal);
-    $('progress').value = data.statesDone;
-    $('progress-text').textContent = `${data.statesDone} / ${data.statesTotal} states, ${data.sequencesFound} sequences`;
-  } else if (data.type === 'trap') {
-    // The module trapped: its instance is dead, so the worker is replaced by a fresh one.
-    say(`the planner stopped (${data.message}); it was restarted: try again or report the carton`, true);
-    setState('idle');
-    newWorker();
-  } else if (data.type === 'error') {
-    say(`${data.path ? '' : 'search: '}${data.message}`, true);
-    setState('idle');
-  } else if (data.type === 'done') {
-    if (data.plan.cancelled) {
-      cancelled();
-      return;
-    }
-    showPlan(data.plan);
-  }
+function showProgress(p) {
+  $('progress').max = Math.max(1, p.statesTotal);
+  $('progress').value = p.statesDone;
+  $('progress-text').textContent = `${p.statesDone} / ${p.statesTotal} states, ${p.sequencesFound} sequences`;
 }
 
 $('run').addEventListener('click', run);
@@ -437,16 +431,20 @@ for (const id of ['plot-x', 'plot-y']) $(id).addEventListener('change', drawPlot
 new ResizeObserver(drawPlot).observe(plot);
 
 // ---- the selected sequence ------------------------------------------------------------------
-function select(row) {
+async function select(row) {
   state.selected = row;
   state.playing = false;
+  state.program = null;
+  let program = null;
   try {
     const exporter = state.planCarton ?? state.carton;
-    state.program = exporter.gofaProgram(row.order);
+    program = await exporter.gofaProgram(row.order);
   } catch (e) {
-    state.program = null;
     say(`export: ${e.message}`);
   }
+  // A newer selection (or carton) wins over this one's late answer.
+  if (state.selected !== row) return;
+  state.program = program;
   for (const tr of $('table').tBodies[0].rows) tr.classList.toggle('selected', Number(tr.dataset.rank) === row.rank);
   $('table').tBodies[0].querySelector('tr.selected')?.scrollIntoView({ block: 'nearest' });
   for (const id of ['dl-gofa', 'dl-rapid', 'play', 'step-back', 'step-fwd', 'scrub']) $(id).disabled = !state.program && id.startsWith('dl');
@@ -557,19 +555,19 @@ function download(name, text, type) {
 }
 const baseName = () => (state.carton?.name || 'carton').replace(/[^A-Za-z0-9_-]+/g, '-');
 $('dl-gofa').addEventListener('click', () => state.program && download(`${baseName()}.gofa.json`, JSON.stringify(state.program, null, 2), 'application/json'));
-$('dl-rapid').addEventListener('click', () => {
+$('dl-rapid').addEventListener('click', async () => {
   if (!state.selected) return;
   try {
-    download(`${baseName()}.mod`, (state.planCarton ?? state.carton).rapid(state.selected.order), 'text/plain');
+    download(`${baseName()}.mod`, await (state.planCarton ?? state.carton).rapid(state.selected.order), 'text/plain');
   } catch (e) {
     say(`export: ${e.message}`, true);
   }
 });
 $('dl-plan').addEventListener('click', () => state.plan && download(`${baseName()}.plan.json`, JSON.stringify(state.plan, null, 2), 'application/json'));
-$('dl-fold').addEventListener('click', () => {
+$('dl-fold').addEventListener('click', async () => {
   if (!state.selected) return;
   try {
-    download(`${baseName()}.fold`, state.carton.foldFrames(state.selected.order), 'application/json');
+    download(`${baseName()}.fold`, await state.carton.foldFrames(state.selected.order), 'application/json');
   } catch (e) {
     say(`export: ${e.message}`, true);
   }

@@ -6,12 +6,11 @@ import { existsSync, mkdirSync, readFileSync } from 'node:fs';
 import { chromium } from 'playwright-core';
 import Ajv2020 from 'ajv/dist/2020.js';
 import { start } from '../../scripts/serve.mjs';
-import { initSync, Carton, preset } from '../../www/pkg/cartonfold.js';
+import { Carton, preset } from '../node/pkg.mjs';
 
 const root = new URL('../../', import.meta.url);
 const artifacts = new URL('artifacts/', root);
 mkdirSync(artifacts, { recursive: true });
-initSync({ module: readFileSync(new URL('www/pkg/cartonfold_bg.wasm', root)) });
 const validate = new Ajv2020({ allErrors: true, strict: true }).compile(JSON.parse(readFileSync(new URL('schema/gofa-program.schema.json', root))));
 
 const FLAGS = ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
@@ -143,7 +142,7 @@ test('dielines open through the file picker, plan, and export as FOLD frames', a
   assert.equal(await page.textContent('#count'), '2 valid (all listed)');
   // A generated DXF of the telescope tray plans like the preset.
   const tray = new Carton(preset('telescope-tray'));
-  await page.setInputFiles('#file', { name: 'tray.dxf', mimeType: 'application/dxf', buffer: Buffer.from(tray.dieline('dxf')) });
+  await page.setInputFiles('#file', { name: 'tray.dxf', mimeType: 'application/dxf', buffer: Buffer.from(await tray.dieline('dxf')) });
   await page.waitForFunction(() => document.getElementById('carton-name').textContent.startsWith('tray.dxf —'));
   await run(page);
   assert.match(await page.textContent('#count'), /^9408 valid/);
@@ -245,7 +244,9 @@ test('a real dieline: the board thickness is asked for, the assumptions listed, 
   const name = 'pinits_becf-12001.dxf';
   const buffer = readFileSync(new URL(name, corpus));
   await page.setInputFiles('#file', { name, mimeType: 'application/dxf', buffer });
-  await page.waitForFunction(() => document.getElementById('carton-name').textContent.includes('2 mm board'));
+  // (The default carton is 2 mm board too: wait for this file's.)
+  await page.waitForFunction((f) => document.body.dataset.source === f
+    && document.getElementById('carton-name').textContent.includes('2 mm board'), name);
   const warnings = await page.$$eval('#import-warnings li', (ls) => ls.map((l) => l.textContent));
   assert.ok(warnings.some((w) => w.includes('no board thickness: planned with 2 mm')), warnings.join('\n'));
   assert.ok(warnings.some((w) => w.includes('a slit, relief cut or notch')), warnings.join('\n'));

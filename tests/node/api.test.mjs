@@ -4,10 +4,9 @@ import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { execFileSync } from 'node:child_process';
 import { fileURLToPath } from 'node:url';
-import { initSync, Carton, presets, preset, version } from '../../www/pkg/cartonfold.js';
+import { Carton, presets, preset, version, planner } from './pkg.mjs';
 
 const root = new URL('../../', import.meta.url);
-const exports = initSync({ module: readFileSync(new URL('www/pkg/cartonfold_bg.wasm', root)) });
 const cliPath = fileURLToPath(new URL('target/release/cartonfold', root));
 const cli = (...args) => execFileSync(cliPath, args, { encoding: 'utf8', maxBuffer: 1 << 28 });
 const canonical = (v) => JSON.stringify(JSON.parse(JSON.stringify(v)));
@@ -198,7 +197,7 @@ test('planning 1,000 times does not grow wasm memory', () => {
   const c = new Carton(twoPanels());
   const tray = new Carton(preset('tray'));
   for (let i = 0; i < 20; i++) { c.plan(); tray.plan({ top: 200 }); }
-  const before = exports.memory.buffer.byteLength;
+  const before = planner.memory.buffer.byteLength;
   for (let i = 0; i < 1000; i++) {
     const p = c.plan();
     assert.equal(p.count, '1');
@@ -207,7 +206,7 @@ test('planning 1,000 times does not grow wasm memory', () => {
     x.poses([45]);
     x.free();
   }
-  assert.equal(exports.memory.buffer.byteLength, before);
+  assert.equal(planner.memory.buffer.byteLength, before);
   c.free();
   tray.free();
 });

@@ -7,28 +7,27 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { execFileSync } from 'node:child_process';
 import { fileURLToPath } from 'node:url';
-import { initSync, Carton, importCarton, preset, presets } from '../../www/pkg/cartonfold.js';
+import { Carton, importCarton, preset, presets } from './pkg.mjs';
 
 const root = new URL('../../', import.meta.url);
-initSync({ module: readFileSync(new URL('www/pkg/cartonfold_bg.wasm', root)) });
 const cliPath = fileURLToPath(new URL('target/release/cartonfold', root));
 const cli = (...args) => execFileSync(cliPath, args, { encoding: 'utf8', maxBuffer: 1 << 28, stdio: ['ignore', 'pipe', 'ignore'] });
 const fixture = (name) => fileURLToPath(new URL(`tests/fixtures/dieline/${name}`, root));
 const dir = mkdtempSync(join(tmpdir(), 'cartonfold-'));
 
-test('fixtures import to the same carton as the CLI, with warnings kept', () => {
+test('fixtures import to the same carton as the CLI, with warnings kept', async () => {
   for (const [name, format] of [['two-flaps.cf2', 'cf2'], ['two-flaps.dxf', 'dxf'], ['square-tray.fold', 'fold']]) {
-    const carton = importCarton(readFileSync(fixture(name), 'utf8'), format);
+    const carton = await importCarton(readFileSync(fixture(name), 'utf8'), format);
     assert.deepEqual(carton.spec(), JSON.parse(cli('import', fixture(name))), name);
     assert.ok(Array.isArray(carton.importWarnings));
     carton.free();
   }
-  const flipped = importCarton(readFileSync(fixture('square-tray.fold'), 'utf8'), 'fold', { flip: true, base: 'base' });
+  const flipped = await importCarton(readFileSync(fixture('square-tray.fold'), 'utf8'), 'fold', { flip: true, base: 'base' });
   assert.deepEqual(flipped.spec(), JSON.parse(cli('import', fixture('square-tray.fold'), '--flip', '--base', 'base')));
   flipped.free();
 });
 
-test('files other tools wrote import in wasm exactly as natively, warnings included', (t) => {
+test('files other tools wrote import in wasm exactly as natively, warnings included', async (t) => {
   const corpus = new URL('../shared/real-dielines/corpus/', root);
   if (!existsSync(corpus)) {
     t.skip('../shared/real-dielines is absent');
@@ -44,25 +43,25 @@ test('files other tools wrote import in wasm exactly as natively, warnings inclu
   writeFileSync(join(dir, 'layers.json'), JSON.stringify({ layers: { 10: 'cut', 20: 'crease' } }));
   for (const [file, options, args] of cases) {
     const path = fileURLToPath(new URL(file, corpus));
-    const carton = importCarton(readFileSync(path, 'utf8'), file.split('.').pop(), options);
+    const carton = await importCarton(readFileSync(path, 'utf8'), file.split('.').pop(), options);
     const native = execFileSync(cliPath, ['import', path, ...args], { encoding: 'utf8', stdio: ['ignore', 'pipe', 'pipe'] });
     assert.deepEqual(carton.spec(), JSON.parse(native), file);
     assert.ok(carton.importWarnings.length > 0, file);
     carton.free();
   }
   // Without a unit, a unitless FOLD file is refused with the code the page asks on.
-  assert.throws(() => importCarton(readFileSync(new URL('fold/edemaine_cube-cp.fold', corpus), 'utf8'), 'fold'), (e) => e.code === 'unit');
+  await assert.rejects(() => importCarton(readFileSync(new URL('fold/edemaine_cube-cp.fold', corpus), 'utf8'), 'fold'), (e) => e.code === 'unit');
 });
 
-test('every style writes CF2, DXF and FOLD equal to the CLI, and they import back', () => {
+test('every style writes CF2, DXF and FOLD equal to the CLI, and they import back', async () => {
   for (const { name } of presets()) {
     const carton = new Carton(preset(name));
     const files = { cf2: join(dir, `${name}.cf2`), dxf: join(dir, `${name}.dxf`), fold: join(dir, `${name}.fold`) };
     cli('preset', name, '--cf2', files.cf2, '--dxf', files.dxf, '--fold', files.fold);
     for (const format of ['cf2', 'dxf', 'fold']) {
-      const text = carton.dieline(format);
+      const text = await carton.dieline(format);
       assert.equal(text.trimEnd(), readFileSync(files[format], 'utf8').trimEnd(), `${name} ${format}`);
-      const back = importCarton(text, format);
+      const back = await importCarton(text, format);
       assert.deepEqual(back.spec(), JSON.parse(cli('import', files[format])), `${name} ${format}`);
       assert.equal(back.panelIds.length, carton.panelIds.length);
       assert.equal(back.creaseIds.length, carton.creaseIds.length);
@@ -72,22 +71,22 @@ test('every style writes CF2, DXF and FOLD equal to the CLI, and they import bac
   }
 });
 
-test('foldFrames equals the CLI plan --fold export, one frame per state', () => {
+test('foldFrames equals the CLI plan --fold export, one frame per state', async () => {
   const carton = new Carton(preset('paper-tray'));
   const order = carton.plan({ top: 1 }).sequences[0].order;
   const path = join(dir, 'paper.fold');
   cli('plan', 'preset:paper-tray', '--top', '1', '--fold', path);
-  const text = carton.foldFrames(order);
+  const text = await carton.foldFrames(order);
   assert.equal(text.trimEnd(), readFileSync(path, 'utf8').trimEnd());
   const fold = JSON.parse(text);
   assert.deepEqual(fold.file_classes, ['animation']);
   assert.equal(fold.file_frames.length, order.length + 1);
   assert.deepEqual(fold['cartonfold:order'], order);
-  assert.throws(() => carton.foldFrames(['1']), (e) => e.path === 'order' && e.code === 'bad-option');
+  await assert.rejects(() => carton.foldFrames(['1']), (e) => e.path === 'order' && e.code === 'bad-option');
   carton.free();
 });
 
-test('bad files and options throw Errors naming the line, entity, panel or option', () => {
+test('bad files and options throw Errors naming the line, entity, panel or option', async () => {
   const cases = [
     // An unknown record is skipped with a warning; with nothing else drawn, the refusal names it.
     ['$BOF\nMAIN,x\nUM\nQ,1\nEND\n', 'cf2', '', 'empty'],
@@ -96,7 +95,7 @@ test('bad files and options throw Errors naming the line, entity, panel or optio
     ['not json', 'fold', '', 'syntax'],
   ];
   for (const [text, format, path, code] of cases) {
-    assert.throws(() => importCarton(text, format), (e) => {
+    await assert.rejects(() => importCarton(text, format), (e) => {
       if (code === 'empty') assert.match(e.message, /line 4 \("Q"\)/);
       assert.ok(e instanceof Error && !(e instanceof WebAssembly.RuntimeError), String(e));
       assert.equal(e.path, path, e.message);
@@ -105,22 +104,22 @@ test('bad files and options throw Errors naming the line, entity, panel or optio
     });
   }
   const cf2 = readFileSync(fixture('two-flaps.cf2'), 'utf8');
-  assert.throws(() => importCarton(cf2, 'svg'), (e) => e.path === 'format');
-  assert.throws(() => importCarton(cf2, 'cf2', { base: 'nope' }), (e) => e.path === 'options.base');
-  assert.throws(() => importCarton(cf2, 'cf2', { snap: NaN }), (e) => e.path === 'options.snap' && e.code === 'not-finite');
-  assert.throws(() => importCarton(cf2, 'cf2', { lineTypes: { 3: 'knife' } }), (e) => e.path.startsWith('options.lineTypes'));
-  assert.throws(() => importCarton(cf2, 'cf2', { colour: 1 }), (e) => e.code === 'syntax');
+  await assert.rejects(() => importCarton(cf2, 'svg'), (e) => e.path === 'format');
+  await assert.rejects(() => importCarton(cf2, 'cf2', { base: 'nope' }), (e) => e.path === 'options.base');
+  await assert.rejects(() => importCarton(cf2, 'cf2', { snap: NaN }), (e) => e.path === 'options.snap' && e.code === 'not-finite');
+  await assert.rejects(() => importCarton(cf2, 'cf2', { lineTypes: { 3: 'knife' } }), (e) => e.path.startsWith('options.lineTypes'));
+  await assert.rejects(() => importCarton(cf2, 'cf2', { colour: 1 }), (e) => e.code === 'syntax');
 });
 
-test('1,000 random mutations of dieline files return or throw cleanly, never trap', () => {
+test('1,000 random mutations of dieline files return or throw cleanly, never trap', async () => {
   let seed = 0x1b873593;
   const rnd = (n) => { seed ^= seed << 13; seed ^= seed >>> 17; seed ^= seed << 5; return (seed >>> 0) % n; };
   const sources = [
     [readFileSync(fixture('two-flaps.cf2'), 'utf8'), 'cf2'],
     [readFileSync(fixture('two-flaps.dxf'), 'utf8'), 'dxf'],
     [readFileSync(fixture('square-tray.fold'), 'utf8'), 'fold'],
-    [new Carton(preset('fefco-0427')).dieline('cf2'), 'cf2'],
-    [new Carton(preset('telescope-tray')).dieline('fold'), 'fold'],
+    [await new Carton(preset('fefco-0427')).dieline('cf2'), 'cf2'],
+    [await new Carton(preset('telescope-tray')).dieline('fold'), 'fold'],
   ];
   const weird = ['0', '-1', '1e308', 'NaN', 'x', '', '"', '[', '}', '180', 'B', 'M', 'SUB,a', 'C,a,0,0'];
   let imported = 0, refused = 0;
@@ -141,7 +140,7 @@ test('1,000 random mutations of dieline files return or throw cleanly, never tra
       }
     }
     try {
-      const c = importCarton(lines.join('\n'), format, { flip: i % 2 === 1 });
+      const c = await importCarton(lines.join('\n'), format, { flip: i % 2 === 1 });
       c.poses();
       c.free();
       imported++;

@@ -8,10 +8,9 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import Ajv2020 from 'ajv/dist/2020.js';
-import { initSync, Carton, preset } from '../../www/pkg/cartonfold.js';
+import { Carton, isCartonfoldError, preset } from './pkg.mjs';
 
 const root = new URL('../../', import.meta.url);
-initSync({ module: readFileSync(new URL('www/pkg/cartonfold_bg.wasm', root)) });
 const cliPath = fileURLToPath(new URL('target/release/cartonfold', root));
 const cli = (...args) => execFileSync(cliPath, args, { encoding: 'utf8', maxBuffer: 1 << 28 });
 const schema = JSON.parse(readFileSync(new URL('schema/gofa-program.schema.json', root)));
@@ -50,7 +49,7 @@ test('every CLI export of every preset validates against the schema', () => {
   }
 });
 
-test('the JS API exports the same programs and plans by reach like the CLI', () => {
+test('the JS API exports the same programs and plans by reach like the CLI', async () => {
   for (const name of presets) {
     const plain = new Carton(preset(name));
     const carton = plain.withCell(plain.paperCell());
@@ -58,7 +57,7 @@ test('the JS API exports the same programs and plans by reach like the CLI', () 
     const native = JSON.parse(cli('plan', `preset:${name}`, '--cell', 'paper', '--rank', 'outOfReach,aerial,maxDim', '--top', '5', '--budget', String(BUDGET)));
     assert.equal(canonical(plan), canonical(native), name);
     const order = plan.sequences[0].order;
-    const program = carton.gofaProgram(order);
+    const program = await carton.gofaProgram(order);
     assertValid(program, `${name} via JS`);
     // Native and wasm give the same program, joint solutions included.
     const dir = mkdtempSync(join(tmpdir(), 'cartonfold-'));
@@ -74,13 +73,13 @@ test('the JS API exports the same programs and plans by reach like the CLI', () 
     assert.deepEqual(program.header.provenance.sequence, order);
     assert.equal(program.header.provenance.metrics.outOfReach, plan.sequences[0].metrics.outOfReach);
     // Without a robot of its own the carton exports with the paper's cell and says so.
-    const fallback = plain.gofaProgram(order);
+    const fallback = await plain.gofaProgram(order);
     assertValid(fallback, `${name} default cell`);
     assert.equal(fallback.header.provenance.cell, 'paper default');
     // With an explicit cell argument.
-    const explicit = plain.gofaProgram(order, plain.paperCell());
+    const explicit = await plain.gofaProgram(order, plain.paperCell());
     assert.deepEqual(explicit.primitives, program.primitives);
-    const text = carton.rapid(order);
+    const text = await carton.rapid(order);
     assert.ok(text.startsWith('MODULE CartonFold'));
     assert.equal(text.match(/MoveC /g).length, program.primitives.filter((p) => p.type === 'fold').reduce((n, f) => n + f.segments.length, 0));
     plain.free();
@@ -88,7 +87,7 @@ test('the JS API exports the same programs and plans by reach like the CLI', () 
   }
 });
 
-test('bad orders and cells throw Errors naming the field', () => {
+test('bad orders and cells throw Errors naming the field', async () => {
   const c = new Carton(preset('paper-tray'));
   const cases = [
     [() => c.gofaProgram(['1', '2']), 'order'],
@@ -102,8 +101,9 @@ test('bad orders and cells throw Errors naming the field', () => {
     [() => c.plan({ rank: 'outOfReach' }), 'options.rank'],
   ];
   for (const [fn, path] of cases) {
-    assert.throws(fn, (e) => {
-      assert.ok(e instanceof Error && !(e instanceof WebAssembly.RuntimeError), String(e));
+    // The exports answer promises (the tools module), the planner throws at once.
+    await assert.rejects(async () => fn(), (e) => {
+      assert.ok(isCartonfoldError(e), String(e));
       assert.equal(e.path, path, e.message);
       return true;
     });
@@ -111,7 +111,7 @@ test('bad orders and cells throw Errors naming the field', () => {
   c.free();
 });
 
-test('300 random mutations of a cell return or throw cleanly, never trap', () => {
+test('300 random mutations of a cell return or throw cleanly, never trap', async () => {
   let seed = 0x1234567;
   const rnd = (n) => { seed ^= seed << 13; seed ^= seed >>> 17; seed ^= seed << 5; return (seed >>> 0) % n; };
   const weird = [NaN, Infinity, -1, 0, 1e308, -1e308, '12', '', null, true, [], {}, [1, 2], 'CRB 15000-10/1.52', 'z999', 'fine'];
@@ -136,8 +136,11 @@ test('300 random mutations of a cell return or throw cleanly, never trap', () =>
     try {
       const withCell = carton.withCell(cell);
       built++;
-      if (i % 10 === 0) withCell.gofaProgram(order);
-      withCell.free();
+      try {
+        if (i % 10 === 0) await withCell.gofaProgram(order);
+      } finally {
+        withCell.free();
+      }
     } catch (e) {
       assert.ok(e instanceof Error && !(e instanceof WebAssembly.RuntimeError), `clean error: ${e}`);
       assert.equal(typeof e.path, 'string');
@@ -145,6 +148,6 @@ test('300 random mutations of a cell return or throw cleanly, never trap', () =>
     }
   }
   assert.ok(threw > 50 && built > 20, `${threw} refused, ${built} built`);
-  assert.equal(carton.withCell(base).gofaProgram(order).format, 'cartonfold/gofa-program@1');
+  assert.equal((await carton.withCell(base).gofaProgram(order)).format, 'cartonfold/gofa-program@1');
   carton.free();
 });

@@ -1,9 +1,9 @@
 // Compiled with `tsc --noEmit --strict` by the node test step: the package's declarations must
 // type real uses of the API, and reject wrong ones (the @ts-expect-error lines).
-import init, { Carton, importCarton, preset, presets, version, type CartonSpec, type ImportOptions, type Plan, type Progress, type CartonfoldError } from '../../www/pkg/cartonfold.js';
+import init, { Carton, importCarton, preset, presets, version, type CartonSpec, type ImportOptions, type Plan, type Progress, type CartonfoldError } from '../../www/pkg/index.js';
 
 export async function demo(): Promise<string> {
-  await init({ module_or_path: new URL('../../www/pkg/cartonfold_bg.wasm', import.meta.url) });
+  await init();
   const spec: CartonSpec = preset('paper-tray', { L: 330, t: 2 });
   const carton = new Carton(spec);
   const plan: Plan = carton.plan({ rank: ['aerial', 'maxDim'], top: 10 }, (p: Progress) => p.statesDone < 1e6);
@@ -13,13 +13,13 @@ export async function demo(): Promise<string> {
   const flat: Float32Array = carton.poses();
   const pairs: [string, string][] = carton.collisions([0, 0, 0, 0, 0, 0, 0]);
   const options: ImportOptions = { base: 'p1', angles: { c1: 180 }, flip: false, layers: { CUT: 'cut' } };
-  const imported: Carton = importCarton(carton.dieline('cf2'), 'cf2', options);
+  const imported: Carton = await importCarton(await carton.dieline('cf2'), 'cf2', options);
   const warnings: string[] = imported.importWarnings;
-  const frames: string = carton.foldFrames(first);
+  const frames: string = await carton.foldFrames(first);
   // @ts-expect-error: formats are fold, cf2 or dxf
-  importCarton('', 'svg');
+  void importCarton('', 'svg');
   // @ts-expect-error: a line role is cut, crease or ignore
-  importCarton('', 'dxf', { layers: { CUT: 'knife' } });
+  void importCarton('', 'dxf', { layers: { CUT: 'knife' } });
   // @ts-expect-error: a crease angle list is numbers
   carton.poses(['90']);
   // @ts-expect-error: unknown search mode

@@ -1,19 +1,14 @@
-//! The JavaScript API (wasm32 only): the one module that touches wasm-bindgen, js-sys and
-//! serde-wasm-bindgen. Everything crosses as plain data: results go through the JSON-compatible
-//! serializer (plain objects, `null`, no `Map`), so `JSON.stringify` is lossless and equals the
-//! CLI's JSON. Errors are real `Error` objects carrying `.code` and `.path`.
+//! The planner module's bindings: the `Carton` class and the presets.
 
-use js_sys::{Array, Float32Array, Function, Reflect};
-use serde::de::DeserializeOwned;
+use js_sys::{Float32Array, Function};
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
+use super::{error, from_js, json_text, optional, spec_error, text, to_js, type_name, MAX_ARGUMENT_CHARS};
 use crate::cell::{paper_cell, CellSpec};
 use crate::collision::{CheckOptions, Checker};
-use crate::dieline::{self, Format, ImportError, ImportOptions};
-use crate::export;
 use crate::kinematics::{centres, connectivity, dimensions, poses};
-use crate::model::{self, SpecError};
+use crate::model;
 use crate::presets::{self, PresetParams};
 use crate::search::{self, PlanOptionsSpec, Progress};
 
@@ -52,8 +47,25 @@ export interface FixtureSpec { id: string; min: [number, number, number]; max: [
 export type Angles = number[] | Float64Array | Record<string, number>;
 
 export type Criterion = "volume" | "maxDim" | "aerial" | "aerialFolds" | "outOfReach";
+/** Criteria as one string: up to three names joined by commas (longer lists as an array). */
+export type CriteriaText = Criterion | `${Criterion},${Criterion}` | `${Criterion},${Criterion},${Criterion}`;
+/** The presets (`presets()` lists the first six; the polygon boxes are the bench's). */
+export type PresetName = "paper-tray" | "tray" | "lidded-tray" | "fefco-0201" | "fefco-0427" | "telescope-tray"
+  | "square-box" | "pentagon-box" | "hex-box" | "octagon-box";
+/** Every `code` an error of this package carries. */
+export type ErrorCode =
+  // a carton spec or cell
+  | "syntax" | "format" | "not-finite" | "out-of-range" | "degenerate" | "self-crossing" | "bad-id"
+  | "unknown-id" | "not-on-outline" | "not-a-tree" | "too-many"
+  // a dieline file
+  | "unknown-record" | "unit" | "open-outline" | "dangling-crease" | "closed-loop" | "bad-shape"
+  | "disconnected" | "empty" | "unsupported"
+  // arguments and options
+  | "bad-argument" | "bad-option" | "bad-order" | "bad-preset"
+  // the package
+  | "not-initialized" | "freed" | "trap" | "internal";
 export interface PlanOptions {
-  rank?: Criterion[] | string;
+  rank?: Criterion[] | CriteriaText;
   top?: number;
   maxSequences?: number;
   mode?: "memo" | "tree";
@@ -121,10 +133,15 @@ export interface Carton {
   /** Plans the carton; `onProgress` returning `false` cancels (the plan says `cancelled: true`). */
   plan(options?: PlanOptions, onProgress?: ProgressCallback): Plan;
   /** The `cartonfold/gofa-program@1` for `order` with `cell` (omitted: the carton's own cell, or
-   *  the paper's cell placed for this blank). */
-  gofaProgram(order: string[], cell?: CellSpec): GofaProgram;
+   *  the paper's cell placed for this blank). The first call loads the tools module. */
+  gofaProgram(order: string[], cell?: CellSpec): Promise<GofaProgram>;
   /** The same program as a RAPID module. */
-  rapid(order: string[], cell?: CellSpec): string;
+  rapid(order: string[], cell?: CellSpec): Promise<string>;
+  /** The blank as a dieline file: a FOLD crease pattern, CF2 or DXF. */
+  dieline(format: DielineFormat): Promise<string>;
+  /** `order` as a multi-frame FOLD animation (JSON text): the crease pattern, then one 3D frame
+   *  per state S0 … Sk. */
+  foldFrames(order: string[]): Promise<string>;
 }
 export interface GofaPose { position: [number, number, number]; orientation: [number, number, number, number]; reachable: boolean; joints?: [number, number, number, number, number, number]; }
 export interface GofaPlacement { position: [number, number, number]; orientation: [number, number, number, number]; }
@@ -185,154 +202,7 @@ export interface ImportOptions {
   /** Move creases drawn up to creaseOffset off the panel edge onto it (off: they are the board's allowance). */
   snapOffsetCreases?: boolean;
 }
-/** Every error thrown by this module is an `Error` with these fields; an argument of the wrong
- *  type (a number for a string, a value whose getter throws) is `code: "bad-argument"`. */
-export interface CartonfoldError extends Error { code: string; path: string; }
 "#;
-
-/// An `Error` with `.code` and `.path`.
-fn error(code: &str, path: &str, message: &str) -> JsValue {
-    let text = if path.is_empty() { message.to_owned() } else { format!("{path}: {message}") };
-    let e = js_sys::Error::new(&text);
-    let _ = Reflect::set(&e, &"code".into(), &code.into());
-    let _ = Reflect::set(&e, &"path".into(), &path.into());
-    e.into()
-}
-
-fn spec_error(e: &SpecError) -> JsValue {
-    error(e.code.as_str(), &e.path, &e.message)
-}
-
-fn import_error(e: &ImportError) -> JsValue {
-    error(e.code.as_str(), &e.at, &e.message)
-}
-
-fn to_js<T: Serialize + ?Sized>(value: &T) -> Result<JsValue, JsValue> {
-    value
-        .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
-        .map_err(|e| error("internal", "", &e.to_string()))
-}
-
-/// The marker the JSON replacer puts in place of a NaN or infinite number (JSON has neither).
-const NON_FINITE: &str = "\u{0}cartonfold:non-finite:";
-
-// The one JS helper: `JSON.stringify` inside a JS try/catch, so that nothing a getter, a Proxy
-// trap, a `toJSON` or a stack overflow (20,000 nested arrays) throws ever unwinds through a Rust
-// frame — it would leave a carton borrowed and, after enough of them, the instance dead. A
-// replacer written in Rust would itself run inside the recursion, so it is JS too.
-#[wasm_bindgen(inline_js = r#"
-export function cartonfoldReadJson(value, limit) {
-  let text;
-  try {
-    text = JSON.stringify(value, (key, v) =>
-      typeof v === 'number' && !Number.isFinite(v) ? '\u0000cartonfold:non-finite:' + v : v);
-  } catch (e) {
-    let why = 'a value it holds threw';
-    try { if (e instanceof Error) why = String(e.message); } catch { /* a hostile error */ }
-    return ['bad-argument', 'cannot be read as JSON: ' + why];
-  }
-  if (typeof text !== 'string') {
-    return ['bad-argument', 'expected a JSON value (no functions, symbols or undefined)'];
-  }
-  if (text.length > limit) return ['too-many', 'more than ' + limit + ' characters of JSON'];
-  return text;
-}
-"#)]
-extern "C" {
-    #[wasm_bindgen(js_name = cartonfoldReadJson)]
-    fn read_json(value: &JsValue, limit: u32) -> JsValue;
-}
-
-/// The JSON text of a JS argument (see `read_json`); NaN and infinities, which JSON cannot
-/// carry, are marked by the replacer, then reported with their path.
-fn json_text(value: &JsValue, prefix: &str) -> Result<String, JsValue> {
-    let read = read_json(value, MAX_ARGUMENT_CHARS as u32);
-    let Some(text) = read.as_string() else {
-        let failed: Array = read.unchecked_into();
-        let (code, message) = (failed.get(0).as_string(), failed.get(1).as_string());
-        return Err(error(&code.unwrap_or_default(), prefix, &message.unwrap_or_default()));
-    };
-    if text.contains("\\u0000cartonfold:non-finite:") {
-        if let Ok(v) = serde_json::from_str::<serde_json::Value>(&text) {
-            if let Some((at, x)) = first_non_finite(&v, String::new()) {
-                let path = join(prefix, &at);
-                return Err(error("not-finite", &path, &format!("{x} is not a finite number")));
-            }
-        }
-    }
-    Ok(text)
-}
-
-/// `prefix` (the argument's name) joined to a path inside it.
-fn join(prefix: &str, inner: &str) -> String {
-    match (prefix.is_empty(), matches!(inner, "" | "." | "?")) {
-        (_, true) => prefix.to_owned(),
-        (true, false) => inner.to_owned(),
-        (false, false) if inner.starts_with('[') => format!("{prefix}{inner}"),
-        (false, false) => format!("{prefix}.{inner}"),
-    }
-}
-
-/// The path and text of the first marked non-finite number in `v`.
-fn first_non_finite(v: &serde_json::Value, at: String) -> Option<(String, String)> {
-    match v {
-        serde_json::Value::String(s) => s.strip_prefix(NON_FINITE).map(|x| (at, x.to_owned())),
-        serde_json::Value::Array(items) => {
-            items.iter().enumerate().find_map(|(i, item)| first_non_finite(item, format!("{at}[{i}]")))
-        }
-        serde_json::Value::Object(map) => map.iter().find_map(|(k, item)| {
-            first_non_finite(item, if at.is_empty() { k.clone() } else { format!("{at}.{k}") })
-        }),
-        _ => None,
-    }
-}
-
-/// Deserializes `value` with field paths; `prefix` names the argument (`options`, `params`).
-///
-/// serde-wasm-bindgen reads only the fields a struct declares, so unknown fields would pass
-/// silently; the value goes through its JSON text instead ([`json_text`]), parsed by the same
-/// code as the CLI's files, which sees every key and reports the same paths and messages.
-fn from_js<T: DeserializeOwned>(value: &JsValue, prefix: &str) -> Result<T, JsValue> {
-    let text = json_text(value, prefix)?;
-    crate::json::from_str(&text).map_err(|e| {
-        let path = join(prefix, &e.path);
-        spec_error(&model::syntax_error(crate::json::JsonError { path, ..e }))
-    })
-}
-
-/// An optional object argument: `None` for undefined or null.
-fn optional<T: DeserializeOwned>(value: &JsValue, prefix: &str) -> Result<Option<T>, JsValue> {
-    if value.is_undefined() || value.is_null() {
-        Ok(None)
-    } else {
-        from_js(value, prefix).map(Some)
-    }
-}
-
-/// A string argument, refused by type before its characters are copied (the generated glue
-/// would read any other value as a string and run off the end of the module's memory).
-fn text(value: &JsValue, name: &str, limit: usize) -> Result<String, JsValue> {
-    if !value.is_string() {
-        return Err(error("bad-argument", name, &format!("expected a string, got {}", type_name(value))));
-    }
-    let chars = value.unchecked_ref::<js_sys::JsString>().length() as usize;
-    if chars > limit {
-        return Err(error("too-many", name, &format!("{chars} characters; at most {limit} are read")));
-    }
-    Ok(value.as_string().unwrap_or_default())
-}
-
-/// `typeof value`, for messages (`typeof` never throws, even on a revoked Proxy).
-fn type_name(value: &JsValue) -> String {
-    if value.is_null() {
-        "null".to_owned()
-    } else {
-        value.js_typeof().as_string().unwrap_or_default()
-    }
-}
-
-/// The most characters of JSON an argument may have: a carton spec's bound, for every argument.
-const MAX_ARGUMENT_CHARS: usize = model::MAX_JSON_BYTES;
 
 /// A validated carton, kept on the Rust side so the page can scrub angles cheaply.
 #[wasm_bindgen(js_name = Carton)]
@@ -363,24 +233,10 @@ impl JsCarton {
         self.warnings.clone()
     }
 
-    /// The blank as a dieline file: `"fold"` (a FOLD crease pattern), `"cf2"` or `"dxf"`.
-    pub fn dieline(
-        &self,
-        #[wasm_bindgen(unchecked_param_type = "DielineFormat")] format: JsValue,
-    ) -> Result<String, JsValue> {
-        let format = Format::parse(&text(&format, "format", 16)?).map_err(|e| import_error(&e))?;
-        Ok(dieline::write(&self.carton, format))
-    }
-
-    /// `order` (crease ids, every folded crease once) as a multi-frame FOLD animation (JSON
-    /// text): the crease pattern, then one 3D frame per state S0 … Sk.
-    #[wasm_bindgen(js_name = foldFrames)]
-    pub fn fold_frames(
-        &self,
-        #[wasm_bindgen(unchecked_param_type = "string[]")] order: JsValue,
-    ) -> Result<String, JsValue> {
-        let order: Vec<String> = from_js(&order, "order")?;
-        dieline::fold::frames(&self.carton, &order).map_err(|e| import_error(&e))
+    /// Set by the package's `importCarton`, which reads the file in the tools module.
+    #[wasm_bindgen(setter, js_name = importWarnings, skip_typescript)]
+    pub fn set_import_warnings(&mut self, warnings: Vec<String>) {
+        self.warnings = warnings;
     }
 
     /// The carton's name.
@@ -411,6 +267,13 @@ impl JsCarton {
     #[wasm_bindgen(unchecked_return_type = "CartonSpec")]
     pub fn spec(&self) -> Result<JsValue, JsValue> {
         to_js(&self.carton.spec)
+    }
+
+    /// The validated spec as JSON text, for the tools module: every number exact, `-0` kept
+    /// (`JSON.stringify` would write it `0`).
+    #[wasm_bindgen(js_name = specJson, skip_typescript)]
+    pub fn spec_json(&self) -> String {
+        serde_json::to_string(&self.carton.spec).unwrap_or_default()
     }
 
     /// Each panel's normalised outline (counter-clockwise, mm), for meshing.
@@ -534,19 +397,6 @@ impl JsCarton {
         to_js(&plan)
     }
 
-    /// The GoFa program for `order` (crease ids) with `cell` (omitted: the carton's own cell,
-    /// or the paper's cell placed for this blank).
-    #[wasm_bindgen(js_name = gofaProgram, skip_typescript)]
-    pub fn gofa_program(&self, order: JsValue, cell: JsValue) -> Result<JsValue, JsValue> {
-        to_js(&self.program(order, cell)?)
-    }
-
-    /// The same program as a RAPID module.
-    #[wasm_bindgen(skip_typescript)]
-    pub fn rapid(&self, order: JsValue, cell: JsValue) -> Result<String, JsValue> {
-        Ok(export::rapid(&self.program(order, cell)?))
-    }
-
     /// The paper's cell placed for this blank (see the README).
     #[wasm_bindgen(js_name = paperCell, unchecked_return_type = "CellSpec")]
     pub fn paper_cell(&self) -> Result<JsValue, JsValue> {
@@ -562,19 +412,6 @@ impl JsCarton {
         let spec: CellSpec = from_js(&cell, "cell")?;
         let carton = self.carton.with_cell(spec).map_err(|e| spec_error(&e))?;
         Ok(JsCarton { carton, warnings: self.warnings.clone() })
-    }
-
-    fn program(&self, order: JsValue, cell: JsValue) -> Result<export::Program, JsValue> {
-        let order: Vec<String> = from_js(&order, "order")?;
-        let with;
-        let carton = match optional::<CellSpec>(&cell, "cell")? {
-            None => &self.carton,
-            Some(spec) => {
-                with = self.carton.with_cell(spec).map_err(|e| spec_error(&e))?;
-                &with
-            }
-        };
-        export::gofa_program(carton, &order, None, &[]).map_err(|e| error("bad-order", &e.path, &e.message))
     }
 
     /// Reads an angle argument: undefined or null (the flat blank), an array or typed array in
@@ -643,21 +480,6 @@ impl JsCarton {
     }
 }
 
-/// Reads a FOLD, CF2 or DXF text into a validated carton; `carton.importWarnings` lists what the
-/// reader skipped or guessed. Errors name the line, entity, panel or option at fault (`.path`).
-#[wasm_bindgen(js_name = importCarton)]
-pub fn import_carton(
-    #[wasm_bindgen(unchecked_param_type = "string")] file: JsValue,
-    #[wasm_bindgen(unchecked_param_type = "DielineFormat")] format: JsValue,
-    #[wasm_bindgen(unchecked_param_type = "ImportOptions")] options: JsValue,
-) -> Result<JsCarton, JsValue> {
-    let file = text(&file, "text", dieline::MAX_FILE_BYTES)?;
-    let format = Format::parse(&text(&format, "format", 16)?).map_err(|e| import_error(&e))?;
-    let options: ImportOptions = optional(&options, "options")?.unwrap_or_default();
-    let imported = dieline::import(&file, format, &options).map_err(|e| import_error(&e))?;
-    Ok(JsCarton { carton: imported.carton, warnings: imported.warnings })
-}
-
 /// Every preset: name, description, crease count, default L, W, H, t.
 #[wasm_bindgen(unchecked_return_type = "PresetInfo[]")]
 pub fn presets() -> Result<JsValue, JsValue> {
@@ -667,8 +489,8 @@ pub fn presets() -> Result<JsValue, JsValue> {
 /// Builds preset `name` (see `presets()`) with optional sizes.
 #[wasm_bindgen(unchecked_return_type = "CartonSpec")]
 pub fn preset(
-    #[wasm_bindgen(unchecked_param_type = "string")] name: JsValue,
-    #[wasm_bindgen(unchecked_param_type = "PresetParams")] params: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "PresetName")] name: JsValue,
+    #[wasm_bindgen(unchecked_optional_param_type = "PresetParams")] params: JsValue,
 ) -> Result<JsValue, JsValue> {
     let name = text(&name, "name", 64)?;
     let params: PresetParams = optional(&params, "params")?.unwrap_or_default();
@@ -680,10 +502,4 @@ pub fn preset(
 #[wasm_bindgen(js_name = robotVariants, unchecked_return_type = "RobotVariant[]")]
 pub fn robot_variants() -> Result<JsValue, JsValue> {
     to_js(&crate::cell::VARIANTS)
-}
-
-/// The planner's version.
-#[wasm_bindgen]
-pub fn version() -> String {
-    crate::VERSION.to_owned()
 }
