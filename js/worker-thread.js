@@ -2,9 +2,11 @@
 // request at a time. A plan blocks this worker's event loop, so a cancel cannot arrive as a
 // message: the client either sets the request's shared flag, read by the progress callback, or
 // terminates the worker.
-import init, { Carton, importCarton, preset, presets } from './index.js';
+import * as toolsGlue from './cartonfold_tools.js';
+import { initialiser } from './browser.js';
+import { Carton, importCarton, preset, presets } from './api.js';
 
-const ready = init();
+const ready = initialiser(async () => toolsGlue)();
 
 /** A carton for the request, freed when `use` returns. */
 async function withCarton(spec, use) {

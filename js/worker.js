@@ -20,7 +20,7 @@ export class CartonfoldWorker {
 
   /** `url`: where worker-thread.js is (default: beside this file). */
   constructor({ url } = {}) {
-    this.#url = url ?? new URL('./worker-thread.js', import.meta.url);
+    this.#url = url ?? null;
   }
 
   /** Whether a cancel can stop a plan in place (the page is cross-origin isolated). */
@@ -73,7 +73,11 @@ export class CartonfoldWorker {
   }
 
   #spawn() {
-    const worker = new Worker(this.#url, { type: 'module' });
+    // The literal `new Worker(new URL(…, import.meta.url))` is what Vite and webpack look for
+    // to bundle the worker.
+    const worker = this.#url
+      ? new Worker(this.#url, { type: 'module' })
+      : new Worker(new URL('./worker-thread.js', import.meta.url), { type: 'module' });
     this.spawned += 1;
     worker.onmessage = ({ data }) => this.#receive(worker, data);
     worker.onerror = (event) => {

@@ -1,0 +1,38 @@
+// A tiny app against the installed package, built by Vite and by esbuild: it plans paper-tray
+// through cartonfold/worker, cancels a long plan (served without COOP/COEP: the worker is
+// replaced), plans again, and reports in document.body.dataset.result.
+import { CartonfoldWorker, isCartonfoldError } from 'cartonfold/worker';
+
+const worker = new CartonfoldWorker();
+const out = { shared: worker.sharedCancel };
+try {
+  const tray = await worker.preset('paper-tray');
+  let progress = 0;
+  const plan = await worker.plan(tray, { options: { top: 3 }, onProgress: () => { progress++; }, progressInterval: 0 });
+  Object.assign(out, { count: plan.count, first: plan.sequences[0].order.join(' '), progress });
+  const long = await worker.preset('pentagon-box');
+  const controller = new AbortController();
+  const started = performance.now();
+  const pending = worker.plan(long, { options: { top: 1, budget: 1e12 }, signal: controller.signal });
+  setTimeout(() => controller.abort(), 500);
+  try {
+    await pending;
+    out.cancel = 'finished';
+  } catch (e) {
+    out.cancel = e.name;
+    out.cancelMs = Math.round(performance.now() - started);
+  }
+  const t0 = performance.now();
+  out.again = (await worker.plan(tray, { options: { top: 1 } })).count;
+  out.againMs = Math.round(performance.now() - t0);
+  out.spawned = worker.spawned;
+  try {
+    await worker.plan(tray, { options: { top: -1 } });
+  } catch (e) {
+    out.error = [isCartonfoldError(e), e.code, e.path];
+  }
+  out.rapid = (await worker.rapid(tray, plan.sequences[0].order)).split('\n')[0];
+} catch (e) {
+  out.failed = `${e.name}: ${e.message}`;
+}
+document.body.dataset.result = JSON.stringify(out);
