@@ -677,6 +677,7 @@ fn a_non_convex_panel_collides_with_every_piece() {
     assert_eq!(named, [("L", "F", 2.0)]);
 }
 
+mod cli;
 mod corpus;
 mod dieline;
 /// The fuzzer's generator and round-trip checks, shared with `examples/fuzz`.

@@ -5,121 +5,277 @@ use std::process::ExitCode;
 
 use cartonfold::cell::{paper_cell, CellSpec, CELL_FORMAT};
 use cartonfold::dieline::{self, Format, ImportOptions};
-use cartonfold::search::{PlanOptionsSpec, RankSpec};
+use cartonfold::search::{PlanOptionsSpec, Progress, RankSpec};
 use cartonfold::{preset, presets, Carton, Plan, PlanOptions, PresetParams};
+use clap::{Args, Parser, Subcommand};
 
 mod bench;
 
-const USAGE: &str = "\
-usage:
-  cartonfold presets
-  cartonfold preset NAME [--L MM] [--W MM] [--H MM] [--t MM]
-                  [--cf2 out.cf2] [--dxf out.dxf] [--fold out.fold]
-  cartonfold import FILE.(fold|cf2|dxf) [IMPORT OPTIONS]
-  cartonfold plan (FILE.json | FILE.(fold|cf2|dxf) | preset:NAME) [--L MM --W MM --H MM --t MM]
-                  [IMPORT OPTIONS] [--fold out.fold]
-                  [--rank aerial,maxDim,volume] [--top K] [--max-sequences N]
-                  [--mode memo|tree] [--check continuous|sampled] [--tolerance-angle DEG]
-                  [--contact-tolerance MM] [--max-states N] [--budget UNITS] [--no-relevance] [--no-count] [--table]
-                  [--cell (paper | cell.json)] [--gofa out.json] [--rapid out.mod] [--pick RANK]
-  cartonfold bench [--quick]
+/// Plans how a robot folds a flat carton blank into a box.
+///
+/// Lengths in mm, angles in degrees, positive angles are valley folds.
+#[derive(Parser)]
+#[command(name = "cartonfold", version, after_help = EXIT_CODES)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
 
-import options: [--base PANEL] [--angles angles.json] [--flip] [--thickness MM]
-                [--unit mm|cm|m|in|ft|pt] [--scale MM_PER_UNIT] [--snap MM] [--crease-offset MM]
-                [--snap-offset-creases] [--options import-options.json]
-  (angles.json: {\"c3\": 180, ...}; the options file may also map CF2 lineTypes and DXF layers
-   and colors to \"cut\", \"crease\" or \"ignore\"; --unit/--scale say what the drawing's
-   coordinates are in, needed for a FOLD file without frame_unit; --crease-offset (default
-   1.5 mm) is how far a crease may stop short of a line; --snap-offset-creases also moves creases
-   drawn that far off the panel edge onto it).
+const EXIT_CODES: &str = "\
+Exit codes: 0 done; 2 bad input (a file, an option or a carton the planner refuses: the message
+names the field); 1 any other failure (an output file that cannot be written).";
 
-import prints the carton JSON on stdout and its warnings on stderr; preset --cf2/--dxf/--fold
-write the preset's blank as a dieline.
-plan prints cartonfold/plan@1 JSON on stdout (--table: a ranked table instead); --fold writes
-the sequence ranked --pick as a multi-frame FOLD animation.
---cell replaces the carton's cell (paper: the paper's cell placed for this blank);
---gofa/--rapid write the sequence ranked --pick (default 1) as a GoFa program.
---budget bounds a plan's work in counted units (default 300000000, about a second here; the
-error says when a plan needs more). Lengths in mm, angles in degrees. Bad input exits with code 2.";
+#[derive(Subcommand)]
+enum Command {
+    /// Lists the presets: name, creases, default sizes, description.
+    Presets,
+    /// Prints a preset's carton JSON; --cf2/--dxf/--fold also write its blank as a dieline.
+    Preset {
+        /// A preset name (see `cartonfold presets`).
+        name: String,
+        #[command(flatten)]
+        size: Size,
+        /// Writes the blank as CF2.
+        #[arg(long, value_name = "out.cf2")]
+        cf2: Option<String>,
+        /// Writes the blank as DXF.
+        #[arg(long, value_name = "out.dxf")]
+        dxf: Option<String>,
+        /// Writes the blank as a FOLD crease pattern.
+        #[arg(long, value_name = "out.fold")]
+        fold: Option<String>,
+    },
+    /// Reads a dieline (.fold, .cf2 or .dxf) and prints the carton JSON; warnings go to stderr.
+    Import {
+        /// The dieline file.
+        file: String,
+        #[command(flatten)]
+        import: ImportArgs,
+    },
+    /// Plans a carton: every valid fold order counted, the best listed (cartonfold/plan@1 JSON).
+    ///
+    /// A long plan shows its progress on stderr when stderr is a terminal.
+    Plan(Box<PlanArgs>),
+    /// Measures the planner (native and wasm side by side) and prints the tables.
+    Bench {
+        /// Fewer repetitions.
+        #[arg(long)]
+        quick: bool,
+    },
+}
+
+/// `cartonfold plan`.
+#[derive(Args)]
+struct PlanArgs {
+    /// FILE.json (a cartonfold/carton@1 spec), a dieline FILE.(fold|cf2|dxf), or preset:NAME.
+    source: String,
+    #[command(flatten)]
+    size: Size,
+    #[command(flatten)]
+    import: ImportArgs,
+    #[command(flatten)]
+    search: SearchArgs,
+    /// A ranked table instead of JSON.
+    #[arg(long)]
+    table: bool,
+    /// Replaces the carton's cell: `paper` (the paper's cell placed for this blank) or a
+    /// cartonfold/cell@1 file.
+    #[arg(long, value_name = "paper|cell.json")]
+    cell: Option<String>,
+    /// Writes the sequence ranked --pick as a GoFa program (JSON).
+    #[arg(long, value_name = "out.json")]
+    gofa: Option<String>,
+    /// Writes the sequence ranked --pick as a RAPID module.
+    #[arg(long, value_name = "out.mod")]
+    rapid: Option<String>,
+    /// Writes the sequence ranked --pick as a multi-frame FOLD animation.
+    #[arg(long, value_name = "out.fold")]
+    fold: Option<String>,
+    /// The rank of the sequence --gofa, --rapid and --fold write.
+    #[arg(long, value_name = "RANK", default_value_t = 1)]
+    pick: usize,
+}
+
+/// A preset's sizes (mm), over its defaults.
+#[derive(Args)]
+struct Size {
+    /// Length (preset sources only).
+    #[arg(long = "L", value_name = "MM")]
+    l: Option<f64>,
+    /// Width (preset sources only).
+    #[arg(long = "W", value_name = "MM")]
+    w: Option<f64>,
+    /// Height (preset sources only).
+    #[arg(long = "H", value_name = "MM")]
+    h: Option<f64>,
+    /// Board thickness (preset sources only).
+    #[arg(long = "t", value_name = "MM")]
+    t: Option<f64>,
+}
+
+impl Size {
+    fn given(&self) -> bool {
+        [self.l, self.w, self.h, self.t].iter().any(Option::is_some)
+    }
+
+    fn params(&self) -> PresetParams {
+        PresetParams { l: self.l, w: self.w, h: self.h, t: self.t }
+    }
+}
+
+/// How a dieline is read (dieline sources only); a flag overrides the options file.
+#[derive(Args)]
+struct ImportArgs {
+    /// The panel that stays on the bench (default: the largest).
+    #[arg(long, value_name = "PANEL")]
+    base: Option<String>,
+    /// Final angles by crease id, as JSON: {"c3": 180, ...}.
+    #[arg(long, value_name = "angles.json")]
+    angles: Option<String>,
+    /// The drawing shows the outside: turn the blank over.
+    #[arg(long)]
+    flip: bool,
+    /// Board thickness (mm).
+    #[arg(long, value_name = "MM")]
+    thickness: Option<f64>,
+    /// The length unit of the drawing's coordinates (needed for a FOLD file without frame_unit).
+    #[arg(long, value_name = "mm|cm|m|in|ft|pt")]
+    unit: Option<String>,
+    /// Millimetres per drawing unit, instead of --unit.
+    #[arg(long, value_name = "MM_PER_UNIT")]
+    scale: Option<f64>,
+    /// Line ends closer than this meet (mm).
+    #[arg(long, value_name = "MM")]
+    snap: Option<f64>,
+    /// How far a crease may stop short of a line and be extended to it (mm, default 1.5).
+    #[arg(long, value_name = "MM")]
+    crease_offset: Option<f64>,
+    /// Also move creases drawn up to --crease-offset off the panel edge onto it.
+    #[arg(long)]
+    snap_offset_creases: bool,
+    /// Import options as JSON (also CF2 lineTypes, DXF layers and colors mapped to "cut",
+    /// "crease" or "ignore").
+    #[arg(long, value_name = "import-options.json")]
+    options: Option<String>,
+}
+
+impl ImportArgs {
+    fn given(&self) -> bool {
+        self.base.is_some()
+            || self.angles.is_some()
+            || self.flip
+            || self.thickness.is_some()
+            || self.unit.is_some()
+            || self.scale.is_some()
+            || self.snap.is_some()
+            || self.crease_offset.is_some()
+            || self.snap_offset_creases
+            || self.options.is_some()
+    }
+
+    fn options(&self) -> Result<ImportOptions, Fail> {
+        let mut options: ImportOptions = match &self.options {
+            Some(path) => read_json(path)?,
+            None => ImportOptions::default(),
+        };
+        if let Some(path) = &self.angles {
+            let angles: BTreeMap<String, f64> = read_json(path)?;
+            options.angles.extend(angles);
+        }
+        options.base = self.base.clone().or(options.base);
+        options.unit = self.unit.clone().or(options.unit);
+        options.thickness = self.thickness.or(options.thickness);
+        options.snap = self.snap.or(options.snap);
+        options.scale = self.scale.or(options.scale);
+        options.crease_offset = self.crease_offset.or(options.crease_offset);
+        options.flip |= self.flip;
+        options.snap_offset_creases |= self.snap_offset_creases;
+        Ok(options)
+    }
+}
+
+/// The search's options (`cartonfold/plan@1` options).
+#[derive(Args)]
+struct SearchArgs {
+    /// Criteria, most important first: volume, maxDim, aerial, aerialFolds, outOfReach.
+    #[arg(long, value_name = "aerial,maxDim,...")]
+    rank: Option<String>,
+    /// How many ranked sequences to list.
+    #[arg(long, value_name = "K")]
+    top: Option<usize>,
+    /// The most sequences the tree search enumerates.
+    #[arg(long, value_name = "N")]
+    max_sequences: Option<usize>,
+    /// memo (every folded set once) or tree (the paper's search).
+    #[arg(long, value_name = "memo|tree")]
+    mode: Option<String>,
+    /// continuous (swept, the default) or sampled.
+    #[arg(long, value_name = "continuous|sampled")]
+    check: Option<String>,
+    /// The sampled check's step (degrees).
+    #[arg(long, value_name = "DEG")]
+    tolerance_angle: Option<f64>,
+    /// Penetration that counts as contact (mm).
+    #[arg(long, value_name = "MM")]
+    contact_tolerance: Option<f64>,
+    /// The most folded sets the counting search visits.
+    #[arg(long, value_name = "N")]
+    max_states: Option<usize>,
+    /// The most work units a plan may spend (default 300000000, about a second here).
+    #[arg(long, value_name = "UNITS")]
+    budget: Option<u64>,
+    /// Check every fold directly, without the verdict caches.
+    #[arg(long)]
+    no_relevance: bool,
+    /// Find the exact top K without counting every sequence.
+    #[arg(long)]
+    no_count: bool,
+}
+
+/// Why a command failed: its input (exit 2) or anything else (exit 1).
+enum Fail {
+    Input(String),
+    Other(String),
+}
+
+impl From<String> for Fail {
+    fn from(message: String) -> Self {
+        Fail::Input(message)
+    }
+}
+
+impl From<&str> for Fail {
+    fn from(message: &str) -> Self {
+        Fail::Input(message.to_owned())
+    }
+}
 
 fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    match run(&args) {
+    let cli = Cli::parse();
+    match run(cli.command) {
         Ok(out) => {
             print!("{out}");
             ExitCode::SUCCESS
         }
-        Err(message) => {
+        Err(Fail::Input(message)) => {
             eprintln!("cartonfold: {message}");
             ExitCode::from(2)
         }
+        Err(Fail::Other(message)) => {
+            eprintln!("cartonfold: {message}");
+            ExitCode::from(1)
+        }
     }
 }
 
-/// Command-line flags as `--name value` pairs, plus the bare words.
-struct Flags {
-    words: Vec<String>,
-    pairs: Vec<(String, String)>,
-    switches: Vec<String>,
+/// Writes an output file; a failure is not the input's fault.
+fn write(path: &str, text: &str) -> Result<(), Fail> {
+    std::fs::write(path, text).map_err(|e| Fail::Other(format!("{path}: {e}")))
 }
 
-const SWITCHES: [&str; 6] =
-    ["--table", "--quick", "--flip", "--snap-offset-creases", "--no-relevance", "--no-count"];
-
-impl Flags {
-    fn parse(args: &[String]) -> Result<Self, String> {
-        let mut f = Flags { words: Vec::new(), pairs: Vec::new(), switches: Vec::new() };
-        let mut it = args.iter();
-        while let Some(a) = it.next() {
-            if SWITCHES.contains(&a.as_str()) {
-                f.switches.push(a.clone());
-            } else if let Some(name) = a.strip_prefix("--") {
-                let value = it.next().ok_or_else(|| format!("--{name} needs a value"))?;
-                f.pairs.push((name.to_owned(), value.clone()));
-            } else {
-                f.words.push(a.clone());
-            }
-        }
-        Ok(f)
-    }
-
-    fn take(&mut self, name: &str) -> Option<String> {
-        let i = self.pairs.iter().position(|(n, _)| n == name)?;
-        Some(self.pairs.remove(i).1)
-    }
-
-    fn number<T: std::str::FromStr>(&mut self, name: &str) -> Result<Option<T>, String> {
-        self.take(name)
-            .map(|v| v.parse::<T>().map_err(|_| format!("--{name}: \"{v}\" is not a valid number")))
-            .transpose()
-    }
-
-    fn switch(&mut self, name: &str) -> bool {
-        let had = self.switches.iter().any(|s| s == name);
-        self.switches.retain(|s| s != name);
-        had
-    }
-
-    fn done(self) -> Result<(), String> {
-        if let Some((n, _)) = self.pairs.first() {
-            return Err(format!("unknown option --{n}\n{USAGE}"));
-        }
-        if let Some(s) = self.switches.first() {
-            return Err(format!("option {s} does not apply here\n{USAGE}"));
-        }
-        Ok(())
-    }
-}
-
-fn run(args: &[String]) -> Result<String, String> {
-    let mut flags = Flags::parse(args)?;
-    if flags.words.is_empty() {
-        return Err(USAGE.to_owned());
-    }
-    let command = flags.words.remove(0);
-    match command.as_str() {
-        "presets" => {
-            flags.done()?;
+fn run(command: Command) -> Result<String, Fail> {
+    match command {
+        Command::Presets => {
             let mut out = String::new();
             for p in presets() {
                 let [l, w, h, t] = p.defaults;
@@ -130,78 +286,89 @@ fn run(args: &[String]) -> Result<String, String> {
             }
             Ok(out)
         }
-        "preset" => {
-            let name = flags.words.first().cloned().ok_or("preset needs a NAME")?;
-            let params = preset_params(&mut flags)?;
-            let files = [
-                (flags.take("cf2"), Format::Cf2),
-                (flags.take("dxf"), Format::Dxf),
-                (flags.take("fold"), Format::Fold),
-            ];
-            flags.done()?;
-            let spec = preset(&name, &params).map_err(|e| e.to_string())?;
-            write_dielines(&spec, &files)?;
-            Ok(serde_json::to_string_pretty(&spec).map_err(|e| e.to_string())? + "\n")
+        Command::Preset { name, size, cf2, dxf, fold } => {
+            let spec = preset(&name, &size.params()).map_err(|e| e.to_string())?;
+            write_dielines(&spec, &[(cf2, Format::Cf2), (dxf, Format::Dxf), (fold, Format::Fold)])?;
+            Ok(json(&spec)?)
         }
-        "import" => {
-            let source =
-                flags.words.first().cloned().ok_or("import needs FILE.fold, FILE.cf2 or FILE.dxf")?;
-            let options = import_options(&mut flags)?;
-            flags.done()?;
-            let carton = import_file(&source, &options)?;
-            Ok(serde_json::to_string_pretty(&carton.spec).map_err(|e| e.to_string())? + "\n")
+        Command::Import { file, import } => {
+            let carton = import_file(&file, &import.options()?)?;
+            Ok(json(&carton.spec)?)
         }
-        "plan" => {
-            let source = flags.words.first().cloned().ok_or("plan needs FILE.json or preset:NAME")?;
-            let mut carton = load(&source, &mut flags)?;
-            if let Some(cell) = flags.take("cell") {
+        Command::Plan(plan) => {
+            let PlanArgs { source, size, import, search, table, cell, gofa, rapid, fold, pick } = *plan;
+            let mut carton = load(&source, &size, &import)?;
+            if let Some(cell) = cell {
                 carton = with_cell(&carton, &cell)?;
             }
-            let table = flags.switch("--table");
-            let gofa = flags.take("gofa");
-            let rapid = flags.take("rapid");
-            let fold = flags.take("fold");
-            let pick: usize = flags.number("pick")?.unwrap_or(1);
-            let options = plan_options(&mut flags)?;
-            flags.done()?;
-            let plan = cartonfold::plan(&carton, &options).map_err(|e| e.to_string())?;
+            let options = plan_options(&search)?;
+            let plan = plan_with_progress_line(&carton, &options)?;
             if gofa.is_some() || rapid.is_some() {
                 export(&carton, &plan, pick, gofa.as_deref(), rapid.as_deref())?;
             }
             if let Some(path) = fold {
                 let chosen = picked(&plan, pick)?;
                 let text = dieline::fold::frames(&carton, &chosen.order).map_err(|e| e.to_string())?;
-                std::fs::write(&path, text + "\n").map_err(|e| format!("{path}: {e}"))?;
+                write(&path, &(text + "\n"))?;
             }
             Ok(if table { render_table(&plan) } else { plan.to_json() + "\n" })
         }
-        "bench" => {
-            let quick = flags.switch("--quick");
-            flags.done()?;
-            bench::run(quick)
-        }
-        other => Err(format!("unknown command \"{other}\"\n{USAGE}")),
+        Command::Bench { quick } => Ok(bench::run(quick)?),
     }
 }
 
-fn preset_params(flags: &mut Flags) -> Result<PresetParams, String> {
-    Ok(PresetParams {
-        l: flags.number("L")?,
-        w: flags.number("W")?,
-        h: flags.number("H")?,
-        t: flags.number("t")?,
-    })
+fn json<T: serde::Serialize>(value: &T) -> Result<String, Fail> {
+    serde_json::to_string_pretty(value).map(|t| t + "\n").map_err(|e| Fail::Other(e.to_string()))
 }
 
-fn load(source: &str, flags: &mut Flags) -> Result<Carton, String> {
+/// Plans, with a progress line on stderr when it is a terminal (overwritten in place, cleared
+/// at the end); silent when stderr is a file or a pipe.
+fn plan_with_progress_line(carton: &Carton, options: &PlanOptions) -> Result<Plan, Fail> {
+    use std::io::{IsTerminal, Write};
+    let terminal = std::io::stderr().is_terminal();
+    let start = std::time::Instant::now();
+    let mut shown = false;
+    let mut last = start;
+    let mut progress = |p: Progress| {
+        let now = std::time::Instant::now();
+        if terminal
+            && now.duration_since(start).as_millis() >= 500
+            && now.duration_since(last).as_millis() >= 200
+        {
+            last = now;
+            shown = true;
+            let budget = 100.0 * p.work as f64 / p.budget.max(1) as f64;
+            eprint!(
+                "\rcartonfold: {} / {} folded sets, {} sequences, {budget:.0} % of the budget, {:.1} s ",
+                p.states_done,
+                p.states_total,
+                p.sequences_found,
+                now.duration_since(start).as_secs_f64()
+            );
+            let _ = std::io::stderr().flush();
+        }
+        true
+    };
+    let plan = cartonfold::plan_with_progress(carton, options, &mut progress);
+    if shown {
+        eprint!("\r\x1b[2K");
+    }
+    plan.map_err(|e| Fail::Input(e.to_string()))
+}
+
+fn load(source: &str, size: &Size, import: &ImportArgs) -> Result<Carton, Fail> {
     if let Some(name) = source.strip_prefix("preset:") {
-        let params = preset_params(flags)?;
-        let spec = preset(name, &params).map_err(|e| e.to_string())?;
-        return Carton::from_spec(spec).map_err(|e| e.to_string());
+        if import.given() {
+            return Err("the import options apply to dieline sources only".into());
+        }
+        let spec = preset(name, &size.params()).map_err(|e| e.to_string())?;
+        return Ok(Carton::from_spec(spec).map_err(|e| e.to_string())?);
+    }
+    if size.given() {
+        return Err("--L, --W, --H and --t apply to preset:NAME sources only".into());
     }
     if Format::from_path(source).is_some() {
-        let options = import_options(flags)?;
-        let mut carton = import_file(source, &options)?;
+        let mut carton = import_file(source, &import.options()?)?;
         if carton.name.is_empty() {
             // DXF has no title: the plan names the file.
             let file = std::path::Path::new(source).file_name().map(|n| n.to_string_lossy().into_owned());
@@ -210,35 +377,17 @@ fn load(source: &str, flags: &mut Flags) -> Result<Carton, String> {
         }
         return Ok(carton);
     }
+    if import.given() {
+        return Err("the import options apply to dieline sources only".into());
+    }
     let text = std::fs::read_to_string(source).map_err(|e| format!("{source}: {e}"))?;
-    Carton::from_json(&text).map_err(|e| format!("{source}: {e}"))
+    Ok(Carton::from_json(&text).map_err(|e| format!("{source}: {e}"))?)
 }
 
 /// Reads a JSON file into `T`, naming the field at fault.
-fn read_json<T: serde::de::DeserializeOwned>(path: &str) -> Result<T, String> {
+fn read_json<T: serde::de::DeserializeOwned>(path: &str) -> Result<T, Fail> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
-    cartonfold::json::from_str(&text).map_err(|e| format!("{path}: {e}"))
-}
-
-fn import_options(flags: &mut Flags) -> Result<ImportOptions, String> {
-    let mut options: ImportOptions = match flags.take("options") {
-        Some(path) => read_json(&path)?,
-        None => ImportOptions::default(),
-    };
-    if let Some(path) = flags.take("angles") {
-        let angles: BTreeMap<String, f64> = read_json(&path)?;
-        options.angles.extend(angles);
-    }
-    // A flag overrides the options file.
-    options.base = flags.take("base").or(options.base);
-    options.unit = flags.take("unit").or(options.unit);
-    options.thickness = flags.number("thickness")?.or(options.thickness);
-    options.snap = flags.number("snap")?.or(options.snap);
-    options.scale = flags.number("scale")?.or(options.scale);
-    options.crease_offset = flags.number("crease-offset")?.or(options.crease_offset);
-    options.flip |= flags.switch("--flip");
-    options.snap_offset_creases |= flags.switch("--snap-offset-creases");
-    Ok(options)
+    Ok(cartonfold::json::from_str(&text).map_err(|e| format!("{path}: {e}"))?)
 }
 
 /// Imports a FOLD, CF2 or DXF file (by its extension), printing its warnings on stderr.
@@ -253,7 +402,7 @@ fn import_file(path: &str, options: &ImportOptions) -> Result<Carton, String> {
 }
 
 /// Writes the blank of `spec` to each `(path, format)` given.
-fn write_dielines(spec: &cartonfold::CartonSpec, files: &[(Option<String>, Format)]) -> Result<(), String> {
+fn write_dielines(spec: &cartonfold::CartonSpec, files: &[(Option<String>, Format)]) -> Result<(), Fail> {
     if files.iter().all(|(path, _)| path.is_none()) {
         return Ok(());
     }
@@ -264,7 +413,7 @@ fn write_dielines(spec: &cartonfold::CartonSpec, files: &[(Option<String>, Forma
             if !text.ends_with('\n') {
                 text.push('\n');
             }
-            std::fs::write(path, text).map_err(|e| format!("{path}: {e}"))?;
+            write(path, &text)?;
         }
     }
     Ok(())
@@ -283,7 +432,7 @@ fn export(
     pick: usize,
     gofa: Option<&str>,
     rapid: Option<&str>,
-) -> Result<(), String> {
+) -> Result<(), Fail> {
     let chosen = picked(plan, pick)?;
     let rank_by: Vec<String> = plan.rank_by.iter().map(|s| (*s).to_owned()).collect();
     let program = cartonfold::export::gofa_program(carton, &chosen.order, Some(pick), &rank_by)
@@ -292,11 +441,10 @@ fn export(
         eprintln!("cartonfold: warning: the exported program is not verified safe: {line}");
     }
     if let Some(path) = gofa {
-        let text = serde_json::to_string_pretty(&program).map_err(|e| e.to_string())? + "\n";
-        std::fs::write(path, text).map_err(|e| format!("{path}: {e}"))?;
+        write(path, &json(&program)?)?;
     }
     if let Some(path) = rapid {
-        std::fs::write(path, cartonfold::export::rapid(&program)).map_err(|e| format!("{path}: {e}"))?;
+        write(path, &cartonfold::export::rapid(&program))?;
     }
     Ok(())
 }
@@ -316,21 +464,21 @@ fn with_cell(carton: &Carton, source: &str) -> Result<Carton, String> {
     carton.with_cell(spec).map_err(|e| format!("{source}: {e}"))
 }
 
-fn plan_options(flags: &mut Flags) -> Result<PlanOptions, String> {
+fn plan_options(search: &SearchArgs) -> Result<PlanOptions, Fail> {
     let spec = PlanOptionsSpec {
-        rank: flags.take("rank").map(RankSpec::Text),
-        top: flags.number("top")?,
-        max_sequences: flags.number("max-sequences")?,
-        mode: flags.take("mode"),
-        check: flags.take("check"),
-        tolerance_angle: flags.number("tolerance-angle")?,
-        contact_tolerance: flags.number("contact-tolerance")?,
-        max_states: flags.number("max-states")?,
-        budget: flags.number("budget")?,
-        relevance: flags.switch("--no-relevance").then_some(false),
-        count: flags.switch("--no-count").then_some(false),
+        rank: search.rank.clone().map(RankSpec::Text),
+        top: search.top,
+        max_sequences: search.max_sequences,
+        mode: search.mode.clone(),
+        check: search.check.clone(),
+        tolerance_angle: search.tolerance_angle,
+        contact_tolerance: search.contact_tolerance,
+        max_states: search.max_states,
+        budget: search.budget,
+        relevance: search.no_relevance.then_some(false),
+        count: search.no_count.then_some(false),
     };
-    spec.to_options().map_err(|e| e.to_string())
+    Ok(spec.to_options().map_err(|e| e.to_string())?)
 }
 
 fn render_table(plan: &Plan) -> String {
