@@ -4,7 +4,7 @@ import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { execFileSync } from 'node:child_process';
 import { fileURLToPath } from 'node:url';
-import { Carton, presets, preset, version, planner } from './pkg.mjs';
+import { Carton, CartonfoldError, isCartonfoldError, presets, preset, version, planner } from './pkg.mjs';
 
 const root = new URL('../../', import.meta.url);
 const cliPath = fileURLToPath(new URL('target/release/cartonfold', root));
@@ -264,4 +264,20 @@ test('1,000 random mutations of a valid spec return or throw cleanly, never trap
   const c = new Carton(preset('tray'));
   assert.equal(c.plan().count, '9408');
   c.free();
+});
+
+test('errors are CartonfoldErrors; a freed carton and an uninitialised module say so', async () => {
+  const c = new Carton(preset('paper-tray'));
+  assert.throws(() => c.plan({ top: -1 }), (e) => isCartonfoldError(e) && e instanceof CartonfoldError && e.name === 'CartonfoldError' && e.code === 'syntax');
+  c.free();
+  assert.throws(() => c.plan(), (e) => isCartonfoldError(e) && e.code === 'freed');
+  assert.throws(() => c.creaseIds, (e) => e.code === 'freed');
+  await assert.rejects(() => c.rapid(['1']), (e) => e.code === 'freed');
+  // The browser entry before `await init()` (a process of its own: here the node entry has run).
+  const out = execFileSync(process.execPath, ['--input-type=module', '-e', `
+const m = await import(${JSON.stringify(new URL('www/pkg/index.js', root).href)});
+for (const f of [() => new m.Carton({}), () => m.preset('tray'), () => m.importCarton('', 'cf2')]) {
+  try { await f(); console.log('returned'); } catch (e) { console.log(e.code, m.isCartonfoldError(e)); }
+}`], { encoding: 'utf8' });
+  assert.deepEqual(out.trim().split('\n'), ['not-initialized true', 'not-initialized true', 'not-initialized true']);
 });
