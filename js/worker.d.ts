@@ -21,7 +21,8 @@ export interface PlanRequest extends RequestOptions {
 
 export declare class CartonfoldWorker {
   constructor(options?: WorkerOptions);
-  /** Workers started so far: each cancel without a shared flag, and each trap, adds one. */
+  /** Workers started so far: each cancel of a running request without a shared flag, and each
+   *  trap, adds one. */
   readonly spawned: number;
   /** Whether a cancel stops a plan in place (the page is cross-origin isolated); otherwise it
    *  terminates the worker and starts another. */

@@ -2,10 +2,11 @@
 // the page stays responsive. Requests carry ids and run one after another; progress events are
 // throttled in the worker; errors arrive as CartonfoldErrors with `code` and `path`.
 //
-// Cancel (an AbortSignal per request) rejects the request with `signal.reason`. When the page
-// is cross-origin isolated, the request has a shared flag the plan reads, and the worker lives
-// on; otherwise the worker is terminated, and a new one (one more instantiation of the planner,
-// tens of milliseconds) takes over the requests that were still waiting.
+// The worker answers one request at a time; the others wait here. Cancel (an AbortSignal per
+// request) rejects the request with `signal.reason`: a waiting one just leaves the queue; the
+// running one, when the page is cross-origin isolated, has a shared flag its plan reads, and the
+// worker lives on; otherwise the worker is terminated, and the next request starts a new one
+// (one more instantiation of the planner, about 40 ms).
 import { CartonfoldError } from './error.js';
 
 export { CartonfoldError, isCartonfoldError } from './error.js';
@@ -14,7 +15,12 @@ export class CartonfoldWorker {
   #url;
   #worker = null;
   #next = 0;
-  #pending = new Map();
+  /** The request the worker is answering, and those waiting their turn (in the client, so that
+   *  cancelling one that waits never disturbs the one that runs). */
+  #running = null;
+  #queue = [];
+  /** A plan cancelled through its shared flag, whose answer is still to come. */
+  #stale = null;
   /** Workers started so far (the first included): each cancel without a shared flag adds one. */
   spawned = 0;
 
@@ -62,14 +68,12 @@ export class CartonfoldWorker {
     return this.#request('presets', {});
   }
 
-  /** Stops the worker; waiting requests are rejected. */
+  /** Stops the worker; the running and waiting requests are rejected. */
   terminate() {
     this.#worker?.terminate();
     this.#worker = null;
-    for (const [id, request] of this.#pending) {
-      this.#pending.delete(id);
-      request.reject(new CartonfoldError('internal', '', 'the worker was terminated'));
-    }
+    const error = new CartonfoldError('internal', '', 'the worker was terminated');
+    for (const request of [this.#running, ...this.#queue]) if (request) this.#finish(request).reject(error);
   }
 
   #spawn() {
@@ -94,67 +98,81 @@ export class CartonfoldWorker {
     const flag = method === 'plan' && this.sharedCancel ? new Int32Array(new SharedArrayBuffer(4)) : null;
     return new Promise((resolve, reject) => {
       const message = { id, method, args, flag: flag?.buffer };
-      const request = { message, resolve, reject, onProgress, signal, flag, onAbort: null };
+      const request = { id, message, resolve, reject, onProgress, signal, flag, onAbort: null };
       if (signal) {
-        request.onAbort = () => this.#abort(id);
+        request.onAbort = () => this.#abort(request);
         signal.addEventListener('abort', request.onAbort, { once: true });
       }
-      this.#pending.set(id, request);
-      (this.#worker ?? this.#spawn()).postMessage(message);
+      this.#queue.push(request);
+      this.#pump();
     });
   }
 
-  #settle(id) {
-    const request = this.#pending.get(id);
-    if (!request) return null;
-    this.#pending.delete(id);
+  /** Sends the next waiting request when none is running. */
+  #pump() {
+    if (this.#running || this.#queue.length === 0) return;
+    this.#running = this.#queue.shift();
+    (this.#worker ?? this.#spawn()).postMessage(this.#running.message);
+  }
+
+  /** Takes `request` off the books (running or waiting); returns it. */
+  #finish(request) {
+    if (this.#running === request) this.#running = null;
+    else this.#queue = this.#queue.filter((r) => r !== request);
     request.signal?.removeEventListener('abort', request.onAbort);
     return request;
   }
 
-  #abort(id) {
-    const request = this.#pending.get(id);
-    if (!request) return;
-    if (request.flag) {
-      // The plan stops at its next progress call and answers `cancelled`; reject now.
-      Atomics.store(request.flag, 0, 1);
-      this.#settle(id);
-      request.reject(request.signal.reason);
-      return;
+  #abort(request) {
+    const running = this.#running === request;
+    this.#finish(request).reject(request.signal.reason);
+    if (running) {
+      if (request.flag) {
+        // The plan stops at its next progress call; its late answer is ignored.
+        Atomics.store(request.flag, 0, 1);
+        this.#stale = request.id;
+      } else {
+        this.#worker?.terminate();
+        this.#worker = null;
+      }
     }
-    this.#settle(id);
-    request.reject(request.signal.reason);
-    this.#restart();
-  }
-
-  /** A new worker for the requests the old one had not answered. */
-  #restart() {
-    this.#worker?.terminate();
-    this.#worker = null;
-    if (this.#pending.size === 0) return;
-    const worker = this.#spawn();
-    for (const request of this.#pending.values()) worker.postMessage(request.message);
+    this.#pump();
   }
 
   #receive(worker, data) {
     if (worker !== this.#worker) return;
+    if (data.id === this.#stale) {
+      // The answer of a plan cancelled through its flag: the worker is free again.
+      if (data.type !== 'progress') {
+        this.#stale = null;
+        this.#pump();
+      }
+      return;
+    }
+    const request = this.#running;
+    if (!request || request.id !== data.id) return;
     if (data.type === 'progress') {
-      this.#pending.get(data.id)?.onProgress?.(data.progress);
+      request.onProgress?.(data.progress);
       return;
     }
-    const request = this.#settle(data.id);
+    this.#finish(request);
     if (data.type === 'done') {
-      request?.resolve(data.result);
-      return;
+      request.resolve(data.result);
+    } else {
+      const { code, path, message } = data.error;
+      request.reject(new CartonfoldError(code, path, message));
+      // A trap leaves the instance unusable: the next request gets a new worker.
+      if (data.type === 'trap') {
+        this.#worker.terminate();
+        this.#worker = null;
+      }
     }
-    const { code, path, message } = data.error;
-    request?.reject(new CartonfoldError(code, path, message));
-    if (data.type === 'trap') this.#restart();
+    this.#pump();
   }
 
   #fail(worker, error) {
     if (worker !== this.#worker) return;
     this.#worker = null;
-    for (const id of [...this.#pending.keys()]) this.#settle(id).reject(error);
+    for (const request of [this.#running, ...this.#queue]) if (request) this.#finish(request).reject(error);
   }
 }

@@ -52,7 +52,9 @@ function checkReport(r, bundler) {
   assert.equal(r.cancel, 'AbortError');
   assert.ok(r.cancelMs < 2000, `${r.cancelMs} ms`);
   assert.equal(r.again, '2352');
-  assert.equal(r.spawned, 2, 'the cancel replaced the worker');
+  assert.equal(r.spawned, 2, 'the cancel replaced the worker, and only that one did');
+  assert.match(r.queued[0], /^[1-9][0-9]*$/);
+  assert.equal(r.queued[1], 'AbortError');
   assert.deepEqual(r.error, [true, 'syntax', 'options.top']);
   assert.equal(r.rapid, 'MODULE CartonFold');
   console.log(`# ${bundler}: cancel answered ${r.cancelMs - 500} ms after the abort; the next plan, on a new worker (one more instantiation), took ${r.againMs} ms`);

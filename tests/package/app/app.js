@@ -25,6 +25,12 @@ try {
   const t0 = performance.now();
   out.again = (await worker.plan(tray, { options: { top: 1 } })).count;
   out.againMs = Math.round(performance.now() - t0);
+  // Cancelling a request that waits behind another leaves the running one alone.
+  const running = worker.plan(await worker.preset('lidded-tray'), { options: { top: 1 } });
+  const waiting = new AbortController();
+  const queued = worker.plan(tray, { options: { top: 1 }, signal: waiting.signal }).then(() => 'finished', (e) => e.name);
+  waiting.abort();
+  out.queued = [(await running).count, await queued];
   out.spawned = worker.spawned;
   try {
     await worker.plan(tray, { options: { top: -1 } });
