@@ -1,5 +1,5 @@
 // The packed npm package installed into a scratch project, used as an embedder would: plain Node
-// ESM with no init call, node:test, CommonJS require, and its declarations under `tsc --strict`
+// ESM with no init call, node:test, vitest, CommonJS require, and its declarations under `tsc --strict`
 // (no skipLibCheck) for a browser project and for a Node-only one.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
@@ -56,6 +56,18 @@ test('plans', () => {
 `), '--test');
   assert.match(out, /# pass 1/);
   assert.match(out, /# fail 0/);
+});
+
+test('vitest in the scratch project', () => {
+  write('plan.vitest.test.mjs', `
+import { test, expect } from 'vitest';
+import { Carton, preset } from 'cartonfold';
+test('plans without init', () => {
+  expect(new Carton(preset('paper-tray')).plan({ top: 1 }).count).toBe('2352');
+});
+`);
+  const out = execFileSync(process.execPath, [join(repo, 'node_modules/vitest/vitest.mjs'), 'run', '--root', project.dir, 'plan.vitest.test.mjs'], { cwd: project.dir, env, encoding: 'utf8', stdio: ['ignore', 'pipe', 'pipe'] });
+  assert.match(out, /1 passed/);
 });
 
 test('CommonJS require', () => {
