@@ -33,7 +33,7 @@ async function toolsModule() {
   initialised();
   tools ??= loadTools().catch((e) => {
     tools = null; // a failed fetch may be retried
-    throw e;
+    throw new CartonfoldError('internal', '', `the tools module (dieline import and export, GoFa export) could not be loaded: ${e?.message ?? e}`);
   });
   return tools;
 }
@@ -49,8 +49,11 @@ const guarded = (f) => function (...args) {
 
 const proto = planner.Carton.prototype;
 function live(carton) {
+  if (!(carton instanceof planner.Carton)) {
+    throw new CartonfoldError('bad-argument', '', 'a Carton method was called on something else');
+  }
   // wasm-bindgen zeroes the pointer in free(); a call after it would reach Rust with null.
-  if (!(carton instanceof planner.Carton) || carton.__wbg_ptr === 0) {
+  if (carton.__wbg_ptr === 0) {
     throw new CartonfoldError('freed', '', 'this Carton was freed (free() or a `using` block ended): make a new one');
   }
 }

@@ -688,3 +688,4 @@ mod json;
 mod relevance;
 mod robustness;
 mod roundtrip;
+mod types;
