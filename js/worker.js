@@ -19,8 +19,6 @@ export class CartonfoldWorker {
    *  cancelling one that waits never disturbs the one that runs). */
   #running = null;
   #queue = [];
-  /** A plan cancelled through its shared flag, whose answer is still to come. */
-  #stale = null;
   /** Workers started so far (the first included): each cancel without a shared flag adds one. */
   spawned = 0;
 
@@ -128,9 +126,9 @@ export class CartonfoldWorker {
     this.#finish(request).reject(request.signal.reason);
     if (running) {
       if (request.flag) {
-        // The plan stops at its next progress call; its late answer is ignored.
+        // The plan stops at its next progress call; its late answer, not the running
+        // request's, is ignored, and the next request waits in the worker meanwhile.
         Atomics.store(request.flag, 0, 1);
-        this.#stale = request.id;
       } else {
         this.#worker?.terminate();
         this.#worker = null;
@@ -141,14 +139,6 @@ export class CartonfoldWorker {
 
   #receive(worker, data) {
     if (worker !== this.#worker) return;
-    if (data.id === this.#stale) {
-      // The answer of a plan cancelled through its flag: the worker is free again.
-      if (data.type !== 'progress') {
-        this.#stale = null;
-        this.#pump();
-      }
-      return;
-    }
     const request = this.#running;
     if (!request || request.id !== data.id) return;
     if (data.type === 'progress') {
