@@ -36,7 +36,8 @@ const fillParams = () => {
   const info = presets().find((p) => p.name === $('preset').value);
   ['L', 'W', 'H', 't'].forEach((k, i) => { $(`p-${k}`).value = info.defaults[i]; });
 };
-$('preset').addEventListener('change', fillParams);
+// Choosing a preset loads it at its default sizes; Load preset applies edited sizes.
+$('preset').addEventListener('change', () => { fillParams(); loadPreset(); });
 for (let i = 0; i < 3; i++) {
   const sel = $(`rank-${i}`);
   if (i > 0) sel.add(new Option('—', ''));
@@ -92,7 +93,7 @@ function applyCell() {
   viewer.setCell(state.cell, state.variant);
 }
 
-$('load-preset').addEventListener('click', () => {
+function loadPreset() {
   const params = {};
   for (const k of ['L', 'W', 'H', 't']) {
     const v = Number($(`p-${k}`).value);
@@ -105,7 +106,8 @@ $('load-preset').addEventListener('click', () => {
   } catch (e) {
     say(`preset: ${e.message}`, true);
   }
-});
+}
+$('load-preset').addEventListener('click', loadPreset);
 $('cell').addEventListener('change', () => { applyCell(); clearResults(); });
 
 const DIELINE = /\.(fold|cf2|dxf)$/i;

@@ -190,6 +190,27 @@ test('cancel stops a long search within a second and the page stays usable', asy
   await page.fill('#top', '50');
   await run(page);
   assert.equal(await page.locator('#table tbody tr').count(), 50);
+  // Cancel then Run at once: the cancel belongs to the first run only, the second finishes.
+  await page.selectOption('#mode', 'tree');
+  await page.click('#run');
+  await page.waitForSelector('body[data-state="planning"]');
+  await page.waitForTimeout(200);
+  await page.selectOption('#mode', 'memo');
+  await page.evaluate(() => { document.getElementById('cancel').click(); document.getElementById('run').click(); });
+  await page.waitForSelector('body[data-state="done"]', { timeout: 120000 });
+  assert.notEqual(await page.textContent('#progress-text'), 'cancelled');
+  assert.equal(await page.locator('#table tbody tr').count(), 50);
+  await context.close();
+});
+
+test('choosing a preset loads it', async () => {
+  const { page, errors, context } = await open();
+  await page.selectOption('#preset', 'tray');
+  await page.waitForFunction(() => document.body.dataset.source === 'tray');
+  assert.match(await page.textContent('#carton-name'), /^tray /);
+  await run(page);
+  assert.match(await page.textContent('#count'), /^\d[\d,]* valid/);
+  assert.deepEqual(errors, []);
   await context.close();
 });
 
