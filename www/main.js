@@ -242,6 +242,9 @@ async function run() {
   say('');
   $('progress').removeAttribute('value');
   $('progress-text').textContent = 'starting…';
+  const folded = state.spec.creases.filter((c) => (c.initial ?? 0) !== c.final).length;
+  state.runMode = options().mode;
+  state.runBound = 2 ** folded;
   const search = (state.search = new AbortController());
   try {
     const plan = await planner.plan(state.spec, {
@@ -278,10 +281,25 @@ function cancelled() {
   $('progress-text').textContent = 'cancelled';
 }
 
+/** A run's progress as a gauge that means what it says. The counting search visits each folded
+ *  set once, and a carton of n folded creases has at most 2^n of them: the bar is the sets done
+ *  of that bound. Once every known set is done the search is counting and listing (or, in the
+ *  bounded search, about to find more), so the bar waits instead of showing done = total. The
+ *  tree search visits orders, not sets: it shows its nodes and no total. */
 function showProgress(p) {
-  $('progress').max = Math.max(1, p.statesTotal);
-  $('progress').value = p.statesDone;
-  $('progress-text').textContent = `${p.statesDone} / ${p.statesTotal} states, ${p.sequencesFound} sequences`;
+  const bar = $('progress');
+  const n = (x) => x.toLocaleString('en-US');
+  if (state.runMode === 'tree') {
+    bar.removeAttribute('value');
+    $('progress-text').textContent = `${n(p.statesDone)} tree nodes, ${n(p.sequencesFound)} sequences`;
+  } else if (p.statesDone < p.statesTotal) {
+    bar.max = state.runBound;
+    bar.value = p.statesDone;
+    $('progress-text').textContent = `${n(p.statesDone)} of at most ${n(state.runBound)} folded sets`;
+  } else {
+    bar.removeAttribute('value');
+    $('progress-text').textContent = `${n(p.statesDone)} folded sets explored; counting and ranking`;
+  }
 }
 
 $('run').addEventListener('click', run);

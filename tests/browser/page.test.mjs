@@ -203,6 +203,42 @@ test('cancel stops a long search within a second and the page stays usable', asy
   await context.close();
 });
 
+test('progress is a gauge: never done = total while a search runs', async () => {
+  const { page, errors, context } = await open();
+  // Every progress text and bar value while planning, for a counting and a tree search.
+  const sample = async (mode) => {
+    await page.selectOption('#mode', mode);
+    await page.evaluate(() => {
+      window.seen = [];
+      const record = () => {
+        if (document.body.dataset.state !== 'planning') return;
+        const bar = document.getElementById('progress');
+        window.seen.push([document.getElementById('progress-text').textContent, bar.hasAttribute('value') ? bar.value : null, bar.max]);
+      };
+      new MutationObserver(record).observe(document.getElementById('progress-text'), { childList: true, characterData: true, subtree: true });
+    });
+    await page.click('#run');
+    await page.waitForTimeout(1500);
+    await page.click('#cancel');
+    return page.evaluate(() => window.seen);
+  };
+  await page.selectOption('#preset', 'fefco-0427');
+  await page.uncheck('#relevance'); // slower, so that the search is sampled while it runs
+  const memo = await sample('memo');
+  const tree = await sample('tree');
+  assert.ok(memo.some(([t]) => / of at most 16,384 folded sets$/.test(t)), memo.join('\n'));
+  assert.ok(tree.some(([t]) => /^[\d,]+ tree nodes, /.test(t)), tree.join('\n'));
+  for (const [text, value, max] of [...memo, ...tree]) {
+    assert.doesNotMatch(text, /\d+ \/ \d+/, 'no done / total');
+    const m = text.match(/^([\d,]+) of at most ([\d,]+)/);
+    if (m) assert.ok(Number(m[1].replaceAll(',', '')) < Number(m[2].replaceAll(',', '')), text);
+    if (value !== null) assert.ok(value < max, `${text}: bar ${value} of ${max}`);
+  }
+  console.log(`# progress while running: ${memo.length} memo and ${tree.length} tree samples, e.g. "${memo[Math.floor(memo.length / 2)]?.[0]}", "${tree[0]?.[0]}"`);
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
 test('choosing a preset loads it', async () => {
   const { page, errors, context } = await open();
   await page.selectOption('#preset', 'tray');
