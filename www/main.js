@@ -242,9 +242,8 @@ async function run() {
   say('');
   $('progress').removeAttribute('value');
   $('progress-text').textContent = 'starting…';
-  const folded = state.spec.creases.filter((c) => (c.initial ?? 0) !== c.final).length;
   state.runMode = options().mode;
-  state.runBound = 2 ** folded;
+  state.runBound = 2 ** state.carton.foldedCreaseIds.length;
   const search = (state.search = new AbortController());
   try {
     const plan = await planner.plan(state.spec, {

@@ -257,6 +257,12 @@ impl JsCarton {
         self.carton.panels.iter().map(|p| p.id.clone()).collect()
     }
 
+    /// The ids of the creases that take part in the sequence (initial ≠ final), in spec order.
+    #[wasm_bindgen(getter, js_name = foldedCreaseIds)]
+    pub fn folded_crease_ids(&self) -> Vec<String> {
+        self.carton.folded_creases().map(|c| self.carton.creases[c.index()].id.clone()).collect()
+    }
+
     /// Crease ids, in spec order (the order of an angle array).
     #[wasm_bindgen(getter, js_name = creaseIds)]
     pub fn crease_ids(&self) -> Vec<String> {

@@ -86,12 +86,13 @@ test('the planner page served by a plain static server plans paper-tray', async 
     await page.goto(`http://127.0.0.1:${server.address().port}/`);
     await page.waitForSelector('body[data-ready="true"]', { timeout: 20000 });
     assert.equal(await page.evaluate(() => crossOriginIsolated), false);
+    // The tools module waits for a call that needs it: loading the page does not fetch it.
+    assert.ok(!requests.some((p) => p.includes('cartonfold_tools')), requests.join('\n'));
     await page.click('#run');
     await page.waitForSelector('body[data-state="done"]', { timeout: 60000 });
     assert.match(await page.textContent('#count'), /^2352 valid/);
     assert.deepEqual(errors, []);
     assert.ok(!requests.some((p) => p.includes('node_modules')), requests.join('\n'));
-    assert.ok(!requests.some((p) => p.includes('cartonfold_tools')) || requests.indexOf('/pkg/cartonfold_tools_bg.wasm') > requests.indexOf('/pkg/cartonfold_bg.wasm'));
   } finally {
     await context.close();
     server.close();

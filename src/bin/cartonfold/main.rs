@@ -23,7 +23,8 @@ struct Cli {
 
 const EXIT_CODES: &str = "\
 Exit codes: 0 done; 2 bad input (a file, an option or a carton the planner refuses: the message
-names the field); 1 any other failure (an output file that cannot be written).";
+names the field); 1 any other failure (an output file that cannot be written, a bench that cannot
+run).";
 
 #[derive(Subcommand)]
 enum Command {
@@ -313,7 +314,8 @@ fn run(command: Command) -> Result<String, Fail> {
             }
             Ok(if table { render_table(&plan) } else { plan.to_json() + "\n" })
         }
-        Command::Bench { quick } => Ok(bench::run(quick)?),
+        // A bench that cannot run (no wasm build, no node) is not bad input.
+        Command::Bench { quick } => bench::run(quick).map_err(Fail::Other),
     }
 }
 
