@@ -8,8 +8,9 @@
 //! flange towards the work, the TCP is at the suction cups' lips.
 
 use glam::{DQuat, DVec2, DVec3};
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 
+use crate::json::{At, Fields, Json, JsonError, Read};
 use crate::kinematics::Frame;
 use crate::model::{FixtureSpec, SpecError, SpecErrorCode};
 
@@ -74,49 +75,46 @@ impl Variant {
 }
 
 /// The cell as written in JSON (all but the fixtures optional; defaults documented per field).
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, rename_all = "camelCase")]
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
 pub struct CellSpec {
     /// `cartonfold/cell@1` in a standalone file; absent inside a carton.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub format: Option<String>,
     /// Fixed obstacles on the workbench.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    #[serde(skip_serializing_if = "Vec::is_empty")]
     pub fixtures: Vec<FixtureSpec>,
     /// The robot; without one nothing is checked for reach.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub robot: Option<RobotSpec>,
     /// The suction tool (default: [`ToolSpec::default`]).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub tool: Option<ToolSpec>,
     /// The work object (default: datum at the workbench origin).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub work_object: Option<WorkObjectSpec>,
     /// Stabilizer suction cups on the bench, switched on while the robot folds.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    #[serde(skip_serializing_if = "Vec::is_empty")]
     pub stabilizers: Vec<StabilizerSpec>,
     /// The L-support dispenser.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub dispenser: Option<DispenserSpec>,
     /// Speeds, zones, offsets, signals.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub motion: Option<MotionSpec>,
 }
 
 /// Where the robot stands.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, rename_all = "camelCase")]
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
 pub struct RobotSpec {
     /// One of [`VARIANTS`] (default `CRB 15000-5/0.95`).
-    #[serde(default = "default_variant")]
     pub variant: String,
     /// The base origin in the workbench frame (mm).
     pub position: [f64; 3],
     /// The base's turn about z (degrees): the direction of the robot's +x on the bench.
-    #[serde(default)]
     pub yaw: f64,
     /// The home joint angles (degrees).
-    #[serde(default = "default_home")]
     pub home: [f64; 6],
 }
 
@@ -129,8 +127,8 @@ fn default_home() -> [f64; 6] {
 }
 
 /// The suction tool.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, rename_all = "camelCase")]
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
 pub struct ToolSpec {
     /// The TCP's distance from the flange along the tool axis (mm).
     pub tcp_length: f64,
@@ -160,16 +158,16 @@ impl Default for ToolSpec {
 
 /// The work object: the bench frame and the blank datum (the corner of the two positioning
 /// profiles the blank is pushed against).
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, rename_all = "camelCase")]
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
 pub struct WorkObjectSpec {
     /// The datum in the workbench frame (mm).
     pub datum: [f64; 2],
 }
 
 /// A stabilizer suction cup on the bench.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, rename_all = "camelCase")]
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
 pub struct StabilizerSpec {
     /// Its id (also its output signal's suffix).
     pub id: String,
@@ -178,16 +176,16 @@ pub struct StabilizerSpec {
 }
 
 /// The L-support dispenser.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, rename_all = "camelCase")]
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
 pub struct DispenserSpec {
     /// The top support's pick point in the workbench frame (mm).
     pub position: [f64; 3],
 }
 
 /// Motion defaults.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, rename_all = "camelCase", default)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
 pub struct MotionSpec {
     /// Approach and retreat distance along the tool axis (mm).
     pub approach: f64,
@@ -225,6 +223,102 @@ impl Default for MotionSpec {
             vacuum_ok_signal: "diToolVacuumOk".to_owned(),
             stabilizer_signal: "doStabilizers".to_owned(),
         }
+    }
+}
+
+impl Read for CellSpec {
+    fn read(v: &Json, at: &At) -> Result<Self, JsonError> {
+        let names =
+            ["format", "fixtures", "robot", "tool", "workObject", "stabilizers", "dispenser", "motion"];
+        let o = Fields::new(v, at, &names)?;
+        Ok(CellSpec {
+            format: o.opt("format")?,
+            fixtures: o.or_default("fixtures")?,
+            robot: o.opt("robot")?,
+            tool: o.opt("tool")?,
+            work_object: o.opt("workObject")?,
+            stabilizers: o.or_default("stabilizers")?,
+            dispenser: o.opt("dispenser")?,
+            motion: o.opt("motion")?,
+        })
+    }
+}
+
+impl Read for RobotSpec {
+    fn read(v: &Json, at: &At) -> Result<Self, JsonError> {
+        let o = Fields::new(v, at, &["variant", "position", "yaw", "home"])?;
+        Ok(RobotSpec {
+            variant: o.or_else("variant", default_variant)?,
+            position: o.req("position")?,
+            yaw: o.or_default("yaw")?,
+            home: o.or_else("home", default_home)?,
+        })
+    }
+}
+
+impl Read for ToolSpec {
+    fn read(v: &Json, at: &At) -> Result<Self, JsonError> {
+        let o = Fields::new(v, at, &["tcpLength", "mass", "cupRows", "bodySize", "bodyStandoff"])?;
+        Ok(ToolSpec {
+            tcp_length: o.req("tcpLength")?,
+            mass: o.req("mass")?,
+            cup_rows: o.req("cupRows")?,
+            body_size: o.req("bodySize")?,
+            body_standoff: o.req("bodyStandoff")?,
+        })
+    }
+}
+
+impl Read for WorkObjectSpec {
+    fn read(v: &Json, at: &At) -> Result<Self, JsonError> {
+        let o = Fields::new(v, at, &["datum"])?;
+        Ok(WorkObjectSpec { datum: o.req("datum")? })
+    }
+}
+
+impl Read for StabilizerSpec {
+    fn read(v: &Json, at: &At) -> Result<Self, JsonError> {
+        let o = Fields::new(v, at, &["id", "position"])?;
+        Ok(StabilizerSpec { id: o.req("id")?, position: o.req("position")? })
+    }
+}
+
+impl Read for DispenserSpec {
+    fn read(v: &Json, at: &At) -> Result<Self, JsonError> {
+        let o = Fields::new(v, at, &["position"])?;
+        Ok(DispenserSpec { position: o.req("position")? })
+    }
+}
+
+/// Every field optional: a missing one takes [`MotionSpec::default`]'s.
+impl Read for MotionSpec {
+    fn read(v: &Json, at: &At) -> Result<Self, JsonError> {
+        let names = [
+            "approach",
+            "travelSpeed",
+            "foldSpeed",
+            "orientationSpeed",
+            "travelZone",
+            "foldZone",
+            "dwell",
+            "vacuumSignal",
+            "vacuumOkSignal",
+            "stabilizerSignal",
+        ];
+        let o = Fields::new(v, at, &names)?;
+        let d = MotionSpec::default();
+        Ok(MotionSpec {
+            approach: o.or_else("approach", || d.approach)?,
+            travel_speed: o.or_else("travelSpeed", || d.travel_speed)?,
+            fold_speed: o.or_else("foldSpeed", || d.fold_speed)?,
+            orientation_speed: o.or_else("orientationSpeed", || d.orientation_speed)?,
+            travel_zone: o.or_else("travelZone", || d.travel_zone.clone())?,
+            fold_zone: o.or_else("foldZone", || d.fold_zone.clone())?,
+            dwell: o.or_else("dwell", || d.dwell)?,
+            vacuum_signal: o.or_else("vacuumSignal", || d.vacuum_signal.clone())?,
+            vacuum_ok_signal: o.or_else("vacuumOkSignal", || d.vacuum_ok_signal.clone())?,
+            stabilizer_signal: o.or_else("stabilizerSignal", || d.stabilizer_signal.clone())?,
+        })
     }
 }
 

@@ -1,18 +1,29 @@
 //! JSON documents read into typed specs, with the path of the first offending value.
 //!
-//! serde_json reports where it stopped (line and column) but not in which field. A wrapping
-//! deserializer that tracks the path costs a copy of every visitor (80 KB of the WebAssembly
-//! module); instead, on the rare failure, [`path_at`] re-reads the text up to that position and
-//! names the value it was in: `panels[2].outline[0]`, `cell.robot`, or `""` for the document.
+//! Every input goes through one reader: a document becomes a [`Json`] tree (the CLI's files and
+//! the tools module's texts through serde_json; the JS API's arguments through the engine's own
+//! `JSON.parse`, see `src/wasm/mod.rs`), and each spec type reads its fields from the tree
+//! ([`Read`]), naming the offending value on the way: `panels[2].outline[0]`, `cell.robot`, or
+//! `""` for the document. The readers are plain functions rather than serde's derived visitors:
+//! those cost a copy of the parser per field type, 116 KB of the planner's WebAssembly module.
+//!
+//! Semantics shared by both parsers: numbers are the nearest double (serde_json's
+//! `float_roundtrip`, like `JSON.parse`); an object's repeated key keeps its first position and
+//! its last value (as `JSON.parse` does); a number too large for a double is not finite.
 
-use serde::de::DeserializeOwned;
+use std::collections::BTreeMap;
 
-/// A document that is not the expected JSON: where, and what serde said.
+use crate::model::SpecErrorCode;
+
+/// A document that is not the expected JSON: where, and what is wrong.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct JsonError {
+    /// [`SpecErrorCode::Syntax`] (not JSON, a wrong type, a missing or unknown field), or
+    /// [`SpecErrorCode::NotFinite`] (a number no double holds, or NaN from JavaScript).
+    pub code: SpecErrorCode,
     /// The offending value (`creases[0].final`); a missing field is named in the path itself.
     pub path: String,
-    /// serde's message without its "at line … column …" suffix.
+    /// What is wrong, without a position suffix.
     pub message: String,
 }
 
@@ -28,26 +39,389 @@ impl std::fmt::Display for JsonError {
 
 impl std::error::Error for JsonError {}
 
-/// Parses `text` into `T`.
+/// A parsed JSON value.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Json {
+    /// `null`
+    Null,
+    /// `true` or `false`
+    Bool(bool),
+    /// A number (NaN or infinite only when JavaScript passed one).
+    Number(f64),
+    /// A string.
+    String(String),
+    /// An array.
+    Array(Vec<Json>),
+    /// An object's entries in document order, each key once.
+    Object(Vec<(String, Json)>),
+}
+
+impl Json {
+    /// The value as serde words it in a message: `string "x"`, `number 7`, `an array`.
+    fn describe(&self) -> String {
+        match self {
+            Json::Null => "null".to_owned(),
+            Json::Bool(b) => format!("boolean `{b}`"),
+            Json::Number(x) => format!("number `{x}`"),
+            Json::String(s) => format!("string {s:?}"),
+            Json::Array(_) => "an array".to_owned(),
+            Json::Object(_) => "an object".to_owned(),
+        }
+    }
+}
+
+/// Where a value sits in its document: a chain of keys and indices, written out only when an
+/// error names it.
+#[derive(Clone, Copy)]
+pub struct At<'a> {
+    up: Option<&'a At<'a>>,
+    step: Step<'a>,
+}
+
+#[derive(Clone, Copy)]
+enum Step<'a> {
+    Root,
+    Key(&'a str),
+    Index(usize),
+}
+
+impl<'a> At<'a> {
+    /// The document itself.
+    pub const ROOT: At<'static> = At { up: None, step: Step::Root };
+
+    /// The value under `key` of this object.
+    #[must_use]
+    pub fn key(&'a self, key: &'a str) -> At<'a> {
+        At { up: Some(self), step: Step::Key(key) }
+    }
+
+    /// The element `index` of this array.
+    #[must_use]
+    pub fn index(&'a self, index: usize) -> At<'a> {
+        At { up: Some(self), step: Step::Index(index) }
+    }
+
+    /// `panels[2].outline`, or `""` for the document.
+    #[must_use]
+    pub fn path(&self) -> String {
+        let mut steps = Vec::new();
+        let mut at = Some(self);
+        while let Some(a) = at {
+            steps.push(a.step);
+            at = a.up;
+        }
+        let mut out = String::new();
+        for step in steps.iter().rev() {
+            match step {
+                Step::Root => {}
+                Step::Key(k) if out.is_empty() => out.push_str(k),
+                Step::Key(k) => {
+                    out.push('.');
+                    out.push_str(k);
+                }
+                Step::Index(i) => {
+                    out.push('[');
+                    out.push_str(&i.to_string());
+                    out.push(']');
+                }
+            }
+        }
+        out
+    }
+
+    /// A syntax error at this value.
+    #[must_use]
+    pub fn error(&self, message: impl Into<String>) -> JsonError {
+        JsonError { code: SpecErrorCode::Syntax, path: self.path(), message: message.into() }
+    }
+
+    /// `invalid type: string "x", expected a number`.
+    #[must_use]
+    pub fn invalid_type(&self, found: &Json, expected: &str) -> JsonError {
+        self.error(format!("invalid type: {}, expected {expected}", found.describe()))
+    }
+}
+
+/// A type read from a [`Json`] value.
+pub trait Read: Sized {
+    /// Reads `v`, the value at `at`.
+    ///
+    /// # Errors
+    /// A [`JsonError`] naming the first value that does not fit.
+    fn read(v: &Json, at: &At) -> Result<Self, JsonError>;
+}
+
+/// Parses `text` (serde_json) and reads `T` from it.
 ///
 /// # Errors
-/// A [`JsonError`] naming the value serde stopped in.
-pub fn from_str<T: DeserializeOwned>(text: &str) -> Result<T, JsonError> {
+/// A [`JsonError`] naming the value the text or the reader stopped in.
+pub fn from_str<T: Read>(text: &str) -> Result<T, JsonError> {
+    T::read(&parse(text)?, &At::ROOT)
+}
+
+/// Parses `text` into a tree.
+///
+/// # Errors
+/// A [`JsonError`] naming the value serde_json stopped in: [`SpecErrorCode::Syntax`], or
+/// [`SpecErrorCode::NotFinite`] for a number beyond the doubles (`1e999`, which `JSON.parse`
+/// reads as Infinity).
+pub fn parse(text: &str) -> Result<Json, JsonError> {
     serde_json::from_str(text).map_err(|e| {
         let full = e.to_string();
         let message = match full.rfind(" at line ") {
             Some(i) if e.line() > 0 => full[..i].to_owned(),
             _ => full,
         };
-        let data = e.classify() == serde_json::error::Category::Data;
-        let path = path_at(text, offset(text, e.line(), e.column()), data);
-        let missing = message.strip_prefix("missing field `").and_then(|m| m.split('`').next());
-        let path = match missing {
-            Some(field) => join_key(&path.object, field),
-            None => path.value,
+        let path = path_at(text, offset(text, e.line(), e.column()));
+        let code = if message.starts_with("number out of range") {
+            SpecErrorCode::NotFinite
+        } else {
+            SpecErrorCode::Syntax
         };
-        JsonError { path, message }
+        JsonError { code, path, message }
     })
+}
+
+impl<'de> serde::Deserialize<'de> for Json {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Json, D::Error> {
+        deserializer.deserialize_any(JsonVisitor)
+    }
+}
+
+struct JsonVisitor;
+
+impl<'de> serde::de::Visitor<'de> for JsonVisitor {
+    type Value = Json;
+
+    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str("a JSON value")
+    }
+    fn visit_unit<E>(self) -> Result<Json, E> {
+        Ok(Json::Null)
+    }
+    fn visit_bool<E>(self, v: bool) -> Result<Json, E> {
+        Ok(Json::Bool(v))
+    }
+    // Integers become the nearest double, as `JSON.parse` reads them.
+    #[allow(clippy::cast_precision_loss)]
+    fn visit_i64<E>(self, v: i64) -> Result<Json, E> {
+        Ok(Json::Number(v as f64))
+    }
+    #[allow(clippy::cast_precision_loss)]
+    fn visit_u64<E>(self, v: u64) -> Result<Json, E> {
+        Ok(Json::Number(v as f64))
+    }
+    fn visit_f64<E>(self, v: f64) -> Result<Json, E> {
+        Ok(Json::Number(v))
+    }
+    fn visit_str<E>(self, v: &str) -> Result<Json, E> {
+        Ok(Json::String(v.to_owned()))
+    }
+    fn visit_string<E>(self, v: String) -> Result<Json, E> {
+        Ok(Json::String(v))
+    }
+    fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Json, A::Error> {
+        let mut items = Vec::new();
+        while let Some(item) = seq.next_element()? {
+            items.push(item);
+        }
+        Ok(Json::Array(items))
+    }
+    fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<Json, A::Error> {
+        let mut entries: Vec<(String, Json)> = Vec::new();
+        while let Some((key, value)) = map.next_entry::<String, Json>()? {
+            insert(&mut entries, key, value);
+        }
+        Ok(Json::Object(entries))
+    }
+}
+
+/// Adds an object's entry: a repeated key keeps its place and takes the new value.
+pub(crate) fn insert(entries: &mut Vec<(String, Json)>, key: String, value: Json) {
+    match entries.iter_mut().find(|(k, _)| *k == key) {
+        Some(entry) => entry.1 = value,
+        None => entries.push((key, value)),
+    }
+}
+
+/// An object's fields, checked against the names its type declares.
+pub struct Fields<'a> {
+    entries: &'a [(String, Json)],
+    at: &'a At<'a>,
+}
+
+impl<'a> Fields<'a> {
+    /// `v` as an object whose keys are all in `names` (the first other key is refused).
+    ///
+    /// # Errors
+    /// `v` is not an object, or has a key `names` lacks.
+    pub fn new(v: &'a Json, at: &'a At<'a>, names: &[&str]) -> Result<Fields<'a>, JsonError> {
+        let Json::Object(entries) = v else {
+            return Err(at.invalid_type(v, "an object"));
+        };
+        if let Some((key, _)) = entries.iter().find(|(k, _)| !names.contains(&k.as_str())) {
+            let expected = names.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ");
+            let message = format!("unknown field `{key}`, expected one of {expected}");
+            return Err(at.key(key).error(message));
+        }
+        Ok(Fields { entries, at })
+    }
+
+    fn get(&self, key: &str) -> Option<&'a Json> {
+        self.entries.iter().find(|(k, _)| k == key).map(|(_, v)| v)
+    }
+
+    /// A field that must be there.
+    ///
+    /// # Errors
+    /// It is missing, or does not read as `T`.
+    pub fn req<T: Read>(&self, key: &str) -> Result<T, JsonError> {
+        match self.get(key) {
+            Some(v) => T::read(v, &self.at.key(key)),
+            None => Err(self.at.key(key).error(format!("missing field `{key}`"))),
+        }
+    }
+
+    /// A field that may be missing (or null): `None` then.
+    ///
+    /// # Errors
+    /// It does not read as `T`.
+    pub fn opt<T: Read>(&self, key: &str) -> Result<Option<T>, JsonError> {
+        match self.get(key) {
+            Some(Json::Null) | None => Ok(None),
+            Some(v) => T::read(v, &self.at.key(key)).map(Some),
+        }
+    }
+
+    /// A field that may be missing: `default()` then (null is a wrong type, as for `req`).
+    ///
+    /// # Errors
+    /// It does not read as `T`.
+    pub fn or_else<T: Read>(&self, key: &str, default: impl FnOnce() -> T) -> Result<T, JsonError> {
+        match self.get(key) {
+            Some(v) => T::read(v, &self.at.key(key)),
+            None => Ok(default()),
+        }
+    }
+
+    /// A field that may be missing: `T::default()` then.
+    ///
+    /// # Errors
+    /// It does not read as `T`.
+    pub fn or_default<T: Read + Default>(&self, key: &str) -> Result<T, JsonError> {
+        self.or_else(key, T::default)
+    }
+}
+
+impl Read for f64 {
+    fn read(v: &Json, at: &At) -> Result<f64, JsonError> {
+        match v {
+            Json::Number(x) if x.is_finite() => Ok(*x),
+            Json::Number(x) => Err(JsonError {
+                code: SpecErrorCode::NotFinite,
+                path: at.path(),
+                message: format!("{x} is not a finite number"),
+            }),
+            _ => Err(at.invalid_type(v, "a number")),
+        }
+    }
+}
+
+/// A whole number in `0..=max`.
+fn whole(v: &Json, at: &At, max: f64) -> Result<f64, JsonError> {
+    match v {
+        Json::Number(x) if x.fract() == 0.0 && *x >= 0.0 && *x <= max => Ok(*x),
+        Json::Number(x) if x.fract() == 0.0 && *x < 0.0 => {
+            Err(at.error(format!("invalid value: `{x}`, expected a non-negative integer")))
+        }
+        Json::Number(x) if x.is_finite() && x.fract() == 0.0 => {
+            Err(at.error(format!("invalid value: `{x}`, expected an integer at most {max}")))
+        }
+        Json::Number(x) if x.is_finite() => Err(at.invalid_type(v, "an integer")),
+        Json::Number(_) => f64::read(v, at),
+        _ => Err(at.invalid_type(v, "an integer")),
+    }
+}
+
+impl Read for u64 {
+    // The largest double below 2^64 is the largest whole number both sides read the same.
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    fn read(v: &Json, at: &At) -> Result<u64, JsonError> {
+        whole(v, at, 18_446_744_073_709_549_568.0).map(|x| x as u64)
+    }
+}
+
+impl Read for usize {
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss, clippy::cast_precision_loss)]
+    fn read(v: &Json, at: &At) -> Result<usize, JsonError> {
+        let max = if usize::BITS == 32 { f64::from(u32::MAX) } else { 18_446_744_073_709_549_568.0 };
+        whole(v, at, max).map(|x| x as usize)
+    }
+}
+
+impl Read for bool {
+    fn read(v: &Json, at: &At) -> Result<bool, JsonError> {
+        match v {
+            Json::Bool(b) => Ok(*b),
+            _ => Err(at.invalid_type(v, "a boolean")),
+        }
+    }
+}
+
+impl Read for String {
+    fn read(v: &Json, at: &At) -> Result<String, JsonError> {
+        match v {
+            Json::String(s) => Ok(s.clone()),
+            _ => Err(at.invalid_type(v, "a string")),
+        }
+    }
+}
+
+impl Read for Json {
+    fn read(v: &Json, _: &At) -> Result<Json, JsonError> {
+        Ok(v.clone())
+    }
+}
+
+impl<T: Read> Read for Option<T> {
+    fn read(v: &Json, at: &At) -> Result<Option<T>, JsonError> {
+        match v {
+            Json::Null => Ok(None),
+            _ => T::read(v, at).map(Some),
+        }
+    }
+}
+
+impl<T: Read> Read for Vec<T> {
+    fn read(v: &Json, at: &At) -> Result<Vec<T>, JsonError> {
+        let Json::Array(items) = v else {
+            return Err(at.invalid_type(v, "an array"));
+        };
+        items.iter().enumerate().map(|(i, item)| T::read(item, &at.index(i))).collect()
+    }
+}
+
+impl<T: Read, const N: usize> Read for [T; N] {
+    fn read(v: &Json, at: &At) -> Result<[T; N], JsonError> {
+        match v {
+            Json::Array(items) if items.len() != N => {
+                Err(at.error(format!("invalid length {}, expected an array of length {N}", items.len())))
+            }
+            _ => {
+                let items = Vec::<T>::read(v, at)?;
+                items.try_into().map_err(|_| at.error("invalid length"))
+            }
+        }
+    }
+}
+
+impl<T: Read> Read for BTreeMap<String, T> {
+    fn read(v: &Json, at: &At) -> Result<BTreeMap<String, T>, JsonError> {
+        let Json::Object(entries) = v else {
+            return Err(at.invalid_type(v, "an object"));
+        };
+        entries.iter().map(|(k, item)| Ok((k.clone(), T::read(item, &at.key(k))?))).collect()
+    }
 }
 
 /// The byte offset of serde_json's (1-based line, column): the bytes read when it stopped.
@@ -57,12 +431,6 @@ fn offset(text: &str, line: usize, column: usize) -> usize {
     }
     let start: usize = text.split_inclusive('\n').take(line - 1).map(str::len).sum();
     (start + column).min(text.len())
-}
-
-/// Where an offset lies: the value being read, and the innermost object around it.
-struct At {
-    value: String,
-    object: String,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -84,10 +452,9 @@ struct Frame {
     slot: Slot,
 }
 
-/// Names the value that the first `end` bytes of `text` stop in. `data`: serde refused a value
-/// it had read (a type or range error), so the value just completed is the one at fault; a
-/// syntax error after a complete value is its container's.
-fn path_at(text: &str, end: usize, data: bool) -> At {
+/// Names the value that the first `end` bytes of `text` stop in (a syntax error after a complete
+/// value is its container's).
+fn path_at(text: &str, end: usize) -> String {
     let bytes = &text.as_bytes()[..end];
     let mut stack: Vec<Frame> = Vec::new();
     let mut in_scalar = false;
@@ -148,7 +515,7 @@ fn path_at(text: &str, end: usize, data: bool) -> At {
         }
     }
     // A number the text ends on was read whole; a literal cut short (`tru`) was not.
-    if in_scalar && serde_json::from_str::<serde_json::Value>(&text[scalar_start..end]).is_ok() {
+    if in_scalar && serde_json::from_str::<Json>(&text[scalar_start..end]).is_ok() {
         set_slot(&mut stack, Slot::Done);
     }
     // A value refused by its first byte (an object where a number goes) is reported before it.
@@ -159,29 +526,14 @@ fn path_at(text: &str, end: usize, data: bool) -> At {
         }
     }
     let mut value = String::new();
-    let mut object = String::new();
-    let depth = stack.len();
-    for (n, frame) in stack.iter().enumerate() {
-        if frame.object {
-            object.clone_from(&value);
-        }
-        let named = match frame.slot {
-            Slot::Empty => false,
-            Slot::Reading => true,
-            // An unknown key, or a value serde read whole and refused.
-            Slot::Key | Slot::Done => data && n + 1 == depth,
-        };
-        if named && frame.object {
+    for frame in &stack {
+        if frame.slot == Slot::Reading && frame.object {
             value = join_key(&value, &frame.key);
-        } else if named {
+        } else if frame.slot == Slot::Reading {
             value = format!("{value}[{}]", frame.index);
         }
     }
-    // serde_json reports a missing field after the object's `}`: that object is the value.
-    if text[..end].trim_end().ends_with('}') {
-        object.clone_from(&value);
-    }
-    At { value, object }
+    value
 }
 
 /// The innermost container's current value moves to `slot` (an object's only once keyed; a

@@ -8,10 +8,11 @@ use std::collections::HashMap;
 use std::fmt;
 
 use glam::DVec2;
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 
 use crate::cell::{Cell, CellSpec};
 use crate::geometry;
+use crate::json::{At, Fields, Json, JsonError, Read};
 
 /// The format tag every carton spec carries.
 pub const CARTON_FORMAT: &str = "cartonfold/carton@1";
@@ -27,13 +28,12 @@ pub const MAX_OUTLINE_VERTICES: usize = 1_024;
 pub const MAX_JSON_BYTES: usize = 16 << 20;
 
 /// A carton as written in JSON (`cartonfold/carton@1`): lengths in mm, angles in degrees.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, rename_all = "camelCase")]
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
 pub struct CartonSpec {
     /// Always [`CARTON_FORMAT`].
     pub format: String,
     /// A human name for the carton.
-    #[serde(default)]
     pub name: String,
     /// Board thickness in mm.
     pub thickness: f64,
@@ -44,14 +44,14 @@ pub struct CartonSpec {
     /// The creases joining the panels.
     pub creases: Vec<CreaseSpec>,
     /// The workbench around the carton.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub cell: Option<CellSpec>,
 }
 
 /// One panel: a simple outline in the flat layout's xy plane (mm); a non-convex one is one rigid
 /// body made of convex pieces.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, rename_all = "camelCase")]
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
 pub struct PanelSpec {
     /// The panel's id, unique among panels and fixtures.
     pub id: String,
@@ -60,8 +60,8 @@ pub struct PanelSpec {
 }
 
 /// One crease: a segment on the common boundary of its parent and child panels.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, rename_all = "camelCase")]
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
 pub struct CreaseSpec {
     /// The crease's id, unique among creases.
     pub id: String,
@@ -72,7 +72,6 @@ pub struct CreaseSpec {
     /// The crease segment in the flat layout, either direction.
     pub line: [[f64; 2]; 2],
     /// The angle in the flat blank (degrees, positive = valley).
-    #[serde(default)]
     pub initial: f64,
     /// The angle in the folded carton (degrees, positive = valley).
     #[serde(rename = "final")]
@@ -80,8 +79,8 @@ pub struct CreaseSpec {
 }
 
 /// A fixed obstacle: an axis-aligned box in the workbench frame (mm).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, rename_all = "camelCase")]
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
 pub struct FixtureSpec {
     /// The fixture's id, unique among panels and fixtures.
     pub id: String,
@@ -89,6 +88,50 @@ pub struct FixtureSpec {
     pub min: [f64; 3],
     /// The box's highest corner.
     pub max: [f64; 3],
+}
+
+impl Read for CartonSpec {
+    fn read(v: &Json, at: &At) -> Result<Self, JsonError> {
+        let names = ["format", "name", "thickness", "base", "panels", "creases", "cell"];
+        let o = Fields::new(v, at, &names)?;
+        Ok(CartonSpec {
+            format: o.req("format")?,
+            name: o.or_default("name")?,
+            thickness: o.req("thickness")?,
+            base: o.req("base")?,
+            panels: o.req("panels")?,
+            creases: o.req("creases")?,
+            cell: o.opt("cell")?,
+        })
+    }
+}
+
+impl Read for PanelSpec {
+    fn read(v: &Json, at: &At) -> Result<Self, JsonError> {
+        let o = Fields::new(v, at, &["id", "outline"])?;
+        Ok(PanelSpec { id: o.req("id")?, outline: o.req("outline")? })
+    }
+}
+
+impl Read for CreaseSpec {
+    fn read(v: &Json, at: &At) -> Result<Self, JsonError> {
+        let o = Fields::new(v, at, &["id", "parent", "child", "line", "initial", "final"])?;
+        Ok(CreaseSpec {
+            id: o.req("id")?,
+            parent: o.req("parent")?,
+            child: o.req("child")?,
+            line: o.req("line")?,
+            initial: o.or_default("initial")?,
+            final_angle: o.req("final")?,
+        })
+    }
+}
+
+impl Read for FixtureSpec {
+    fn read(v: &Json, at: &At) -> Result<Self, JsonError> {
+        let o = Fields::new(v, at, &["id", "min", "max"])?;
+        Ok(FixtureSpec { id: o.req("id")?, min: o.req("min")?, max: o.req("max")? })
+    }
 }
 
 /// What kind of mistake a [`SpecError`] reports (the JS API exposes it as `.code`).
@@ -289,7 +332,7 @@ impl Carton {
                 format!("{} bytes of JSON; a carton spec has at most {MAX_JSON_BYTES}", text.len()),
             ));
         }
-        let spec: CartonSpec = crate::json::from_str(text).map_err(syntax_error)?;
+        let spec: CartonSpec = crate::json::from_str(text).map_err(json_error)?;
         Self::from_spec(spec)
     }
 
@@ -352,8 +395,8 @@ impl Carton {
 }
 
 /// A document that is not a spec, as a spec error at the same path.
-pub(crate) fn syntax_error(e: crate::json::JsonError) -> SpecError {
-    SpecError::new(SpecErrorCode::Syntax, e.path, e.message)
+pub(crate) fn json_error(e: JsonError) -> SpecError {
+    SpecError::new(e.code, e.path, e.message)
 }
 
 fn outline_extents(panels: &[Panel]) -> (DVec2, DVec2) {

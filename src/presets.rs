@@ -12,29 +12,36 @@
 //! - the lid is narrower again, so its side flaps hang just inside the corner flaps, and its
 //!   depth stops the front tuck flap `G` short of the front wall.
 
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 
+use crate::json::{At, Fields, Json, JsonError, Read};
 use crate::model::{CartonSpec, CreaseSpec, PanelSpec, CARTON_FORMAT};
 
 /// Clearance between neighbouring pieces of the folded box (mm).
 pub const CLEARANCE: f64 = 1.0;
 
 /// A preset's size parameters (mm); `None` takes the preset's default.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct PresetParams {
     /// Inside length along x.
-    #[serde(rename = "L", default, skip_serializing_if = "Option::is_none")]
+    #[serde(rename = "L", skip_serializing_if = "Option::is_none")]
     pub l: Option<f64>,
     /// Inside width along y.
-    #[serde(rename = "W", default, skip_serializing_if = "Option::is_none")]
+    #[serde(rename = "W", skip_serializing_if = "Option::is_none")]
     pub w: Option<f64>,
     /// Wall height.
-    #[serde(rename = "H", default, skip_serializing_if = "Option::is_none")]
+    #[serde(rename = "H", skip_serializing_if = "Option::is_none")]
     pub h: Option<f64>,
     /// Board thickness.
-    #[serde(rename = "t", default, skip_serializing_if = "Option::is_none")]
+    #[serde(rename = "t", skip_serializing_if = "Option::is_none")]
     pub t: Option<f64>,
+}
+
+impl Read for PresetParams {
+    fn read(v: &Json, at: &At) -> Result<Self, JsonError> {
+        let o = Fields::new(v, at, &["L", "W", "H", "t"])?;
+        Ok(PresetParams { l: o.opt("L")?, w: o.opt("W")?, h: o.opt("H")?, t: o.opt("t")? })
+    }
 }
 
 /// A preset's description and default sizes.

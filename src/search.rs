@@ -20,6 +20,7 @@ use serde::Serialize;
 
 use crate::collision::{CheckMode, CheckOptions, Checker, FoldCollision, View, DEFAULT_TOLERANCE_ANGLE};
 use crate::count::Count;
+use crate::json::{At, Fields, Json, JsonError, Read};
 use glam::DVec3;
 
 use crate::kinematics::{crease_frame, Frame};
@@ -115,8 +116,7 @@ impl Default for PlanOptions {
 }
 
 /// Plan options as written in JSON or passed from JavaScript (every field optional).
-#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
-#[serde(deny_unknown_fields, rename_all = "camelCase")]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct PlanOptionsSpec {
     /// Criteria, most important first: a list, or one comma-separated string.
     pub rank: Option<RankSpec>,
@@ -151,28 +151,45 @@ pub enum RankSpec {
     Text(String),
 }
 
-/// A string or a list of strings, read by one visitor: serde reports a mistake where it is
-/// (an untagged enum would buffer the value and report it after the enclosing object).
-impl<'de> serde::Deserialize<'de> for RankSpec {
-    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
-        struct Visitor;
-        impl<'de> serde::de::Visitor<'de> for Visitor {
-            type Value = RankSpec;
-            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-                f.write_str("criteria: a list of names, or one comma-separated string")
-            }
-            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<RankSpec, E> {
-                Ok(RankSpec::Text(v.to_owned()))
-            }
-            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<RankSpec, A::Error> {
-                let mut names = Vec::new();
-                while let Some(name) = seq.next_element::<String>()? {
-                    names.push(name);
-                }
-                Ok(RankSpec::List(names))
-            }
+impl Read for PlanOptionsSpec {
+    fn read(v: &Json, at: &At) -> Result<Self, JsonError> {
+        let names = [
+            "rank",
+            "top",
+            "maxSequences",
+            "mode",
+            "check",
+            "toleranceAngle",
+            "contactTolerance",
+            "maxStates",
+            "budget",
+            "relevance",
+            "count",
+        ];
+        let o = Fields::new(v, at, &names)?;
+        Ok(PlanOptionsSpec {
+            rank: o.opt("rank")?,
+            top: o.opt("top")?,
+            max_sequences: o.opt("maxSequences")?,
+            mode: o.opt("mode")?,
+            check: o.opt("check")?,
+            tolerance_angle: o.opt("toleranceAngle")?,
+            contact_tolerance: o.opt("contactTolerance")?,
+            max_states: o.opt("maxStates")?,
+            budget: o.opt("budget")?,
+            relevance: o.opt("relevance")?,
+            count: o.opt("count")?,
+        })
+    }
+}
+
+impl Read for RankSpec {
+    fn read(v: &Json, at: &At) -> Result<Self, JsonError> {
+        match v {
+            Json::String(text) => Ok(RankSpec::Text(text.clone())),
+            Json::Array(_) => Vec::read(v, at).map(RankSpec::List),
+            _ => Err(at.invalid_type(v, "criteria: a list of names, or one comma-separated string")),
         }
-        deserializer.deserialize_any(Visitor)
     }
 }
 
@@ -755,8 +772,7 @@ fn example_key(mask: u64) -> (u32, u64) {
 impl<'a> Search<'a> {
     fn new(carton: &'a Carton, options: &'a PlanOptions, checker: Checker<'a>) -> Self {
         let active: Vec<CreaseId> = carton.folded_creases().collect();
-        let mut by_id: Vec<usize> = (0..carton.creases.len()).collect();
-        by_id.sort_by(|&a, &b| carton.creases[a].id.cmp(&carton.creases[b].id));
+        let by_id = sort_order(carton.creases.len(), &|a, b| carton.creases[a].id.cmp(&carton.creases[b].id));
         let mut id_rank = vec![0u8; carton.creases.len()];
         for (r, &i) in by_id.iter().enumerate() {
             id_rank[i] = r as u8;
@@ -1192,11 +1208,11 @@ impl<'a> Search<'a> {
             let tight_here = if aerial_at.is_some_and(|a| a < at) { tight } else { 0 };
             let figure = |lo: DVec3, hi: DVec3| metrics_terms(StateMetrics::of_box(lo, hi)).0[slot];
             let base = figure(hull.0, hull.1);
-            let mut unmoved: Vec<(i128, usize)> = (0..carton.panels.len())
+            let unmoved: Vec<(i128, usize)> = (0..carton.panels.len())
                 .filter(|&p| !settled[p])
                 .map(|p| (figure(hull.0.min(boxes[p].0), hull.1.max(boxes[p].1)), p))
                 .collect();
-            unmoved.sort_by(|a, b| b.0.cmp(&a.0).then(a.1.cmp(&b.1)));
+            let unmoved = sorted_by(unmoved, |a, b| b.0.cmp(&a.0).then(a.1.cmp(&b.1)));
             // A cover is a pass over the crease tree, one per unmoved panel.
             self.checker.meter.spend((unmoved.len() * (carton.creases.len() + 1) * 6) as u64);
             // The folds to move the first j panels, for j = 1, 2, ...
@@ -1294,8 +1310,7 @@ impl<'a> Search<'a> {
         // A halt inside the last reach verdict leaves no later check to see it: ask the meter too.
         let stopped =
             self.dfs(0, Terms::default(), &mut order, &mut top, &mut count).err().or_else(|| self.halted());
-        let mut listed: Vec<(TopKey<'a>, Vec<CreaseId>)> = top.into_vec();
-        listed.sort();
+        let listed = sorted_by(top.into_vec(), Ord::cmp);
         let listed = listed.into_iter().map(|(k, o)| (k.g, o)).collect();
         match stopped {
             Some(stop) => Outcome::of(stop, listed),
@@ -1381,8 +1396,8 @@ impl<'a> Search<'a> {
                 metrics: Metrics::of(g, has_robot),
             })
             .collect();
-        let mut blocked: Vec<(CreaseId, Blocked)> = self.blocked.drain().collect();
-        blocked.sort_by_key(|(c, _)| *c);
+        let blocked: Vec<(CreaseId, Blocked)> = self.blocked.drain().collect();
+        let blocked = sorted_by(blocked, |a, b| a.0.cmp(&b.0));
         let blocked = blocked
             .into_iter()
             .map(|(c, b)| BlockedFold {
@@ -1483,4 +1498,20 @@ impl Ord for TopKey<'_> {
     fn cmp(&self, o: &Self) -> Ordering {
         self.g.cmp_by(o.g, self.rank).then_with(|| self.key.cmp(&o.key))
     }
+}
+
+/// The indices `0..n` in the stable order `cmp` gives them. Every sort of the search goes through
+/// this one instance of the standard library's sort: each instance is 4 to 6 KB of the
+/// WebAssembly module.
+fn sort_order(n: usize, cmp: &dyn Fn(usize, usize) -> Ordering) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by(|&a, &b| cmp(a, b));
+    order
+}
+
+/// `items` in the stable order `cmp` gives them (see [`sort_order`]).
+fn sorted_by<T>(items: Vec<T>, cmp: impl Fn(&T, &T) -> Ordering) -> Vec<T> {
+    let order = sort_order(items.len(), &|a, b| cmp(&items[a], &items[b]));
+    let mut slots: Vec<Option<T>> = items.into_iter().map(Some).collect();
+    order.iter().filter_map(|&i| slots[i].take()).collect()
 }

@@ -130,7 +130,7 @@ fn random_options(rng: &mut Rng) -> Value {
 
 /// Plans `carton` with `options` (JSON), the budget capped; then exports the best sequence.
 fn plan_and_export(rng: &mut Rng, carton: &Carton, options: &Value) {
-    let Ok(spec) = serde_json::from_value::<PlanOptionsSpec>(options.clone()) else { return };
+    let Ok(spec) = cartonfold::json::from_str::<PlanOptionsSpec>(&options.to_string()) else { return };
     let Ok(mut options) = spec.to_options() else { return };
     options.budget = options.budget.min(FUZZ_BUDGET);
     let Ok(p) = plan(carton, &options) else { return };
@@ -192,7 +192,7 @@ fn run_one(kind: &str, rng: &mut Rng, seeds: &Seeds, saved: &mut Input) -> Resul
                 mutate_json(rng, &mut v);
             }
             saved.set(format!("{}\n{v}", serde_json::to_string(&carton.spec).unwrap()));
-            if let Ok(cell) = serde_json::from_value::<CellSpec>(v) {
+            if let Ok(cell) = cartonfold::json::from_str::<CellSpec>(&v.to_string()) {
                 if let Ok(with) = carton.with_cell(cell) {
                     let rank = if rng.chance(0.5) { "outOfReach,aerial" } else { "aerial,maxDim" };
                     plan_and_export(rng, &with, &json!({ "top": 2, "rank": rank }));
@@ -228,7 +228,9 @@ fn run_one(kind: &str, rng: &mut Rng, seeds: &Seeds, saved: &mut Input) -> Resul
                 mutate_json(rng, &mut options);
             }
             saved.set(format!("{format:?}\n{options}\n{text}"));
-            let Ok(options) = serde_json::from_value::<ImportOptions>(options) else { return Ok(()) };
+            let Ok(options) = cartonfold::json::from_str::<ImportOptions>(&options.to_string()) else {
+                return Ok(());
+            };
             if let Ok(imported) = dieline::import(&text, format, &options) {
                 if rng.chance(0.1) {
                     plan_and_export(rng, &imported.carton, &json!({ "top": 2 }));

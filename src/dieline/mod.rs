@@ -20,8 +20,9 @@ use std::collections::BTreeMap;
 use std::fmt;
 
 use glam::{DMat2, DVec2};
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 
+use crate::json::{At, Fields, Json, JsonError, Read};
 use crate::model::{Carton, CartonSpec, SpecError};
 
 pub use arrangement::{arrange, Arrangement, Tolerances};
@@ -50,7 +51,7 @@ pub const MAX_NEAR_PAIRS: usize = 2_000_000;
 pub const MAX_FILE_BYTES: usize = 16 << 20;
 
 /// What a line of a dieline does.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Role {
     /// The knife cuts the board here.
@@ -78,7 +79,7 @@ pub fn unit_factor(unit: &str) -> Option<f64> {
 }
 
 /// The file formats [`import`] reads.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Format {
     /// FOLD v1.2 (JSON).
@@ -116,56 +117,106 @@ impl Format {
 }
 
 /// How to read a dieline (every field optional; JSON camelCase).
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, rename_all = "camelCase")]
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
 pub struct ImportOptions {
     /// The id of the panel that stays on the bench; default the largest panel.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub base: Option<String>,
     /// Final fold angles (degrees, inside-up convention) by crease id, over the file's.
-    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
     pub angles: BTreeMap<String, f64>,
     /// The drawing shows the outside face: turn the blank over.
-    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub flip: bool,
     /// Board thickness (mm); default the file's (FOLD `cartonfold:thickness`) or 2 mm.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub thickness: Option<f64>,
     /// Line ends closer than this (mm) meet; default 0.1 mm.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub snap: Option<f64>,
     /// The carton's name; default the file's (CF2's MAIN name, FOLD's title; DXF has none).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub name: Option<String>,
     /// CF2 line types: code → role, over the defaults 1 = cut, 2 = crease (others ignored).
-    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
     pub line_types: BTreeMap<String, Role>,
     /// DXF layers: name (any case) → role, over the name heuristics.
-    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
     pub layers: BTreeMap<String, Role>,
     /// DXF colours: AutoCAD colour index → role, for layers the names do not settle.
-    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
     pub colors: BTreeMap<String, Role>,
     /// The length unit of the file's coordinates (`mm`, `cm`, `m`, `in`, `ft`, `pt`), over what
     /// the file says; needed for a FOLD file without `frame_unit`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub unit: Option<String>,
     /// Millimetres per drawing unit, instead of `unit` (a unit-square crease pattern 300 mm wide:
     /// 300).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub scale: Option<f64>,
     /// How far (mm) a crease may stop short of a line and still be extended to it; with
     /// `snapOffsetCreases`, also how far off a panel edge a crease may sit and be moved onto it.
     /// Default 1.5 mm.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub crease_offset: Option<f64>,
     /// Move creases drawn up to `creaseOffset` off the panel edge at both ends (below a slot end,
     /// behind shoulder cuts) onto the edge, making those panels convex. Off by default: such
     /// offsets are the designer's allowance for the board's thickness, so that flaps stack (on
     /// the corpus's slotted case, moving them makes 11 pairs of flaps overlap in the folded box
     /// instead of 1), and a panel with a step is planned as one rigid body anyway.
-    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub snap_offset_creases: bool,
+}
+
+impl Read for Role {
+    fn read(v: &Json, at: &At) -> Result<Self, JsonError> {
+        match v {
+            Json::String(s) if s == "cut" => Ok(Role::Cut),
+            Json::String(s) if s == "crease" => Ok(Role::Crease),
+            Json::String(s) if s == "ignore" => Ok(Role::Ignore),
+            Json::String(s) => {
+                Err(at.error(format!("unknown variant `{s}`, expected one of `cut`, `crease`, `ignore`")))
+            }
+            _ => Err(at.invalid_type(v, "`cut`, `crease` or `ignore`")),
+        }
+    }
+}
+
+impl Read for ImportOptions {
+    fn read(v: &Json, at: &At) -> Result<Self, JsonError> {
+        let names = [
+            "base",
+            "angles",
+            "flip",
+            "thickness",
+            "snap",
+            "name",
+            "lineTypes",
+            "layers",
+            "colors",
+            "unit",
+            "scale",
+            "creaseOffset",
+            "snapOffsetCreases",
+        ];
+        let o = Fields::new(v, at, &names)?;
+        Ok(ImportOptions {
+            base: o.opt("base")?,
+            angles: o.or_default("angles")?,
+            flip: o.or_default("flip")?,
+            thickness: o.opt("thickness")?,
+            snap: o.opt("snap")?,
+            name: o.opt("name")?,
+            line_types: o.or_default("lineTypes")?,
+            layers: o.or_default("layers")?,
+            colors: o.or_default("colors")?,
+            unit: o.opt("unit")?,
+            scale: o.opt("scale")?,
+            crease_offset: o.opt("creaseOffset")?,
+            snap_offset_creases: o.or_default("snapOffsetCreases")?,
+        })
+    }
 }
 
 /// What kind of problem an [`ImportError`] reports (the JS API's `.code`).

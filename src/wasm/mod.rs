@@ -10,11 +10,11 @@
 //! carton spec. The npm package's JavaScript joins them into one API (`js/`).
 
 use js_sys::{Array, Reflect};
-use serde::de::DeserializeOwned;
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
-use crate::model::{self, SpecError};
+use crate::json::{At, Json, JsonError, Read};
+use crate::model::{self, CartonSpec, SpecError};
 
 #[cfg(not(feature = "tools"))]
 mod planner;
@@ -52,94 +52,129 @@ const NON_FINITE: &str = "\u{0}cartonfold:non-finite:";
 // The one JS helper: `JSON.stringify` inside a JS try/catch, so that nothing a getter, a Proxy
 // trap, a `toJSON` or a stack overflow (20,000 nested arrays) throws ever unwinds through a Rust
 // frame — it would leave a carton borrowed and, after enough of them, the instance dead. A
-// replacer written in Rust would itself run inside the recursion, so it is JS too.
+// replacer written in Rust would itself run inside the recursion, so it is JS too. Then
+// `JSON.parse` makes the text a plain tree (no getters, no prototypes) that Rust walks; a text
+// argument (`isText`) is only parsed. It returns `{ value }`, or `{ code, message }`.
 #[wasm_bindgen(inline_js = r#"
-export function cartonfoldReadJson(value, limit) {
-  let text;
+export function cartonfoldReadJson(value, limit, isText) {
+  let text = value;
+  if (!isText) {
+    try {
+      text = JSON.stringify(value, (key, v) =>
+        typeof v === 'number' && !Number.isFinite(v) ? '\u0000cartonfold:non-finite:' + v : v);
+    } catch (e) {
+      let why = 'a value it holds threw';
+      try { if (e instanceof Error) why = String(e.message); } catch { /* a hostile error */ }
+      return { code: 'bad-argument', message: 'cannot be read as JSON: ' + why };
+    }
+    if (typeof text !== 'string') {
+      return { code: 'bad-argument', message: 'expected a JSON value (no functions, symbols or undefined)' };
+    }
+  }
+  if (text.length > limit) return { code: 'too-many', message: 'more than ' + limit + ' characters of JSON' };
   try {
-    text = JSON.stringify(value, (key, v) =>
-      typeof v === 'number' && !Number.isFinite(v) ? '\u0000cartonfold:non-finite:' + v : v);
+    return { value: JSON.parse(text) };
   } catch (e) {
-    let why = 'a value it holds threw';
-    try { if (e instanceof Error) why = String(e.message); } catch { /* a hostile error */ }
-    return ['bad-argument', 'cannot be read as JSON: ' + why];
+    return { code: 'syntax', message: String(e.message) };
   }
-  if (typeof text !== 'string') {
-    return ['bad-argument', 'expected a JSON value (no functions, symbols or undefined)'];
-  }
-  if (text.length > limit) return ['too-many', 'more than ' + limit + ' characters of JSON'];
-  return text;
 }
 "#)]
 extern "C" {
     #[wasm_bindgen(js_name = cartonfoldReadJson)]
-    fn read_json(value: &JsValue, limit: u32) -> JsValue;
+    fn read_json(value: &JsValue, limit: u32, is_text: bool) -> JsValue;
 }
 
-/// The JSON text of a JS argument (see `read_json`); NaN and infinities, which JSON cannot
-/// carry, are marked by the replacer, then reported with their path.
-pub(crate) fn json_text(value: &JsValue, prefix: &str) -> Result<String, JsValue> {
-    let read = read_json(value, MAX_ARGUMENT_CHARS as u32);
-    let Some(text) = read.as_string() else {
-        let failed: Array = read.unchecked_into();
-        let (code, message) = (failed.get(0).as_string(), failed.get(1).as_string());
-        return Err(error(&code.unwrap_or_default(), prefix, &message.unwrap_or_default()));
-    };
-    if text.contains("\\u0000cartonfold:non-finite:") {
-        if let Ok(v) = serde_json::from_str::<serde_json::Value>(&text) {
-            if let Some((at, x)) = first_non_finite(&v, String::new()) {
-                let path = join(prefix, &at);
-                return Err(error("not-finite", &path, &format!("{x} is not a finite number")));
-            }
+/// How deep a tree may nest (serde_json's limit for the CLI's files, so both refuse the same).
+const MAX_DEPTH: usize = 128;
+
+/// A JS argument (or, `is_text`, a JSON text) as a [`Json`] tree; `at` names the argument.
+fn tree_of(value: &JsValue, is_text: bool, at: &At) -> Result<Json, JsValue> {
+    let read = read_json(value, MAX_ARGUMENT_CHARS as u32, is_text);
+    let field = |name: &str| Reflect::get(&read, &name.into()).unwrap_or(JsValue::UNDEFINED);
+    if let Some(code) = field("code").as_string() {
+        return Err(error(&code, &at.path(), &field("message").as_string().unwrap_or_default()));
+    }
+    tree(&field("value"), at, 0).map_err(|e| spec_error(&model::json_error(e)))
+}
+
+/// Walks a tree `JSON.parse` made: plain objects, arrays, strings, numbers, booleans and null.
+fn tree(v: &JsValue, at: &At, depth: usize) -> Result<Json, JsonError> {
+    if depth > MAX_DEPTH {
+        return Err(at.error(format!("nested more than {MAX_DEPTH} deep")));
+    }
+    if v.is_null() {
+        Ok(Json::Null)
+    } else if let Some(b) = v.as_bool() {
+        Ok(Json::Bool(b))
+    } else if let Some(x) = v.as_f64() {
+        Ok(Json::Number(x))
+    } else if let Some(s) = v.as_string() {
+        Ok(match s.strip_prefix(NON_FINITE) {
+            Some("-Infinity") => Json::Number(f64::NEG_INFINITY),
+            Some("Infinity") => Json::Number(f64::INFINITY),
+            Some(_) => Json::Number(f64::NAN),
+            None => Json::String(s),
+        })
+    } else if Array::is_array(v) {
+        let items: &Array = v.unchecked_ref();
+        let mut out = Vec::with_capacity(items.length() as usize);
+        for i in 0..items.length() {
+            out.push(tree(&items.get(i), &at.index(i as usize), depth + 1)?);
         }
-    }
-    Ok(text)
-}
-
-/// `prefix` (the argument's name) joined to a path inside it.
-pub(crate) fn join(prefix: &str, inner: &str) -> String {
-    match (prefix.is_empty(), matches!(inner, "" | "." | "?")) {
-        (_, true) => prefix.to_owned(),
-        (true, false) => inner.to_owned(),
-        (false, false) if inner.starts_with('[') => format!("{prefix}{inner}"),
-        (false, false) => format!("{prefix}.{inner}"),
-    }
-}
-
-/// The path and text of the first marked non-finite number in `v`.
-pub(crate) fn first_non_finite(v: &serde_json::Value, at: String) -> Option<(String, String)> {
-    match v {
-        serde_json::Value::String(s) => s.strip_prefix(NON_FINITE).map(|x| (at, x.to_owned())),
-        serde_json::Value::Array(items) => {
-            items.iter().enumerate().find_map(|(i, item)| first_non_finite(item, format!("{at}[{i}]")))
+        Ok(Json::Array(out))
+    } else {
+        let keys = js_sys::Object::keys(v.unchecked_ref::<js_sys::Object>());
+        let mut entries = Vec::with_capacity(keys.length() as usize);
+        for key in keys.iter() {
+            let item = Reflect::get(v, &key).unwrap_or(JsValue::NULL);
+            let key = key.as_string().unwrap_or_default();
+            let value = tree(&item, &at.key(&key), depth + 1)?;
+            entries.push((key, value));
         }
-        serde_json::Value::Object(map) => map.iter().find_map(|(k, item)| {
-            first_non_finite(item, if at.is_empty() { k.clone() } else { format!("{at}.{k}") })
-        }),
-        _ => None,
+        Ok(Json::Object(entries))
     }
 }
 
-/// Deserializes `value` with field paths; `prefix` names the argument (`options`, `params`).
+/// The place an argument named `prefix` (`options`, `params`; `""` for a spec) starts at.
+fn root(prefix: &str) -> At<'_> {
+    if prefix.is_empty() {
+        At::ROOT
+    } else {
+        At::ROOT.key(prefix)
+    }
+}
+
+/// Reads `value` with field paths; `prefix` names the argument (`options`, `params`).
 ///
-/// serde-wasm-bindgen reads only the fields a struct declares, so unknown fields would pass
-/// silently; the value goes through its JSON text instead ([`json_text`]), parsed by the same
-/// code as the CLI's files, which sees every key and reports the same paths and messages.
-pub(crate) fn from_js<T: DeserializeOwned>(value: &JsValue, prefix: &str) -> Result<T, JsValue> {
-    let text = json_text(value, prefix)?;
-    crate::json::from_str(&text).map_err(|e| {
-        let path = join(prefix, &e.path);
-        spec_error(&model::syntax_error(crate::json::JsonError { path, ..e }))
-    })
+/// serde-wasm-bindgen would read only the fields a type declares, so unknown fields would pass
+/// silently; the value goes through `JSON.stringify` and `JSON.parse` instead ([`read_json`]),
+/// and the same readers as the CLI's files (`crate::json`) see every key and report the same
+/// paths and messages.
+pub(crate) fn from_js<T: Read>(value: &JsValue, prefix: &str) -> Result<T, JsValue> {
+    let at = root(prefix);
+    let at = &at;
+    let tree = tree_of(value, false, at)?;
+    T::read(&tree, at).map_err(|e| spec_error(&model::json_error(e)))
 }
 
 /// An optional object argument: `None` for undefined or null.
-pub(crate) fn optional<T: DeserializeOwned>(value: &JsValue, prefix: &str) -> Result<Option<T>, JsValue> {
+pub(crate) fn optional<T: Read>(value: &JsValue, prefix: &str) -> Result<Option<T>, JsValue> {
     if value.is_undefined() || value.is_null() {
         Ok(None)
     } else {
         from_js(value, prefix).map(Some)
     }
+}
+
+/// A carton from its spec object or its JSON text (the planner's `specJson()`, a file's text).
+pub(crate) fn carton_of(spec: &JsValue) -> Result<model::Carton, JsValue> {
+    let spec: CartonSpec = if spec.is_string() {
+        let tree = tree_of(spec, true, &At::ROOT)?;
+        CartonSpec::read(&tree, &At::ROOT).map_err(|e| spec_error(&model::json_error(e)))?
+    } else {
+        from_js(spec, "")?
+    };
+    model::Carton::from_spec(spec).map_err(|e| spec_error(&e))
 }
 
 /// A string argument, refused by type before its characters are copied (the generated glue

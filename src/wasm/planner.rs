@@ -4,9 +4,10 @@ use js_sys::{Float32Array, Function};
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
-use super::{error, from_js, json_text, optional, spec_error, text, to_js, type_name, MAX_ARGUMENT_CHARS};
+use super::{carton_of, error, from_js, optional, spec_error, text, to_js, type_name};
 use crate::cell::{paper_cell, CellSpec};
 use crate::collision::{CheckOptions, Checker};
+use crate::json::Json;
 use crate::kinematics::{centres, connectivity, dimensions, poses};
 use crate::model;
 use crate::presets::{self, PresetParams};
@@ -218,13 +219,7 @@ impl JsCarton {
     pub fn new(
         #[wasm_bindgen(unchecked_param_type = "CartonSpec | string")] spec: JsValue,
     ) -> Result<JsCarton, JsValue> {
-        let carton = if spec.is_string() {
-            model::Carton::from_json(&text(&spec, "spec", MAX_ARGUMENT_CHARS)?)
-        } else {
-            model::Carton::from_spec(from_js(&spec, "")?)
-        }
-        .map_err(|e| spec_error(&e))?;
-        Ok(JsCarton { carton, warnings: Vec::new() })
+        Ok(JsCarton { carton: carton_of(&spec)?, warnings: Vec::new() })
     }
 
     /// What `importCarton` skipped or guessed reading this carton's file (empty otherwise).
@@ -423,7 +418,6 @@ impl JsCarton {
     /// Reads an angle argument: undefined or null (the flat blank), an array or typed array in
     /// crease order, or an object keyed by crease id (missing creases stay at their initial angle).
     fn angles(&self, value: JsValue) -> Result<Vec<f64>, JsValue> {
-        use serde_json::Value;
         let creases = &self.carton.creases;
         let mut out: Vec<f64> = creases.iter().map(|c| c.initial).collect();
         if value.is_undefined() || value.is_null() {
@@ -432,35 +426,40 @@ impl JsCarton {
         // A typed array's JSON is an object keyed "0", "1", …: read it as the list it is
         // (`ArrayBuffer.isView` reads an internal slot and runs no trap).
         let view = js_sys::ArrayBuffer::is_view(&value);
-        let parsed: Value = serde_json::from_str(&json_text(&value, "angles")?)
-            .map_err(|e| error("syntax", "angles", &e.to_string()))?;
-        let number = |v: &Value, at: &str| -> Result<f64, JsValue> {
-            v.as_f64()
-                .ok_or_else(|| error("out-of-range", at, &format!("{v} is not an angle in [-180, 180]")))
+        let parsed: Json = from_js(&value, "angles")?;
+        let number = |v: &Json, at: &str| -> Result<f64, JsValue> {
+            match v {
+                Json::Number(x) if !x.is_finite() => {
+                    Err(error("not-finite", at, &format!("{x} is not a finite number")))
+                }
+                Json::Number(x) => Ok(*x),
+                _ => Err(error("out-of-range", at, "not an angle in [-180, 180]")),
+            }
         };
+        let count_error =
+            |n: usize| error("out-of-range", "angles", &format!("{n} angles for {} creases", creases.len()));
         let mut given = Vec::new();
-        match parsed {
-            Value::Array(items) => {
+        match &parsed {
+            Json::Array(items) => {
                 if items.len() != creases.len() {
-                    let m = format!("{} angles for {} creases", items.len(), creases.len());
-                    return Err(error("out-of-range", "angles", &m));
+                    return Err(count_error(items.len()));
                 }
                 for (i, v) in items.iter().enumerate() {
                     given.push((i, number(v, &format!("angles[{i}]"))?));
                 }
             }
-            Value::Object(map) if view => {
-                if map.len() != creases.len() {
-                    let m = format!("{} angles for {} creases", map.len(), creases.len());
-                    return Err(error("out-of-range", "angles", &m));
+            Json::Object(entries) if view => {
+                if entries.len() != creases.len() {
+                    return Err(count_error(entries.len()));
                 }
                 for i in 0..creases.len() {
-                    let v = map.get(&i.to_string()).unwrap_or(&Value::Null);
+                    let key = i.to_string();
+                    let v = entries.iter().find(|(k, _)| *k == key).map_or(&Json::Null, |(_, v)| v);
                     given.push((i, number(v, &format!("angles[{i}]"))?));
                 }
             }
-            Value::Object(map) => {
-                for (id, v) in &map {
+            Json::Object(entries) => {
+                for (id, v) in entries {
                     let i = self.carton.crease_by_id(id).ok_or_else(|| {
                         error("unknown-id", &format!("angles.{id}"), &format!("unknown crease \"{id}\""))
                     })?;

@@ -5,11 +5,11 @@
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
-use super::{error, from_js, optional, spec_error, text, to_js, MAX_ARGUMENT_CHARS};
+use super::{carton_of, error, from_js, optional, spec_error, text, to_js};
 use crate::cell::CellSpec;
 use crate::dieline::{self, Format, ImportError, ImportOptions};
 use crate::export;
-use crate::model::{Carton, CartonSpec};
+use crate::model::Carton;
 
 fn import_error(e: &ImportError) -> JsValue {
     error(e.code.as_str(), &e.at, &e.message)
@@ -17,12 +17,7 @@ fn import_error(e: &ImportError) -> JsValue {
 
 /// The carton from the planner's `specJson()` (or a spec object).
 fn carton(spec: &JsValue) -> Result<Carton, JsValue> {
-    if spec.is_string() {
-        Carton::from_json(&text(spec, "spec", MAX_ARGUMENT_CHARS)?)
-    } else {
-        Carton::from_spec(from_js::<CartonSpec>(spec, "")?)
-    }
-    .map_err(|e| spec_error(&e))
+    carton_of(spec)
 }
 
 fn format(value: &JsValue) -> Result<Format, JsValue> {

@@ -31,6 +31,8 @@ test('the tarball holds the package: entries, both modules, declarations, licenc
   const gz = (f) => gzipSync(readFileSync(join(project.dir, 'node_modules/cartonfold', f)), { level: 9 }).length;
   const kib = (n) => `${(n / 1024).toFixed(0)} KiB`;
   console.log(`# tarball ${kib(statSync(project.tarball).size)} (unpacked ${kib(project.pack.unpackedSize)}); planner ${kib(size('cartonfold_bg.wasm'))} raw, ${kib(gz('cartonfold_bg.wasm'))} gzipped; tools ${kib(size('cartonfold_tools_bg.wasm'))} raw, ${kib(gz('cartonfold_tools_bg.wasm'))} gzipped`);
+  // An embedder that only plans loads the planner module alone: it stays within 400 KiB.
+  assert.ok(size('cartonfold_bg.wasm') <= 400 * 1024, `the planner module is ${kib(size('cartonfold_bg.wasm'))}`);
 });
 
 test('plain Node ESM: import and plan, no init call; the tools load on first use', () => {

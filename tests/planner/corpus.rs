@@ -170,7 +170,7 @@ fn every_corpus_file_imports_and_plans_or_is_refused_for_its_reason() {
     for (file, options, expect) in rows {
         let text = std::fs::read_to_string(dir.join(file)).unwrap();
         let format = Format::from_path(file).unwrap();
-        let options: ImportOptions = serde_json::from_value(options).unwrap();
+        let options: ImportOptions = cartonfold::json::from_str(&options.to_string()).unwrap();
         let result = dieline::import(&text, format, &options);
         let line = match (&expect, result) {
             (Refused(code, text), Err(e)) if e.code == *code && e.to_string().contains(text) => {

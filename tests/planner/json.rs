@@ -1,28 +1,12 @@
-//! `cartonfold::json` names the same field as serde_path_to_error (which it replaced) for every
-//! kind of mistake at every value of real documents: carton specs, a cell, plan options.
+//! `cartonfold::json` names the value a mistake is in, for every kind of mistake at every value
+//! of real documents: carton specs, a cell, plan options. The test knows where it put each
+//! mistake, so it checks the reported path against that place.
 
 use cartonfold::cell::{paper_cell, CellSpec};
+use cartonfold::json::{self, Json, Read};
 use cartonfold::search::PlanOptionsSpec;
 use cartonfold::{preset, Carton, CartonSpec, PresetParams};
-use serde::de::DeserializeOwned;
 use serde_json::{json, Value};
-
-/// serde_path_to_error's path, in the form the project reports (no "." for the document).
-fn reference<T: DeserializeOwned>(text: &str) -> Option<String> {
-    let de = &mut serde_json::Deserializer::from_str(text);
-    let e = serde_path_to_error::deserialize::<_, T>(de).err()?;
-    // It writes "." for the document and "?" for a key not yet read (a document cut short
-    // there); cartonfold names the object instead.
-    let path = e.path().to_string();
-    let path = path.trim_end_matches(".?");
-    let path = if path == "." || path == "?" { String::new() } else { path.to_owned() };
-    let message = e.into_inner().to_string();
-    Some(match message.strip_prefix("missing field `").and_then(|m| m.split('`').next()) {
-        Some(field) if path.is_empty() => field.to_owned(),
-        Some(field) => format!("{path}.{field}"),
-        None => path,
-    })
-}
 
 /// Every JSON pointer to a value in `v`, the document first.
 fn pointers(v: &Value, at: String, out: &mut Vec<String>) {
@@ -34,60 +18,110 @@ fn pointers(v: &Value, at: String, out: &mut Vec<String>) {
     }
 }
 
+/// A JSON pointer (`/panels/2/outline`) as the project writes paths (`panels[2].outline`).
+fn path_of(pointer: &str, doc: &Value) -> String {
+    let mut out = String::new();
+    let mut at = doc;
+    for step in pointer.split('/').skip(1) {
+        match at {
+            Value::Array(items) => {
+                out += &format!("[{step}]");
+                at = &items[step.parse::<usize>().unwrap()];
+            }
+            _ => {
+                if !out.is_empty() {
+                    out.push('.');
+                }
+                out += step;
+                at = &at[step];
+            }
+        }
+    }
+    out
+}
+
+/// `path` is `place` or a value inside it.
+fn within(path: &str, place: &str) -> bool {
+    path == place
+        || place.is_empty()
+        || path.strip_prefix(place).is_some_and(|rest| rest.starts_with('.') || rest.starts_with('['))
+}
+
+/// One document with one mistake: its text, and the path the error must name (`None`: it may
+/// be refused anywhere, or not at all).
+struct Mistake {
+    text: String,
+    place: Option<String>,
+    exact: bool,
+}
+
 /// Each mistake a user makes at a value: another type, null, a huge number, a stray key, a
-/// missing key (objects), a truncated document.
-fn mistakes(doc: &Value) -> Vec<String> {
+/// missing key (objects), an escaped key, a truncated document.
+fn mistakes(doc: &Value) -> Vec<Mistake> {
     let mut at = Vec::new();
     pointers(doc, String::new(), &mut at);
     let mut out = Vec::new();
     for p in &at {
+        let place = path_of(p, doc);
         let replaced =
             [json!("x"), json!(null), json!(7), json!([1]), json!({ "q": 1 }), json!(true), json!(-1)];
         for r in replaced {
             let mut d = doc.clone();
             *d.pointer_mut(p).unwrap() = r;
-            out.push(d.to_string());
-            out.push(serde_json::to_string_pretty(&d).unwrap());
+            out.push(Mistake { text: d.to_string(), place: Some(place.clone()), exact: false });
+            let text = serde_json::to_string_pretty(&d).unwrap();
+            out.push(Mistake { text, place: Some(place.clone()), exact: false });
         }
         let mut d = doc.clone();
         if let Some(Value::Object(m)) = d.pointer_mut(p) {
             m.insert("colour".into(), json!("brown"));
-            out.push(d.to_string());
+            let colour = if place.is_empty() { "colour".to_owned() } else { format!("{place}.colour") };
+            out.push(Mistake { text: d.to_string(), place: Some(colour), exact: true });
             let keys: Vec<String> = doc.pointer(p).unwrap().as_object().unwrap().keys().cloned().collect();
             for k in keys {
                 let mut d = doc.clone();
                 d.pointer_mut(p).unwrap().as_object_mut().unwrap().remove(&k);
-                out.push(d.to_string());
+                let missing = if place.is_empty() { k.clone() } else { format!("{place}.{k}") };
+                out.push(Mistake { text: d.to_string(), place: Some(missing), exact: true });
             }
         }
-        let text = doc.to_string().replace("\"line\"", "\"li\\u006ee\"");
-        out.push(text);
     }
     let text = serde_json::to_string_pretty(doc).unwrap();
     for cut in (0..text.len()).step_by(97) {
-        out.push(text[..cut].to_owned());
-        out.push(format!("{}1e999{}", &text[..cut], &text[cut..]));
+        out.push(Mistake { text: text[..cut].to_owned(), place: None, exact: false });
+        out.push(Mistake {
+            text: format!("{}1e999{}", &text[..cut], &text[cut..]),
+            place: None,
+            exact: false,
+        });
     }
     out
 }
 
-fn agree<T: DeserializeOwned>(doc: &Value) -> usize {
+/// Every mistake's error names its place; returns how many were refused.
+fn agree<T: Read + PartialEq + std::fmt::Debug>(doc: &Value) -> usize {
+    let good: T = json::from_str(&doc.to_string()).unwrap();
+    // A key written with an escape is the same key.
+    let escaped = doc.to_string().replace("\"line\"", "\"li\\u006ee\"");
+    assert_eq!(json::from_str::<T>(&escaped).unwrap(), good);
     let mut failures = 0;
-    for text in mistakes(doc) {
-        let ours = cartonfold::json::from_str::<T>(&text).err().map(|e| e.path);
-        let e = serde_json::from_str::<T>(&text).err().map(|e| (e.line(), e.column(), e.to_string()));
-        assert_eq!(ours, reference::<T>(&text), "for {text:?} {e:?} {}", std::any::type_name::<T>());
-        failures += usize::from(ours.is_some());
+    for Mistake { text, place, exact } in mistakes(doc) {
+        let Err(e) = json::from_str::<T>(&text) else { continue };
+        failures += 1;
+        if let Some(place) = place {
+            let named = if exact { e.path == place } else { within(&e.path, &place) };
+            assert!(named, "{e} for a mistake at {place:?} in {text}");
+        }
     }
     failures
 }
 
 #[test]
-fn json_errors_name_the_same_field_as_serde_path_to_error() {
+fn json_errors_name_the_value_the_mistake_is_in() {
     let tray = serde_json::to_value(preset("tray", &PresetParams::default()).unwrap()).unwrap();
     let mut with_cell =
         serde_json::to_value(preset("paper-tray", &PresetParams::default()).unwrap()).unwrap();
-    let carton = Carton::from_spec(serde_json::from_value(with_cell.clone()).unwrap()).unwrap();
+    let carton = Carton::from_spec(json::from_str(&with_cell.to_string()).unwrap()).unwrap();
     let cell = serde_json::to_value(paper_cell(&carton)).unwrap();
     with_cell["cell"] = cell.clone();
     let options = json!({ "rank": ["aerial", "maxDim"], "top": 5, "check": "sampled", "toleranceAngle": 2, "budget": 1e9 });
@@ -96,4 +130,25 @@ fn json_errors_name_the_same_field_as_serde_path_to_error() {
         + agree::<CellSpec>(&cell)
         + agree::<PlanOptionsSpec>(&options);
     assert!(failed > 2_000, "only {failed} documents were refused");
+}
+
+/// What both parsers share with `JSON.parse`: a repeated key keeps its first place and its last
+/// value; integers beyond 2^53 are the nearest double; a number beyond the doubles is not
+/// finite (JavaScript reads it as Infinity) and is named.
+#[test]
+fn the_tree_reads_like_json_parse() {
+    let v = json::parse(r#"{"a": 1, "b": [true, null], "a": "x"}"#).unwrap();
+    let expected = Json::Object(vec![
+        ("a".into(), Json::String("x".into())),
+        ("b".into(), Json::Array(vec![Json::Bool(true), Json::Null])),
+    ]);
+    assert_eq!(v, expected);
+    assert_eq!(json::parse("18446744073709551615").unwrap(), Json::Number(18_446_744_073_709_551_615.0));
+    assert_eq!(json::parse("-0.0").unwrap(), Json::Number(-0.0));
+    let e = json::parse(r#"{"panels": [{"outline": [[1e999, 0]]}]}"#).unwrap_err();
+    assert_eq!((e.code, e.path.as_str()), (cartonfold::SpecErrorCode::NotFinite, "panels[0].outline[0][0]"));
+    let e = json::from_str::<PlanOptionsSpec>(r#"{"top": 1.5}"#).unwrap_err();
+    assert_eq!(e.path, "top");
+    let e = json::from_str::<PlanOptionsSpec>(r#"{"top": -1}"#).unwrap_err();
+    assert!(e.message.contains("non-negative"), "{e}");
 }

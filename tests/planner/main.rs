@@ -381,7 +381,7 @@ fn bad_input_names_the_field_and_never_panics() {
     let huge = good.to_string().replace("\"thickness\":2", "\"thickness\":1e400");
     assert_eq!(Carton::from_json(&huge).unwrap_err().path, "thickness");
     // NaN cannot be written in JSON but can be built in code (and arrives from JavaScript).
-    let mut spec: cartonfold::CartonSpec = serde_json::from_value(good.clone()).unwrap();
+    let mut spec: cartonfold::CartonSpec = cartonfold::json::from_str(&good.to_string()).unwrap();
     spec.creases[0].final_angle = f64::NAN;
     let e = Carton::from_spec(spec).unwrap_err();
     assert_eq!((e.path.as_str(), e.code), ("creases[0].final", SpecErrorCode::NotFinite));

@@ -387,7 +387,7 @@ fn load(source: &str, size: &Size, import: &ImportArgs) -> Result<Carton, Fail> 
 }
 
 /// Reads a JSON file into `T`, naming the field at fault.
-fn read_json<T: serde::de::DeserializeOwned>(path: &str) -> Result<T, Fail> {
+fn read_json<T: cartonfold::json::Read>(path: &str) -> Result<T, Fail> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
     Ok(cartonfold::json::from_str(&text).map_err(|e| format!("{path}: {e}"))?)
 }
