@@ -62,6 +62,63 @@ impl Count {
         Count(out)
     }
 
+    /// The product with `other`.
+    #[must_use]
+    pub fn mul(&self, other: &Count) -> Count {
+        let mut out = vec![0u64; self.0.len() + other.0.len()];
+        for (i, &a) in self.0.iter().enumerate() {
+            let mut carry = 0u128;
+            for (j, &b) in other.0.iter().enumerate() {
+                let t = u128::from(a) * u128::from(b) + u128::from(out[i + j]) + carry;
+                out[i + j] = t as u64;
+                carry = t >> 64;
+            }
+            out[i + other.0.len()] = carry as u64;
+        }
+        while out.last() == Some(&0) {
+            out.pop();
+        }
+        Count(out)
+    }
+
+    /// The quotient by a small divisor that divides the value exactly (the remainder is dropped).
+    #[must_use]
+    fn div_exact(&self, k: u64) -> Count {
+        let mut out = self.0.clone();
+        let mut rem = 0u128;
+        for limb in out.iter_mut().rev() {
+            let cur = (rem << 64) | u128::from(*limb);
+            *limb = (cur / u128::from(k)) as u64;
+            rem = cur % u128::from(k);
+        }
+        while out.last() == Some(&0) {
+            out.pop();
+        }
+        Count(out)
+    }
+
+    /// The binomial coefficient C(n, k).
+    #[must_use]
+    pub fn binomial(n: u64, k: u64) -> Count {
+        if k > n {
+            return Count::zero();
+        }
+        // C(n-k+i, i) from C(n-k+i-1, i-1): each step's quotient is exact.
+        (1..=k).fold(Count::one(), |c, i| c.times(n - k + i).div_exact(i))
+    }
+
+    /// The ways to interleave sequences of the given lengths: (Σ n)! / Π n!.
+    #[must_use]
+    pub fn multinomial(lengths: &[u64]) -> Count {
+        let mut total = 0;
+        let mut out = Count::one();
+        for &n in lengths {
+            total += n;
+            out = out.mul(&Count::binomial(total, n));
+        }
+        out
+    }
+
     /// The value if it fits in a `u64`.
     #[must_use]
     pub fn to_u64(&self) -> Option<u64> {
@@ -131,5 +188,19 @@ mod tests {
         assert_eq!(f.to_u64(), None);
         assert_eq!(Count::zero().to_string(), "0");
         assert_eq!(Count::from(u64::MAX).to_string(), u64::MAX.to_string());
+    }
+
+    #[test]
+    fn products_binomials_and_multinomials() {
+        let f30 = (2..=30u64).fold(Count::one(), |f, k| f.times(k));
+        let f20 = (2..=20u64).fold(Count::one(), |f, k| f.times(k));
+        let f50 = (2..=50u64).fold(Count::one(), |f, k| f.times(k));
+        assert_eq!(f30.mul(&f20).to_string(), "645334215311676394593146071296945369907200000000000");
+        assert_eq!(Count::binomial(64, 32).to_string(), "1832624140942590534");
+        assert_eq!(Count::binomial(5, 7), Count::zero());
+        // 50! / (30! 20!) = C(50, 20).
+        assert_eq!(Count::multinomial(&[30, 20]).mul(&f30).mul(&f20), f50);
+        assert_eq!(Count::multinomial(&[1; 6]).to_string(), "720");
+        assert_eq!(Count::zero().mul(&f30), Count::zero());
     }
 }

@@ -24,6 +24,7 @@ pub mod count;
 pub mod dieline;
 pub mod export;
 mod geometry;
+pub mod groups;
 pub mod json;
 pub mod kinematics;
 pub mod metrics;

@@ -150,6 +150,7 @@ pub fn preset(name: &str, params: &PresetParams) -> Result<CartonSpec, PresetErr
         "pentagon-box" => polygon_box(size, 5, name),
         "hex-box" => polygon_box(size, 6, name),
         "octagon-box" => polygon_box(size, 8, name),
+        "shelf-display" => shelf_display(size),
         _ => telescope_tray(size),
     })
 }
@@ -469,7 +470,7 @@ fn telescope_tray(s: Size) -> CartonSpec {
 /// The larger cartons of the benchmark (`cartonfold bench`): regular polygon boxes whose walls
 /// have a glue tab and a rolled rim, 4 creases a side (less the closing tab past four sides). [`preset`] builds them by name like
 /// the styles; [`presets`] lists only the styles.
-pub const BENCH_CARTONS: [PresetInfo; 4] = [
+pub const BENCH_CARTONS: [PresetInfo; 5] = [
     PresetInfo {
         name: "square-box",
         description: "A square box of side L: four walls of height H, a glue tab on one end of each that folds inside the next wall, and every wall's rim rolled over inward (a strip and an inner layer) trapping the tab (16 creases; W is not used)",
@@ -494,7 +495,41 @@ pub const BENCH_CARTONS: [PresetInfo; 4] = [
         creases: 31,
         defaults: [100.0, 100.0, 70.0, 2.0],
     },
+    PresetInfo {
+        name: "shelf-display",
+        description: "A counter display: a back panel H high with eight shelves L wide along its foot, 12 mm apart, each rolled up from the blank into a tube W deep — shelf, front lip, tuck back down, tab on the back — (32 creases in eight independent groups)",
+        creases: 32,
+        defaults: [90.0, 60.0, 250.0, 2.0],
+    },
 ];
+
+/// Eight shelves of width `s.l` along the foot of a back panel `s.h` high, 12 mm apart. Each is
+/// a strip rolled into a tube `s.w` deep: the shelf stands up (90°), a 30 mm front lip turns
+/// over the back (90°), the tuck comes back down (90°, stopping 2G above the back) and a tab
+/// turns onto the back (90°). The shelves are apart by more than they can reach, so each is a
+/// group of its own (`crate::groups`) and the carton's count is exact though its 2³² folded sets
+/// are never visited.
+fn shelf_display(s: Size) -> CartonSpec {
+    let (w, d, t, g) = (s.l, s.w, s.t, CLEARANCE);
+    let (lip, gap, count) = (30.0, 12.0, 8);
+    let length = count as f64 * (w + gap) + gap;
+    let mut b = Blank::new(format!("shelf-display {}x{}x{}", s.l, s.w, s.h), t);
+    b.panels[0].outline = Blank::rect(0.0, 0.0, length, s.h);
+    let tuck = d - 2.0 * t - 2.0 * g;
+    let tab = lip - 2.0 * t - 2.0 * g;
+    for k in 0..count {
+        let x0 = gap + k as f64 * (w + gap);
+        let x1 = x0 + w;
+        let (i, c) = (x0 + t + g, x1 - t - g);
+        let id = |part: &str| format!("{part}{}", k + 1);
+        let (y1, y2, y3) = (-d, -d - lip, -d - lip - tuck);
+        b.panel(&id("shelf"), &id("shelf"), "base", [x0, y1, x1, 0.0], [[x0, 0.0], [x1, 0.0]], 90.0);
+        b.panel(&id("lip"), &id("lip"), &id("shelf"), [x0, y2, x1, y1], [[x0, y1], [x1, y1]], 90.0);
+        b.panel(&id("tuck"), &id("tuck"), &id("lip"), [i, y3, c, y2], [[i, y2], [c, y2]], 90.0);
+        b.panel(&id("tab"), &id("tab"), &id("tuck"), [i, y3 - tab, c, y3], [[i, y3], [c, y3]], 90.0);
+    }
+    b.finish()
+}
 
 /// A regular `n`-gon box of side `s.l` and wall height `s.h`: per side a wall (90°), a glue tab
 /// on the wall's end (turning by the exterior angle θ = 360°/n to lie inside the next wall), a

@@ -97,6 +97,10 @@ pub struct PlanOptions {
     /// set); without, it finds the top K by a bounded best-first search and leaves the count
     /// unknown. It does that anyway when the sets outnumber `max_states`.
     pub count: bool,
+    /// Whether a carton whose folded sets outnumber `max_states` but that splits into
+    /// independent groups (see [`crate::groups`]) is counted group by group; the plan is the
+    /// same as counting the whole lattice would give.
+    pub groups: bool,
 }
 
 impl Default for PlanOptions {
@@ -111,6 +115,7 @@ impl Default for PlanOptions {
             budget: DEFAULT_BUDGET,
             relevance: true,
             count: true,
+            groups: true,
         }
     }
 }
@@ -140,6 +145,8 @@ pub struct PlanOptionsSpec {
     pub relevance: Option<bool>,
     /// Whether every valid sequence is counted (default true).
     pub count: Option<bool>,
+    /// Whether independent groups are counted apart (default true).
+    pub groups: Option<bool>,
 }
 
 /// Ranking criteria as a list or a comma-separated string.
@@ -165,6 +172,7 @@ impl Read for PlanOptionsSpec {
             "budget",
             "relevance",
             "count",
+            "groups",
         ];
         let o = Fields::new(v, at, &names)?;
         Ok(PlanOptionsSpec {
@@ -179,6 +187,7 @@ impl Read for PlanOptionsSpec {
             budget: o.opt("budget")?,
             relevance: o.opt("relevance")?,
             count: o.opt("count")?,
+            groups: o.opt("groups")?,
         })
     }
 }
@@ -213,6 +222,7 @@ impl PlanOptionsSpec {
         o.budget = self.budget.unwrap_or(o.budget);
         o.relevance = self.relevance.unwrap_or(o.relevance);
         o.count = self.count.unwrap_or(o.count);
+        o.groups = self.groups.unwrap_or(o.groups);
         // Progress reports carry the budget to JavaScript, whose numbers are exact up to 2⁵³
         // (about a year of work).
         if o.budget > MAX_BUDGET {
@@ -280,6 +290,11 @@ pub struct Progress {
     pub work: u64,
     /// The plan's budget of work units.
     pub budget: u64,
+    /// The most folded sets the running search can visit: 2^n for the counting search over n
+    /// folded creases, the sum of the groups' 2^n when it counts independent groups (see
+    /// [`crate::groups`]); 0 where there is no such bound (the tree search, the best-first
+    /// search), whose share of the run is `work` of `budget`.
+    pub states_bound: u64,
 }
 
 /// A ranked sequence's costs.
@@ -758,6 +773,8 @@ struct Search<'a> {
     blocked: HashMap<CreaseId, Blocked>,
     failed: crate::relevance::WordSet<(CreaseId, u64)>,
     stats: Stats,
+    /// Folded sets visited by earlier groups' searches, for one progress gauge over all.
+    progress_base: u64,
     limit: usize,
     /// The work of posing a state and measuring its terms: ten units per panel posed, two per
     /// prism corner boxed, one per outline vertex tested for an aerial fold.
@@ -810,6 +827,7 @@ impl<'a> Search<'a> {
             blocked: HashMap::new(),
             failed: crate::relevance::WordSet::default(),
             stats: Stats::default(),
+            progress_base: 0,
             limit: options.top.min(options.max_sequences),
             state_units: carton.panels.iter().map(|p| 10 + 5 * p.outline.len() as u64).sum(),
         }
@@ -900,6 +918,7 @@ impl<'a> Search<'a> {
 
     /// Passes the search's position to the meter's next progress call.
     fn at(&mut self, done: u64, total: u64, found: u64) {
+        let (done, total) = (done + self.progress_base, total + self.progress_base);
         let p = &mut self.checker.meter.progress;
         (p.states_done, p.states_total, p.sequences_found) = (done, total, found);
     }
@@ -949,6 +968,15 @@ impl<'a> Search<'a> {
                 Err(stop) => Outcome::of(stop, Vec::new()),
             };
         }
+        let groups =
+            if self.options.groups { crate::groups::groups(self.carton, self.full) } else { Vec::new() };
+        if groups.len() > 1 {
+            if let Some(outcome) = self.memo_groups(&groups) {
+                return outcome;
+            }
+        }
+        self.checker.meter.progress.states_bound =
+            1u64.checked_shl(self.active.len() as u32).unwrap_or(u64::MAX);
         let graph = match self.explore() {
             Ok(g) => g,
             Err(Stop::TooManyStates) => {
@@ -999,6 +1027,84 @@ impl<'a> Search<'a> {
             Ok(listed) => Outcome::Done { count, listed },
             Err(stop) => Outcome::of(stop, Vec::new()),
         }
+    }
+
+    /// Counts a carton that splits into independent `groups` group by group. Each group's
+    /// lattice is explored with the other groups flat — the same fold checks, since no fold in
+    /// one group can meet another — and its sequences counted; the groups' sequences interleave
+    /// freely. A blocked fold fails in its group's sets times every set of the other groups, and
+    /// its smallest failing set is its group's (the others flat). The best sequences come from
+    /// the bounded best-first search over the whole lattice, as when the carton is not counted.
+    /// `None` (the whole lattice is counted as usual) when a group alone has more than
+    /// `max_states` sets, or when the best-first search outgrows `max_states` on a carton whose
+    /// whole lattice fits in it.
+    fn memo_groups(&mut self, groups: &[u64]) -> Option<Outcome> {
+        let (active, full) = (self.active.clone(), self.full);
+        let mut counts = Vec::new();
+        let bound = groups.iter().fold(0u64, |b, g| b.saturating_add(1 << g.count_ones()));
+        self.checker.meter.progress.states_bound = bound;
+        // Each group's sets add to those of the groups before it: one gauge over the bound.
+        self.progress_base = 0;
+        for &g in groups {
+            self.active = active.iter().copied().filter(|c| g & c.bit() != 0).collect();
+            self.full = g;
+            let graph = self.explore();
+            self.progress_base += graph.as_ref().map_or(0, |graph| graph.states.len() as u64);
+            let graph = match graph {
+                Ok(graph) => graph,
+                Err(Stop::TooManyStates) => {
+                    (self.active, self.full) = (active, full);
+                    self.restart();
+                    return None;
+                }
+                Err(stop) => return Some(Outcome::of(stop, Vec::new())),
+            };
+            let mut ways = vec![Count::zero(); graph.states.len()];
+            for i in (0..graph.states.len()).rev() {
+                if graph.states[i] == g {
+                    ways[i] = Count::one();
+                    continue;
+                }
+                for f in &graph.edges[i] {
+                    let next = ways[f.next as usize].clone();
+                    ways[i].add(&next);
+                }
+            }
+            counts.push((g, graph.states.len() as u64, ways[0].clone()));
+        }
+        (self.active, self.full) = (active, full);
+        let sizes: Vec<u64> = counts.iter().map(|(g, _, _)| u64::from(g.count_ones())).collect();
+        let count = counts.iter().fold(Count::multinomial(&sizes), |c, (_, _, w)| c.mul(w));
+        // The blocked report over the whole lattice, before the best-first search adds its own.
+        let mut blocked = std::mem::take(&mut self.blocked);
+        for (c, b) in &mut blocked {
+            let others = counts
+                .iter()
+                .filter(|(g, _, _)| g & c.bit() == 0)
+                .fold(1u64, |p, &(_, n, _)| p.saturating_mul(n));
+            b.states = b.states.saturating_mul(others);
+        }
+        let sets = counts.iter().try_fold(1u64, |p, &(_, n, _)| p.checked_mul(n));
+        let fits = sets.is_some_and(|s| s <= self.options.max_states as u64);
+        match self.open() {
+            Ok(listed) => {
+                self.blocked = blocked;
+                Some(Outcome::Done { count, listed })
+            }
+            Err(Stop::TooManyStates | Stop::TooManyPrefixes) if fits => {
+                self.restart();
+                None
+            }
+            Err(stop) => Some(Outcome::of(stop, Vec::new())),
+        }
+    }
+
+    /// Forgets what a search found (blocked folds, statistics) before another one starts.
+    fn restart(&mut self) {
+        self.progress_base = 0;
+        self.blocked.clear();
+        self.failed = crate::relevance::WordSet::default();
+        self.stats = Stats::default();
     }
 
     /// Lists the best `limit` sequences in exact rank order: A* over the state DAG with the exact
@@ -1052,6 +1158,8 @@ impl<'a> Search<'a> {
     /// much as each of the K before it (same bound, popped later), so with any completion it is
     /// beaten by K sequences. Complete sequences pop in exact (cost, id order) order.
     fn open(&mut self) -> Result<Vec<(Terms, Vec<CreaseId>)>, Stop> {
+        self.progress_base = 0;
+        self.checker.meter.progress.states_bound = 0;
         let options: &'a PlanOptions = self.options;
         let rank = &options.rank[..];
         let mut states: Vec<OpenState> = Vec::new();

@@ -243,7 +243,6 @@ async function run() {
   $('progress').removeAttribute('value');
   $('progress-text').textContent = 'starting…';
   state.runMode = options().mode;
-  state.runBound = 2 ** state.carton.foldedCreaseIds.length;
   const search = (state.search = new AbortController());
   try {
     const plan = await planner.plan(state.spec, {
@@ -281,20 +280,27 @@ function cancelled() {
 }
 
 /** A run's progress as a gauge that means what it says. The counting search visits each folded
- *  set once, and a carton of n folded creases has at most 2^n of them: the bar is the sets done
- *  of that bound. Once every known set is done the search is counting and listing (or, in the
- *  bounded search, about to find more), so the bar waits instead of showing done = total. The
- *  tree search visits orders, not sets: it shows its nodes and no total. */
+ *  set once, and a carton of n folded creases has at most 2^n of them (a carton of independent
+ *  groups: the sum of the groups' 2^n): the bar is the sets done of the planner's bound. Once
+ *  every known set is done the search is counting and listing, so the bar waits instead of
+ *  showing done = total. The best-first search (a carton too large to count) has no such bound:
+ *  the bar is its work of the budget. The tree search visits orders, not sets: it shows its
+ *  nodes and no total. */
 function showProgress(p) {
   const bar = $('progress');
   const n = (x) => x.toLocaleString('en-US');
   if (state.runMode === 'tree') {
     bar.removeAttribute('value');
     $('progress-text').textContent = `${n(p.statesDone)} tree nodes, ${n(p.sequencesFound)} sequences`;
+  } else if (!p.statesBound) {
+    bar.max = p.budget;
+    bar.value = Math.min(p.work, p.budget);
+    const share = Math.floor((100 * p.work) / p.budget);
+    $('progress-text').textContent = `best-first search: ${n(p.statesDone)} folded sets, ${share} % of the work budget`;
   } else if (p.statesDone < p.statesTotal) {
-    bar.max = state.runBound;
+    bar.max = p.statesBound;
     bar.value = p.statesDone;
-    $('progress-text').textContent = `${n(p.statesDone)} of at most ${n(state.runBound)} folded sets`;
+    $('progress-text').textContent = `${n(p.statesDone)} of at most ${n(p.statesBound)} folded sets`;
   } else {
     bar.removeAttribute('value');
     $('progress-text').textContent = `${n(p.statesDone)} folded sets explored; counting and ranking`;

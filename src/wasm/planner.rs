@@ -52,7 +52,7 @@ export type Criterion = "volume" | "maxDim" | "aerial" | "aerialFolds" | "outOfR
 export type CriteriaText = Criterion | `${Criterion},${Criterion}` | `${Criterion},${Criterion},${Criterion}`;
 /** The presets (`presets()` lists the first six; the polygon boxes are the bench's). */
 export type PresetName = "paper-tray" | "tray" | "lidded-tray" | "fefco-0201" | "fefco-0427" | "telescope-tray"
-  | "square-box" | "pentagon-box" | "hex-box" | "octagon-box";
+  | "square-box" | "pentagon-box" | "hex-box" | "octagon-box" | "shelf-display";
 /** Every `code` an error of this package carries. */
 export type ErrorCode =
   // a carton spec or cell
@@ -81,11 +81,17 @@ export interface PlanOptions {
   relevance?: boolean;
   /** Count every valid sequence (default true). `false` finds the exact top K by a bounded best-first search
    *  without visiting every folded set, and leaves `count` null with `countUnknown` saying why; so does a carton
-   *  with more folded sets than `maxStates`. */
+   *  with more folded sets than `maxStates` (unless it splits into independent groups). */
   count?: boolean;
+  /** Count a carton that splits into independent groups of creases group by group (default true): the
+   *  groups' counts and the multinomial of their sizes, so that, e.g., 64 separate flaps count 64! exactly.
+   *  The plan is the same either way. */
+  groups?: boolean;
 }
-/** Called every few milliseconds of work (every 300,000 units), inside fold checks too. */
-export interface Progress { statesDone: number; statesTotal: number; sequencesFound: number; work: number; budget: number; }
+/** Called every few milliseconds of work (every 300,000 units), inside fold checks too. `statesBound`: the most
+ *  folded sets the running search can visit (2^n counting n folded creases, the sum of the groups' 2^n counting
+ *  independent groups), 0 where there is none (tree and best-first searches: their share is `work` of `budget`). */
+export interface Progress { statesDone: number; statesTotal: number; statesBound: number; sequencesFound: number; work: number; budget: number; }
 /** Return `false` to cancel the search. */
 export type ProgressCallback = (progress: Progress) => boolean | void;
 

@@ -684,6 +684,7 @@ mod dieline;
 #[path = "../../examples/fuzz/gen.rs"]
 mod gen;
 mod gofa;
+mod groups;
 mod json;
 mod relevance;
 mod robustness;

@@ -110,9 +110,12 @@ fn d6_the_tree_search_honours_max_states_and_the_budget() {
     assert_eq!(plan(&carton, &tree).unwrap_err().path, "options.maxStates");
     let tree = PlanOptions { max_states: cartonfold::search::MAX_STATES, ..tree };
     assert_eq!(plan(&carton, &tree).unwrap_err().path, "options.budget");
-    // 2⁶⁴ folded sets cannot be counted, but the bounded best-first search still answers.
+    // 2⁶⁴ folded sets cannot be visited, but the bounded best-first search still answers; the
+    // 64 independent flaps count 64! group by group (without the groups, the count is unknown).
     let memo = PlanOptions { top: 1, ..PlanOptions::default() };
     let best = plan(&carton, &memo).unwrap();
+    assert_eq!((best.count.map(|c| c.len()), best.sequences.len()), (Some(90), 1));
+    let best = plan(&carton, &PlanOptions { groups: false, ..memo }).unwrap();
     assert_eq!((best.count, best.sequences.len()), (None, 1));
     assert!(best.count_unknown.is_some_and(|w| w.contains("maxStates")));
 }

@@ -265,7 +265,8 @@ struct ScaleCase {
     js_options: serde_json::Value,
 }
 
-/// The cartons of the scale table: fefco-0427, the polygon boxes of 16 to 31 creases and, when
+/// The cartons of the scale table: fefco-0427, the polygon boxes of 16 to 31 creases, the
+/// 32-crease shelf display (eight independent groups) and, when
 /// `../shared` is there, the 30-crease hex box of the dieline corpus.
 fn scale_cases() -> Result<Vec<ScaleCase>, String> {
     // Counting is bounded by 40 s of work, the best-first search of the boxes it cannot count by 5 s.
@@ -280,6 +281,7 @@ fn scale_cases() -> Result<Vec<ScaleCase>, String> {
         ("pentagon-box", counted(10)),
         ("hex-box", open(10)),
         ("octagon-box", open(10)),
+        ("shelf-display", counted(10)),
     ] {
         let carton = preset_carton(name, None)?;
         cases.push(ScaleCase { name: name.to_owned(), carton, js_options: js(&options), options });

@@ -231,6 +231,10 @@ struct SearchArgs {
     /// Find the exact top K without counting every sequence.
     #[arg(long)]
     no_count: bool,
+    /// Do not count independent groups of creases apart (a carton with more folded sets than
+    /// --max-states is then not counted).
+    #[arg(long)]
+    no_groups: bool,
 }
 
 /// Why a command failed: its input (exit 2) or anything else (exit 1).
@@ -479,6 +483,7 @@ fn plan_options(search: &SearchArgs) -> Result<PlanOptions, Fail> {
         budget: search.budget,
         relevance: search.no_relevance.then_some(false),
         count: search.no_count.then_some(false),
+        groups: search.no_groups.then_some(false),
     };
     Ok(spec.to_options().map_err(|e| e.to_string())?)
 }
