@@ -10,6 +10,7 @@
 use glam::{DQuat, DVec2, DVec3};
 use serde::Serialize;
 
+use crate::decimal::Num;
 use crate::json::{At, Fields, Json, JsonError, Read};
 use crate::kinematics::Frame;
 use crate::model::{FixtureSpec, SpecError, SpecErrorCode};
@@ -358,7 +359,7 @@ fn finite(v: f64, path: &str) -> Result<f64, SpecError> {
     if v.is_finite() {
         Ok(v)
     } else {
-        Err(bad(SpecErrorCode::NotFinite, path.to_owned(), format!("{v} is not a finite number")))
+        Err(bad(SpecErrorCode::NotFinite, path.to_owned(), format!("{} is not a finite number", Num(v))))
     }
 }
 
@@ -368,7 +369,7 @@ fn within(v: f64, lo: f64, hi: f64, path: &str, unit: &str) -> Result<f64, SpecE
         return Err(bad(
             SpecErrorCode::OutOfRange,
             path.to_owned(),
-            format!("{v} {unit} must be in [{lo}, {hi}]"),
+            format!("{} {unit} must be in [{}, {}]", Num(v), Num(lo), Num(hi)),
         ));
     }
     Ok(v)

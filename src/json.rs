@@ -13,6 +13,7 @@
 
 use std::collections::BTreeMap;
 
+use crate::decimal::Num;
 use crate::model::SpecErrorCode;
 
 /// A document that is not the expected JSON: where, and what is wrong.
@@ -62,7 +63,7 @@ impl Json {
         match self {
             Json::Null => "null".to_owned(),
             Json::Bool(b) => format!("boolean `{b}`"),
-            Json::Number(x) => format!("number `{x}`"),
+            Json::Number(x) => format!("number `{}`", Num(*x)),
             Json::String(s) => format!("string {s:?}"),
             Json::Array(_) => "an array".to_owned(),
             Json::Object(_) => "an object".to_owned(),
@@ -275,6 +276,7 @@ impl<'a> Fields<'a> {
     ///
     /// # Errors
     /// It is missing, or does not read as `T`.
+    #[inline(never)]
     pub fn req<T: Read>(&self, key: &str) -> Result<T, JsonError> {
         match self.get(key) {
             Some(v) => T::read(v, &self.at.key(key)),
@@ -286,6 +288,7 @@ impl<'a> Fields<'a> {
     ///
     /// # Errors
     /// It does not read as `T`.
+    #[inline(never)]
     pub fn opt<T: Read>(&self, key: &str) -> Result<Option<T>, JsonError> {
         match self.get(key) {
             Some(Json::Null) | None => Ok(None),
@@ -297,6 +300,7 @@ impl<'a> Fields<'a> {
     ///
     /// # Errors
     /// It does not read as `T`.
+    #[inline(never)]
     pub fn or_else<T: Read>(&self, key: &str, default: impl FnOnce() -> T) -> Result<T, JsonError> {
         match self.get(key) {
             Some(v) => T::read(v, &self.at.key(key)),
@@ -308,6 +312,7 @@ impl<'a> Fields<'a> {
     ///
     /// # Errors
     /// It does not read as `T`.
+    #[inline(never)]
     pub fn or_default<T: Read + Default>(&self, key: &str) -> Result<T, JsonError> {
         self.or_else(key, T::default)
     }
@@ -320,7 +325,7 @@ impl Read for f64 {
             Json::Number(x) => Err(JsonError {
                 code: SpecErrorCode::NotFinite,
                 path: at.path(),
-                message: format!("{x} is not a finite number"),
+                message: format!("{} is not a finite number", Num(*x)),
             }),
             _ => Err(at.invalid_type(v, "a number")),
         }
@@ -332,10 +337,10 @@ fn whole(v: &Json, at: &At, max: f64) -> Result<f64, JsonError> {
     match v {
         Json::Number(x) if x.fract() == 0.0 && *x >= 0.0 && *x <= max => Ok(*x),
         Json::Number(x) if x.fract() == 0.0 && *x < 0.0 => {
-            Err(at.error(format!("invalid value: `{x}`, expected a non-negative integer")))
+            Err(at.error(format!("invalid value: `{}`, expected a non-negative integer", Num(*x))))
         }
         Json::Number(x) if x.is_finite() && x.fract() == 0.0 => {
-            Err(at.error(format!("invalid value: `{x}`, expected an integer at most {max}")))
+            Err(at.error(format!("invalid value: `{}`, expected an integer at most {}", Num(*x), Num(max))))
         }
         Json::Number(x) if x.is_finite() => Err(at.invalid_type(v, "an integer")),
         Json::Number(_) => f64::read(v, at),

@@ -21,6 +21,7 @@
 pub mod cell;
 pub mod collision;
 pub mod count;
+pub mod decimal;
 pub mod dieline;
 pub mod export;
 mod geometry;

@@ -11,6 +11,7 @@ use glam::DVec2;
 use serde::Serialize;
 
 use crate::cell::{Cell, CellSpec};
+use crate::decimal::Num;
 use crate::geometry;
 use crate::json::{At, Fields, Json, JsonError, Read};
 
@@ -416,14 +417,18 @@ fn check_finite(value: f64, path: &str) -> Result<(), SpecError> {
     if value.is_finite() {
         Ok(())
     } else {
-        Err(err(SpecErrorCode::NotFinite, path, format!("{value} is not a finite number")))
+        Err(err(SpecErrorCode::NotFinite, path, format!("{} is not a finite number", Num(value))))
     }
 }
 
 fn check_length(value: f64, path: &str) -> Result<(), SpecError> {
     check_finite(value, path)?;
     if value.abs() > MAX_LENGTH {
-        return Err(err(SpecErrorCode::OutOfRange, path, format!("{value:e} mm is beyond ±{MAX_LENGTH} mm")));
+        return Err(err(
+            SpecErrorCode::OutOfRange,
+            path,
+            format!("{} mm is beyond ±{} mm", Num(value), Num(MAX_LENGTH)),
+        ));
     }
     Ok(())
 }
@@ -536,7 +541,11 @@ fn validate(spec: CartonSpec) -> Result<Carton, SpecError> {
     }
     check_finite(spec.thickness, "thickness")?;
     if spec.thickness <= 0.0 || spec.thickness > 1000.0 {
-        return Err(err(C::OutOfRange, "thickness", format!("{} mm must be in (0, 1000]", spec.thickness)));
+        return Err(err(
+            C::OutOfRange,
+            "thickness",
+            format!("{} mm must be in (0, 1000]", Num(spec.thickness)),
+        ));
     }
     if spec.panels.is_empty() {
         return Err(err(C::Degenerate, "panels", "a carton needs at least one panel"));
@@ -609,7 +618,7 @@ fn validate(spec: CartonSpec) -> Result<Carton, SpecError> {
         for (field, value) in [("initial", c.initial), ("final", c.final_angle)] {
             check_finite(value, &at(field))?;
             if value.abs() > 180.0 {
-                return Err(err(C::OutOfRange, at(field), format!("{value}° is beyond ±180°")));
+                return Err(err(C::OutOfRange, at(field), format!("{}° is beyond ±180°", Num(value))));
             }
         }
         // Orient the axis so that a positive angle lifts the child: direction = n × z, with n the

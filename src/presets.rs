@@ -14,6 +14,7 @@
 
 use serde::Serialize;
 
+use crate::decimal::Num;
 use crate::json::{At, Fields, Json, JsonError, Read};
 use crate::model::{CartonSpec, CreaseSpec, PanelSpec, CARTON_FORMAT};
 
@@ -168,21 +169,26 @@ impl Size {
         let bad = |p: &str, message: String| PresetError { path: format!("params.{p}"), message };
         for (p, v) in [("L", self.l), ("W", self.w), ("H", self.h), ("t", self.t)] {
             if !v.is_finite() || v <= 0.0 {
-                return Err(bad(p, format!("{v} mm must be a positive number")));
+                return Err(bad(p, format!("{} mm must be a positive number", Num(v))));
             }
             if v > 5000.0 {
-                return Err(bad(p, format!("{v} mm is beyond 5000 mm")));
+                return Err(bad(p, format!("{} mm is beyond 5000 mm", Num(v))));
             }
         }
         if self.t > 20.0 {
-            return Err(bad("t", format!("{} mm board is beyond 20 mm", self.t)));
+            return Err(bad("t", format!("{} mm board is beyond 20 mm", Num(self.t))));
         }
         let least = 10.0 * (self.t + CLEARANCE);
         for (p, v) in [("L", self.l), ("W", self.w), ("H", self.h)] {
             if v < least {
                 return Err(bad(
                     p,
-                    format!("{v} mm is too small for {} mm board: at least {least} mm", self.t),
+                    format!(
+                        "{} mm is too small for {} mm board: at least {} mm",
+                        Num(v),
+                        Num(self.t),
+                        Num(least)
+                    ),
                 ));
             }
         }
@@ -267,7 +273,7 @@ fn walls(b: &mut Blank, s: Size, front_full: bool, flap: f64, ids: [&str; 6]) {
 /// walls), 7 the front wall's liner (folded 180° onto the front wall's inside).
 fn paper_tray(s: Size) -> CartonSpec {
     let (l, h, g) = (s.l, s.h, CLEARANCE);
-    let mut b = Blank::new(format!("paper-tray {}x{}x{}", s.l, s.w, s.h), s.t);
+    let mut b = Blank::new(format!("paper-tray {}x{}x{}", Num(s.l), Num(s.w), Num(s.h)), s.t);
     let flap = (s.w / 3.0).min(0.8 * h);
     walls(&mut b, s, true, flap, ["1", "2", "3", "4", "5", "6"]);
     b.panel("7", "liner", "front", [g, -2.0 * h + g, l - g, -h], [[g, -h], [l - g, -h]], 180.0);
@@ -278,7 +284,7 @@ fn paper_tray(s: Size) -> CartonSpec {
 fn tray(s: Size, lid: bool) -> CartonSpec {
     let (l, w, h, t, g) = (s.l, s.w, s.h, s.t, CLEARANCE);
     let name = if lid { "lidded-tray" } else { "tray" };
-    let mut b = Blank::new(format!("{name} {}x{}x{}", s.l, s.w, s.h), t);
+    let mut b = Blank::new(format!("{name} {}x{}x{}", Num(s.l), Num(s.w), Num(s.h)), t);
     let flap = (0.4 * w).min(0.8 * h);
     walls(&mut b, s, false, flap, ["front", "left", "back", "right", "back-left", "back-right"]);
     let (fx0, fx1) = (t + g, l - t - g);
@@ -334,7 +340,7 @@ fn tray(s: Size, lid: bool) -> CartonSpec {
 /// middle with 2G to spare) and G narrower than their panel at each side (the slots).
 fn fefco_0201(s: Size) -> CartonSpec {
     let (l, w, h, t, g) = (s.l, s.w, s.h, s.t, CLEARANCE);
-    let mut b = Blank::new(format!("fefco-0201 {}x{}x{}", s.l, s.w, s.h), t);
+    let mut b = Blank::new(format!("fefco-0201 {}x{}x{}", Num(s.l), Num(s.w), Num(s.h)), t);
     let glue = 30f64.min(0.4 * w);
     let depth = 0.5 * w - g;
     let up = t + g; // how much further the major flaps' creases sit
@@ -384,7 +390,7 @@ fn fefco_0201(s: Size) -> CartonSpec {
 /// in behind it as the lid closes, and is narrower than the box so the tuck clears the inner walls.
 fn fefco_0427(s: Size) -> CartonSpec {
     let (l, w, h, t, g) = (s.l, s.w, s.h, s.t, CLEARANCE);
-    let mut b = Blank::new(format!("fefco-0427 {}x{}x{}", s.l, s.w, s.h), t);
+    let mut b = Blank::new(format!("fefco-0427 {}x{}x{}", Num(s.l), Num(s.w), Num(s.h)), t);
     b.panels[0].outline = Blank::rect(0.0, 0.0, l, w);
     let strip = t + 2.0 * g;
     let inner = h - 2.0 * g;
@@ -450,7 +456,7 @@ fn fefco_0427(s: Size) -> CartonSpec {
 /// front and back walls (the tray preset has them the other way round).
 fn telescope_tray(s: Size) -> CartonSpec {
     let (l, w, h, t, g) = (s.l, s.w, s.h, s.t, CLEARANCE);
-    let mut b = Blank::new(format!("telescope-tray {}x{}x{}", s.l, s.w, s.h), t);
+    let mut b = Blank::new(format!("telescope-tray {}x{}x{}", Num(s.l), Num(s.w), Num(s.h)), t);
     b.panels[0].outline = Blank::rect(0.0, 0.0, l, w);
     let flap = (0.4 * l).min(0.8 * h).min(0.45 * w);
     let (y0, y1) = (t + g, w - t - g);
@@ -513,7 +519,7 @@ fn shelf_display(s: Size) -> CartonSpec {
     let (w, d, t, g) = (s.l, s.w, s.t, CLEARANCE);
     let (lip, gap, count) = (30.0, 12.0, 8);
     let length = count as f64 * (w + gap) + gap;
-    let mut b = Blank::new(format!("shelf-display {}x{}x{}", s.l, s.w, s.h), t);
+    let mut b = Blank::new(format!("shelf-display {}x{}x{}", Num(s.l), Num(s.w), Num(s.h)), t);
     b.panels[0].outline = Blank::rect(0.0, 0.0, length, s.h);
     let tuck = d - 2.0 * t - 2.0 * g;
     let tab = lip - 2.0 * t - 2.0 * g;
@@ -547,7 +553,7 @@ fn shelf_display(s: Size) -> CartonSpec {
 fn polygon_box(s: Size, n: usize, name: &str) -> CartonSpec {
     use std::f64::consts::PI;
     let (side, h, t, g) = (s.l, s.h, s.t, CLEARANCE);
-    let mut b = Blank::new(format!("{name} {}x{}", s.l, s.h), t);
+    let mut b = Blank::new(format!("{name} {}x{}", Num(s.l), Num(s.h)), t);
     let theta = 2.0 * PI / n as f64;
     let (sin, cos) = (libm::sin(theta), libm::cos(theta));
     let r = side / (2.0 * libm::sin(PI / n as f64));

@@ -20,6 +20,7 @@ use serde::Serialize;
 
 use crate::collision::{CheckMode, CheckOptions, Checker, FoldCollision, View, DEFAULT_TOLERANCE_ANGLE};
 use crate::count::Count;
+use crate::decimal::{Fixed, Num};
 use crate::json::{At, Fields, Json, JsonError, Read};
 use glam::DVec3;
 
@@ -97,9 +98,9 @@ pub struct PlanOptions {
     /// set); without, it finds the top K by a bounded best-first search and leaves the count
     /// unknown. It does that anyway when the sets outnumber `max_states`.
     pub count: bool,
-    /// Whether a carton whose folded sets outnumber `max_states` but that splits into
-    /// independent groups (see [`crate::groups`]) is counted group by group; the plan is the
-    /// same as counting the whole lattice would give.
+    /// Whether a carton that splits into independent groups of creases (see [`crate::groups`])
+    /// is counted group by group, so that one whose folded sets outnumber `max_states` is still
+    /// counted exactly; the plan is the same as counting the whole lattice gives.
     pub groups: bool,
 }
 
@@ -284,17 +285,17 @@ pub struct Progress {
     pub states_done: u64,
     /// States known so far (expanded or waiting).
     pub states_total: u64,
+    /// The most folded sets the running search can visit: 2^n for the counting search over n
+    /// folded creases, the sum of the groups' 2^n when it counts independent groups (see
+    /// [`crate::groups`]); 0 where there is no such bound (the tree search, the best-first
+    /// search), whose share of the run is `work` of `budget`.
+    pub states_bound: u64,
     /// Complete sequences found so far (memo: known once the search ends).
     pub sequences_found: u64,
     /// Work units spent so far (see [`crate::work`]).
     pub work: u64,
     /// The plan's budget of work units.
     pub budget: u64,
-    /// The most folded sets the running search can visit: 2^n for the counting search over n
-    /// folded creases, the sum of the groups' 2^n when it counts independent groups (see
-    /// [`crate::groups`]); 0 where there is no such bound (the tree search, the best-first
-    /// search), whose share of the run is `work` of `budget`.
-    pub states_bound: u64,
 }
 
 /// A ranked sequence's costs.
@@ -481,6 +482,7 @@ pub fn plan_with_progress(
     let mut search = Search::new(carton, options, checker);
     // The folded box first: an overlap there explains a count of 0, and is cheap to find.
     let final_overlaps = search.final_overlaps();
+    search.overlapping = !final_overlaps.is_empty();
     let outcome = match search.checker.meter.halted() {
         Some(Halt::OverBudget) => Outcome::OverBudget,
         Some(Halt::Cancelled) => Outcome::Cancelled { listed: Vec::new() },
@@ -523,9 +525,9 @@ fn over_budget(budget: u64) -> PlanError {
     PlanError::new(
         "options.budget",
         format!(
-            "the plan needs more than {budget} work units (about {:.1} s of work); raise budget \
+            "the plan needs more than {budget} work units (about {} s of work); raise budget \
              (every {UNITS_PER_SECOND} units is about a second more)",
-            budget as f64 / UNITS_PER_SECOND as f64
+            Fixed(budget as f64 / UNITS_PER_SECOND as f64, 1)
         ),
     )
 }
@@ -541,14 +543,14 @@ fn checker_for<'a>(
     if !tol.is_finite() || tol < MIN_CONTACT_TOLERANCE {
         return Err(bad(
             "contactTolerance",
-            format!("{tol} mm must be a number ≥ {MIN_CONTACT_TOLERANCE} mm"),
+            format!("{} mm must be a number ≥ {} mm", Num(tol), Num(MIN_CONTACT_TOLERANCE)),
         ));
     }
     if let CheckMode::Sampled { step_deg } = options.check.mode {
         if !step_deg.is_finite() || !(MIN_TOLERANCE_ANGLE..=360.0).contains(&step_deg) {
             return Err(bad(
                 "toleranceAngle",
-                format!("{step_deg}° must be in [{MIN_TOLERANCE_ANGLE}, 360]"),
+                format!("{}° must be in [{}, 360]", Num(step_deg), Num(MIN_TOLERANCE_ANGLE)),
             ));
         }
         // The samples of the widest sweep, bounded before any is tested.
@@ -562,11 +564,14 @@ fn checker_for<'a>(
                 return Err(bad(
                     "toleranceAngle",
                     format!(
-                        "{step_deg}° takes {:.0} samples over crease \"{}\"'s {span}° sweep; at most {MAX_SAMPLES} \
-                         (a step of at least {:.4}°)",
-                        (span / step_deg).ceil(),
+                        "{}° takes {} samples over crease \"{}\"'s {}° sweep; at most {} \
+                         (a step of at least {}°)",
+                        Num(step_deg),
+                        Fixed((span / step_deg).ceil(), 0),
                         crease.id,
-                        span / MAX_SAMPLES
+                        Num(span),
+                        Num(MAX_SAMPLES),
+                        Fixed(span / MAX_SAMPLES, 4)
                     ),
                 ));
             }
@@ -595,7 +600,11 @@ fn checker_for<'a>(
     let mut checker = Checker::new(carton, options.check).map_err(|e| {
         bad(
             "contactTolerance",
-            format!("{tol} mm is too large for \"{}\": it must be under half the smallest size", e.body),
+            format!(
+                "{} mm is too large for \"{}\": it must be under half the smallest size",
+                Num(tol),
+                e.body
+            ),
         )
     })?;
     checker.meter = Meter::new(options.budget, hook);
@@ -775,6 +784,8 @@ struct Search<'a> {
     stats: Stats,
     /// Folded sets visited by earlier groups' searches, for one progress gauge over all.
     progress_base: u64,
+    /// Bodies overlap in the folded carton: no sequence can end there, the count is 0.
+    overlapping: bool,
     limit: usize,
     /// The work of posing a state and measuring its terms: ten units per panel posed, two per
     /// prism corner boxed, one per outline vertex tested for an aerial fold.
@@ -828,6 +839,7 @@ impl<'a> Search<'a> {
             failed: crate::relevance::WordSet::default(),
             stats: Stats::default(),
             progress_base: 0,
+            overlapping: false,
             limit: options.top.min(options.max_sequences),
             state_units: carton.panels.iter().map(|p| 10 + 5 * p.outline.len() as u64).sum(),
         }
@@ -925,6 +937,8 @@ impl<'a> Search<'a> {
 
     /// Every folded set reachable from the flat blank, breadth first: a fold adds one crease,
     /// so sets appear in order of size and every fold leads to a later index.
+    // Not inlined: the counting search and the groups' each call it (a copy is 2.4 KB of wasm).
+    #[inline(never)]
     fn explore(&mut self) -> Result<Graph, Stop> {
         let mut index: WordMap<u64, usize> = WordMap::default();
         let mut states: Vec<u64> = vec![0];
@@ -962,7 +976,14 @@ impl<'a> Search<'a> {
     }
 
     fn memo(&mut self) -> Outcome {
+        // A lattice too large to visit whose folded carton has overlapping bodies: its last fold
+        // always ends inside another body, so there is no sequence to find (and the best-first
+        // search would look for one through the whole lattice).
+        let none = || Outcome::Done { count: Count::zero(), listed: Vec::new() };
         if !self.options.count {
+            if self.overlapping {
+                return none();
+            }
             return match self.open() {
                 Ok(listed) => Outcome::Open { listed, why: "not counted (count: false)".to_owned() },
                 Err(stop) => Outcome::of(stop, Vec::new()),
@@ -979,6 +1000,10 @@ impl<'a> Search<'a> {
             1u64.checked_shl(self.active.len() as u32).unwrap_or(u64::MAX);
         let graph = match self.explore() {
             Ok(g) => g,
+            Err(Stop::TooManyStates) if self.overlapping => {
+                self.restart();
+                return none();
+            }
             Err(Stop::TooManyStates) => {
                 let why = format!(
                     "the carton has more than {} folded sets (maxStates): the best sequences were found by a \
@@ -1038,6 +1063,7 @@ impl<'a> Search<'a> {
     /// `None` (the whole lattice is counted as usual) when a group alone has more than
     /// `max_states` sets, or when the best-first search outgrows `max_states` on a carton whose
     /// whole lattice fits in it.
+    #[inline(never)]
     fn memo_groups(&mut self, groups: &[u64]) -> Option<Outcome> {
         let (active, full) = (self.active.clone(), self.full);
         let mut counts = Vec::new();
@@ -1052,12 +1078,14 @@ impl<'a> Search<'a> {
             self.progress_base += graph.as_ref().map_or(0, |graph| graph.states.len() as u64);
             let graph = match graph {
                 Ok(graph) => graph,
-                Err(Stop::TooManyStates) => {
+                Err(stop) => {
                     (self.active, self.full) = (active, full);
                     self.restart();
-                    return None;
+                    return match stop {
+                        Stop::TooManyStates => None,
+                        stop => Some(Outcome::of(stop, Vec::new())),
+                    };
                 }
-                Err(stop) => return Some(Outcome::of(stop, Vec::new())),
             };
             let mut ways = vec![Count::zero(); graph.states.len()];
             for i in (0..graph.states.len()).rev() {
@@ -1086,6 +1114,10 @@ impl<'a> Search<'a> {
         }
         let sets = counts.iter().try_fold(1u64, |p, &(_, n, _)| p.checked_mul(n));
         let fits = sets.is_some_and(|s| s <= self.options.max_states as u64);
+        if count.is_zero() {
+            self.blocked = blocked;
+            return Some(Outcome::Done { count, listed: Vec::new() });
+        }
         match self.open() {
             Ok(listed) => {
                 self.blocked = blocked;
@@ -1099,12 +1131,12 @@ impl<'a> Search<'a> {
         }
     }
 
-    /// Forgets what a search found (blocked folds, statistics) before another one starts.
+    /// Forgets the blocked folds a search found before another one starts (its work stays in
+    /// the statistics).
     fn restart(&mut self) {
         self.progress_base = 0;
         self.blocked.clear();
         self.failed = crate::relevance::WordSet::default();
-        self.stats = Stats::default();
     }
 
     /// Lists the best `limit` sequences in exact rank order: A* over the state DAG with the exact

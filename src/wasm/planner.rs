@@ -7,6 +7,7 @@ use wasm_bindgen::prelude::*;
 use super::{carton_of, error, from_js, optional, spec_error, text, to_js, type_name};
 use crate::cell::{paper_cell, CellSpec};
 use crate::collision::{CheckOptions, Checker};
+use crate::decimal::Num;
 use crate::json::Json;
 use crate::kinematics::{centres, connectivity, dimensions, poses};
 use crate::model;
@@ -352,7 +353,7 @@ impl JsCarton {
             return Err(error(
                 "out-of-range",
                 "contactTolerance",
-                &format!("{tol} mm must be a number ≥ {} mm", search::MIN_CONTACT_TOLERANCE),
+                &format!("{} mm must be a number ≥ {} mm", Num(tol), Num(search::MIN_CONTACT_TOLERANCE)),
             ));
         }
         let mut checker = Checker::new(&self.carton, options).map_err(|e| {
@@ -436,7 +437,7 @@ impl JsCarton {
         let number = |v: &Json, at: &str| -> Result<f64, JsValue> {
             match v {
                 Json::Number(x) if !x.is_finite() => {
-                    Err(error("not-finite", at, &format!("{x} is not a finite number")))
+                    Err(error("not-finite", at, &format!("{} is not a finite number", Num(*x))))
                 }
                 Json::Number(x) => Ok(*x),
                 _ => Err(error("out-of-range", at, "not an angle in [-180, 180]")),
@@ -483,7 +484,11 @@ impl JsCarton {
         for (i, a) in given {
             if !a.is_finite() || a.abs() > 180.0 {
                 let path = format!("angles[{i}]");
-                return Err(error("out-of-range", &path, &format!("{a} is not an angle in [-180, 180]")));
+                return Err(error(
+                    "out-of-range",
+                    &path,
+                    &format!("{} is not an angle in [-180, 180]", Num(a)),
+                ));
             }
             out[i] = a;
         }

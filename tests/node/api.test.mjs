@@ -144,8 +144,10 @@ test('progress is reported and returning false cancels', () => {
   assert.equal(done.cancelled, false);
   assert.ok(seen.length > 10, `${seen.length} progress calls`);
   for (const p of seen) {
-    assert.deepEqual(Object.keys(p), ['statesDone', 'statesTotal', 'sequencesFound', 'work', 'budget']);
+    assert.deepEqual(Object.keys(p), ['statesDone', 'statesTotal', 'statesBound', 'sequencesFound', 'work', 'budget']);
     assert.ok(p.statesDone <= p.statesTotal && p.work <= p.budget + 300_000);
+    // lidded-tray's 12 folded creases: at most 2^12 folded sets.
+    assert.ok(p.statesBound === 4096 && p.statesTotal <= p.statesBound, JSON.stringify(p));
   }
   let calls = 0;
   const cancelled = c.plan({}, () => ++calls < 5);

@@ -186,3 +186,34 @@ fn the_comb_of_64_flaps_counts_64_factorial() {
     assert!(off.count.is_none() && off.count_unknown.is_some());
     assert_eq!(off.sequences, p.sequences);
 }
+
+/// A folded carton with bodies inside each other has no valid sequence: every random carton
+/// whose whole lattice can be counted and whose folded state overlaps counts 0, and one too
+/// large to count (or not counted) says 0 at once instead of searching its lattice.
+#[test]
+fn an_overlapping_folded_carton_counts_zero_without_a_search() {
+    let mut rng = Rng::new(0x6709_05e5_0000_0004);
+    let mut overlapping = 0;
+    for i in 0..300 {
+        let spec = if i % 2 == 0 { random_carton(&mut rng, 9) } else { modules(&mut rng) };
+        let carton = Carton::from_spec(spec).unwrap();
+        let whole = plan(&carton, &PlanOptions { top: 5, ..PlanOptions::default() }).unwrap();
+        if whole.final_overlaps.is_empty() {
+            continue;
+        }
+        overlapping += 1;
+        assert_eq!(whole.count.as_deref(), Some("0"), "{}", carton.name);
+        assert!(whole.sequences.is_empty());
+        for options in [
+            PlanOptions { top: 5, count: false, ..PlanOptions::default() },
+            PlanOptions { top: 5, max_states: 2, groups: false, ..PlanOptions::default() },
+        ] {
+            let quick = plan(&carton, &options).unwrap();
+            assert_eq!(quick.count.as_deref(), Some("0"), "{}", carton.name);
+            assert!(quick.sequences.is_empty() && quick.count_unknown.is_none());
+            // Not counted: not a single fold checked.
+            assert!(options.count || quick.stats.transitions_checked == 0);
+        }
+    }
+    assert!(overlapping >= 20, "only {overlapping} overlapping cartons");
+}

@@ -95,6 +95,11 @@ fn the_bounded_best_first_search_lists_the_exact_top_k() {
             let open = PlanOptions { count: false, ..counted.clone() };
             let (a, b) = (plan(carton, &counted).unwrap(), plan(carton, &open).unwrap());
             assert_eq!(a.sequences, b.sequences, "{} by {:?}", carton.name, counted.rank);
+            if !a.final_overlaps.is_empty() {
+                // Overlapping when folded: no sequence exists, and the plan says so without a search.
+                assert_eq!((b.count.as_deref(), a.count.as_deref()), (Some("0"), Some("0")));
+                continue;
+            }
             assert_eq!((b.count, b.cancelled), (None, false));
             assert!(b.count_unknown.is_some());
             (counted_sets, open_sets) =
