@@ -339,11 +339,14 @@ fn scale_table(reps: usize) -> Result<String, String> {
             ),
             Err(e) => (format!("({})", e.path), "—".into(), 0, 0, "—".into(), format!("{} (refused)", ms(t))),
         };
-        let plain = PlanOptions { relevance: false, ..case.options.clone() };
+        let plain = PlanOptions { relevance: false, groups: false, ..case.options.clone() };
         let (today_queries, today, ratio) = if checks > 0 && checks <= PLAIN_RUN_LIMIT {
             let (tp, p) = timed(1, || cartonfold::plan(&case.carton, &plain));
+            // Without the groups a carton too large to visit is not counted.
+            let unknown = p.as_ref().is_ok_and(|p| p.count.is_none() && count != "unknown");
             let q = p.map(|p| p.stats.collision_queries.to_string()).unwrap_or_else(|e| e.path);
-            (q, ms(tp), format!("{:.0}×", tp.as_secs_f64() / t.as_secs_f64()))
+            let today = if unknown { format!("{} (count unknown)", ms(tp)) } else { ms(tp) };
+            (q, today, format!("{:.0}×", tp.as_secs_f64() / t.as_secs_f64()))
         } else {
             ("not run".to_owned(), "—".to_owned(), "—".to_owned())
         };
@@ -381,9 +384,10 @@ fn scale_table(reps: usize) -> Result<String, String> {
         );
     }
     Ok(out
-        + "'today's memo' is the same search with the relevance caches and broad phase off (the memo search\n\
-           before them); it makes the same fold checks, each a full sweep. 'count unknown': planned with\n\
-           count: false (the bounded best-first search); a refusal names the option that stopped it.\n")
+        + "'today's memo' is the same search with the relevance caches, broad phase and groups off (the memo\n\
+           search before them); it makes the same fold checks, each a full sweep. 'count unknown': planned\n\
+           with count: false (the bounded best-first search), or, for today's memo, a lattice over maxStates;\n\
+           a refusal names the option that stopped it. A carton whose folded state overlaps counts 0 at once.\n")
 }
 
 /// Runs `scripts/bench-wasm.mjs` with `request` (JSON) and returns what it prints, if it ran.
