@@ -580,13 +580,13 @@ impl<'a> Checker<'a> {
         let crease = &carton.creases[c.index()];
         let mut pairs = Vec::new();
         for i in 0..carton.panels.len() {
-            if moved & (1u128 << i) == 0 {
+            if !has(moved, i) {
                 continue;
             }
             let mi = PanelId(i as u16);
             pairs.push((mi, Body::Table));
             for j in 0..carton.panels.len() {
-                if moved & (1u128 << j) != 0 || (mi == crease.child && PanelId(j as u16) == crease.parent) {
+                if has(moved, j) || (mi == crease.child && PanelId(j as u16) == crease.parent) {
                     continue;
                 }
                 pairs.push((mi, Body::Panel(PanelId(j as u16))));
@@ -652,7 +652,7 @@ impl<'a> Checker<'a> {
         let moved = carton.moved[c.index()];
         let movers = || -> Vec<Mover> {
             (0..carton.panels.len())
-                .filter(|&p| moved & (1u128 << p) != 0)
+                .filter(|&p| has(moved, p))
                 .map(|p| Mover::Panel(PanelId(p as u16)))
                 .collect()
         };
@@ -787,7 +787,7 @@ impl<'a> Checker<'a> {
         let mut first: Option<(Contact, PanelId, Body)> = None;
         for (m, other) in pairs {
             if let Body::Panel(o) = other {
-                if candidates & (1u128 << o.index()) == 0 {
+                if !has(candidates, o.index()) {
                     continue;
                 }
             }
@@ -795,7 +795,7 @@ impl<'a> Checker<'a> {
                 return Ok(());
             }
             // The mover's place among the moving panels (panel index order).
-            let slot = (moved & ((1u128 << m.index()) - 1)).count_ones() as usize;
+            let slot = (moved & (bit(m.index()) - 1)).count_ones() as usize;
             let contact = match self.cache.as_mut().and_then(|r| r.pair(view.folded, c, m, other)) {
                 Some(v) => v,
                 None => {
@@ -876,7 +876,7 @@ impl<'a> Checker<'a> {
         let pairs: Vec<(PanelId, Body)> = self
             .pairs(c)
             .into_iter()
-            .filter(|(_, other)| !matches!(other, Body::Panel(o) if candidates & (1u128 << o.index()) == 0))
+            .filter(|(_, other)| !matches!(other, Body::Panel(o) if !has(candidates, o.index())))
             .collect();
         let mut angles = carton.angles(view.folded);
         let span = (a1 - a0).abs();
@@ -945,7 +945,7 @@ impl<'a> Checker<'a> {
         let mut others = vec![Body::Table];
         for (j, fo) in view.frames.iter().copied().enumerate() {
             let other = Body::Panel(PanelId(j as u16));
-            if moved & (1u128 << j) == 0 {
+            if !has(moved, j) {
                 others.push(other);
             } else if j != holder.index() && self.overlaps(self.tool_solid, &at_start, other, &fo) {
                 return Err((other, carton.creases[c.index()].initial));
@@ -1183,15 +1183,34 @@ fn candidates(
     let mut out = 0u128;
     for (p, range) in panel_solids.iter().enumerate() {
         // A panel's box holds its solids' boxes; the cylinders' box holds the cylinders.
-        if moved & (1u128 << p) != 0 || !all.overlaps(&view.panel_boxes[p], tol) {
+        if has(moved, p) || !all.overlaps(&view.panel_boxes[p], tol) {
             continue;
         }
         let boxes = &view.boxes[range.clone()];
         if cylinders.iter().any(|c| boxes.iter().any(|b| c.overlaps(b, tol))) {
-            out |= 1u128 << p;
+            out |= bit(p);
         }
     }
     out
+}
+
+/// Whether panel `p` is in the panel set `mask`. On wasm32 a shift of a `u128` by a variable
+/// count is a call into compiler-builtins; one of its `u64` halves shifts in one instruction.
+#[inline]
+fn has(mask: u128, p: usize) -> bool {
+    let half = if p < 64 { mask as u64 } else { (mask >> 64) as u64 };
+    (half >> (p & 63)) & 1 != 0
+}
+
+/// The panel set holding only `p` (see [`has`]).
+#[inline]
+fn bit(p: usize) -> u128 {
+    let one = u128::from(1u64 << (p & 63));
+    if p < 64 {
+        one
+    } else {
+        one << 64
+    }
 }
 
 /// The extent of `points` along unit `d`.
