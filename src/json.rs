@@ -238,7 +238,7 @@ impl<'de> serde::de::Visitor<'de> for JsonVisitor {
 }
 
 /// Adds an object's entry: a repeated key keeps its place and takes the new value.
-pub(crate) fn insert(entries: &mut Vec<(String, Json)>, key: String, value: Json) {
+fn insert(entries: &mut Vec<(String, Json)>, key: String, value: Json) {
     match entries.iter_mut().find(|(k, _)| *k == key) {
         Some(entry) => entry.1 = value,
         None => entries.push((key, value)),
@@ -334,17 +334,21 @@ impl Read for f64 {
 
 /// A whole number in `0..=max`.
 fn whole(v: &Json, at: &At, max: f64) -> Result<f64, JsonError> {
-    match v {
-        Json::Number(x) if x.fract() == 0.0 && *x >= 0.0 && *x <= max => Ok(*x),
-        Json::Number(x) if x.fract() == 0.0 && *x < 0.0 => {
-            Err(at.error(format!("invalid value: `{}`, expected a non-negative integer", Num(*x))))
+    let x = f64::read(v, at).map_err(|e| {
+        if matches!(v, Json::Number(_)) {
+            e
+        } else {
+            at.invalid_type(v, "an integer")
         }
-        Json::Number(x) if x.is_finite() && x.fract() == 0.0 => {
-            Err(at.error(format!("invalid value: `{}`, expected an integer at most {}", Num(*x), Num(max))))
-        }
-        Json::Number(x) if x.is_finite() => Err(at.invalid_type(v, "an integer")),
-        Json::Number(_) => f64::read(v, at),
-        _ => Err(at.invalid_type(v, "an integer")),
+    })?;
+    if x.fract() != 0.0 {
+        Err(at.invalid_type(v, "an integer"))
+    } else if x < 0.0 {
+        Err(at.error(format!("invalid value: `{}`, expected a non-negative integer", Num(x))))
+    } else if x > max {
+        Err(at.error(format!("invalid value: `{}`, expected an integer at most {}", Num(x), Num(max))))
+    } else {
+        Ok(x)
     }
 }
 

@@ -634,7 +634,7 @@ pub struct TreeWork {
 pub fn tree_work(carton: &Carton, options: &PlanOptions) -> Result<TreeWork, PlanError> {
     let checker = checker_for(carton, options, None)?;
     let mut search = Search::new(carton, options, checker);
-    let graph = search.explore().map_err(|stop| match stop {
+    let graph = search.explore(false).map_err(|stop| match stop {
         Stop::OverBudget => over_budget(options.budget),
         _ => PlanError::new(
             "options.maxStates",
@@ -936,10 +936,10 @@ impl<'a> Search<'a> {
     }
 
     /// Every folded set reachable from the flat blank, breadth first: a fold adds one crease,
-    /// so sets appear in order of size and every fold leads to a later index.
-    // Not inlined: the counting search and the groups' each call it (a copy is 2.4 KB of wasm).
-    #[inline(never)]
-    fn explore(&mut self) -> Result<Graph, Stop> {
+    /// so sets appear in order of size and every fold leads to a later index. With `costs`, each
+    /// set's figures and each fold's aerial and reach verdicts too (a search that only counts
+    /// needs neither; the reach verdict is the robot's inverse kinematics per fold).
+    fn explore(&mut self, costs: bool) -> Result<Graph, Stop> {
         let mut index: WordMap<u64, usize> = WordMap::default();
         let mut states: Vec<u64> = vec![0];
         index.insert(0, 0);
@@ -948,7 +948,11 @@ impl<'a> Search<'a> {
         let mut next = 0;
         while next < states.len() {
             let mask = states[next];
-            let (view, state_terms, aerial) = self.terms(mask);
+            let (view, state_terms, aerial) = if costs {
+                self.terms(mask)
+            } else {
+                (self.checker.view(mask), Terms::default(), Vec::new())
+            };
             let mut out = Vec::new();
             for c in self.valid_folds(&view)? {
                 let child = mask | c.bit();
@@ -956,8 +960,9 @@ impl<'a> Search<'a> {
                     states.push(child);
                     states.len() - 1
                 });
-                let out_of_reach = self.out_of_reach(mask, c);
-                out.push(Fold { crease: c, aerial: aerial[c.index()], out_of_reach, next: id as u32 });
+                let aerial = costs && aerial[c.index()];
+                let out_of_reach = costs && self.out_of_reach(mask, c);
+                out.push(Fold { crease: c, aerial, out_of_reach, next: id as u32 });
             }
             edges.push(out);
             terms.push(state_terms);
@@ -976,13 +981,9 @@ impl<'a> Search<'a> {
     }
 
     fn memo(&mut self) -> Outcome {
-        // A lattice too large to visit whose folded carton has overlapping bodies: its last fold
-        // always ends inside another body, so there is no sequence to find (and the best-first
-        // search would look for one through the whole lattice).
-        let none = || Outcome::Done { count: Count::zero(), listed: Vec::new() };
         if !self.options.count {
             if self.overlapping {
-                return none();
+                return self.stopped(Stop::TooManyStates);
             }
             return match self.open() {
                 Ok(listed) => Outcome::Open { listed, why: "not counted (count: false)".to_owned() },
@@ -998,13 +999,9 @@ impl<'a> Search<'a> {
         }
         self.checker.meter.progress.states_bound =
             1u64.checked_shl(self.active.len() as u32).unwrap_or(u64::MAX);
-        let graph = match self.explore() {
+        let graph = match self.explore(true) {
             Ok(g) => g,
-            Err(Stop::TooManyStates) if self.overlapping => {
-                self.restart();
-                return none();
-            }
-            Err(Stop::TooManyStates) => {
+            Err(Stop::TooManyStates) if !self.overlapping => {
                 let why = format!(
                     "the carton has more than {} folded sets (maxStates): the best sequences were found by a \
                      bounded best-first search without visiting them all",
@@ -1015,43 +1012,54 @@ impl<'a> Search<'a> {
                     Err(stop) => Outcome::of(stop, Vec::new()),
                 };
             }
-            Err(stop) => return Outcome::of(stop, Vec::new()),
+            Err(stop) => return self.stopped(stop),
         };
-        // Backward over the DAG: the number of completions (Eq. 9's valid sequences) and the
-        // lexicographically cheapest completion of every folded set.
+        let ways = match self.ways(&graph) {
+            Ok(ways) => ways,
+            Err(stop) => return self.stopped(stop),
+        };
+        // Backward over the DAG: the lexicographically cheapest completion of every folded set
+        // (the first of equal ones).
         let n = graph.states.len();
-        let mut ways = vec![Count::zero(); n];
         let mut best: Vec<Option<Terms>> = vec![None; n];
         for i in (0..n).rev() {
-            if graph.states[i] == self.full {
-                ways[i] = Count::one();
-                best[i] = Some(Terms::default());
-                continue;
-            }
-            let mut w = Count::zero();
-            let mut b: Option<Terms> = None;
-            // Each fold adds a count of up to n digits.
-            if !self.checker.meter.spend(graph.edges[i].len() as u64 * (1 + ways.len() as u64 / 4096)) {
-                return Outcome::of(self.halted().unwrap_or(Stop::Cancelled), Vec::new());
-            }
-            for &f in &graph.edges[i] {
-                let j = f.next as usize;
-                w.add(&ways[j]);
-                if let Some(h) = best[j] {
-                    let cand = graph.fold_terms(i, f).plus(h);
-                    if b.is_none_or(|b| cand.cmp_by(b, &self.options.rank) == Ordering::Less) {
-                        b = Some(cand);
-                    }
-                }
-            }
-            ways[i] = w;
-            best[i] = b;
+            best[i] = if graph.states[i] == self.full {
+                Some(Terms::default())
+            } else {
+                graph.edges[i]
+                    .iter()
+                    .filter_map(|&f| best[f.next as usize].map(|h| graph.fold_terms(i, f).plus(h)))
+                    .min_by(|a, b| a.cmp_by(*b, &self.options.rank))
+            };
         }
         let count = ways[0].clone();
         match self.best_first(&graph, &best) {
             Ok(listed) => Outcome::Done { count, listed },
             Err(stop) => Outcome::of(stop, Vec::new()),
         }
+    }
+
+    /// The number of completions of every folded set of `graph` (Eq. 9's valid sequences),
+    /// backward over the DAG.
+    fn ways(&mut self, graph: &Graph) -> Result<Vec<Count>, Stop> {
+        let n = graph.states.len();
+        let mut ways = vec![Count::zero(); n];
+        for i in (0..n).rev() {
+            if graph.states[i] == self.full {
+                ways[i] = Count::one();
+                continue;
+            }
+            // Each fold adds a count of up to n digits.
+            if !self.checker.meter.spend(graph.edges[i].len() as u64 * (1 + n as u64 / 4096)) {
+                return Err(self.halted().unwrap_or(Stop::Cancelled));
+            }
+            let mut w = Count::zero();
+            for f in &graph.edges[i] {
+                w.add(&ways[f.next as usize]);
+            }
+            ways[i] = w;
+        }
+        Ok(ways)
     }
 
     /// Counts a carton that splits into independent `groups` group by group. Each group's
@@ -1063,7 +1071,6 @@ impl<'a> Search<'a> {
     /// `None` (the whole lattice is counted as usual) when a group alone has more than
     /// `max_states` sets, or when the best-first search outgrows `max_states` on a carton whose
     /// whole lattice fits in it.
-    #[inline(never)]
     fn memo_groups(&mut self, groups: &[u64]) -> Option<Outcome> {
         let (active, full) = (self.active.clone(), self.full);
         let mut counts = Vec::new();
@@ -1074,31 +1081,24 @@ impl<'a> Search<'a> {
         for &g in groups {
             self.active = active.iter().copied().filter(|c| g & c.bit() != 0).collect();
             self.full = g;
-            let graph = self.explore();
-            self.progress_base += graph.as_ref().map_or(0, |graph| graph.states.len() as u64);
-            let graph = match graph {
-                Ok(graph) => graph,
+            let counted = self.explore(false).and_then(|graph| {
+                let ways = self.ways(&graph)?;
+                Ok((graph.states.len() as u64, ways[0].clone()))
+            });
+            match counted {
+                Ok((sets, ways)) => {
+                    self.progress_base += sets;
+                    counts.push((g, sets, ways));
+                }
                 Err(stop) => {
                     (self.active, self.full) = (active, full);
                     self.restart();
                     return match stop {
-                        Stop::TooManyStates => None,
-                        stop => Some(Outcome::of(stop, Vec::new())),
+                        Stop::TooManyStates if !self.overlapping => None,
+                        stop => Some(self.stopped(stop)),
                     };
                 }
-            };
-            let mut ways = vec![Count::zero(); graph.states.len()];
-            for i in (0..graph.states.len()).rev() {
-                if graph.states[i] == g {
-                    ways[i] = Count::one();
-                    continue;
-                }
-                for f in &graph.edges[i] {
-                    let next = ways[f.next as usize].clone();
-                    ways[i].add(&next);
-                }
             }
-            counts.push((g, graph.states.len() as u64, ways[0].clone()));
         }
         (self.active, self.full) = (active, full);
         let sizes: Vec<u64> = counts.iter().map(|(g, _, _)| u64::from(g.count_ones())).collect();
@@ -1129,6 +1129,19 @@ impl<'a> Search<'a> {
             }
             Err(stop) => Some(Outcome::of(stop, Vec::new())),
         }
+    }
+
+    /// The outcome of a counting search stopped short by `stop`. A folded carton with bodies
+    /// inside each other has no sequence (its last fold always ends inside another body), so
+    /// then the answer is known anyway: 0, with no blocked report (the overlaps say why), rather
+    /// than a refusal at `maxStates` or the budget, or a best-first search through the whole
+    /// lattice for a sequence that cannot exist. A cancel still cancels.
+    fn stopped(&mut self, stop: Stop) -> Outcome {
+        if self.overlapping && !matches!(stop, Stop::Cancelled) {
+            self.restart();
+            return Outcome::Done { count: Count::zero(), listed: Vec::new() };
+        }
+        Outcome::of(stop, Vec::new())
     }
 
     /// Forgets the blocked folds a search found before another one starts (its work stays in

@@ -217,3 +217,24 @@ fn an_overlapping_folded_carton_counts_zero_without_a_search() {
     }
     assert!(overlapping >= 20, "only {overlapping} overlapping cartons");
 }
+
+/// The corpus's hex box (30 creases, 24 pairs of flaps in one plane when folded), planned with
+/// the default options and with a budget too small to reach `maxStates`: its lattice outlasts
+/// both, and the plan says 0 instead of refusing.
+#[test]
+fn the_corpus_hex_box_counts_zero_within_the_default_budget() {
+    let Ok(text) = std::fs::read_to_string("../shared/real-dielines/corpus/fold/rabbitear_hex-box-new.fold")
+    else {
+        eprintln!("skipped: ../shared is not here (the corpus hex box)");
+        return;
+    };
+    use cartonfold::dieline::{self, Format, ImportOptions};
+    let options = ImportOptions { unit: Some("mm".into()), ..ImportOptions::default() };
+    let hex = dieline::import(&text, Format::Fold, &options).unwrap().carton;
+    let p = plan(&hex, &PlanOptions::default()).unwrap();
+    assert_eq!((p.count.as_deref(), p.sequences.len(), p.final_overlaps.len()), (Some("0"), 0, 24));
+    let small = PlanOptions { budget: p.stats.work / 4, ..PlanOptions::default() };
+    let q = plan(&hex, &small).unwrap();
+    assert_eq!((q.count.as_deref(), q.sequences.len()), (Some("0"), 0));
+    assert!(q.stats.states_expanded < p.stats.states_expanded, "the budget stopped it first");
+}
