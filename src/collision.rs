@@ -387,6 +387,9 @@ pub struct Checker<'a> {
     /// The work spent, its budget and the progress hook ([`Meter::unlimited`] unless set): once
     /// it halts, every check returns at once with a meaningless verdict the caller discards.
     pub meter: Meter<'a>,
+    /// Panels a fold check treats as absent (by bit, see [`has`]): none unless set. The
+    /// aerial bound's relaxation plans one subtree with the rest of the carton removed.
+    pub ignored: u128,
 }
 
 impl<'a> Checker<'a> {
@@ -450,6 +453,7 @@ impl<'a> Checker<'a> {
             pair_sweeps: 0,
             cache: None,
             meter: Meter::unlimited(),
+            ignored: 0,
         })
     }
 
@@ -658,10 +662,9 @@ impl<'a> Checker<'a> {
         };
         // The broad phase first, from cached cylinders where the moving panels stood the same.
         let tol = self.options.contact_tolerance;
-        let cached =
-            self.cache.as_ref().and_then(|r| r.cylinders(view.folded, c)).map(|cylinders| {
-                (candidates(&self.panel_solids, moved, cylinders, view, tol), cylinders.len())
-            });
+        let cached = self.cache.as_ref().and_then(|r| r.cylinders(view.folded, c)).map(|cylinders| {
+            (candidates(&self.panel_solids, moved | self.ignored, cylinders, view, tol), cylinders.len())
+        });
         let (candidates, mut sweeps) = match cached {
             Some((candidates, n)) => {
                 self.meter.spend((n * self.panel_solids.len()) as u64);
@@ -672,7 +675,7 @@ impl<'a> Checker<'a> {
                 let swept = self.sweeps(view, &turns, &movers());
                 let cylinders: Vec<Aabb> = swept.iter().flatten().flatten().map(|s| s.cylinder).collect();
                 self.meter.spend((cylinders.len() * self.panel_solids.len()) as u64);
-                let found = candidates(&self.panel_solids, moved, &cylinders, view, tol);
+                let found = candidates(&self.panel_solids, moved | self.ignored, &cylinders, view, tol);
                 if self.meter.halted().is_none() {
                     if let Some(r) = self.cache.as_mut() {
                         r.keep_cylinders(view.folded, c, cylinders);
@@ -1169,12 +1172,13 @@ impl<'a> Checker<'a> {
     }
 }
 
-/// The broad phase of a fold: the static panels (those not in `moved`) with a solid whose box
+/// The broad phase of a fold: the static panels (those not in `skip`: the moving and the ignored
+/// ones) with a solid whose box
 /// in `view` meets one of the moving solids' swept `cylinders`, as a bit mask over panels. No
 /// other panel can be touched.
 fn candidates(
     panel_solids: &[std::ops::Range<usize>],
-    moved: u128,
+    skip: u128,
     cylinders: &[Aabb],
     view: &View,
     tol: f64,
@@ -1183,7 +1187,7 @@ fn candidates(
     let mut out = 0u128;
     for (p, range) in panel_solids.iter().enumerate() {
         // A panel's box holds its solids' boxes; the cylinders' box holds the cylinders.
-        if has(moved, p) || !all.overlaps(&view.panel_boxes[p], tol) {
+        if has(skip, p) || !all.overlaps(&view.panel_boxes[p], tol) {
             continue;
         }
         let boxes = &view.boxes[range.clone()];

@@ -102,24 +102,11 @@ fn region(carton: &Carton, panel: PanelId, children: &[Vec<usize>]) -> Region {
 }
 
 /// The carton's folded creases (`active`, a mask) split into independent groups, each a mask in
-/// the order of the base's creases; one group when nothing splits. Regions that touch (within
-/// a nanometre) are one group: contact is a collision for the check.
+/// the order of the base's creases; one group when nothing splits (see [`meetings`]).
 #[must_use]
 pub fn groups(carton: &Carton, active: u64) -> Vec<u64> {
     let n = carton.creases.len();
-    let mut children: Vec<Vec<usize>> = vec![Vec::new(); carton.panels.len()];
-    for (c, crease) in carton.creases.iter().enumerate() {
-        children[crease.parent.index()].push(c);
-    }
-    // The base's creases: each one's subtree, its region and the creases in it.
-    let roots = children[carton.base.index()].clone();
-    let regions: Vec<Region> = roots
-        .iter()
-        .map(|&c| {
-            let crease = &carton.creases[c];
-            swept(&region(carton, crease.child, &children), crease.start, crease.end)
-        })
-        .collect();
+    let (roots, meets) = meetings(carton);
     let masks: Vec<u64> = roots
         .iter()
         .map(|&c| {
@@ -138,13 +125,9 @@ pub fn groups(carton: &Carton, active: u64) -> Vec<u64> {
         }
         i
     }
-    for i in 0..roots.len() {
-        for j in i + 1..roots.len() {
-            if regions[i].meets(&regions[j], 1e-9) {
-                let (a, b) = (find(&mut parent, i), find(&mut parent, j));
-                parent[a.max(b)] = a.min(b);
-            }
-        }
+    for (i, j) in meets {
+        let (a, b) = (find(&mut parent, i), find(&mut parent, j));
+        parent[a.max(b)] = a.min(b);
     }
     let mut out: Vec<u64> = Vec::new();
     let mut slot = vec![usize::MAX; roots.len()];
@@ -162,4 +145,33 @@ pub fn groups(carton: &Carton, active: u64) -> Vec<u64> {
         out.push(active);
     }
     out
+}
+
+/// The base's creases (crease indices, in crease order) and the pairs of them (positions in
+/// that list, the first before the second) whose subtrees' regions meet: the subtrees that can
+/// touch each other. Regions that touch (within a nanometre) meet: contact is a collision for
+/// the check.
+#[must_use]
+pub fn meetings(carton: &Carton) -> (Vec<usize>, Vec<(usize, usize)>) {
+    let mut children: Vec<Vec<usize>> = vec![Vec::new(); carton.panels.len()];
+    for (c, crease) in carton.creases.iter().enumerate() {
+        children[crease.parent.index()].push(c);
+    }
+    let roots = children[carton.base.index()].clone();
+    let regions: Vec<Region> = roots
+        .iter()
+        .map(|&c| {
+            let crease = &carton.creases[c];
+            swept(&region(carton, crease.child, &children), crease.start, crease.end)
+        })
+        .collect();
+    let mut meets = Vec::new();
+    for i in 0..roots.len() {
+        for j in i + 1..roots.len() {
+            if regions[i].meets(&regions[j], 1e-9) {
+                meets.push((i, j));
+            }
+        }
+    }
+    (roots, meets)
 }

@@ -36,6 +36,7 @@ pub mod reach;
 pub mod relevance;
 pub mod robot;
 pub mod search;
+pub mod subtrees;
 #[cfg(target_arch = "wasm32")]
 mod wasm;
 pub mod work;

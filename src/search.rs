@@ -30,6 +30,7 @@ use crate::model::{Carton, CreaseId, PanelId};
 use crate::rank::{quantize, Criterion, Terms};
 use crate::reach::fold_reach;
 use crate::relevance::{Relevance, WordMap};
+use crate::subtrees::{relax, Relaxation};
 use crate::work::{Halt, Hook, Meter, DEFAULT_BUDGET, UNITS_PER_SECOND};
 
 /// The plan format tag.
@@ -397,6 +398,9 @@ pub struct Stats {
     pub pair_cache_hits: u64,
     /// Narrow-phase collision queries made.
     pub collision_queries: u64,
+    /// Folded sets of the base creases' subtrees planned alone for the best-first search's
+    /// aerial bound (see [`crate::subtrees`]).
+    pub subtree_sets: u64,
     /// Work units spent (see [`crate::work`]).
     pub work: u64,
 }
@@ -444,8 +448,15 @@ pub struct Plan {
     pub check: CheckUsed,
     /// The best sequences, in rank order.
     pub sequences: Vec<RankedSequence>,
-    /// Folds that fail somewhere, by crease (spec order).
+    /// Folds that fail somewhere, by crease (spec order): in every reachable folded set unless
+    /// `blocked_sets` says otherwise.
     pub blocked: Vec<BlockedFold>,
+    /// Which folded sets `blocked` covers when not every reachable one: `live` (a carton with
+    /// more than 2^n > `maxStates` possible sets is counted over those that can still be
+    /// completed, see [`crate::subtrees`]) or `visited` (those the best-first search expanded,
+    /// when the count is unknown).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub blocked_sets: Option<&'static str>,
     /// Bodies inside each other in the folded carton; when there are any, the count is 0.
     pub final_overlaps: Vec<FinalOverlap>,
     /// Work done.
@@ -634,7 +645,7 @@ pub struct TreeWork {
 pub fn tree_work(carton: &Carton, options: &PlanOptions) -> Result<TreeWork, PlanError> {
     let checker = checker_for(carton, options, None)?;
     let mut search = Search::new(carton, options, checker);
-    let graph = search.explore(false).map_err(|stop| match stop {
+    let graph = search.explore(false, false).map_err(|stop| match stop {
         Stop::OverBudget => over_budget(options.budget),
         _ => PlanError::new(
             "options.maxStates",
@@ -751,8 +762,8 @@ struct OpenState {
     terms: Terms,
     /// The aerial folds out of it, by crease bit.
     aerial: u64,
-    /// The lower bound on every completion's cost.
-    bound: Terms,
+    /// The lower bound on every completion's cost; `None` when the state has none.
+    bound: Option<Terms>,
     /// The valid folds, once expanded: crease, the fold's cost terms, the set it leads to.
     folds: Option<Vec<(CreaseId, Terms, usize)>>,
     /// The prefixes expanded here.
@@ -790,6 +801,12 @@ struct Search<'a> {
     /// The work of posing a state and measuring its terms: ten units per panel posed, two per
     /// prism corner boxed, one per outline vertex tested for an aerial fold.
     state_units: u64,
+    /// The base creases' subtrees planned alone, for the aerial bound (planned when the open
+    /// search first needs them; see [`crate::subtrees`]).
+    subtrees: Option<Relaxation>,
+    /// Which sets the blocked report covers, when not every reachable one (see
+    /// [`Plan::blocked_sets`]).
+    blocked_sets: Option<&'static str>,
 }
 
 /// The folded set's order key: states with fewer folds first, then by mask.
@@ -842,6 +859,8 @@ impl<'a> Search<'a> {
             overlapping: false,
             limit: options.top.min(options.max_sequences),
             state_units: carton.panels.iter().map(|p| 10 + 5 * p.outline.len() as u64).sum(),
+            subtrees: None,
+            blocked_sets: None,
         }
     }
 
@@ -939,7 +958,11 @@ impl<'a> Search<'a> {
     /// so sets appear in order of size and every fold leads to a later index. With `costs`, each
     /// set's figures and each fold's aerial and reach verdicts too (a search that only counts
     /// needs neither; the reach verdict is the robot's inverse kinematics per fold).
-    fn explore(&mut self, costs: bool) -> Result<Graph, Stop> {
+    ///
+    /// With `live`, a fold into a set the relaxation ([`crate::subtrees`]) proves dead is left
+    /// out: the sets visited are those that may still be completed, and the counts and best
+    /// completions over them are the same (a dead set completes in no way).
+    fn explore(&mut self, costs: bool, live: bool) -> Result<Graph, Stop> {
         let mut index: WordMap<u64, usize> = WordMap::default();
         let mut states: Vec<u64> = vec![0];
         index.insert(0, 0);
@@ -956,6 +979,9 @@ impl<'a> Search<'a> {
             let mut out = Vec::new();
             for c in self.valid_folds(&view)? {
                 let child = mask | c.bit();
+                if live && !self.alive(child) {
+                    continue;
+                }
                 let id = *index.entry(child).or_insert_with(|| {
                     states.push(child);
                     states.len() - 1
@@ -999,8 +1025,18 @@ impl<'a> Search<'a> {
         }
         self.checker.meter.progress.states_bound =
             1u64.checked_shl(self.active.len() as u32).unwrap_or(u64::MAX);
-        let graph = match self.explore(true) {
-            Ok(g) => g,
+        // A lattice that may not fit in maxStates is explored through its live sets only.
+        let live = self.active.len() >= 64 || 1u64 << self.active.len() > self.options.max_states as u64;
+        if live {
+            if let Err(stop) = self.relaxation() {
+                return self.stopped(stop);
+            }
+        }
+        let graph = match self.explore(true, live) {
+            Ok(g) => {
+                self.blocked_sets = live.then_some("live");
+                g
+            }
             Err(Stop::TooManyStates) if !self.overlapping => {
                 let why = format!(
                     "the carton has more than {} folded sets (maxStates): the best sequences were found by a \
@@ -1081,7 +1117,7 @@ impl<'a> Search<'a> {
         for &g in groups {
             self.active = active.iter().copied().filter(|c| g & c.bit() != 0).collect();
             self.full = g;
-            let counted = self.explore(false).and_then(|graph| {
+            let counted = self.explore(false, false).and_then(|graph| {
                 let ways = self.ways(&graph)?;
                 Ok((graph.states.len() as u64, ways[0].clone()))
             });
@@ -1210,10 +1246,12 @@ impl<'a> Search<'a> {
         let mut states: Vec<OpenState> = Vec::new();
         let mut index: WordMap<u64, usize> = WordMap::default();
         let mut out = Vec::new();
+        self.relaxation()?;
         let root = self.open_state(0);
+        let Some(root_bound) = root.bound else { return Ok(Vec::new()) };
         let mut heap = BinaryHeap::new();
         heap.push(Reverse(Prefix {
-            f: root.bound,
+            f: root_bound,
             key: Vec::new(),
             g: Terms::default(),
             state: 0,
@@ -1281,19 +1319,40 @@ impl<'a> Search<'a> {
                 return Err(self.halted().unwrap_or(Stop::Cancelled));
             }
             for (c, t, j) in folds {
-                // A set already expanded for K prefixes takes no more.
+                // A set already expanded for K prefixes takes no more, nor one with no completion.
+                let Some(bound) = states[j].bound else { continue };
                 if states[j].pops >= self.limit {
                     continue;
                 }
                 let g = e.g.plus(t);
                 let mut order = e.order.clone();
                 order.push(c);
-                let f = g.plus(states[j].bound);
+                let f = g.plus(bound);
                 heap.push(Reverse(Prefix { f, key: self.key(&order), g, state: j, order, rank }));
             }
         }
         self.checker.meter.report();
         Ok(out)
+    }
+
+    /// Plans the base creases' subtrees alone, once (see [`crate::subtrees`]).
+    fn relaxation(&mut self) -> Result<(), Stop> {
+        if self.subtrees.is_none() {
+            let relaxed = relax(self.carton, self.options.check, &mut self.checker.meter, self.full);
+            if let Some(stop) = self.halted() {
+                return Err(stop);
+            }
+            self.stats.subtree_sets = relaxed.sets();
+            self.subtrees = Some(relaxed);
+        }
+        Ok(())
+    }
+
+    /// Whether the relaxation leaves the folded set `mask` a completion: none when one of its
+    /// subtrees, or pairs of them, has none alone.
+    fn alive(&self, mask: u64) -> bool {
+        let Some(r) = &self.subtrees else { return true };
+        r.singles.iter().chain(r.pairs.iter().map(|p| &p.2)).all(|t| t.to_go(mask).is_some())
     }
 
     /// A folded set as the open search keeps it: its figures, its aerial folds and its bound.
@@ -1322,33 +1381,83 @@ impl<'a> Search<'a> {
     ///   descendants): so after m folds some panel among the first j by box figure has not
     ///   moved, for the least j whose cover needs more than m folds.
     /// - out of reach: 0.
-    fn bound(&mut self, view: &View, terms: Terms, aerial: &[bool]) -> Terms {
+    fn bound(&mut self, view: &View, terms: Terms, aerial: &[bool]) -> Option<Terms> {
         let mask = view.folded();
         let open = self.full & !mask;
         let rest = open.count_ones();
         if rest == 0 {
-            return Terms::default();
+            return Some(Terms::default());
         }
         let carton = self.carton;
-        let mut known_aerial = 0;
-        let mut tight = 0u64;
+        // Known aerial folds and tight creases, per base crease whose subtree holds them.
+        let mut known = vec![0i128; carton.creases.len()];
+        let mut tight_in = vec![0u64; carton.creases.len()];
         for k in 0..self.active.len() {
             let c = self.active[k];
             if open & c.bit() == 0 {
                 continue;
             }
             let child = carton.creases[c.index()].child;
+            let root = self.paths[child.index()][0].index();
             let others = self.placing[child.index()] & open & !c.bit();
             if others == 0 {
-                known_aerial += i128::from(aerial[c.index()]);
+                known[root] += i128::from(aerial[c.index()]);
             } else if others.count_ones() <= AERIAL_BOUND_CREASES {
                 match self.aerial_cases(child, mask, others) {
-                    Aerial::Always => known_aerial += 1,
-                    Aerial::UnlessFlat => tight |= c.bit(),
+                    Aerial::Always => known[root] += 1,
+                    Aerial::UnlessFlat => tight_in[root] |= c.bit(),
                     Aerial::Mixed => {}
                 }
             }
         }
+        // A subtree planned alone bounds its aerial folds at least as well. Its tight creases
+        // stay tight only where the two bounds agree: a completion tying a larger bound may make
+        // a tight crease's fold aerial.
+        if let Some(relaxed) = &self.subtrees {
+            // Each subtree needs at least its fewest aerial folds alone, and at least its own
+            // share of every completion of a pair it is in.
+            let mut alone = Vec::with_capacity(relaxed.singles.len());
+            for t in &relaxed.singles {
+                let r = t.roots[0].index();
+                alone.push(known[r].max(i128::from(t.to_go(mask)?[0])));
+            }
+            let mut pairs = Vec::with_capacity(relaxed.pairs.len());
+            for (a, b, t) in &relaxed.pairs {
+                let [h, ha, hb] = t.to_go(mask)?;
+                alone[*a] = alone[*a].max(i128::from(ha));
+                alone[*b] = alone[*b].max(i128::from(hb));
+                pairs.push(i128::from(h));
+            }
+            // A pair may need more than its two shares; disjoint pairs (taken greedily, largest
+            // gain first) add their gains.
+            let mut gains = Vec::new();
+            for (k, (a, b, _)) in relaxed.pairs.iter().enumerate() {
+                let gain = pairs[k] - alone[*a] - alone[*b];
+                if gain > 0 {
+                    gains.push((gain, k));
+                }
+            }
+            let gains = sorted_by(gains, |x, y| y.0.cmp(&x.0).then(x.1.cmp(&y.1)));
+            let mut used = vec![false; relaxed.singles.len()];
+            for (gain, k) in gains {
+                let (a, b, _) = relaxed.pairs[k];
+                if !used[a] && !used[b] {
+                    (used[a], used[b]) = (true, true);
+                    alone[a] += gain;
+                }
+            }
+            // Tight creases stay tight only where the crease-by-crease bound is the subtree's: a
+            // completion tying a larger bound may make a tight crease's fold aerial.
+            for (k, (t, &v)) in relaxed.singles.iter().zip(&alone).enumerate() {
+                let r = t.roots[0].index();
+                if v > known[r] || used[k] {
+                    tight_in[r] = 0;
+                }
+                known[r] = v;
+            }
+        }
+        let known_aerial: i128 = known.iter().sum();
+        let tight = tight_in.iter().fold(0, |m, t| m | t);
         let mut out = Terms([terms.0[0], terms.0[1], known_aerial, 0]);
         let rank = &self.options.rank;
         let aerial_at = rank.iter().position(|&c| c == Criterion::AerialFolds);
@@ -1384,7 +1493,7 @@ impl<'a> Search<'a> {
                 out.0[slot] += unmoved.get(j).map_or(base, |&(v, _)| v.max(base));
             }
         }
-        out
+        Some(out)
     }
 
     /// Per crease: how many `tight` creases lie below it (in its child's subtree).
@@ -1586,7 +1695,7 @@ impl<'a> Search<'a> {
             carton: carton.name.clone(),
             creases: self.active.iter().map(|c| carton.creases[c.index()].id.clone()).collect(),
             cancelled: count.is_none() && count_unknown.is_none(),
-            count_unknown,
+            count_unknown: count_unknown.clone(),
             count: count.map(|c| c.to_string()),
             complete,
             rank_by: self.options.rank.iter().map(|c| c.name()).collect(),
@@ -1594,6 +1703,7 @@ impl<'a> Search<'a> {
             check,
             sequences,
             blocked,
+            blocked_sets: if count_unknown.is_some() { Some("visited") } else { self.blocked_sets },
             final_overlaps,
             stats: self.stats,
         }

@@ -105,7 +105,7 @@ export interface BlockedFold {
 export interface PlanStats {
   statesExpanded: number; transitionsChecked: number;
   foldCacheHits: number; pairVerdicts: number; pairCacheHits: number;
-  collisionQueries: number; work: number;
+  collisionQueries: number; subtreeSets: number; work: number;
 }
 /** `cartonfold/plan@1`, equal to the CLI's JSON. */
 export interface Plan {
@@ -118,6 +118,8 @@ export interface Plan {
   cancelled: boolean;
   /** Why `count` is null in a plan that was not cancelled; the sequences are still the exact top K. */
   countUnknown?: string;
+  /** Which folded sets `blocked` covers when not every reachable one. */
+  blockedSets?: "live" | "visited";
   rankBy: string[];
   mode: "memo" | "tree";
   check: { mode: "continuous" | "sampled"; toleranceAngle?: number; contactTolerance: number };

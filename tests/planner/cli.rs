@@ -92,7 +92,7 @@ fn a_plan_is_silent_on_stderr_that_is_not_a_terminal() {
 fn a_long_plan_shows_its_progress_on_a_terminal() {
     // util-linux `script` gives the command a terminal; skipped where it is missing.
     let bin = env!("CARGO_BIN_EXE_cartonfold");
-    let line = format!("{bin} plan preset:pentagon-box --top 1 --budget 30000000000 > /dev/null");
+    let line = format!("{bin} plan preset:hex-box --top 1 --budget 30000000000 > /dev/null");
     let Ok(o) = Command::new("script").args(["-qec", &line, "/dev/null"]).output() else {
         println!("skipped: no `script` to give the plan a terminal");
         return;

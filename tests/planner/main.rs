@@ -689,4 +689,5 @@ mod json;
 mod relevance;
 mod robustness;
 mod roundtrip;
+mod subtrees;
 mod types;

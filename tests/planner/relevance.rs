@@ -111,17 +111,15 @@ fn the_bounded_best_first_search_lists_the_exact_top_k() {
 }
 
 #[test]
-fn a_carton_with_more_folded_sets_than_max_states_still_gets_its_top_k() {
+fn a_carton_with_more_possible_sets_than_max_states_is_counted_over_its_live_sets() {
     let carton = Carton::from_spec(preset("lidded-tray", &PresetParams::default()).unwrap()).unwrap();
     let full = plan(&carton, &PlanOptions { top: 3, ..PlanOptions::default() }).unwrap();
-    // 4,096 folded sets; the bounded search holds fewer than 4,000 sets and 4,000 prefixes.
+    // 2^12 = 4,096 possible folded sets, more than 4,000: only those that can still be completed
+    // are visited (1,702 of the 4,096 reachable), and counted exactly.
     let small = plan(&carton, &PlanOptions { top: 3, max_states: 4000, ..PlanOptions::default() }).unwrap();
     assert_eq!(small.sequences, full.sequences);
-    assert_eq!(small.count, None);
-    assert!(
-        small.count_unknown.as_deref().is_some_and(|w| w.contains("maxStates")),
-        "{:?}",
-        small.count_unknown
-    );
-    assert!(full.count_unknown.is_none() && full.count.is_some());
+    assert_eq!(small.count, full.count);
+    assert_eq!((small.blocked_sets, full.blocked_sets), (Some("live"), None));
+    assert!(small.stats.states_expanded * 2 < full.stats.states_expanded, "{:?}", small.stats);
+    assert!(full.count_unknown.is_none() && small.count_unknown.is_none());
 }

@@ -1,0 +1,188 @@
+//! The aerial-fold bound's relaxation: each subtree of a base crease planned alone.
+//!
+//! Every panel but the base hangs below one crease of the base, and whether a fold is aerial
+//! depends only on the creases on its child's path: within that one subtree. A valid sequence
+//! of the whole carton, restricted to one subtree's creases, is a valid sequence of the subtree
+//! with the rest of the carton removed (each fold met no body then, so it meets none of a
+//! subset). So the fewest aerial folds completing a subtree's folded set alone, summed over
+//! the subtrees, is a lower bound on the aerial folds of every completion of the whole state,
+//! and a subtree set that cannot be completed alone cannot be completed at all. The
+//! best-first search ([`crate::search`]) takes this bound where it is larger than the one it
+//! finds crease by crease, and drops states it proves dead.
+//!
+//! A subtree is planned alone when its folded sets are few (at most
+//! 2^[`MAX_SUBTREE_CREASES`]); a larger one keeps the crease-by-crease bound.
+
+use crate::collision::{CheckOptions, Checker};
+use crate::metrics::is_aerial_in;
+use crate::model::{Carton, CreaseId};
+use crate::relevance::{Relevance, WordMap};
+use crate::work::Meter;
+
+/// The most folded creases a subtree, or two meeting subtrees together, may hold to be planned
+/// alone.
+pub const MAX_SUBTREE_CREASES: u32 = 12;
+
+/// One base crease's subtree, or two whose regions meet ([`crate::groups::meetings`]),
+/// planned alone.
+#[derive(Debug)]
+pub struct Subtree {
+    /// The base creases it hangs from: one, or two.
+    pub roots: Vec<CreaseId>,
+    /// Its folded creases.
+    pub creases: u64,
+    /// The fewest aerial folds completing each of its reachable sets (`None`: no completion).
+    to_go: WordMap<u64, ToGo>,
+}
+
+/// The fewest aerial folds completing a set, over every completion: in all of the subtree (or
+/// pair), in its first subtree alone and in its second alone (for a single subtree, all three
+/// equal); `None` when no sequence completes it.
+pub type ToGo = Option<[u32; 3]>;
+
+impl Subtree {
+    /// The fewest aerial folds that complete this subtree's part of `mask`, alone ([`ToGo`]).
+    /// A set the subtree's own search never reached (none a valid sequence of the whole carton
+    /// reaches) bounds nothing: zeros.
+    #[must_use]
+    pub fn to_go(&self, mask: u64) -> ToGo {
+        self.to_go.get(&(mask & self.creases)).copied().unwrap_or(Some([0; 3]))
+    }
+
+    /// How many of its folded sets the subtree's own search reached.
+    #[must_use]
+    pub fn sets(&self) -> usize {
+        self.to_go.len()
+    }
+}
+
+/// The relaxation: subtrees alone, and pairs of meeting subtrees alone.
+#[derive(Debug, Default)]
+pub struct Relaxation {
+    /// Single subtrees.
+    pub singles: Vec<Subtree>,
+    /// Pairs of meeting subtrees, by their places in `singles`.
+    pub pairs: Vec<(usize, usize, Subtree)>,
+}
+
+impl Relaxation {
+    /// Folded sets planned, over every subtree and pair.
+    #[must_use]
+    pub fn sets(&self) -> u64 {
+        let pairs = self.pairs.iter().map(|(_, _, t)| t.sets() as u64).sum::<u64>();
+        self.singles.iter().map(|t| t.sets() as u64).sum::<u64>() + pairs
+    }
+}
+
+/// The subtrees of `carton`'s base creases among `active` that hold at most
+/// [`MAX_SUBTREE_CREASES`] folded creases, each planned alone, and the pairs of them whose
+/// regions meet and that hold at most as many together, with the checks of `check`. The work
+/// is spent on `meter` (the plan's); when it halts, the subtrees planned so far are kept.
+pub fn relax<'a>(carton: &'a Carton, check: CheckOptions, meter: &mut Meter<'a>, active: u64) -> Relaxation {
+    let mut out = Relaxation::default();
+    let (roots, meets) = crate::groups::meetings(carton);
+    let subtree = |c: usize| -> (u128, u64) {
+        let panels = carton.moved[c];
+        let creases = (0..carton.creases.len())
+            .filter(|&k| panels >> carton.creases[k].child.index() & 1 != 0)
+            .fold(0u64, |m, k| m | (1u64 << k));
+        (panels, creases & active)
+    };
+    let mut place = vec![usize::MAX; roots.len()];
+    for (i, &c) in roots.iter().enumerate() {
+        let (panels, creases) = subtree(c);
+        if creases == 0 || creases.count_ones() > MAX_SUBTREE_CREASES {
+            continue;
+        }
+        let Some(to_go) = alone(carton, check, meter, panels, (creases, creases)) else { return out };
+        place[i] = out.singles.len();
+        out.singles.push(Subtree { roots: vec![CreaseId(c as u8)], creases, to_go });
+    }
+    for (i, j) in meets {
+        let (a, b) = (place[i], place[j]);
+        if a == usize::MAX || b == usize::MAX {
+            continue;
+        }
+        let (pa, ca) = subtree(roots[i]);
+        let (pb, cb) = subtree(roots[j]);
+        if (ca | cb).count_ones() > MAX_SUBTREE_CREASES {
+            continue;
+        }
+        let Some(to_go) = alone(carton, check, meter, pa | pb, (ca | cb, ca)) else { return out };
+        let roots = vec![CreaseId(roots[i] as u8), CreaseId(roots[j] as u8)];
+        out.pairs.push((a, b, Subtree { roots, creases: ca | cb, to_go }));
+    }
+    out
+}
+
+/// [`fewest_aerial`] of `creases` (and of its first subtree `side`) with every panel but
+/// `panels` and the base removed, on a checker of its own that spends on `meter`; `None` when
+/// the meter halts.
+fn alone<'a>(
+    carton: &'a Carton,
+    check: CheckOptions,
+    meter: &mut Meter<'a>,
+    panels: u128,
+    (creases, side): (u64, u64),
+) -> Option<WordMap<u64, ToGo>> {
+    let mut checker = Checker::new(carton, check).ok()?;
+    checker.ignored = !(panels | 1u128 << carton.base.index());
+    checker.cache = Some(Relevance::new(carton));
+    std::mem::swap(&mut checker.meter, meter);
+    let to_go = fewest_aerial(carton, &mut checker, creases, side);
+    std::mem::swap(&mut checker.meter, meter);
+    meter.halted().is_none().then_some(to_go)
+}
+
+/// Every set of `creases` reachable from flat with the checker's ignored panels absent, and the
+/// fewest aerial folds completing each (backward over the sets, largest first): in all of
+/// `creases`, and in `side` alone (over every completion, not only the fewest overall).
+fn fewest_aerial(carton: &Carton, checker: &mut Checker<'_>, creases: u64, side: u64) -> WordMap<u64, ToGo> {
+    let mut states: Vec<u64> = vec![0];
+    let mut index: WordMap<u64, usize> = WordMap::default();
+    index.insert(0, 0);
+    // Per valid fold: the set it leads to and whether it is aerial.
+    let mut edges: Vec<Vec<(usize, CreaseId, bool)>> = Vec::new();
+    let mut next = 0;
+    while next < states.len() {
+        let mask = states[next];
+        let view = checker.view(mask);
+        let mut out = Vec::new();
+        for c in (0..carton.creases.len()).map(|c| CreaseId(c as u8)) {
+            if creases & c.bit() == 0 || mask & c.bit() != 0 {
+                continue;
+            }
+            let ok = checker.check_fold_in(&view, c).is_ok();
+            if checker.meter.halted().is_some() {
+                return WordMap::default();
+            }
+            if ok {
+                let child = mask | c.bit();
+                let j = *index.entry(child).or_insert_with(|| {
+                    states.push(child);
+                    states.len() - 1
+                });
+                out.push((j, c, is_aerial_in(carton, view.frames(), c)));
+            }
+        }
+        edges.push(out);
+        next += 1;
+    }
+    let mut best: Vec<ToGo> = vec![None; states.len()];
+    for i in (0..states.len()).rev() {
+        best[i] = if states[i] == creases {
+            Some([0; 3])
+        } else {
+            let mut m: ToGo = None;
+            for &(j, c, aerial) in &edges[i] {
+                let Some(b) = best[j] else { continue };
+                let a = u32::from(aerial);
+                let (x, y) = if side & c.bit() != 0 { (a, 0) } else { (0, a) };
+                let here = [b[0] + a, b[1] + x, b[2] + y];
+                m = Some(m.map_or(here, |m| [m[0].min(here[0]), m[1].min(here[1]), m[2].min(here[2])]));
+            }
+            m
+        };
+    }
+    states.into_iter().zip(best).collect()
+}
