@@ -113,6 +113,6 @@ export async function importCarton(text, format, options) {
 }
 
 export const preset = guarded((name, params) => planner.preset(name, params));
-export const presets = guarded(() => planner.presets());
+export const presets = guarded((bench) => planner.presets(bench));
 export const robotVariants = guarded(() => planner.robotVariants());
 export const version = guarded(() => planner.version());

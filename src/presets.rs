@@ -152,6 +152,7 @@ pub fn preset(name: &str, params: &PresetParams) -> Result<CartonSpec, PresetErr
         "hex-box" => polygon_box(size, 6, name),
         "octagon-box" => polygon_box(size, 8, name),
         "shelf-display" => shelf_display(size),
+        "header-display" => header_display(size),
         _ => telescope_tray(size),
     })
 }
@@ -476,7 +477,7 @@ fn telescope_tray(s: Size) -> CartonSpec {
 /// The larger cartons of the benchmark (`cartonfold bench`): regular polygon boxes whose walls
 /// have a glue tab and a rolled rim, 4 creases a side (less the closing tab past four sides). [`preset`] builds them by name like
 /// the styles; [`presets`] lists only the styles.
-pub const BENCH_CARTONS: [PresetInfo; 5] = [
+pub const BENCH_CARTONS: [PresetInfo; 6] = [
     PresetInfo {
         name: "square-box",
         description: "A square box of side L: four walls of height H, a glue tab on one end of each that folds inside the next wall, and every wall's rim rolled over inward (a strip and an inner layer) trapping the tab (16 creases; W is not used)",
@@ -500,6 +501,12 @@ pub const BENCH_CARTONS: [PresetInfo; 5] = [
         description: "The pentagon box's construction on a regular octagon of side L (31 creases; W is not used)",
         creases: 31,
         defaults: [100.0, 100.0, 70.0, 2.0],
+    },
+    PresetInfo {
+        name: "header-display",
+        description: "A counter display with a header: a back panel H high with two side walls, a canopy along its top edge carrying a header panel that hangs in front, and four bins L wide along its foot, each rolled up from the blank like the shelf display's (20 creases: the side walls, canopy and outer bins interact, the inner bins are independent)",
+        creases: 20,
+        defaults: [90.0, 60.0, 400.0, 2.0],
     },
     PresetInfo {
         name: "shelf-display",
@@ -534,6 +541,48 @@ fn shelf_display(s: Size) -> CartonSpec {
         b.panel(&id("tuck"), &id("tuck"), &id("lip"), [i, y3, c, y2], [[i, y2], [c, y2]], 90.0);
         b.panel(&id("tab"), &id("tab"), &id("tuck"), [i, y3 - tab, c, y3], [[i, y3], [c, y3]], 90.0);
     }
+    b.finish()
+}
+
+/// Four bins of width `s.l`, rolled up from the foot of a back panel `s.h` high as the shelf
+/// display's shelves are, between two side walls (90°) hinged on the back's side edges, and a
+/// canopy (90°) along the back's top edge, t + G inside the side walls, whose far edge carries a
+/// 60 mm header that turns down in front (90°). The side walls stand 20 mm deeper than the
+/// bins; the canopy is as deep as the bins. The walls, the canopy and the two outer bins can
+/// reach each other; the inner bins cannot reach anything, so the carton counts in three groups.
+fn header_display(s: Size) -> CartonSpec {
+    let (w, d, t, g) = (s.l, s.w, s.t, CLEARANCE);
+    let (lip, gap, bins, header) = (30.0, 12.0, 4, 60.0);
+    let length = bins as f64 * (w + gap) + gap;
+    let mut b = Blank::new(format!("header-display {}x{}x{}", Num(s.l), Num(s.w), Num(s.h)), t);
+    b.panels[0].outline = Blank::rect(0.0, 0.0, length, s.h);
+    let tuck = d - 2.0 * t - 2.0 * g;
+    let tab = lip - 2.0 * t - 2.0 * g;
+    for k in 0..bins {
+        let x0 = gap + k as f64 * (w + gap);
+        let x1 = x0 + w;
+        let (i, c) = (x0 + t + g, x1 - t - g);
+        let id = |part: &str| format!("{part}{}", k + 1);
+        let (y1, y2, y3) = (-d, -d - lip, -d - lip - tuck);
+        b.panel(&id("bin"), &id("bin"), "base", [x0, y1, x1, 0.0], [[x0, 0.0], [x1, 0.0]], 90.0);
+        b.panel(&id("lip"), &id("lip"), &id("bin"), [x0, y2, x1, y1], [[x0, y1], [x1, y1]], 90.0);
+        b.panel(&id("tuck"), &id("tuck"), &id("lip"), [i, y3, c, y2], [[i, y2], [c, y2]], 90.0);
+        b.panel(&id("tab"), &id("tab"), &id("tuck"), [i, y3 - tab, c, y3], [[i, y3], [c, y3]], 90.0);
+    }
+    let side = d + 20.0;
+    b.panel("left", "left", "base", [-side, 0.0, 0.0, s.h], [[0.0, 0.0], [0.0, s.h]], 90.0);
+    b.panel(
+        "right",
+        "right",
+        "base",
+        [length, 0.0, length + side, s.h],
+        [[length, 0.0], [length, s.h]],
+        90.0,
+    );
+    let (cx0, cx1) = (t + g, length - t - g);
+    let top = s.h + d;
+    b.panel("canopy", "canopy", "base", [cx0, s.h, cx1, top], [[cx0, s.h], [cx1, s.h]], 90.0);
+    b.panel("header", "header", "canopy", [cx0, top, cx1, top + header], [[cx0, top], [cx1, top]], 90.0);
     b.finish()
 }
 

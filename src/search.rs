@@ -103,6 +103,10 @@ pub struct PlanOptions {
     /// is counted group by group, so that one whose folded sets outnumber `max_states` is still
     /// counted exactly; the plan is the same as counting the whole lattice gives.
     pub groups: bool,
+    /// Whether a carton with more than `max_states` possible folded sets (2^n) is counted over
+    /// its live sets only, those the relaxation of [`crate::subtrees`] cannot prove dead; the
+    /// count and the ranked list are the same, the blocked report covers the live sets.
+    pub live: bool,
 }
 
 impl Default for PlanOptions {
@@ -118,6 +122,7 @@ impl Default for PlanOptions {
             relevance: true,
             count: true,
             groups: true,
+            live: true,
         }
     }
 }
@@ -149,6 +154,8 @@ pub struct PlanOptionsSpec {
     pub count: Option<bool>,
     /// Whether independent groups are counted apart (default true).
     pub groups: Option<bool>,
+    /// Whether a lattice over `maxStates` is counted over its live sets (default true).
+    pub live: Option<bool>,
 }
 
 /// Ranking criteria as a list or a comma-separated string.
@@ -175,6 +182,7 @@ impl Read for PlanOptionsSpec {
             "relevance",
             "count",
             "groups",
+            "live",
         ];
         let o = Fields::new(v, at, &names)?;
         Ok(PlanOptionsSpec {
@@ -190,6 +198,7 @@ impl Read for PlanOptionsSpec {
             relevance: o.opt("relevance")?,
             count: o.opt("count")?,
             groups: o.opt("groups")?,
+            live: o.opt("live")?,
         })
     }
 }
@@ -225,6 +234,7 @@ impl PlanOptionsSpec {
         o.relevance = self.relevance.unwrap_or(o.relevance);
         o.count = self.count.unwrap_or(o.count);
         o.groups = self.groups.unwrap_or(o.groups);
+        o.live = self.live.unwrap_or(o.live);
         // Progress reports carry the budget to JavaScript, whose numbers are exact up to 2⁵³
         // (about a year of work).
         if o.budget > MAX_BUDGET {
@@ -1026,7 +1036,8 @@ impl<'a> Search<'a> {
         self.checker.meter.progress.states_bound =
             1u64.checked_shl(self.active.len() as u32).unwrap_or(u64::MAX);
         // A lattice that may not fit in maxStates is explored through its live sets only.
-        let live = self.active.len() >= 64 || 1u64 << self.active.len() > self.options.max_states as u64;
+        let live = self.options.live
+            && (self.active.len() >= 64 || 1u64 << self.active.len() > self.options.max_states as u64);
         if live {
             if let Err(stop) = self.relaxation() {
                 return self.stopped(stop);

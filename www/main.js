@@ -31,9 +31,16 @@ const viewer = new Viewer($('view'));
 const variants = robotVariants();
 
 // ---- controls -------------------------------------------------------------------------------
-for (const p of presets()) $('preset').add(new Option(`${p.name} (${p.creases} creases)`, p.name));
+// The styles, then the benchmark's larger cartons (16 to 32 creases).
+const PRESETS = [...presets(), ...presets(true)];
+for (const [label, list] of [['styles', presets()], ['larger cartons (bench)', presets(true)]]) {
+  const group = document.createElement('optgroup');
+  group.label = label;
+  for (const p of list) group.append(new Option(`${p.name} (${p.creases} creases)`, p.name));
+  $('preset').append(group);
+}
 const fillParams = () => {
-  const info = presets().find((p) => p.name === $('preset').value);
+  const info = PRESETS.find((p) => p.name === $('preset').value);
   ['L', 'W', 'H', 't'].forEach((k, i) => { $(`p-${k}`).value = info.defaults[i]; });
 };
 // Choosing a preset loads it at its default sizes; Load preset applies edited sizes.

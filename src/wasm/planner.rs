@@ -51,9 +51,9 @@ export type Angles = number[] | Float64Array | Record<string, number>;
 export type Criterion = "volume" | "maxDim" | "aerial" | "aerialFolds" | "outOfReach";
 /** Criteria as one string: up to three names joined by commas (longer lists as an array). */
 export type CriteriaText = Criterion | `${Criterion},${Criterion}` | `${Criterion},${Criterion},${Criterion}`;
-/** The presets (`presets()` lists the first six; the polygon boxes are the bench's). */
+/** The presets (`presets()` lists the first six styles, `presets(true)` the bench's larger cartons). */
 export type PresetName = "paper-tray" | "tray" | "lidded-tray" | "fefco-0201" | "fefco-0427" | "telescope-tray"
-  | "square-box" | "pentagon-box" | "hex-box" | "octagon-box" | "shelf-display";
+  | "square-box" | "pentagon-box" | "hex-box" | "octagon-box" | "header-display" | "shelf-display";
 /** Every `code` an error of this package carries. */
 export type ErrorCode =
   // a carton spec or cell
@@ -82,12 +82,16 @@ export interface PlanOptions {
   relevance?: boolean;
   /** Count every valid sequence (default true). `false` finds the exact top K by a bounded best-first search
    *  without visiting every folded set, and leaves `count` null with `countUnknown` saying why; so does a carton
-   *  with more folded sets than `maxStates` (unless it splits into independent groups). */
+   *  whose live folded sets (see `live`) outnumber `maxStates`, unless it splits into independent groups. */
   count?: boolean;
   /** Count a carton that splits into independent groups of creases group by group (default true): the
    *  groups' counts and the multinomial of their sizes, so that, e.g., 64 separate flaps count 64! exactly.
    *  The plan is the same either way. */
   groups?: boolean;
+  /** Count a carton with more than `maxStates` possible folded sets (2^n) over its live sets only, those that can
+   *  still be completed as far as its subtrees and pairs of them planned alone tell (default true): the count and
+   *  the sequences are the same, and the plan's `blocked` covers the live sets (`blockedSets: "live"`). */
+  live?: boolean;
 }
 /** Called every few milliseconds of work (every 300,000 units), inside fold checks too. `statesBound`: the most
  *  folded sets the running search can visit (2^n counting n folded creases, the sum of the groups' 2^n counting
@@ -498,10 +502,17 @@ impl JsCarton {
     }
 }
 
-/// Every preset: name, description, crease count, default L, W, H, t.
+/// Every style preset: name, description, crease count, default L, W, H, t; with `bench` true,
+/// the benchmark's larger cartons instead.
 #[wasm_bindgen(unchecked_return_type = "PresetInfo[]")]
-pub fn presets() -> Result<JsValue, JsValue> {
-    to_js(&presets::presets())
+pub fn presets(
+    #[wasm_bindgen(unchecked_optional_param_type = "boolean")] bench: JsValue,
+) -> Result<JsValue, JsValue> {
+    if bench.is_truthy() {
+        to_js(&presets::BENCH_CARTONS.to_vec())
+    } else {
+        to_js(&presets::presets())
+    }
 }
 
 /// Builds preset `name` (see `presets()`) with optional sizes.

@@ -62,8 +62,11 @@ fn unbounded() -> PlanOptions {
     PlanOptions { budget: u64::MAX, ..PlanOptions::default() }
 }
 
-pub fn run(quick: bool) -> Result<String, String> {
+pub fn run(quick: bool, only_scale: bool) -> Result<String, String> {
     let reps = if quick { 1 } else { 5 };
+    if only_scale {
+        return scale_table(reps);
+    }
     let mut search = String::from(
         "search on the presets (continuous check): memo vs the paper's tree\n\
          preset        creases  sets  sequences     memo checks  tree checks          checks ratio  memo time   tree time   time ratio\n",
@@ -266,21 +269,23 @@ struct ScaleCase {
 }
 
 /// The cartons of the scale table: fefco-0427, the polygon boxes of 16 to 31 creases, the
-/// 32-crease shelf display (eight independent groups) and, when
-/// `../shared` is there, the 30-crease hex box of the dieline corpus.
+/// 20-crease header display and the 32-crease shelf display (independent groups) and, when
+/// `../shared` is there, the 30-crease hex box of the dieline corpus. Each is planned with the
+/// default options (maxStates 2^18: from 19 creases on, the lattice is counted over its live
+/// sets) but a budget of 40 s of work (the octagon box, which cannot be counted, 5 s).
 fn scale_cases() -> Result<Vec<ScaleCase>, String> {
-    // Counting is bounded by 40 s of work, the best-first search of the boxes it cannot count by 5 s.
     let budget = 40 * cartonfold::work::UNITS_PER_SECOND;
-    let counted = |top: usize| PlanOptions { top, budget, max_states: 1 << 22, ..PlanOptions::default() };
-    let open = |top: usize| PlanOptions { count: false, budget: budget / 8, ..counted(top) };
+    let counted = |top: usize| PlanOptions { top, budget, ..PlanOptions::default() };
+    let short = |top: usize| PlanOptions { budget: budget / 8, ..counted(top) };
     let js = |o: &PlanOptions| serde_json::json!({ "top": o.top, "budget": o.budget, "maxStates": o.max_states, "count": o.count });
     let mut cases = Vec::new();
     for (name, options) in [
         ("fefco-0427", counted(10)),
         ("square-box", counted(10)),
         ("pentagon-box", counted(10)),
-        ("hex-box", open(10)),
-        ("octagon-box", open(10)),
+        ("header-display", counted(10)),
+        ("hex-box", counted(10)),
+        ("octagon-box", short(10)),
         ("shelf-display", counted(10)),
     ] {
         let carton = preset_carton(name, None)?;
@@ -293,7 +298,7 @@ fn scale_cases() -> Result<Vec<ScaleCase>, String> {
             let options =
                 ImportOptions { scale: Some(0.5), thickness: Some(0.5), ..ImportOptions::default() };
             let carton = dieline::import(&text, Format::Fold, &options).map_err(|e| e.to_string())?.carton;
-            let options = open(10);
+            let options = counted(10);
             cases.push(ScaleCase {
                 name: "corpus hex box".to_owned(),
                 carton,
@@ -310,9 +315,9 @@ fn scale_cases() -> Result<Vec<ScaleCase>, String> {
 /// memo search (relevance off) on larger cartons, native and wasm, measured in one run.
 fn scale_table(reps: usize) -> Result<String, String> {
     let mut out = String::from(
-        "\nlarger cartons: the relevance search vs today's memo search (relevance off), top 10\n\
-         carton           creases  count          sets      fold checks  cache hits  queries   queries   native      today's     time     wasm (node)  wasm/    wasm\n\
-         \x20                                                                          (relevance) (today's) (relevance) memo       ratio                 native   memory\n",
+        "\nlarger cartons: today's search (relevance, groups, live sets) vs today's memo search (none of them), top 10\n\
+         carton           creases  count          sets   fold checks  fold checks        cache hits  queries   queries   native      today's     time     wasm (node)  wasm/    wasm\n\
+         \x20                                                      (today's memo, ×)             (now)     (memo)    (now)       memo       ratio                 native   memory\n",
     );
     for case in &scale_cases()? {
         // One node process per carton: wasm memory only grows, so the instance's memory after
@@ -339,16 +344,33 @@ fn scale_table(reps: usize) -> Result<String, String> {
             ),
             Err(e) => (format!("({})", e.path), "—".into(), 0, 0, "—".into(), format!("{} (refused)", ms(t))),
         };
-        let plain = PlanOptions { relevance: false, groups: false, ..case.options.clone() };
-        let (today_queries, today, ratio) = if checks > 0 && checks <= PLAIN_RUN_LIMIT {
-            let (tp, p) = timed(1, || cartonfold::plan(&case.carton, &plain));
-            // Without the groups a carton too large to visit is not counted.
-            let unknown = p.as_ref().is_ok_and(|p| p.count.is_none() && count != "unknown");
-            let q = p.map(|p| p.stats.collision_queries.to_string()).unwrap_or_else(|e| e.path);
-            let today = if unknown { format!("{} (count unknown)", ms(tp)) } else { ms(tp) };
-            (q, today, format!("{:.0}×", tp.as_secs_f64() / t.as_secs_f64()))
-        } else {
-            ("not run".to_owned(), "—".to_owned(), "—".to_owned())
+        // Today's memo search: every reachable set visited, every fold swept (no caches, groups
+        // or live sets). Its fold checks are the whole lattice's transitions, counted with the
+        // caches on where the lattice is at most 2^19 sets; it is timed where they are few.
+        let plain = PlanOptions {
+            relevance: false,
+            groups: false,
+            live: false,
+            max_states: 1 << 22,
+            ..case.options.clone()
+        };
+        let n = case.carton.folded_creases().count();
+        let today_checks = (n <= 19)
+            .then(|| cartonfold::plan(&case.carton, &PlanOptions { relevance: true, ..plain.clone() }))
+            .and_then(|p| p.ok().filter(|p| p.count.is_some()))
+            .map(|p| p.stats.transitions_checked);
+        let fewer = match today_checks {
+            Some(c) if checks > 0 => format!("{c} ({:.0}×)", c as f64 / checks as f64),
+            Some(c) => c.to_string(),
+            None => "—".to_owned(),
+        };
+        let (today_queries, today, ratio) = match today_checks {
+            Some(c) if c <= PLAIN_RUN_LIMIT && checks > 0 => {
+                let (tp, p) = timed(1, || cartonfold::plan(&case.carton, &plain));
+                let q = p.map(|p| p.stats.collision_queries.to_string()).unwrap_or_else(|e| e.path);
+                (q, ms(tp), format!("{:.0}×", tp.as_secs_f64() / t.as_secs_f64()))
+            }
+            _ => ("not run".to_owned(), "—".to_owned(), "—".to_owned()),
         };
         let w = wasm
             .as_ref()
@@ -366,12 +388,13 @@ fn scale_table(reps: usize) -> Result<String, String> {
             None => ("(no wasm)".into(), "—".into(), "—".into()),
         };
         out += &format!(
-            "{:<16} {:>7}  {:<13} {:>7} {:>14} {:>11}  {:>9} {:>9}  {:>10}  {:>10}  {:>7}  {:>11}  {:>6}  {:>7}\n",
+            "{:<16} {:>7}  {:<13} {:>7} {:>11} {:>18} {:>11}  {:>9} {:>9}  {:>10}  {:>10}  {:>7}  {:>11}  {:>6}  {:>7}\n",
             case.name,
-            case.carton.folded_creases().count(),
+            n,
             count,
             sets,
             checks,
+            fewer,
             hits,
             queries,
             today_queries,
@@ -384,10 +407,11 @@ fn scale_table(reps: usize) -> Result<String, String> {
         );
     }
     Ok(out
-        + "'today's memo' is the same search with the relevance caches, broad phase and groups off (the memo\n\
-           search before them); it makes the same fold checks, each a full sweep. 'count unknown': planned\n\
-           with count: false (the bounded best-first search), or, for today's memo, a lattice over maxStates;\n\
-           a refusal names the option that stopped it. A carton whose folded state overlaps counts 0 at once.\n")
+        + "'today's memo' is the memo search with the relevance caches, broad phase, groups and live sets off:\n\
+           every reachable folded set visited, each fold swept. Its fold checks are counted exactly where its\n\
+           lattice has at most 2^19 sets, and it is timed where they are at most 200,000. 'count unknown': the\n\
+           live sets outnumber maxStates (the bounded best-first search); a refusal names the option that\n\
+           stopped it. A carton whose folded state overlaps counts 0 at once.\n")
 }
 
 /// Runs `scripts/bench-wasm.mjs` with `request` (JSON) and returns what it prints, if it ran.

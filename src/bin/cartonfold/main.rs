@@ -62,6 +62,9 @@ enum Command {
         /// Fewer repetitions.
         #[arg(long)]
         quick: bool,
+        /// Only the larger cartons' table (the scale benchmark).
+        #[arg(long)]
+        scale: bool,
     },
 }
 
@@ -235,6 +238,10 @@ struct SearchArgs {
     /// --max-states is then not counted).
     #[arg(long)]
     no_groups: bool,
+    /// Visit every reachable folded set of a carton with more than --max-states possible ones
+    /// (not only the live ones, those that can still be completed).
+    #[arg(long)]
+    no_live: bool,
 }
 
 /// Why a command failed: its input (exit 2) or anything else (exit 1).
@@ -319,7 +326,7 @@ fn run(command: Command) -> Result<String, Fail> {
             Ok(if table { render_table(&plan) } else { plan.to_json() + "\n" })
         }
         // A bench that cannot run (no wasm build, no node) is not bad input.
-        Command::Bench { quick } => bench::run(quick).map_err(Fail::Other),
+        Command::Bench { quick, scale } => bench::run(quick, scale).map_err(Fail::Other),
     }
 }
 
@@ -484,6 +491,7 @@ fn plan_options(search: &SearchArgs) -> Result<PlanOptions, Fail> {
         relevance: search.no_relevance.then_some(false),
         count: search.no_count.then_some(false),
         groups: search.no_groups.then_some(false),
+        live: search.no_live.then_some(false),
     };
     Ok(spec.to_options().map_err(|e| e.to_string())?)
 }
