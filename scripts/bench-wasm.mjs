@@ -15,7 +15,14 @@ const bytes = readFileSync(new URL('../www/pkg/cartonfold_bg.wasm', import.meta.
 const median = (xs) => xs.sort((a, b) => a - b)[Math.floor(xs.length / 2)];
 const warm = request.warm ?? true;
 const time = (carton, options) => {
-  if (warm) carton.plan(options); // warm up: compile tiers, grow memory
+  // Warm up: V8 runs a module's functions in its baseline tier first and optimises the hot ones
+  // as they run, so a short plan needs several runs before it runs optimised code throughout
+  // (measured: a 15 ms plan takes 20-24 ms for its first three runs). Three plans at least, and
+  // at least 300 ms of them, at most 30; then memory has grown too.
+  if (warm) {
+    const start = performance.now();
+    for (let i = 0; i < 30 && (i < 3 || performance.now() - start < 300); i++) carton.plan(options);
+  }
   const runs = [];
   for (let i = 0; i < reps; i++) {
     const start = performance.now();

@@ -1349,7 +1349,7 @@ impl<'a> Search<'a> {
     /// Plans the base creases' subtrees alone, once (see [`crate::subtrees`]).
     fn relaxation(&mut self) -> Result<(), Stop> {
         if self.subtrees.is_none() {
-            let relaxed = relax(self.carton, self.options.check, &mut self.checker.meter, self.full);
+            let relaxed = relax(self.carton, &mut self.checker, self.full);
             if let Some(stop) = self.halted() {
                 return Err(stop);
             }
@@ -1432,39 +1432,18 @@ impl<'a> Search<'a> {
                 let r = t.roots[0].index();
                 alone.push(known[r].max(i128::from(t.to_go(mask)?[0])));
             }
-            let mut pairs = Vec::with_capacity(relaxed.pairs.len());
             for (a, b, t) in &relaxed.pairs {
-                let [h, ha, hb] = t.to_go(mask)?;
+                let [_, ha, hb] = t.to_go(mask)?;
                 alone[*a] = alone[*a].max(i128::from(ha));
                 alone[*b] = alone[*b].max(i128::from(hb));
-                pairs.push(i128::from(h));
-            }
-            // A pair may need more than its two shares; disjoint pairs (taken greedily, largest
-            // gain first) add their gains.
-            let mut gains = Vec::new();
-            for (k, (a, b, _)) in relaxed.pairs.iter().enumerate() {
-                let gain = pairs[k] - alone[*a] - alone[*b];
-                if gain > 0 {
-                    gains.push((gain, k));
-                }
-            }
-            let gains = sorted_by(gains, |x, y| y.0.cmp(&x.0).then(x.1.cmp(&y.1)));
-            let mut used = vec![false; relaxed.singles.len()];
-            for (gain, k) in gains {
-                let (a, b, _) = relaxed.pairs[k];
-                if !used[a] && !used[b] {
-                    (used[a], used[b]) = (true, true);
-                    alone[a] += gain;
-                }
             }
             // Tight creases stay tight only where the crease-by-crease bound is the subtree's: a
             // completion tying a larger bound may make a tight crease's fold aerial.
-            for (k, (t, &v)) in relaxed.singles.iter().zip(&alone).enumerate() {
+            for (t, &v) in relaxed.singles.iter().zip(&alone) {
                 let r = t.roots[0].index();
-                if v > known[r] || used[k] {
-                    tight_in[r] = 0;
+                if v > known[r] {
+                    (known[r], tight_in[r]) = (v, 0);
                 }
-                known[r] = v;
             }
         }
         let known_aerial: i128 = known.iter().sum();

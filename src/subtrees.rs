@@ -13,11 +13,10 @@
 //! A subtree is planned alone when its folded sets are few (at most
 //! 2^[`MAX_SUBTREE_CREASES`]); a larger one keeps the crease-by-crease bound.
 
-use crate::collision::{CheckOptions, Checker};
+use crate::collision::Checker;
 use crate::metrics::is_aerial_in;
 use crate::model::{Carton, CreaseId};
-use crate::relevance::{Relevance, WordMap};
-use crate::work::Meter;
+use crate::relevance::WordMap;
 
 /// The most folded creases a subtree, or two meeting subtrees together, may hold to be planned
 /// alone.
@@ -76,9 +75,10 @@ impl Relaxation {
 
 /// The subtrees of `carton`'s base creases among `active` that hold at most
 /// [`MAX_SUBTREE_CREASES`] folded creases, each planned alone, and the pairs of them whose
-/// regions meet and that hold at most as many together, with the checks of `check`. The work
-/// is spent on `meter` (the plan's); when it halts, the subtrees planned so far are kept.
-pub fn relax<'a>(carton: &'a Carton, check: CheckOptions, meter: &mut Meter<'a>, active: u64) -> Relaxation {
+/// regions meet and that hold at most as many together, on `checker` (the plan's: its work and
+/// its caches, whose keys name the panels a verdict saw, so verdicts with panels removed are
+/// shared soundly). When its meter halts, the subtrees planned so far are kept.
+pub fn relax(carton: &Carton, checker: &mut Checker<'_>, active: u64) -> Relaxation {
     let mut out = Relaxation::default();
     let (roots, meets) = crate::groups::meetings(carton);
     let subtree = |c: usize| -> (u128, u64) {
@@ -94,7 +94,7 @@ pub fn relax<'a>(carton: &'a Carton, check: CheckOptions, meter: &mut Meter<'a>,
         if creases == 0 || creases.count_ones() > MAX_SUBTREE_CREASES {
             continue;
         }
-        let Some(to_go) = alone(carton, check, meter, panels, (creases, creases)) else { return out };
+        let Some(to_go) = alone(carton, checker, panels, (creases, creases)) else { return out };
         place[i] = out.singles.len();
         out.singles.push(Subtree { roots: vec![CreaseId(c as u8)], creases, to_go });
     }
@@ -108,7 +108,7 @@ pub fn relax<'a>(carton: &'a Carton, check: CheckOptions, meter: &mut Meter<'a>,
         if (ca | cb).count_ones() > MAX_SUBTREE_CREASES {
             continue;
         }
-        let Some(to_go) = alone(carton, check, meter, pa | pb, (ca | cb, ca)) else { return out };
+        let Some(to_go) = alone(carton, checker, pa | pb, (ca | cb, ca)) else { return out };
         let roots = vec![CreaseId(roots[i] as u8), CreaseId(roots[j] as u8)];
         out.pairs.push((a, b, Subtree { roots, creases: ca | cb, to_go }));
     }
@@ -116,22 +116,18 @@ pub fn relax<'a>(carton: &'a Carton, check: CheckOptions, meter: &mut Meter<'a>,
 }
 
 /// [`fewest_aerial`] of `creases` (and of its first subtree `side`) with every panel but
-/// `panels` and the base removed, on a checker of its own that spends on `meter`; `None` when
-/// the meter halts.
-fn alone<'a>(
-    carton: &'a Carton,
-    check: CheckOptions,
-    meter: &mut Meter<'a>,
+/// `panels` and the base removed; `None` when the checker's meter halts.
+fn alone(
+    carton: &Carton,
+    checker: &mut Checker<'_>,
     panels: u128,
     (creases, side): (u64, u64),
 ) -> Option<WordMap<u64, ToGo>> {
-    let mut checker = Checker::new(carton, check).ok()?;
+    let kept = checker.ignored;
     checker.ignored = !(panels | 1u128 << carton.base.index());
-    checker.cache = Some(Relevance::new(carton));
-    std::mem::swap(&mut checker.meter, meter);
-    let to_go = fewest_aerial(carton, &mut checker, creases, side);
-    std::mem::swap(&mut checker.meter, meter);
-    meter.halted().is_none().then_some(to_go)
+    let to_go = fewest_aerial(carton, checker, creases, side);
+    checker.ignored = kept;
+    checker.meter.halted().is_none().then_some(to_go)
 }
 
 /// Every set of `creases` reachable from flat with the checker's ignored panels absent, and the

@@ -239,6 +239,36 @@ test('progress is a gauge: never done = total while a search runs', async () => 
   await context.close();
 });
 
+test('the 20-crease bench carton plans with a progress bar that reaches its end', async () => {
+  const { page, errors, context } = await open();
+  await page.selectOption('#preset', 'header-display');
+  await page.waitForFunction(() => document.body.dataset.source === 'header-display');
+  await page.evaluate(() => {
+    window.seen = [];
+    const bar = document.getElementById('progress');
+    new MutationObserver(() => {
+      window.seen.push([document.body.dataset.state, document.getElementById('progress-text').textContent, bar.hasAttribute('value') ? bar.value : null, bar.max]);
+    }).observe(document.getElementById('progress-text'), { childList: true, characterData: true, subtree: true });
+  });
+  const t0 = Date.now();
+  await page.fill('#top', '10');
+  await run(page);
+  const ms = Date.now() - t0;
+  const seen = await page.evaluate(() => window.seen);
+  // Counted exactly (three independent groups), the best 10 listed.
+  assert.match(await page.textContent('#count'), /^152056375511040000 valid \(best 10 listed\)/);
+  assert.equal(await page.locator('#table tbody tr').count(), 10);
+  const [value, max] = await page.evaluate(() => [document.getElementById('progress').value, document.getElementById('progress').max]);
+  assert.equal(value, max, 'the bar ends full');
+  for (const [state, text, v, m] of seen) {
+    if (state === 'planning' && v !== null) assert.ok(v < m, `${text}: bar ${v} of ${m} while planning`);
+  }
+  console.log(`# header-display (20 creases) planned in ${ms} ms in the page; ${seen.length} progress texts, the last "${seen.at(-1)?.[1]}"`);
+  await shot(page, 'header-display');
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
 test('choosing a preset loads it', async () => {
   const { page, errors, context } = await open();
   await page.selectOption('#preset', 'tray');

@@ -128,6 +128,10 @@ test('plan equals the native CLI JSON', () => {
     ['lidded-tray', { count: false, rank: 'aerial,volume', top: 30 }, ['--no-count', '--rank', 'aerial,volume', '--top', '30']],
     ['tray', { relevance: false, top: 40 }, ['--no-relevance', '--top', '40']],
     ['square-box', { top: 10 }, ['--top', '10']],
+    // More possible sets (2^n) than maxStates: counted over the live sets, and with live: false over every set.
+    ['pentagon-box', { top: 10 }, ['--top', '10']],
+    ['lidded-tray', { maxStates: 4000, top: 5 }, ['--max-states', '4000', '--top', '5']],
+    ['lidded-tray', { maxStates: 4000, live: false, top: 5, budget: 3e9 }, ['--max-states', '4000', '--no-live', '--top', '5', '--budget', '3000000000']],
   ]) {
     const c = new Carton(preset(name));
     const plan = c.plan(options);

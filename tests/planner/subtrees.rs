@@ -6,7 +6,6 @@ use cartonfold::collision::{CheckOptions, Checker};
 use cartonfold::metrics::is_aerial_in;
 use cartonfold::search::PlanOptions;
 use cartonfold::subtrees::{relax, Relaxation};
-use cartonfold::work::Meter;
 use cartonfold::{plan, preset, Carton, CreaseId, PresetParams};
 
 use crate::gen::{random_carton, Rng};
@@ -90,7 +89,8 @@ fn a_set_the_relaxation_calls_dead_has_no_completion_and_its_figures_are_lower_b
     cartons.extend((0..40).map(|_| Carton::from_spec(random_carton(&mut rng, 9)).unwrap()));
     let (mut dead, mut caught, mut pairs) = (0, 0, 0);
     for carton in &cartons {
-        let r = relax(carton, CheckOptions::default(), &mut Meter::unlimited(), carton.full_mask());
+        let mut checker = Checker::new(carton, CheckOptions::default()).unwrap();
+        let r = relax(carton, &mut checker, carton.full_mask());
         pairs += r.pairs.len();
         let parts = parts(&r);
         let (states, truth) = true_to_go(carton, &parts);

@@ -323,16 +323,30 @@ fn scale_table(reps: usize) -> Result<String, String> {
         // One node process per carton: wasm memory only grows, so the instance's memory after
         // the plan is that plan's peak.
         // A plan over two seconds is timed once, in wasm too.
-        let (first, mut planned) = timed(1, || cartonfold::plan(&case.carton, &case.options));
-        let mut t = first;
-        let long = first.as_secs_f64() > 2.0;
-        if !long && reps > 1 {
-            (t, planned) = timed(reps.min(3), || cartonfold::plan(&case.carton, &case.options));
-        }
+        // Native and wasm alternate, one plan each per round (the wasm one in a fresh node
+        // process after a warm-up plan), so that both meet the same load on a shared machine;
+        // each is the median of its rounds. A plan over two seconds is timed once.
         let spec =
             serde_json::json!({ "name": case.name, "spec": case.carton.spec, "options": case.js_options });
-        let wasm_reps = if long { 1 } else { reps.min(3) };
-        let wasm = run_wasm(&serde_json::json!({ "reps": wasm_reps, "warm": !long, "cases": [spec] }));
+        let (first, mut planned) = timed(1, || cartonfold::plan(&case.carton, &case.options));
+        let long = first.as_secs_f64() > 2.0;
+        let rounds = if long { 1 } else { reps.min(5) };
+        let (mut native_runs, mut wasm_runs, mut wasm) = (vec![first], Vec::new(), None);
+        for round in 0..rounds {
+            if round > 0 {
+                let (t, p) = timed(1, || cartonfold::plan(&case.carton, &case.options));
+                native_runs.push(t);
+                planned = p;
+            }
+            wasm = run_wasm(&serde_json::json!({ "reps": 1, "warm": !long, "cases": [spec.clone()] }));
+            let ms = wasm.as_ref().and_then(|v| v["cases"][0]["ms"].as_f64());
+            wasm_runs.extend(ms);
+        }
+        let t = median(native_runs);
+        if let (Some(w), false) = (wasm.as_mut(), wasm_runs.is_empty()) {
+            wasm_runs.sort_by(f64::total_cmp);
+            w["cases"][0]["ms"] = serde_json::json!(wasm_runs[wasm_runs.len() / 2]);
+        }
         let (count, sets, checks, hits, queries, native) = match planned {
             Ok(p) => (
                 p.count.clone().unwrap_or_else(|| "unknown".to_owned()),
