@@ -146,7 +146,8 @@ pub fn preset(name: &str, params: &PresetParams) -> Result<CartonSpec, PresetErr
         "tray" => tray(size, false),
         "lidded-tray" => tray(size, true),
         "fefco-0201" => fefco_0201(size),
-        "fefco-0427" => fefco_0427(size),
+        "fefco-0427" => fefco_0427(size, false),
+        "mailer" => fefco_0427(size, true),
         "square-box" => polygon_box(size, 4, name),
         "pentagon-box" => polygon_box(size, 5, name),
         "hex-box" => polygon_box(size, 6, name),
@@ -389,9 +390,10 @@ fn fefco_0201(s: Size) -> CartonSpec {
 /// inner wall, two 90° folds, 180° in all. The back wall is t + G taller than the others so the
 /// lid closes over the strips; the lid stops short of the front wall so its tuck flap, folded first, swings
 /// in behind it as the lid closes, and is narrower than the box so the tuck clears the inner walls.
-fn fefco_0427(s: Size) -> CartonSpec {
+fn fefco_0427(s: Size, dust: bool) -> CartonSpec {
     let (l, w, h, t, g) = (s.l, s.w, s.h, s.t, CLEARANCE);
-    let mut b = Blank::new(format!("fefco-0427 {}x{}x{}", Num(s.l), Num(s.w), Num(s.h)), t);
+    let name = if dust { "mailer" } else { "fefco-0427" };
+    let mut b = Blank::new(format!("{name} {}x{}x{}", Num(s.l), Num(s.w), Num(s.h)), t);
     b.panels[0].outline = Blank::rect(0.0, 0.0, l, w);
     let strip = t + 2.0 * g;
     let inner = h - 2.0 * g;
@@ -430,8 +432,10 @@ fn fefco_0427(s: Size) -> CartonSpec {
     b.panel("front-right", "front-right", "front", [x1, fy0, x1 + ear, fy1], [[x1, fy0], [x1, fy1]], 90.0);
     b.panel("back-left", "back-left", "back", [x0 - ear, by0, x0, by1], [[x0, by0], [x0, by1]], 90.0);
     b.panel("back-right", "back-right", "back", [x1, by0, x1 + ear, by1], [[x1, by0], [x1, by1]], 90.0);
-    // The lid, inside the inner walls (x ≥ 2t + 3G), and its tuck flap.
-    let (lx0, lx1) = (2.0 * t + 3.0 * g, l - 2.0 * t - 3.0 * g);
+    // The lid, inside the inner walls (x ≥ 2t + 3G), and its tuck flap; with dust flaps, which
+    // hang down past the inner walls' inside faces (x = 3t + 2G), G inside those.
+    let inset = if dust { 3.0 * t + 3.0 * g } else { 2.0 * t + 3.0 * g };
+    let (lx0, lx1) = (inset, l - inset);
     let ly0 = w + hb;
     // A rigid tuck cannot flex past the front wall's top edge, so it must already hang from the
     // lid as the lid closes: its outer face stops where that arc (about the lid's hinge) clears
@@ -449,6 +453,22 @@ fn fefco_0427(s: Size) -> CartonSpec {
         [[lx0 + g, ly1], [lx1 - g, ly1]],
         90.0,
     );
+    if dust {
+        // Dust flaps on the lid's sides, over its back half, that turn down inside the inner
+        // walls: folded before the lid closes, they hang into the box as it does (folded after,
+        // each would sweep through its side's rim).
+        let (dy0, dy1) = (ly0 + g, ly0 + 0.5 * (ly1 - ly0));
+        let drop = (0.5 * h).min(40.0);
+        b.panel("dust-left", "dust-left", "lid", [lx0 - drop, dy0, lx0, dy1], [[lx0, dy0], [lx0, dy1]], 90.0);
+        b.panel(
+            "dust-right",
+            "dust-right",
+            "lid",
+            [lx1, dy0, lx1 + drop, dy1],
+            [[lx1, dy0], [lx1, dy1]],
+            90.0,
+        );
+    }
     b.finish()
 }
 
@@ -477,7 +497,13 @@ fn telescope_tray(s: Size) -> CartonSpec {
 /// The larger cartons of the benchmark (`cartonfold bench`): regular polygon boxes whose walls
 /// have a glue tab and a rolled rim, 4 creases a side (less the closing tab past four sides). [`preset`] builds them by name like
 /// the styles; [`presets`] lists only the styles.
-pub const BENCH_CARTONS: [PresetInfo; 6] = [
+pub const BENCH_CARTONS: [PresetInfo; 7] = [
+    PresetInfo {
+        name: "mailer",
+        description: "The fefco-0427 mailer with dust flaps: on each side of the lid's back half a flap that turns down inside the rolled side wall, before the lid closes (16 creases)",
+        creases: 16,
+        defaults: [250.0, 180.0, 80.0, 3.0],
+    },
     PresetInfo {
         name: "square-box",
         description: "A square box of side L: four walls of height H, a glue tab on one end of each that folds inside the next wall, and every wall's rim rolled over inward (a strip and an inner layer) trapping the tab (16 creases; W is not used)",

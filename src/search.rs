@@ -1471,9 +1471,18 @@ impl<'a> Search<'a> {
             let below = self.tight_below(tight_here);
             let mut chosen = 0u128;
             let mut covers = Vec::with_capacity(unmoved.len());
+            // Each panel's cover of its subtree: choosing a panel changes only those of the
+            // panels above it, recomputed from their children's.
+            let mut under = vec![0u32; carton.panels.len()];
             for &(_, p) in &unmoved {
                 chosen |= 1u128 << p;
-                covers.push(self.cover(carton.base, chosen, open, &below));
+                let mut at = carton.panels[p].parent_crease;
+                while let Some(y) = at {
+                    let q = carton.creases[y.index()].parent;
+                    under[q.index()] = self.cover(q, chosen, open, &below, &under);
+                    at = carton.panels[q.index()].parent_crease;
+                }
+                covers.push(under[carton.base.index()]);
             }
             let mut j = 0;
             for m in 1..rest {
@@ -1503,20 +1512,17 @@ impl<'a> Search<'a> {
     }
 
     /// The fewest folds that move every panel in `chosen` below panel `q`: each needs a folded
-    /// crease on its path, and folding crease x takes `below[x]` folds before it.
-    fn cover(&self, q: PanelId, chosen: u128, open: u64, below: &[u32]) -> u32 {
+    /// crease on its path, and folding crease x takes `below[x]` folds before it. `under` holds
+    /// the same figure for each child panel not chosen.
+    fn cover(&self, q: PanelId, chosen: u128, open: u64, below: &[u32], under: &[u32]) -> u32 {
         const NEVER: u32 = u32::MAX / 4;
         let carton = self.carton;
         let mut total = 0u32;
         for &y in &self.children[q.index()] {
-            let child = carton.creases[y.index()].child;
-            let under = if chosen & (1u128 << child.index()) != 0 {
-                NEVER
-            } else {
-                self.cover(child, chosen, open, below)
-            };
+            let child = carton.creases[y.index()].child.index();
+            let deeper = if chosen & (1u128 << child) != 0 { NEVER } else { under[child] };
             let here = if open & y.bit() != 0 { 1 + below[y.index()] } else { NEVER };
-            total = total.saturating_add(under.min(here)).min(NEVER);
+            total = total.saturating_add(deeper.min(here)).min(NEVER);
         }
         total
     }

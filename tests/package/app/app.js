@@ -10,10 +10,10 @@ try {
   let progress = 0;
   const plan = await worker.plan(tray, { options: { top: 3 }, onProgress: () => { progress++; }, progressInterval: 0 });
   Object.assign(out, { count: plan.count, first: plan.sequences[0].order.join(' '), progress });
-  const long = await worker.preset('pentagon-box');
+  const long = await worker.preset('hex-box');
   const controller = new AbortController();
   const started = performance.now();
-  const pending = worker.plan(long, { options: { top: 1, budget: 1e12 }, signal: controller.signal });
+  const pending = worker.plan(long, { options: { top: 1, budget: 1e12, relevance: false }, signal: controller.signal });
   setTimeout(() => controller.abort(), 500);
   try {
     await pending;
