@@ -154,6 +154,7 @@ pub fn preset(name: &str, params: &PresetParams) -> Result<CartonSpec, PresetErr
         "octagon-box" => polygon_box(size, 8, name),
         "shelf-display" => shelf_display(size),
         "header-display" => header_display(size),
+        "twin-tray" => twin_tray(size),
         _ => telescope_tray(size),
     })
 }
@@ -497,46 +498,52 @@ fn telescope_tray(s: Size) -> CartonSpec {
 /// The larger cartons of the benchmark (`cartonfold bench`): regular polygon boxes whose walls
 /// have a glue tab and a rolled rim, 4 creases a side (less the closing tab past four sides). [`preset`] builds them by name like
 /// the styles; [`presets`] lists only the styles.
-pub const BENCH_CARTONS: [PresetInfo; 7] = [
+pub const BENCH_CARTONS: [PresetInfo; 8] = [
+    PresetInfo {
+        name: "twin-tray",
+        description: "A two-compartment tray: two trays side by side, a double-wall divider between them, corner flaps inside the end walls and the divider (17 creases)",
+        creases: 17,
+        defaults: [200.0, 150.0, 60.0, 2.0],
+    },
     PresetInfo {
         name: "mailer",
-        description: "The fefco-0427 mailer with dust flaps: on each side of the lid's back half a flap that turns down inside the rolled side wall, before the lid closes (16 creases)",
+        description: "fefco-0427 with a dust flap on each side of the lid, folded before the lid closes (16 creases)",
         creases: 16,
         defaults: [250.0, 180.0, 80.0, 3.0],
     },
     PresetInfo {
         name: "square-box",
-        description: "A square box of side L: four walls of height H, a glue tab on one end of each that folds inside the next wall, and every wall's rim rolled over inward (a strip and an inner layer) trapping the tab (16 creases; W is not used)",
+        description: "A square box of side L: four walls H high, a glue tab on each inside the next wall, rims rolled over inward trapping the tabs (16 creases; W is not used)",
         creases: 16,
         defaults: [200.0, 200.0, 80.0, 2.0],
     },
     PresetInfo {
         name: "pentagon-box",
-        description: "The square box's construction on a regular pentagon of side L, the last wall without a tab: a rigid tab turning by 72° cannot close the ring (19 creases; W is not used)",
+        description: "The square box on a regular pentagon of side L, the last wall without a tab (19 creases; W is not used)",
         creases: 19,
         defaults: [160.0, 160.0, 70.0, 2.0],
     },
     PresetInfo {
         name: "hex-box",
-        description: "The pentagon box's construction on a regular hexagon of side L (23 creases; W is not used)",
+        description: "The pentagon box on a regular hexagon (23 creases; W is not used)",
         creases: 23,
         defaults: [120.0, 120.0, 70.0, 2.0],
     },
     PresetInfo {
         name: "octagon-box",
-        description: "The pentagon box's construction on a regular octagon of side L (31 creases; W is not used)",
+        description: "The pentagon box on a regular octagon (31 creases; W is not used)",
         creases: 31,
         defaults: [100.0, 100.0, 70.0, 2.0],
     },
     PresetInfo {
         name: "header-display",
-        description: "A counter display with a header: a back panel H high with two side walls, a canopy along its top edge carrying a header panel that hangs in front, and four bins L wide along its foot, each rolled up from the blank like the shelf display's (20 creases: the side walls, canopy and outer bins interact, the inner bins are independent)",
+        description: "A counter display: back panel H high, side walls, a canopy with a header in front, four bins L wide rolled up from its foot (20 creases, three groups)",
         creases: 20,
         defaults: [90.0, 60.0, 400.0, 2.0],
     },
     PresetInfo {
         name: "shelf-display",
-        description: "A counter display: a back panel H high with eight shelves L wide along its foot, 12 mm apart, each rolled up from the blank into a tube W deep — shelf, front lip, tuck back down, tab on the back — (32 creases in eight independent groups)",
+        description: "A counter display: eight shelves L wide along the foot of a back panel H high, each rolled up into a tube W deep (32 creases, eight groups)",
         creases: 32,
         defaults: [90.0, 60.0, 250.0, 2.0],
     },
@@ -566,6 +573,60 @@ fn shelf_display(s: Size) -> CartonSpec {
         b.panel(&id("lip"), &id("lip"), &id("shelf"), [x0, y2, x1, y1], [[x0, y1], [x1, y1]], 90.0);
         b.panel(&id("tuck"), &id("tuck"), &id("lip"), [i, y3, c, y2], [[i, y2], [c, y2]], 90.0);
         b.panel(&id("tab"), &id("tab"), &id("tuck"), [i, y3 - tab, c, y3], [[i, y3], [c, y3]], 90.0);
+    }
+    b.finish()
+}
+
+/// Two trays of `s.l` × `s.w` side by side. The divider rises from the first base's far edge
+/// (90°) and comes back down on its outside (−180°), a double wall 2t thick; the second base
+/// hangs from the divider's foot and turns onto the bench (90°). Each compartment has an end
+/// wall (full width) and front and back walls t + G short of the end wall and the divider, with
+/// corner flaps at both ends that fold inside them (90°).
+fn twin_tray(s: Size) -> CartonSpec {
+    let (l, w, h, t, g) = (s.l, s.w, s.h, s.t, CLEARANCE);
+    let mut b = Blank::new(format!("twin-tray {}x{}x{}", Num(s.l), Num(s.w), Num(s.h)), t);
+    b.panels[0].outline = Blank::rect(0.0, 0.0, l, w);
+    let flap = (0.4 * w).min(0.8 * h);
+    b.panel("left", "left", "base", [-h, 0.0, 0.0, w], [[0.0, 0.0], [0.0, w]], 90.0);
+    b.panel("divider", "divider", "base", [l, 0.0, l + h, w], [[l, 0.0], [l, w]], 90.0);
+    b.panel(
+        "divider-back",
+        "divider-back",
+        "divider",
+        [l + h, 0.0, l + 2.0 * h, w],
+        [[l + h, 0.0], [l + h, w]],
+        -180.0,
+    );
+    let x2 = l + 2.0 * h;
+    b.panel("base2", "base2", "divider-back", [x2, 0.0, x2 + l, w], [[x2, 0.0], [x2, w]], 90.0);
+    b.panel("right", "right", "base2", [x2 + l, 0.0, x2 + l + h, w], [[x2 + l, 0.0], [x2 + l, w]], 90.0);
+    for (k, (x0, parent)) in [(0.0, "base"), (x2, "base2")].into_iter().enumerate() {
+        let (fx0, fx1) = (x0 + t + g, x0 + l - t - g);
+        let id = |part: &str| format!("{part}{}", k + 1);
+        b.panel(&id("front"), &id("front"), parent, [fx0, -h, fx1, 0.0], [[fx0, 0.0], [fx1, 0.0]], 90.0);
+        b.panel(&id("back"), &id("back"), parent, [fx0, w, fx1, w + h], [[fx0, w], [fx1, w]], 90.0);
+        let (y0, y1) = (-h + g, -g);
+        let front = id("front");
+        b.panel(
+            &id("front-a"),
+            &id("front-a"),
+            &front,
+            [fx0 - flap, y0, fx0, y1],
+            [[fx0, y0], [fx0, y1]],
+            90.0,
+        );
+        b.panel(
+            &id("front-b"),
+            &id("front-b"),
+            &front,
+            [fx1, y0, fx1 + flap, y1],
+            [[fx1, y0], [fx1, y1]],
+            90.0,
+        );
+        let (y0, y1) = (w + g, w + h - g);
+        let back = id("back");
+        b.panel(&id("back-a"), &id("back-a"), &back, [fx0 - flap, y0, fx0, y1], [[fx0, y0], [fx0, y1]], 90.0);
+        b.panel(&id("back-b"), &id("back-b"), &back, [fx1, y0, fx1 + flap, y1], [[fx1, y0], [fx1, y1]], 90.0);
     }
     b.finish()
 }

@@ -53,7 +53,7 @@ export type Criterion = "volume" | "maxDim" | "aerial" | "aerialFolds" | "outOfR
 export type CriteriaText = Criterion | `${Criterion},${Criterion}` | `${Criterion},${Criterion},${Criterion}`;
 /** The presets (`presets()` lists the first six styles, `presets(true)` the bench's larger cartons). */
 export type PresetName = "paper-tray" | "tray" | "lidded-tray" | "fefco-0201" | "fefco-0427" | "telescope-tray"
-  | "mailer" | "square-box" | "pentagon-box" | "hex-box" | "octagon-box" | "header-display" | "shelf-display";
+  | "twin-tray" | "mailer" | "square-box" | "pentagon-box" | "hex-box" | "octagon-box" | "header-display" | "shelf-display";
 /** Every `code` an error of this package carries. */
 export type ErrorCode =
   // a carton spec or cell

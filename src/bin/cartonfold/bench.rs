@@ -269,7 +269,7 @@ struct ScaleCase {
 }
 
 /// The cartons of the scale table: fefco-0427 and its 16-crease mailer with dust flaps, the
-/// polygon boxes of 16 to 31 creases, the
+/// 17-crease two-compartment tray, the polygon boxes of 16 to 31 creases, the
 /// 20-crease header display and the 32-crease shelf display (independent groups) and, when
 /// `../shared` is there, the 30-crease hex box of the dieline corpus. Each is planned with the
 /// default options (maxStates 2^18: from 19 creases on, the lattice is counted over its live
@@ -284,6 +284,7 @@ fn scale_cases() -> Result<Vec<ScaleCase>, String> {
         ("fefco-0427", counted(10)),
         ("mailer", counted(10)),
         ("square-box", counted(10)),
+        ("twin-tray", counted(10)),
         ("pentagon-box", counted(10)),
         ("header-display", counted(10)),
         ("hex-box", counted(10)),
