@@ -1379,11 +1379,16 @@ impl<'a> Search<'a> {
     /// every completion that ties the bounds of the criteria before it (a completion that does
     /// not tie them is worse anyway):
     ///
-    /// - aerial folds: the unfolded creases whose fold is aerial whichever of the child's other
-    ///   unfolded path creases have folded by then (its pose composed for each, at most
-    ///   [`AERIAL_BOUND_CREASES`] of them; more count as not known). A crease whose child is on
-    ///   the table only while all of those are unfolded is *tight*: in a completion with no more
-    ///   aerial folds than the bound, it folds before every one of its unfolded ancestors.
+    /// - aerial folds, summed over the base creases' subtrees: the unfolded creases whose fold
+    ///   is aerial whichever of the child's other unfolded path creases have folded by then (its
+    ///   pose composed for each, at most [`AERIAL_BOUND_CREASES`] of them; more count as not
+    ///   known), or, where larger, the subtree's fewest aerial folds planned alone and its share
+    ///   of each pair it is in ([`crate::subtrees`]). A crease whose child is on the table only
+    ///   while all of those are unfolded is *tight*: where the first figure is its subtree's
+    ///   bound, a completion with no more aerial folds than the bound folds it before every one
+    ///   of its unfolded ancestors.
+    ///
+    /// `None` when a subtree or pair planned alone cannot complete the state: no completion.
     /// - volume and MaxDim: the state's own figure for its next fold; for the state after m more
     ///   folds, a panel that has not moved keeps its pose, so the box holds the *settled* panels
     ///   (every crease from the base folded or never moving) and each unmoved panel. Moving a set
