@@ -482,7 +482,9 @@ impl<'a> Checker<'a> {
     }
 
     fn nominal_aabb(&self, solid: usize, f: &Frame) -> Aabb {
-        Aabb::of(self.solids[solid].nominal.iter().map(|c| f.point(*c)))
+        // One rotation matrix for all the corners (a quaternion rotates each in twice the work).
+        let m = glam::DMat3::from_quat(f.rotation);
+        Aabb::of(self.solids[solid].nominal.iter().map(|c| m * *c + f.translation))
     }
 
     /// A plane separating shrunk solid `a` at `fa` (corners `ca`) from solid `b` at `fb`

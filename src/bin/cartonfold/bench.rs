@@ -327,8 +327,8 @@ fn scale_table(reps: usize) -> Result<String, String> {
         // the plan is that plan's peak.
         // A plan over two seconds is timed once, in wasm too.
         // Native and wasm alternate, one plan each per round (the wasm one in a fresh node
-        // process after a warm-up plan), so that both meet the same load on a shared machine;
-        // each is the median of its rounds. A plan over two seconds is timed once.
+        // process after its warm-up plans), so that both meet the same load on a shared machine.
+        // A plan over two seconds is timed once.
         let spec =
             serde_json::json!({ "name": case.name, "spec": case.carton.spec, "options": case.js_options });
         let (first, mut planned) = timed(1, || cartonfold::plan(&case.carton, &case.options));
@@ -345,10 +345,10 @@ fn scale_table(reps: usize) -> Result<String, String> {
             let ms = wasm.as_ref().and_then(|v| v["cases"][0]["ms"].as_f64());
             wasm_runs.extend(ms);
         }
-        let t = median(native_runs);
-        if let (Some(w), false) = (wasm.as_mut(), wasm_runs.is_empty()) {
-            wasm_runs.sort_by(f64::total_cmp);
-            w["cases"][0]["ms"] = serde_json::json!(wasm_runs[wasm_runs.len() / 2]);
+        // The fastest round of each: on a shared machine a round is only ever slowed down.
+        let t = native_runs.iter().copied().min().unwrap_or(first);
+        if let (Some(w), Some(fastest)) = (wasm.as_mut(), wasm_runs.iter().copied().reduce(f64::min)) {
+            w["cases"][0]["ms"] = serde_json::json!(fastest);
         }
         let (count, sets, checks, hits, queries, native) = match planned {
             Ok(p) => (
@@ -428,7 +428,8 @@ fn scale_table(reps: usize) -> Result<String, String> {
            every reachable folded set visited, each fold swept. Its fold checks are counted exactly where its\n\
            lattice has at most 2^19 sets, and it is timed where they are at most 200,000. 'count unknown': the\n\
            live sets outnumber maxStates (the bounded best-first search); a refusal names the option that\n\
-           stopped it. A carton whose folded state overlaps counts 0 at once.\n")
+           stopped it. A carton whose folded state overlaps counts 0 at once. Native and wasm times: the\n\
+           fastest of five alternating rounds each (one, for a plan over two seconds).\n")
 }
 
 /// Runs `scripts/bench-wasm.mjs` with `request` (JSON) and returns what it prints, if it ran.
