@@ -408,8 +408,8 @@ pub struct Stats {
     pub pair_cache_hits: u64,
     /// Narrow-phase collision queries made.
     pub collision_queries: u64,
-    /// Folded sets of the base creases' subtrees planned alone for the best-first search's
-    /// aerial bound (see [`crate::subtrees`]).
+    /// Folded sets of the base creases' subtrees, and pairs of them, planned alone for the live
+    /// sets and the best-first search's aerial bound (see [`crate::subtrees`]).
     pub subtree_sets: u64,
     /// Work units spent (see [`crate::work`]).
     pub work: u64,
@@ -461,8 +461,8 @@ pub struct Plan {
     /// Folds that fail somewhere, by crease (spec order): in every reachable folded set unless
     /// `blocked_sets` says otherwise.
     pub blocked: Vec<BlockedFold>,
-    /// Which folded sets `blocked` covers when not every reachable one: `live` (a carton with
-    /// more than 2^n > `maxStates` possible sets is counted over those that can still be
+    /// Which folded sets `blocked` covers when not every reachable one: `live` (a carton whose
+    /// possible sets, 2^n, outnumber `maxStates` is counted over those that can still be
     /// completed, see [`crate::subtrees`]) or `visited` (those the best-first search expanded,
     /// when the count is unknown).
     #[serde(skip_serializing_if = "Option::is_none")]
