@@ -105,17 +105,8 @@ fn region(carton: &Carton, panel: PanelId, children: &[Vec<usize>]) -> Region {
 /// the order of the base's creases; one group when nothing splits (see [`meetings`]).
 #[must_use]
 pub fn groups(carton: &Carton, active: u64) -> Vec<u64> {
-    let n = carton.creases.len();
     let (roots, meets) = meetings(carton);
-    let masks: Vec<u64> = roots
-        .iter()
-        .map(|&c| {
-            let moved = carton.moved[c];
-            (0..n)
-                .filter(|&k| moved & (1u128 << carton.creases[k].child.index()) != 0)
-                .fold(0, |m, k| m | 1 << k)
-        })
-        .collect();
+    let masks: Vec<u64> = roots.iter().map(|&c| subtree_creases(carton, c)).collect();
     // Union-find over the subtrees whose regions meet.
     let mut parent: Vec<usize> = (0..roots.len()).collect();
     fn find(parent: &mut [usize], mut i: usize) -> usize {
@@ -174,4 +165,14 @@ pub fn meetings(carton: &Carton) -> (Vec<usize>, Vec<(usize, usize)>) {
         }
     }
     (roots, meets)
+}
+
+/// The creases in the subtree below crease `c` (a mask): `c` and every crease whose child it
+/// moves.
+#[must_use]
+pub fn subtree_creases(carton: &Carton, c: usize) -> u64 {
+    let moved = carton.moved[c];
+    (0..carton.creases.len())
+        .filter(|&k| moved & (1u128 << carton.creases[k].child.index()) != 0)
+        .fold(0, |m, k| m | 1 << k)
 }

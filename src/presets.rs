@@ -556,11 +556,17 @@ pub const BENCH_CARTONS: [PresetInfo; 8] = [
 /// group of its own (`crate::groups`) and the carton's count is exact though its 2³² folded sets
 /// are never visited.
 fn shelf_display(s: Size) -> CartonSpec {
-    let (w, d, t, g) = (s.l, s.w, s.t, CLEARANCE);
-    let (lip, gap, count) = (30.0, 12.0, 8);
-    let length = count as f64 * (w + gap) + gap;
-    let mut b = Blank::new(format!("shelf-display {}x{}x{}", Num(s.l), Num(s.w), Num(s.h)), t);
+    let mut b = Blank::new(format!("shelf-display {}x{}x{}", Num(s.l), Num(s.w), Num(s.h)), s.t);
+    let length = foot_tubes(&mut b, "shelf", 8, s.l, s.w);
     b.panels[0].outline = Blank::rect(0.0, 0.0, length, s.h);
+    b.finish()
+}
+
+/// `count` strips of width `w`, [`TUBE_GAP`] apart along the foot of the base from x = `TUBE_GAP`,
+/// each rolled up into a tube `d` deep (see [`shelf_display`]): crease and panel ids `{first}k`,
+/// `lipk`, `tuckk`, `tabk` for k = 1, 2, ... The length of the row, gaps at both ends included.
+fn foot_tubes(b: &mut Blank, first: &str, count: usize, w: f64, d: f64) -> f64 {
+    let (t, g, lip, gap) = (b.t, CLEARANCE, 30.0, TUBE_GAP);
     let tuck = d - 2.0 * t - 2.0 * g;
     let tab = lip - 2.0 * t - 2.0 * g;
     for k in 0..count {
@@ -569,13 +575,16 @@ fn shelf_display(s: Size) -> CartonSpec {
         let (i, c) = (x0 + t + g, x1 - t - g);
         let id = |part: &str| format!("{part}{}", k + 1);
         let (y1, y2, y3) = (-d, -d - lip, -d - lip - tuck);
-        b.panel(&id("shelf"), &id("shelf"), "base", [x0, y1, x1, 0.0], [[x0, 0.0], [x1, 0.0]], 90.0);
-        b.panel(&id("lip"), &id("lip"), &id("shelf"), [x0, y2, x1, y1], [[x0, y1], [x1, y1]], 90.0);
+        b.panel(&id(first), &id(first), "base", [x0, y1, x1, 0.0], [[x0, 0.0], [x1, 0.0]], 90.0);
+        b.panel(&id("lip"), &id("lip"), &id(first), [x0, y2, x1, y1], [[x0, y1], [x1, y1]], 90.0);
         b.panel(&id("tuck"), &id("tuck"), &id("lip"), [i, y3, c, y2], [[i, y2], [c, y2]], 90.0);
         b.panel(&id("tab"), &id("tab"), &id("tuck"), [i, y3 - tab, c, y3], [[i, y3], [c, y3]], 90.0);
     }
-    b.finish()
+    count as f64 * (w + gap) + gap
 }
+
+/// The space between the display's rolled tubes, and before the first and after the last (mm).
+const TUBE_GAP: f64 = 12.0;
 
 /// Two trays of `s.l` × `s.w` side by side. The divider rises from the first base's far edge
 /// (90°) and comes back down on its outside (−180°), a double wall 2t thick; the second base
@@ -638,24 +647,10 @@ fn twin_tray(s: Size) -> CartonSpec {
 /// bins; the canopy is as deep as the bins. The walls, the canopy and the two outer bins can
 /// reach each other; the inner bins cannot reach anything, so the carton counts in three groups.
 fn header_display(s: Size) -> CartonSpec {
-    let (w, d, t, g) = (s.l, s.w, s.t, CLEARANCE);
-    let (lip, gap, bins, header) = (30.0, 12.0, 4, 60.0);
-    let length = bins as f64 * (w + gap) + gap;
+    let (d, t, g, header) = (s.w, s.t, CLEARANCE, 60.0);
     let mut b = Blank::new(format!("header-display {}x{}x{}", Num(s.l), Num(s.w), Num(s.h)), t);
+    let length = foot_tubes(&mut b, "bin", 4, s.l, d);
     b.panels[0].outline = Blank::rect(0.0, 0.0, length, s.h);
-    let tuck = d - 2.0 * t - 2.0 * g;
-    let tab = lip - 2.0 * t - 2.0 * g;
-    for k in 0..bins {
-        let x0 = gap + k as f64 * (w + gap);
-        let x1 = x0 + w;
-        let (i, c) = (x0 + t + g, x1 - t - g);
-        let id = |part: &str| format!("{part}{}", k + 1);
-        let (y1, y2, y3) = (-d, -d - lip, -d - lip - tuck);
-        b.panel(&id("bin"), &id("bin"), "base", [x0, y1, x1, 0.0], [[x0, 0.0], [x1, 0.0]], 90.0);
-        b.panel(&id("lip"), &id("lip"), &id("bin"), [x0, y2, x1, y1], [[x0, y1], [x1, y1]], 90.0);
-        b.panel(&id("tuck"), &id("tuck"), &id("lip"), [i, y3, c, y2], [[i, y2], [c, y2]], 90.0);
-        b.panel(&id("tab"), &id("tab"), &id("tuck"), [i, y3 - tab, c, y3], [[i, y3], [c, y3]], 90.0);
-    }
     let side = d + 20.0;
     b.panel("left", "left", "base", [-side, 0.0, 0.0, s.h], [[0.0, 0.0], [0.0, s.h]], 90.0);
     b.panel(

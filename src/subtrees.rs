@@ -85,13 +85,7 @@ impl Relaxation {
 pub fn relax(carton: &Carton, checker: &mut Checker<'_>, active: u64) -> Relaxation {
     let mut out = Relaxation::default();
     let (roots, meets) = crate::groups::meetings(carton);
-    let subtree = |c: usize| -> (u128, u64) {
-        let panels = carton.moved[c];
-        let creases = (0..carton.creases.len())
-            .filter(|&k| panels >> carton.creases[k].child.index() & 1 != 0)
-            .fold(0u64, |m, k| m | (1u64 << k));
-        (panels, creases & active)
-    };
+    let subtree = |c: usize| (carton.moved[c], crate::groups::subtree_creases(carton, c) & active);
     let mut place = vec![usize::MAX; roots.len()];
     for (i, &c) in roots.iter().enumerate() {
         let (panels, creases) = subtree(c);

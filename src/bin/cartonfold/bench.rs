@@ -314,8 +314,8 @@ fn scale_cases() -> Result<Vec<ScaleCase>, String> {
     Ok(cases)
 }
 
-/// The scale table: the relevance search (fold and pair caches, broad phase) against today's
-/// memo search (relevance off) on larger cartons, native and wasm, measured in one run.
+/// The scale table: today's search (fold and pair caches, broad phase, groups, live sets)
+/// against the memo search without them on larger cartons, native and wasm, measured in one run.
 fn scale_table(reps: usize) -> Result<String, String> {
     let mut out = String::from(
         "\nlarger cartons: today's search (relevance, groups, live sets) vs today's memo search (none of them), top 10\n\
@@ -325,7 +325,6 @@ fn scale_table(reps: usize) -> Result<String, String> {
     for case in &scale_cases()? {
         // One node process per carton: wasm memory only grows, so the instance's memory after
         // the plan is that plan's peak.
-        // A plan over two seconds is timed once, in wasm too.
         // Native and wasm alternate, one plan each per round (the wasm one in a fresh node
         // process after its warm-up plans), so that both meet the same load on a shared machine.
         // A plan over two seconds is timed once.
