@@ -35,7 +35,7 @@ use parry3d::math::{Pose, Vector};
 use parry3d::query::gjk::{self, CsoPoint, GJKResult, VoronoiSimplex};
 use parry3d::shape::{Cuboid, SupportMap};
 
-use crate::kinematics::{crease_axis, poses, prism_corners, Frame};
+use crate::kinematics::{crease_axis, end_frames, poses, prism_corners, Frame};
 use crate::model::{Carton, CreaseId, PanelId};
 use crate::relevance::{Contact, Relevance};
 use crate::work::Meter;
@@ -243,6 +243,19 @@ pub struct View {
 }
 
 impl View {
+    /// A view's buffers for `panels` panels and `solids` solids (its entries all to be set).
+    #[cold]
+    #[inline(never)]
+    fn blank(panels: usize, solids: usize) -> View {
+        let empty = Aabb { min: DVec3::ZERO, max: DVec3::ZERO };
+        View {
+            folded: 0,
+            frames: vec![Frame::IDENTITY; panels],
+            boxes: vec![empty; solids],
+            panel_boxes: vec![empty; panels],
+        }
+    }
+
     /// The folded set.
     #[must_use]
     pub fn folded(&self) -> u64 {
@@ -364,6 +377,67 @@ fn shrink_outline(outline: &[DVec2], e: f64) -> Option<Vec<DVec2>> {
     ok.then_some(out)
 }
 
+/// The most path creases a panel may have for [`Checker::view`] to keep its poses: 2^6 of them.
+const POSED_DEPTH: u32 = 6;
+
+/// The panels' poses in the folded sets seen so far, each panel's by the states of the creases
+/// on its path (its *key*, bit k: the k-th crease from the base folded): its frame and prism
+/// box, and for a panel of several solids their boxes (a one-piece panel's solid box is its
+/// prism box). A panel's pose depends on nothing else, and one composed from the same parent
+/// pose and crease frame is the same bit for bit, so a view built from these equals one posed
+/// afresh. Room for every key is taken at once (at most 2^6 per panel).
+#[derive(Debug)]
+struct Posed {
+    /// Per panel.
+    slots: Vec<PoseSlot>,
+    /// By panel and key: the frame and prism box. Read field by field: on wasm32 a copy of over
+    /// 64 bytes is a bulk-memory call, one per panel per view.
+    poses: Vec<(Frame, Aabb)>,
+    /// By panel of several solids and key: its solids' boxes.
+    boxes: Vec<Aabb>,
+}
+
+/// One panel's place in [`Posed`].
+#[derive(Clone, Copy, Debug, Default)]
+struct PoseSlot {
+    /// The creases on its path.
+    depth: u32,
+    /// Whether its poses are kept (at most [`POSED_DEPTH`] creases on its path).
+    kept: bool,
+    /// Where its keys start in `poses` and in `boxes`.
+    at: u32,
+    boxes_at: u32,
+    /// The keys known, as bits.
+    known: u64,
+}
+
+impl Posed {
+    fn new(carton: &Carton, panel_solids: &[std::ops::Range<usize>]) -> Posed {
+        let mut slots = vec![PoseSlot::default(); carton.panels.len()];
+        for &p in &carton.order {
+            if let Some(c) = carton.panels[p.index()].parent_crease {
+                slots[p.index()].depth = slots[carton.creases[c.index()].parent.index()].depth + 1;
+            }
+        }
+        let (mut poses, mut boxes) = (0, 0);
+        for (slot, solids) in slots.iter_mut().zip(panel_solids) {
+            if slot.depth <= POSED_DEPTH {
+                (slot.kept, slot.at, slot.boxes_at) = (true, poses, boxes);
+                poses += 1 << slot.depth;
+                if solids.len() > 1 {
+                    boxes += (solids.len() as u32) << slot.depth;
+                }
+            }
+        }
+        let empty = Aabb { min: DVec3::ZERO, max: DVec3::ZERO };
+        Posed {
+            slots,
+            poses: vec![(Frame::IDENTITY, empty); poses as usize],
+            boxes: vec![empty; boxes as usize],
+        }
+    }
+}
+
 /// The collision checker for one carton: shrunk shapes built once, reused for every query.
 #[derive(Debug)]
 pub struct Checker<'a> {
@@ -375,6 +449,16 @@ pub struct Checker<'a> {
     panel_solids: Vec<std::ops::Range<usize>>,
     /// Each fixture's pose (its centre).
     fixture_frames: Vec<Frame>,
+    /// Each crease's frame at its initial and final angles ([`end_frames`]), for [`Self::view`].
+    ends: Vec<[Frame; 2]>,
+    /// The panels' poses and boxes as [`Self::view`] computed them.
+    posed: Posed,
+    /// A view done with ([`Self::recycle`]): the next one is built in its buffers.
+    spare: Option<View>,
+    /// Each panel's key in the last view ([`Posed`]).
+    keys: Vec<usize>,
+    /// The work of a view: ten units per panel posed, two per corner boxed.
+    view_units: u64,
     /// The tool body's solid (after the fixtures), centred on its own frame.
     tool_solid: usize,
     simplex: VoronoiSimplex,
@@ -440,6 +524,8 @@ impl<'a> Checker<'a> {
         let tool = carton.cell.as_ref().map(|c| c.tool.clone()).unwrap_or_default();
         let half = DVec3::from(tool.body_size) * 0.5;
         let tool_solid = solids.len();
+        let corners: usize = solids.iter().map(|s| s.nominal.len()).sum();
+        let posed = Posed::new(carton, &panel_solids);
         solids.push(Solid::cuboid(half - e, half));
         Ok(Self {
             carton,
@@ -447,6 +533,11 @@ impl<'a> Checker<'a> {
             solids,
             panel_solids,
             fixture_frames,
+            ends: end_frames(carton),
+            posed,
+            spare: None,
+            keys: vec![0; carton.panels.len()],
+            view_units: (10 * carton.panels.len() + 2 * corners) as u64,
             tool_solid,
             simplex: VoronoiSimplex::new(),
             queries: 0,
@@ -608,36 +699,85 @@ impl<'a> Checker<'a> {
     /// every panel and fixture solid in it: computed once, shared by every fold checked from it.
     pub fn view(&mut self, folded: u64) -> View {
         let carton = self.carton;
-        let frames = poses(carton, &carton.angles(folded));
-        let corners: usize = self.solids[..self.tool_solid].iter().map(|s| s.nominal.len()).sum();
-        self.meter.spend((10 * carton.panels.len() + 2 * corners) as u64);
-        let mut boxes = Vec::with_capacity(self.tool_solid);
-        for (p, range) in self.panel_solids.iter().enumerate() {
-            boxes.extend(range.clone().map(|s| self.nominal_aabb(s, &frames[p])));
+        self.meter.spend(self.view_units);
+        let n = carton.panels.len();
+        // A recycled view's buffers have the right lengths: every entry is written below.
+        let spare = self.spare.take();
+        let View { mut frames, mut boxes, mut panel_boxes, .. } =
+            spare.unwrap_or_else(|| View::blank(n, self.tool_solid));
+        // Parents first: each panel's pose is its parent's and its own crease's, so it is a
+        // function of its path creases' states (its key), and the one computed last time is reused.
+        for &p in &carton.order {
+            let p = p.index();
+            let parent = carton.panels[p].parent_crease.map(|c| {
+                let parent = carton.creases[c.index()].parent.index();
+                (parent, c, usize::from(folded & c.bit() != 0))
+            });
+            let slot = self.posed.slots[p];
+            let key = match parent {
+                Some((parent, _, end)) if slot.kept => {
+                    self.keys[parent] | end << self.posed.slots[parent].depth
+                }
+                _ => 0,
+            };
+            self.keys[p] = key;
+            let range = self.panel_solids[p].clone();
+            let solids = range.len();
+            if slot.kept && slot.known >> key & 1 != 0 {
+                let pose = &self.posed.poses[slot.at as usize + key];
+                (frames[p], panel_boxes[p]) = (pose.0, pose.1);
+                if solids == 1 {
+                    boxes[range.start] = pose.1;
+                } else {
+                    let from = slot.boxes_at as usize + key * solids;
+                    boxes[range].copy_from_slice(&self.posed.boxes[from..from + solids]);
+                }
+                continue;
+            }
+            frames[p] = match parent {
+                Some((parent, c, end)) => frames[parent].then_local(&self.ends[c.index()][end]),
+                None => Frame::IDENTITY,
+            };
+            for s in range.clone() {
+                boxes[s] = self.nominal_aabb(s, &frames[p]);
+            }
+            // A convex panel's one solid has the prism's corners; a cut panel's box is taken from
+            // its outline, as the state's figures take it.
+            panel_boxes[p] = if carton.panels[p].pieces.len() == 1 {
+                boxes[range.start]
+            } else {
+                let t = carton.thickness;
+                let outline = &carton.panels[p].outline;
+                Aabb::of(
+                    outline.iter().flat_map(|v| [v.extend(0.0), v.extend(t)]).map(|c| frames[p].point(c)),
+                )
+            };
+            if slot.kept {
+                let posed = &mut self.posed;
+                posed.poses[slot.at as usize + key] = (frames[p], panel_boxes[p]);
+                posed.slots[p].known |= 1 << key;
+                if solids > 1 {
+                    let from = slot.boxes_at as usize + key * solids;
+                    posed.boxes[from..from + solids].copy_from_slice(&boxes[range]);
+                }
+            }
         }
         let first_fixture = self.tool_solid - carton.fixtures.len();
-        boxes.extend(
-            self.fixture_frames.iter().enumerate().map(|(f, fr)| self.nominal_aabb(first_fixture + f, fr)),
-        );
-        // A convex panel's one solid has the prism's corners; a cut panel's box is taken from its
-        // outline, as the state's figures take it.
-        let t = carton.thickness;
-        let panel_boxes = self
-            .panel_solids
-            .iter()
-            .enumerate()
-            .map(|(p, range)| {
-                if carton.panels[p].pieces.len() == 1 {
-                    boxes[range.start]
-                } else {
-                    let outline = &carton.panels[p].outline;
-                    Aabb::of(
-                        outline.iter().flat_map(|v| [v.extend(0.0), v.extend(t)]).map(|c| frames[p].point(c)),
-                    )
-                }
-            })
-            .collect();
+        for (f, fr) in self.fixture_frames.iter().enumerate() {
+            boxes[first_fixture + f] = self.nominal_aabb(first_fixture + f, fr);
+        }
         View { folded, frames, boxes, panel_boxes }
+    }
+
+    /// Takes back a view no longer needed, for the next [`Self::view`] to reuse its buffers.
+    pub fn recycle(&mut self, view: View) {
+        self.spare = Some(view);
+    }
+
+    /// Each crease's frame at its initial and at its final angle.
+    #[must_use]
+    pub fn end_frames(&self) -> &[[Frame; 2]] {
+        &self.ends
     }
 
     /// CC(S, u): folds crease `c` from the state where the creases in `folded` are folded.
@@ -1203,14 +1343,14 @@ fn candidates(
 /// Whether panel `p` is in the panel set `mask`. On wasm32 a shift of a `u128` by a variable
 /// count is a call into compiler-builtins; one of its `u64` halves shifts in one instruction.
 #[inline]
-fn has(mask: u128, p: usize) -> bool {
+pub(crate) fn has(mask: u128, p: usize) -> bool {
     let half = if p < 64 { mask as u64 } else { (mask >> 64) as u64 };
     (half >> (p & 63)) & 1 != 0
 }
 
 /// The panel set holding only `p` (see [`has`]).
 #[inline]
-fn bit(p: usize) -> u128 {
+pub(crate) fn bit(p: usize) -> u128 {
     let one = u128::from(1u64 << (p & 63));
     if p < 64 {
         one

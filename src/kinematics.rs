@@ -108,6 +108,18 @@ pub fn poses(carton: &Carton, angles_deg: &[f64]) -> Vec<Frame> {
     out
 }
 
+/// Each crease's local frame at its initial and at its final angle: a folded set's poses are
+/// composed from these.
+#[must_use]
+pub fn end_frames(carton: &Carton) -> Vec<[Frame; 2]> {
+    (0..carton.creases.len())
+        .map(|i| {
+            let (c, crease) = (CreaseId(i as u8), &carton.creases[i]);
+            [crease_frame(carton, c, crease.initial), crease_frame(carton, c, crease.final_angle)]
+        })
+        .collect()
+}
+
 /// The corners of panel `p`'s prism in its local frame: the outline at z = 0, then at z = t.
 #[must_use]
 pub fn prism_corners(carton: &Carton, p: PanelId) -> Vec<DVec3> {

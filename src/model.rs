@@ -4,7 +4,6 @@
 //! union of convex pieces) joined by creases (revolute joints), rooted at the base panel that
 //! stays on the workbench (paper Section 3.1).
 
-use std::collections::HashMap;
 use std::fmt;
 
 use glam::DVec2;
@@ -433,14 +432,16 @@ fn check_length(value: f64, path: &str) -> Result<(), SpecError> {
     Ok(())
 }
 
-fn check_id(id: &str, path: &str, seen: &mut HashMap<String, String>) -> Result<(), SpecError> {
+/// Checks that `id` is not empty and not among the ids `seen` so far (each with its path; at
+/// most 65 of them, so a list, not a map), then adds it.
+fn check_id(id: &str, path: &str, seen: &mut Vec<(String, String)>) -> Result<(), SpecError> {
     if id.is_empty() {
         return Err(err(SpecErrorCode::BadId, path, "an id must not be empty"));
     }
-    if let Some(first) = seen.get(id) {
+    if let Some((_, first)) = seen.iter().find(|(s, _)| s == id) {
         return Err(err(SpecErrorCode::BadId, path, format!("id \"{id}\" is already used by {first}")));
     }
-    seen.insert(id.to_owned(), path.to_owned());
+    seen.push((id.to_owned(), path.to_owned()));
     Ok(())
 }
 
@@ -565,7 +566,7 @@ fn validate(spec: CartonSpec) -> Result<Carton, SpecError> {
         ));
     }
 
-    let mut ids = HashMap::new();
+    let mut ids = Vec::new();
     let mut panels = Vec::with_capacity(spec.panels.len());
     for (i, p) in spec.panels.iter().enumerate() {
         check_id(&p.id, &format!("panels[{i}].id"), &mut ids)?;
@@ -573,22 +574,19 @@ fn validate(spec: CartonSpec) -> Result<Carton, SpecError> {
         let pieces = geometry::convex_pieces(&outline);
         panels.push(Panel { id: p.id.clone(), outline, pieces, parent_crease: None });
     }
-    let panel_index: HashMap<&str, PanelId> =
-        spec.panels.iter().enumerate().map(|(i, p)| (p.id.as_str(), PanelId(i as u16))).collect();
-    let base = *panel_index
-        .get(spec.base.as_str())
+    // At most 65 panels: a search, not a map.
+    let panel_index = |id: &str| spec.panels.iter().position(|p| p.id == id).map(|i| PanelId(i as u16));
+    let base = panel_index(&spec.base)
         .ok_or_else(|| err(C::UnknownId, "base", format!("unknown panel \"{}\"", spec.base)))?;
 
-    let mut crease_ids = HashMap::new();
+    let mut crease_ids = Vec::new();
     let mut creases = Vec::with_capacity(spec.creases.len());
     for (i, c) in spec.creases.iter().enumerate() {
         let at = |field: &str| format!("creases[{i}].{field}");
         check_id(&c.id, &at("id"), &mut crease_ids)?;
-        let parent = *panel_index
-            .get(c.parent.as_str())
+        let parent = panel_index(&c.parent)
             .ok_or_else(|| err(C::UnknownId, at("parent"), format!("unknown panel \"{}\"", c.parent)))?;
-        let child = *panel_index
-            .get(c.child.as_str())
+        let child = panel_index(&c.child)
             .ok_or_else(|| err(C::UnknownId, at("child"), format!("unknown panel \"{}\"", c.child)))?;
         if parent == child {
             return Err(err(

@@ -88,7 +88,13 @@ pub fn parse_criteria(list: &str) -> Result<Vec<Criterion>, String> {
 /// Rounds a cost term to the integer number of 10⁻⁶ units.
 #[must_use]
 pub fn quantize(value: f64) -> i128 {
-    libm::round(value * 1e6) as i128
+    let q = libm::round(value * 1e6);
+    // The same integer: on wasm32 a float-to-i128 conversion is a call, to i64 one instruction.
+    if q.abs() < 9.0e18 {
+        i128::from(q as i64)
+    } else {
+        q as i128
+    }
 }
 
 /// The figures of one fold or a sum of them: [volume, maxDim] quantized, [aerial, outOfReach]

@@ -14,17 +14,19 @@
 //! Both give the same plan: the same count, the same ranked list, the same blocked folds.
 
 use std::cmp::{Ordering, Reverse};
-use std::collections::{BinaryHeap, HashMap};
+use std::collections::BinaryHeap;
 
 use serde::Serialize;
 
-use crate::collision::{CheckMode, CheckOptions, Checker, FoldCollision, View, DEFAULT_TOLERANCE_ANGLE};
+use crate::collision::{
+    bit, has, CheckMode, CheckOptions, Checker, FoldCollision, View, DEFAULT_TOLERANCE_ANGLE,
+};
 use crate::count::Count;
 use crate::decimal::{Fixed, Num};
 use crate::json::{At, Fields, Json, JsonError, Read};
 use glam::DVec3;
 
-use crate::kinematics::{crease_frame, Frame};
+use crate::kinematics::Frame;
 use crate::metrics::{is_aerial_at, is_aerial_in, metrics_of, StateMetrics};
 use crate::model::{Carton, CreaseId, PanelId};
 use crate::rank::{quantize, Criterion, Terms};
@@ -781,10 +783,26 @@ struct OpenState {
 }
 
 /// The smallest failing example of one crease, and how many folded sets it fails in.
+#[derive(Clone)]
 struct Blocked {
     example: u64,
     collision: FoldCollision,
     states: u64,
+}
+
+/// The creases of a mask, in crease order.
+#[derive(Clone, Copy, Debug)]
+struct Creases(u64);
+
+impl Iterator for Creases {
+    type Item = CreaseId;
+    fn next(&mut self) -> Option<CreaseId> {
+        (self.0 != 0).then(|| {
+            let c = CreaseId(self.0.trailing_zeros() as u8);
+            self.0 &= self.0 - 1;
+            c
+        })
+    }
 }
 
 struct Search<'a> {
@@ -800,8 +818,10 @@ struct Search<'a> {
     paths: Vec<Vec<CreaseId>>,
     /// Per panel: the creases hinged on it.
     children: Vec<Vec<CreaseId>>,
-    blocked: HashMap<CreaseId, Blocked>,
-    failed: crate::relevance::WordSet<(CreaseId, u64)>,
+    /// Per crease: its blocked fold, once one is found.
+    blocked: Vec<Option<Blocked>>,
+    /// Per folded set: the creases found blocked from it.
+    failed: WordMap<u64, u64>,
     stats: Stats,
     /// Folded sets visited by earlier groups' searches, for one progress gauge over all.
     progress_base: u64,
@@ -862,8 +882,8 @@ impl<'a> Search<'a> {
                         .collect()
                 })
                 .collect(),
-            blocked: HashMap::new(),
-            failed: crate::relevance::WordSet::default(),
+            blocked: vec![None; carton.creases.len()],
+            failed: WordMap::default(),
             stats: Stats::default(),
             progress_base: 0,
             overlapping: false,
@@ -890,9 +910,12 @@ impl<'a> Search<'a> {
         match verdict {
             Ok(()) => true,
             Err(collision) => {
-                let entry = self.blocked.entry(c).or_insert(Blocked { example: mask, collision, states: 0 });
+                let entry =
+                    self.blocked[c.index()].get_or_insert(Blocked { example: mask, collision, states: 0 });
                 // The tree search meets the same folded set once per prefix reaching it.
-                if self.failed.insert((c, mask)) {
+                let failed = self.failed.entry(mask).or_insert(0);
+                if *failed & c.bit() == 0 {
+                    *failed |= c.bit();
                     entry.states += 1;
                 }
                 if example_key(mask) < example_key(entry.example) {
@@ -904,10 +927,11 @@ impl<'a> Search<'a> {
         }
     }
 
-    /// The creases that fold without collision from the state `mask`, each checked once.
-    fn valid_folds(&mut self, view: &View) -> Result<Vec<CreaseId>, Stop> {
+    /// The creases that fold without collision from the state `mask`, each checked once, in
+    /// crease order.
+    fn valid_folds(&mut self, view: &View) -> Result<Creases, Stop> {
         let mask = view.folded();
-        let mut valid = Vec::new();
+        let mut valid = 0;
         for k in 0..self.active.len() {
             let c = self.active[k];
             if mask & c.bit() != 0 {
@@ -918,24 +942,22 @@ impl<'a> Search<'a> {
                 return Err(stop);
             }
             if ok {
-                valid.push(c);
+                valid |= c.bit();
             }
         }
-        Ok(valid)
+        Ok(Creases(valid))
     }
 
-    /// The state `mask` posed, its figures and whether each fold from it is aerial.
-    fn terms(&mut self, mask: u64) -> (View, Terms, Vec<bool>) {
+    /// The state `mask` posed, its figures and whether each fold from it is aerial (false for a
+    /// crease folded in it or never folding).
+    fn terms(&mut self, mask: u64) -> (View, Terms, u64) {
         self.checker.meter.spend(self.state_units);
         let view = self.checker.view(mask);
         let frames = view.frames();
-        let aerial = self
-            .carton
-            .creases
-            .iter()
-            .enumerate()
-            .map(|(i, _)| is_aerial_in(self.carton, frames, CreaseId(i as u8)))
-            .collect();
+        // Only a fold still to make is read: the folded creases' entries stay false.
+        let open = self.full & !mask;
+        let aerial =
+            Creases(open).filter(|&c| is_aerial_in(self.carton, frames, c)).fold(0, |m, c| m | c.bit());
         // The state's box, from the view's panel boxes (the same corners metrics_of takes).
         let (lo, hi) = view.hull(|_| true);
         let terms = metrics_terms(StateMetrics::of_box(lo, hi));
@@ -981,27 +1003,27 @@ impl<'a> Search<'a> {
         let mut next = 0;
         while next < states.len() {
             let mask = states[next];
-            let (view, state_terms, aerial) = if costs {
-                self.terms(mask)
-            } else {
-                (self.checker.view(mask), Terms::default(), Vec::new())
-            };
+            let (view, state_terms, aerial) =
+                if costs { self.terms(mask) } else { (self.checker.view(mask), Terms::default(), 0) };
             let mut out = Vec::new();
+            // Every set pushed is live, so a fold's set is dead only through a part holding it.
+            let from_live = !live || mask != 0 || self.alive(0);
             for c in self.valid_folds(&view)? {
                 let child = mask | c.bit();
-                if live && !self.alive(child) {
+                if live && !(from_live && self.alive_with(child, c)) {
                     continue;
                 }
                 let id = *index.entry(child).or_insert_with(|| {
                     states.push(child);
                     states.len() - 1
                 });
-                let aerial = costs && aerial[c.index()];
+                let aerial = aerial & c.bit() != 0;
                 let out_of_reach = costs && self.out_of_reach(mask, c);
                 out.push(Fold { crease: c, aerial, out_of_reach, next: id as u32 });
             }
             edges.push(out);
             terms.push(state_terms);
+            self.checker.recycle(view);
             next += 1;
             self.stats.states_expanded += 1;
             if states.len() > self.options.max_states {
@@ -1151,8 +1173,10 @@ impl<'a> Search<'a> {
         let sizes: Vec<u64> = counts.iter().map(|(g, _, _)| u64::from(g.count_ones())).collect();
         let count = counts.iter().fold(Count::multinomial(&sizes), |c, (_, _, w)| c.mul(w));
         // The blocked report over the whole lattice, before the best-first search adds its own.
-        let mut blocked = std::mem::take(&mut self.blocked);
-        for (c, b) in &mut blocked {
+        let mut blocked = std::mem::replace(&mut self.blocked, vec![None; self.carton.creases.len()]);
+        for (c, b) in
+            blocked.iter_mut().enumerate().filter_map(|(c, b)| Some((CreaseId(c as u8), b.as_mut()?)))
+        {
             let others = counts
                 .iter()
                 .filter(|(g, _, _)| g & c.bit() == 0)
@@ -1195,8 +1219,8 @@ impl<'a> Search<'a> {
     /// the statistics).
     fn restart(&mut self) {
         self.progress_base = 0;
-        self.blocked.clear();
-        self.failed = crate::relevance::WordSet::default();
+        self.blocked.fill(None);
+        self.failed = WordMap::default();
     }
 
     /// Lists the best `limit` sequences in exact rank order: A* over the state DAG with the exact
@@ -1211,14 +1235,14 @@ impl<'a> Search<'a> {
         let mut out = Vec::new();
         let Some(h0) = best[0] else { return Ok(out) };
         let mut heap = BinaryHeap::new();
-        heap.push(Reverse(Prefix {
+        heap.push(Reverse(Box::new(Prefix {
             f: h0,
             key: Vec::new(),
             g: Terms::default(),
             state: 0,
             order: Vec::new(),
             rank,
-        }));
+        })));
         while let Some(Reverse(e)) = heap.pop() {
             if out.len() >= self.limit {
                 break;
@@ -1238,7 +1262,14 @@ impl<'a> Search<'a> {
                 let g = e.g.plus(graph.fold_terms(e.state, f));
                 let mut order = e.order.clone();
                 order.push(f.crease);
-                heap.push(Reverse(Prefix { f: g.plus(h), key: self.key(&order), g, state: j, order, rank }));
+                heap.push(Reverse(Box::new(Prefix {
+                    f: g.plus(h),
+                    key: self.key(&order),
+                    g,
+                    state: j,
+                    order,
+                    rank,
+                })));
             }
         }
         Ok(out)
@@ -1261,14 +1292,14 @@ impl<'a> Search<'a> {
         let root = self.open_state(0);
         let Some(root_bound) = root.bound else { return Ok(Vec::new()) };
         let mut heap = BinaryHeap::new();
-        heap.push(Reverse(Prefix {
+        heap.push(Reverse(Box::new(Prefix {
             f: root_bound,
             key: Vec::new(),
             g: Terms::default(),
             state: 0,
             order: Vec::new(),
             rank,
-        }));
+        })));
         states.push(root);
         index.insert(0, 0);
         let n = self.active.len();
@@ -1313,6 +1344,7 @@ impl<'a> Search<'a> {
                     t.0[3] = i128::from(self.out_of_reach(mask, c));
                     folds.push((c, t, j));
                 }
+                self.checker.recycle(view);
                 if let Some(stop) = self.halted() {
                     return Err(stop);
                 }
@@ -1339,7 +1371,7 @@ impl<'a> Search<'a> {
                 let mut order = e.order.clone();
                 order.push(c);
                 let f = g.plus(bound);
-                heap.push(Reverse(Prefix { f, key: self.key(&order), g, state: j, order, rank }));
+                heap.push(Reverse(Box::new(Prefix { f, key: self.key(&order), g, state: j, order, rank })));
             }
         }
         self.checker.meter.report();
@@ -1366,11 +1398,21 @@ impl<'a> Search<'a> {
         r.singles.iter().chain(r.pairs.iter().map(|p| &p.2)).all(|t| t.to_go(mask).is_some())
     }
 
+    /// Whether every part holding crease `c` can complete `mask` alone: [`Self::alive`] for a set
+    /// whose other parts are known to complete.
+    fn alive_with(&self, mask: u64, c: CreaseId) -> bool {
+        let Some(r) = &self.subtrees else { return true };
+        r.singles
+            .iter()
+            .chain(r.pairs.iter().map(|p| &p.2))
+            .all(|t| t.creases & c.bit() == 0 || t.to_go(mask).is_some())
+    }
+
     /// A folded set as the open search keeps it: its figures, its aerial folds and its bound.
     fn open_state(&mut self, mask: u64) -> OpenState {
         let (view, terms, aerial) = self.terms(mask);
-        let bound = self.bound(&view, terms, &aerial);
-        let aerial = aerial.iter().enumerate().filter(|(_, &a)| a).fold(0, |m, (i, _)| m | (1u64 << i));
+        let bound = self.bound(&view, terms, aerial);
+        self.checker.recycle(view);
         OpenState { mask, terms, aerial, bound, folds: None, pops: 0 }
     }
 
@@ -1397,7 +1439,7 @@ impl<'a> Search<'a> {
     ///   descendants): so after m folds some panel among the first j by box figure has not
     ///   moved, for the least j whose cover needs more than m folds.
     /// - out of reach: 0.
-    fn bound(&mut self, view: &View, terms: Terms, aerial: &[bool]) -> Option<Terms> {
+    fn bound(&mut self, view: &View, terms: Terms, aerial: u64) -> Option<Terms> {
         let mask = view.folded();
         let open = self.full & !mask;
         let rest = open.count_ones();
@@ -1406,7 +1448,7 @@ impl<'a> Search<'a> {
         }
         let carton = self.carton;
         // Known aerial folds and tight creases, per base crease whose subtree holds them.
-        let mut known = vec![0i128; carton.creases.len()];
+        let mut known = vec![0u32; carton.creases.len()];
         let mut tight_in = vec![0u64; carton.creases.len()];
         for k in 0..self.active.len() {
             let c = self.active[k];
@@ -1417,7 +1459,7 @@ impl<'a> Search<'a> {
             let root = self.paths[child.index()][0].index();
             let others = self.placing[child.index()] & open & !c.bit();
             if others == 0 {
-                known[root] += i128::from(aerial[c.index()]);
+                known[root] += u32::from(aerial & c.bit() != 0);
             } else if others.count_ones() <= AERIAL_BOUND_CREASES {
                 match self.aerial_cases(child, mask, others) {
                     Aerial::Always => known[root] += 1,
@@ -1435,12 +1477,12 @@ impl<'a> Search<'a> {
             let mut alone = Vec::with_capacity(relaxed.singles.len());
             for t in &relaxed.singles {
                 let r = t.roots[0].index();
-                alone.push(known[r].max(i128::from(t.to_go(mask)?[0])));
+                alone.push(known[r].max(t.to_go(mask)?[0]));
             }
             for (a, b, t) in &relaxed.pairs {
                 let [_, ha, hb] = t.to_go(mask)?;
-                alone[*a] = alone[*a].max(i128::from(ha));
-                alone[*b] = alone[*b].max(i128::from(hb));
+                alone[*a] = alone[*a].max(ha);
+                alone[*b] = alone[*b].max(hb);
             }
             // Tight creases stay tight only where the crease-by-crease bound is the subtree's: a
             // completion tying a larger bound may make a tight crease's fold aerial.
@@ -1451,23 +1493,29 @@ impl<'a> Search<'a> {
                 }
             }
         }
-        let known_aerial: i128 = known.iter().sum();
+        let known_aerial = known.iter().map(|&k| i128::from(k)).sum();
         let tight = tight_in.iter().fold(0, |m, t| m | t);
         let mut out = Terms([terms.0[0], terms.0[1], known_aerial, 0]);
         let rank = &self.options.rank;
         let aerial_at = rank.iter().position(|&c| c == Criterion::AerialFolds);
-        // Each panel's box, as the state's figures take it.
-        let boxes: Vec<(DVec3, DVec3)> = (0..carton.panels.len()).map(|p| view.panel_box(p)).collect();
-        let settled: Vec<bool> = (0..carton.panels.len()).map(|p| self.placing[p] & open == 0).collect();
-        let hull = view.hull(|p| settled[p]);
+        // The settled panels' box, and the panels that may still move.
+        let moving: Vec<usize> = (0..carton.panels.len()).filter(|&p| self.placing[p] & open != 0).collect();
+        let hull = view.hull(|p| self.placing[p] & open == 0);
         for (slot, criterion) in [(0, Criterion::Volume), (1, Criterion::MaxDim)] {
             let Some(at) = rank.iter().position(|&c| c == criterion) else { continue };
             let tight_here = if aerial_at.is_some_and(|a| a < at) { tight } else { 0 };
-            let figure = |lo: DVec3, hi: DVec3| metrics_terms(StateMetrics::of_box(lo, hi)).0[slot];
+            // The state figure `slot` of a box (as `metrics_terms` gives it).
+            let figure = |lo: DVec3, hi: DVec3| {
+                let m = StateMetrics::of_box(lo, hi);
+                quantize(if slot == 0 { m.volume } else { m.max_dim })
+            };
             let base = figure(hull.0, hull.1);
-            let unmoved: Vec<(i128, usize)> = (0..carton.panels.len())
-                .filter(|&p| !settled[p])
-                .map(|p| (figure(hull.0.min(boxes[p].0), hull.1.max(boxes[p].1)), p))
+            let unmoved: Vec<(i128, usize)> = moving
+                .iter()
+                .map(|&p| {
+                    let (lo, hi) = view.panel_box(p);
+                    (figure(hull.0.min(lo), hull.1.max(hi)), p)
+                })
                 .collect();
             let unmoved = sorted_by(unmoved, |a, b| b.0.cmp(&a.0).then(a.1.cmp(&b.1)));
             // A cover is a pass over the crease tree, one per unmoved panel.
@@ -1480,7 +1528,7 @@ impl<'a> Search<'a> {
             // panels above it, recomputed from their children's.
             let mut under = vec![0u32; carton.panels.len()];
             for &(_, p) in &unmoved {
-                chosen |= 1u128 << p;
+                chosen |= bit(p);
                 let mut at = carton.panels[p].parent_crease;
                 while let Some(y) = at {
                     let q = carton.creases[y.index()].parent;
@@ -1525,7 +1573,7 @@ impl<'a> Search<'a> {
         let mut total = 0u32;
         for &y in &self.children[q.index()] {
             let child = carton.creases[y.index()].child.index();
-            let deeper = if chosen & (1u128 << child) != 0 { NEVER } else { under[child] };
+            let deeper = if has(chosen, child) { NEVER } else { under[child] };
             let here = if open & y.bit() != 0 { 1 + below[y.index()] } else { NEVER };
             total = total.saturating_add(deeper.min(here)).min(NEVER);
         }
@@ -1546,10 +1594,9 @@ impl<'a> Search<'a> {
             let extra =
                 bits.iter().enumerate().filter(|(k, _)| combo & (1 << k) != 0).fold(0, |m, (_, b)| m | b);
             let folded = mask | extra;
+            let ends = self.checker.end_frames();
             let frame = path.iter().fold(Frame::IDENTITY, |f, &k| {
-                let crease = &carton.creases[k.index()];
-                let angle = if folded & k.bit() != 0 { crease.final_angle } else { crease.initial };
-                f.then_local(&crease_frame(carton, k, angle))
+                f.then_local(&ends[k.index()][usize::from(folded & k.bit() != 0)])
             });
             let up = is_aerial_at(carton, &frame, child);
             always &= up;
@@ -1610,7 +1657,7 @@ impl<'a> Search<'a> {
         let (view, state_terms, aerial) = self.terms(mask);
         for c in self.valid_folds(&view)? {
             let mut t = state_terms;
-            t.0[2] = i128::from(aerial[c.index()]);
+            t.0[2] = i128::from(aerial & c.bit() != 0);
             t.0[3] = i128::from(self.out_of_reach(mask, c));
             order.push(c);
             self.dfs(mask | c.bit(), g.plus(t), order, top, count)?;
@@ -1659,10 +1706,11 @@ impl<'a> Search<'a> {
                 metrics: Metrics::of(g, has_robot),
             })
             .collect();
-        let blocked: Vec<(CreaseId, Blocked)> = self.blocked.drain().collect();
-        let blocked = sorted_by(blocked, |a, b| a.0.cmp(&b.0));
-        let blocked = blocked
+        // In crease order.
+        let blocked = std::mem::take(&mut self.blocked)
             .into_iter()
+            .enumerate()
+            .filter_map(|(c, b)| Some((CreaseId(c as u8), b?)))
             .map(|(c, b)| BlockedFold {
                 crease: carton.creases[c.index()].id.clone(),
                 states: b.states,
@@ -1712,7 +1760,8 @@ impl<'a> Search<'a> {
 }
 
 /// A sequence prefix waiting in a best-first search's heap, ordered by its bound `f` over
-/// `rank`, then by its crease-id key (the final tie-break).
+/// `rank`, then by its crease-id key (the final tie-break). The heap holds it boxed: sifting
+/// moves a pointer, not 170 bytes (on wasm32 a bulk-memory call each).
 struct Prefix<'r> {
     f: Terms,
     key: Vec<u8>,

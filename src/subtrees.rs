@@ -34,9 +34,20 @@ pub struct Subtree {
     pub roots: Vec<CreaseId>,
     /// Its folded creases.
     pub creases: u64,
-    /// The fewest aerial folds completing each of its reachable sets (`None`: no completion).
-    to_go: WordMap<u64, ToGo>,
+    /// The fewest aerial folds completing each of its reachable sets, by the set's place
+    /// ([`Subtree::place`]): `[state, all, first, second]`, the state one of [`UNREACHED`],
+    /// [`REACHED`] and [`DEAD`] (a lookup per explored set and per bound, so a table, not a map).
+    table: Vec<[u8; 4]>,
+    /// How many of its sets its own search reached.
+    reached: usize,
 }
+
+/// A set the subtree's own search never reached.
+const UNREACHED: u8 = 0;
+/// A reached set that some sequence of the subtree completes.
+const REACHED: u8 = 1;
+/// A reached set that no sequence of the subtree completes.
+const DEAD: u8 = 2;
 
 /// The fewest aerial folds completing a set, over every completion: in all of the subtree (or
 /// pair), in its first subtree alone and in its second alone (for a single subtree, all three
@@ -49,13 +60,48 @@ impl Subtree {
     /// reaches) bounds nothing: zeros.
     #[must_use]
     pub fn to_go(&self, mask: u64) -> ToGo {
-        self.to_go.get(&(mask & self.creases)).copied().unwrap_or(Some([0; 3]))
+        match self.table[self.place(mask)] {
+            [DEAD, ..] => None,
+            [_, all, first, second] => Some([all, first, second].map(u32::from)),
+        }
     }
 
     /// How many of its folded sets the subtree's own search reached.
     #[must_use]
     pub fn sets(&self) -> usize {
-        self.to_go.len()
+        self.reached
+    }
+
+    /// The subtree's creases folded in `mask`, packed into the low bits in crease order.
+    fn place(&self, mask: u64) -> usize {
+        let (mut rest, mut out, mut bit) = (self.creases, 0, 1);
+        while rest != 0 {
+            if mask & rest & rest.wrapping_neg() != 0 {
+                out |= bit;
+            }
+            (rest, bit) = (rest & (rest - 1), bit << 1);
+        }
+        out
+    }
+
+    /// The subtree of `creases` whose reachable sets complete as `to_go` says.
+    fn new(roots: Vec<CreaseId>, creases: u64, to_go: Vec<(u64, ToGo)>) -> Subtree {
+        let n = creases.count_ones();
+        let mut out =
+            Subtree { roots, creases, table: vec![[UNREACHED, 0, 0, 0]; 1 << n], reached: to_go.len() };
+        for (mask, v) in to_go {
+            // At most MAX_SUBTREE_CREASES folds to go: each figure fits a byte.
+            let entry = match v {
+                None => [DEAD, 0, 0, 0],
+                Some(v) => {
+                    let [a, b, c] = v.map(|x| u8::try_from(x).unwrap_or(u8::MAX));
+                    [REACHED, a, b, c]
+                }
+            };
+            let at = out.place(mask);
+            out.table[at] = entry;
+        }
+        out
     }
 }
 
@@ -94,7 +140,7 @@ pub fn relax(carton: &Carton, checker: &mut Checker<'_>, active: u64) -> Relaxat
         }
         let Some(to_go) = alone(carton, checker, panels, (creases, creases)) else { return out };
         place[i] = out.singles.len();
-        out.singles.push(Subtree { roots: vec![CreaseId(c as u8)], creases, to_go });
+        out.singles.push(Subtree::new(vec![CreaseId(c as u8)], creases, to_go));
     }
     for (i, j) in meets {
         let (a, b) = (place[i], place[j]);
@@ -108,7 +154,7 @@ pub fn relax(carton: &Carton, checker: &mut Checker<'_>, active: u64) -> Relaxat
         }
         let Some(to_go) = alone(carton, checker, pa | pb, (ca | cb, ca)) else { return out };
         let roots = vec![CreaseId(roots[i] as u8), CreaseId(roots[j] as u8)];
-        out.pairs.push((a, b, Subtree { roots, creases: ca | cb, to_go }));
+        out.pairs.push((a, b, Subtree::new(roots, ca | cb, to_go)));
     }
     out
 }
@@ -120,7 +166,7 @@ fn alone(
     checker: &mut Checker<'_>,
     panels: u128,
     (creases, side): (u64, u64),
-) -> Option<WordMap<u64, ToGo>> {
+) -> Option<Vec<(u64, ToGo)>> {
     let kept = checker.ignored;
     checker.ignored = !(panels | 1u128 << carton.base.index());
     let to_go = fewest_aerial(carton, checker, creases, side);
@@ -131,7 +177,7 @@ fn alone(
 /// Every set of `creases` reachable from flat with the checker's ignored panels absent, and the
 /// fewest aerial folds completing each (backward over the sets, largest first): in all of
 /// `creases`, and in `side` alone (over every completion, not only the fewest overall).
-fn fewest_aerial(carton: &Carton, checker: &mut Checker<'_>, creases: u64, side: u64) -> WordMap<u64, ToGo> {
+fn fewest_aerial(carton: &Carton, checker: &mut Checker<'_>, creases: u64, side: u64) -> Vec<(u64, ToGo)> {
     let mut states: Vec<u64> = vec![0];
     let mut index: WordMap<u64, usize> = WordMap::default();
     index.insert(0, 0);
@@ -148,7 +194,7 @@ fn fewest_aerial(carton: &Carton, checker: &mut Checker<'_>, creases: u64, side:
             }
             let ok = checker.check_fold_in(&view, c).is_ok();
             if checker.meter.halted().is_some() {
-                return WordMap::default();
+                return Vec::new();
             }
             if ok {
                 let child = mask | c.bit();

@@ -58,6 +58,33 @@ fn a_cached_verdict_equals_a_direct_check() {
     assert!(hits.0 > 1000 && hits.1 > 10_000, "fold hits {}, pair hits {}", hits.0, hits.1);
 }
 
+/// A checker keeps each panel's pose by the states of its path creases; a view built from kept
+/// poses (and in a recycled view's buffers) equals one posed afresh, bit for bit. Sixty sets
+/// per carton: a panel has at most 2^depth poses, so most of the warm checker's are kept ones.
+#[test]
+fn a_view_from_kept_poses_equals_one_posed_afresh() {
+    let mut rng = Rng::new(0x0e1e_7a4c_e000_0002);
+    let mut cartons = presets();
+    cartons.extend((0..20).map(|_| Carton::from_spec(random_carton(&mut rng, 12)).unwrap()));
+    for carton in &cartons {
+        let check = CheckOptions::default();
+        let mut warm = Checker::new(carton, check).unwrap();
+        let active: Vec<CreaseId> = carton.folded_creases().collect();
+        for _ in 0..60 {
+            let p = rng.range(0.0, 1.0);
+            let mask = active.iter().filter(|_| rng.chance(p)).fold(0, |m, c| m | c.bit());
+            let fresh = Checker::new(carton, check).unwrap().view(mask);
+            let view = warm.view(mask);
+            assert_eq!(view.frames(), fresh.frames(), "{}: {mask:#x}", carton.name);
+            assert_eq!(view.frames(), &cartonfold::kinematics::poses(carton, &carton.angles(mask))[..]);
+            for k in 0..carton.panels.len() {
+                assert_eq!(view.panel_box(k), fresh.panel_box(k), "{}: panel {k} at {mask:#x}", carton.name);
+            }
+            warm.recycle(view);
+        }
+    }
+}
+
 #[test]
 fn plans_are_the_same_with_relevance_on_and_off() {
     let mut rng = Rng::new(0x0e1e_7a4c_e000_0002);
