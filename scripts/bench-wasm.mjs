@@ -14,7 +14,7 @@ const bytes = readFileSync(new URL('../www/pkg/cartonfold_bg.wasm', import.meta.
 
 const median = (xs) => xs.sort((a, b) => a - b)[Math.floor(xs.length / 2)];
 const warm = request.warm ?? true;
-const time = (carton, options) => {
+const time = (carton, options, short = 0) => {
   // Warm up: V8 runs a module's functions in its baseline tier first and optimises the hot ones
   // as they run, so a short plan needs several runs before it runs optimised code throughout
   // (measured: a 15 ms plan takes 20-24 ms for its first three runs). Three plans at least, and
@@ -23,11 +23,17 @@ const time = (carton, options) => {
     const start = performance.now();
     for (let i = 0; i < 30 && (i < 3 || performance.now() - start < 300); i++) carton.plan(options);
   }
+  // A plan shorter than `short` ms runs again until that much time has passed, timed per plan
+  // (the scale table's native side does the same): one sub-millisecond run is mostly noise.
   const runs = [];
   for (let i = 0; i < reps; i++) {
     const start = performance.now();
-    carton.plan(options);
-    runs.push(performance.now() - start);
+    let n = 0;
+    do {
+      carton.plan(options);
+      n++;
+    } while (performance.now() - start < short);
+    runs.push((performance.now() - start) / n);
   }
   return median(runs);
 };
@@ -47,7 +53,7 @@ if (!request.cases) {
   for (const { name, spec, options } of request.cases) {
     const carton = new Carton(spec);
     try {
-      cases.push({ name, ms: time(carton, options), memory: wasm.memory.buffer.byteLength });
+      cases.push({ name, ms: time(carton, options, 20), memory: wasm.memory.buffer.byteLength });
     } catch (e) {
       cases.push({ name, error: `(${e.path ?? e.message})` });
     }

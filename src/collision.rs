@@ -786,7 +786,9 @@ impl<'a> Checker<'a> {
     /// Returns the first contact along the sweep.
     pub fn check_fold(&mut self, folded: u64, c: CreaseId) -> Result<(), FoldCollision> {
         let view = self.view(folded);
-        self.check_fold_in(&view, c)
+        let verdict = self.check_fold_in(&view, c);
+        self.recycle(view);
+        verdict
     }
 
     /// [`check_fold`](Self::check_fold) from the state `view` shows.

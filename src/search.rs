@@ -28,7 +28,7 @@ use glam::DVec3;
 
 use crate::kinematics::Frame;
 use crate::metrics::{is_aerial_at, is_aerial_in, metrics_of, StateMetrics};
-use crate::model::{Carton, CreaseId, PanelId};
+use crate::model::{Carton, CreaseId, PanelId, MAX_CREASES};
 use crate::rank::{quantize, Criterion, Terms};
 use crate::reach::fold_reach;
 use crate::relevance::{Relevance, WordMap};
@@ -677,7 +677,7 @@ pub fn tree_work(carton: &Carton, options: &PlanOptions) -> Result<TreeWork, Pla
         nodes.add(&here);
         checks.add(&here.times(n - u64::from(mask.count_ones())));
         transitions.extend(search.active.iter().filter(|c| mask & c.bit() == 0).map(|&c| (mask, c)));
-        for f in &graph.edges[i] {
+        for f in graph.edges(i) {
             paths[f.next as usize].add(&here);
         }
     }
@@ -689,7 +689,9 @@ pub fn tree_work(carton: &Carton, options: &PlanOptions) -> Result<TreeWork, Pla
 struct Graph {
     states: Vec<u64>,
     terms: Vec<Terms>,
-    edges: Vec<Vec<Fold>>,
+    /// Every set's valid folds, set after set: set i's are `folds[starts[i]..starts[i + 1]]`.
+    folds: Vec<Fold>,
+    starts: Vec<u32>,
 }
 
 /// A valid fold out of a folded set.
@@ -703,6 +705,11 @@ struct Fold {
 }
 
 impl Graph {
+    /// The valid folds out of set `i`.
+    fn edges(&self, i: usize) -> &[Fold] {
+        &self.folds[self.starts[i] as usize..self.starts[i + 1] as usize]
+    }
+
     /// The cost terms of fold `f` out of state `i`.
     fn fold_terms(&self, i: usize, f: Fold) -> Terms {
         let mut t = self.terms[i];
@@ -837,6 +844,9 @@ struct Search<'a> {
     /// Which sets the blocked report covers, when not every reachable one (see
     /// [`Plan::blocked_sets`]).
     blocked_sets: Option<&'static str>,
+    /// The bound's lists, kept between calls: the panels that may move with their figures,
+    /// the covers, each panel's cover below it.
+    scratch: (Vec<(i128, usize)>, Vec<u32>, Vec<u32>),
 }
 
 /// The folded set's order key: states with fewer folds first, then by mask.
@@ -891,6 +901,7 @@ impl<'a> Search<'a> {
             state_units: carton.panels.iter().map(|p| 10 + 5 * p.outline.len() as u64).sum(),
             subtrees: None,
             blocked_sets: None,
+            scratch: Default::default(),
         }
     }
 
@@ -998,14 +1009,14 @@ impl<'a> Search<'a> {
         let mut index: WordMap<u64, usize> = WordMap::default();
         let mut states: Vec<u64> = vec![0];
         index.insert(0, 0);
-        let mut edges: Vec<Vec<Fold>> = Vec::new();
+        // One list of folds for all the sets (not one allocation per set).
+        let (mut folds, mut starts) = (Vec::new(), vec![0u32]);
         let mut terms = Vec::new();
         let mut next = 0;
         while next < states.len() {
             let mask = states[next];
             let (view, state_terms, aerial) =
                 if costs { self.terms(mask) } else { (self.checker.view(mask), Terms::default(), 0) };
-            let mut out = Vec::new();
             // Every set pushed is live, so a fold's set is dead only through a part holding it.
             let from_live = !live || mask != 0 || self.alive(0);
             for c in self.valid_folds(&view)? {
@@ -1019,9 +1030,9 @@ impl<'a> Search<'a> {
                 });
                 let aerial = aerial & c.bit() != 0;
                 let out_of_reach = costs && self.out_of_reach(mask, c);
-                out.push(Fold { crease: c, aerial, out_of_reach, next: id as u32 });
+                folds.push(Fold { crease: c, aerial, out_of_reach, next: id as u32 });
             }
-            edges.push(out);
+            starts.push(folds.len() as u32);
             terms.push(state_terms);
             self.checker.recycle(view);
             next += 1;
@@ -1035,7 +1046,7 @@ impl<'a> Search<'a> {
         if let Some(stop) = self.halted() {
             return Err(stop);
         }
-        Ok(Graph { states, terms, edges })
+        Ok(Graph { states, terms, folds, starts })
     }
 
     fn memo(&mut self) -> Outcome {
@@ -1061,6 +1072,11 @@ impl<'a> Search<'a> {
         let live = self.options.live
             && (self.active.len() >= 64 || 1u64 << self.active.len() > self.options.max_states as u64);
         if live {
+            // With bodies inside each other in the folded carton every set is dead: the count is
+            // 0 without planning the parts alone to find which.
+            if self.overlapping {
+                return self.stopped(Stop::TooManyStates);
+            }
             if let Err(stop) = self.relaxation() {
                 return self.stopped(stop);
             }
@@ -1095,7 +1111,8 @@ impl<'a> Search<'a> {
             best[i] = if graph.states[i] == self.full {
                 Some(Terms::default())
             } else {
-                graph.edges[i]
+                graph
+                    .edges(i)
                     .iter()
                     .filter_map(|&f| best[f.next as usize].map(|h| graph.fold_terms(i, f).plus(h)))
                     .min_by(|a, b| a.cmp_by(*b, &self.options.rank))
@@ -1119,11 +1136,11 @@ impl<'a> Search<'a> {
                 continue;
             }
             // Each fold adds a count of up to n digits.
-            if !self.checker.meter.spend(graph.edges[i].len() as u64 * (1 + n as u64 / 4096)) {
+            if !self.checker.meter.spend(graph.edges(i).len() as u64 * (1 + n as u64 / 4096)) {
                 return Err(self.halted().unwrap_or(Stop::Cancelled));
             }
             let mut w = Count::zero();
-            for f in &graph.edges[i] {
+            for f in graph.edges(i) {
                 w.add(&ways[f.next as usize]);
             }
             ways[i] = w;
@@ -1249,14 +1266,14 @@ impl<'a> Search<'a> {
             }
             // The popped entry's order and key are copied once per fold out of it.
             let n = self.active.len() as u64;
-            if !self.checker.meter.spend(n * (1 + graph.edges[e.state].len() as u64)) {
+            if !self.checker.meter.spend(n * (1 + graph.edges(e.state).len() as u64)) {
                 return Err(self.halted().unwrap_or(Stop::Cancelled));
             }
             if e.order.len() == self.active.len() {
                 out.push((e.g, e.order));
                 continue;
             }
-            for &f in &graph.edges[e.state] {
+            for &f in graph.edges(e.state) {
                 let j = f.next as usize;
                 let Some(h) = best[j] else { continue };
                 let g = e.g.plus(graph.fold_terms(e.state, f));
@@ -1448,8 +1465,10 @@ impl<'a> Search<'a> {
         }
         let carton = self.carton;
         // Known aerial folds and tight creases, per base crease whose subtree holds them.
-        let mut known = vec![0u32; carton.creases.len()];
-        let mut tight_in = vec![0u64; carton.creases.len()];
+        // (On the stack: the search poses a bound for every set it meets, and on wasm32 an
+        // allocation costs more than the arithmetic here.)
+        let mut known = [0u32; MAX_CREASES];
+        let mut tight_in = [0u64; MAX_CREASES];
         for k in 0..self.active.len() {
             let c = self.active[k];
             if open & c.bit() == 0 {
@@ -1474,10 +1493,10 @@ impl<'a> Search<'a> {
         if let Some(relaxed) = &self.subtrees {
             // Each subtree needs at least its fewest aerial folds alone, and at least its own
             // share of every completion of a pair it is in.
-            let mut alone = Vec::with_capacity(relaxed.singles.len());
-            for t in &relaxed.singles {
+            let mut alone = [0u32; MAX_CREASES];
+            for (k, t) in relaxed.singles.iter().enumerate() {
                 let r = t.roots[0].index();
-                alone.push(known[r].max(t.to_go(mask)?[0]));
+                alone[k] = known[r].max(t.to_go(mask)?[0]);
             }
             for (a, b, t) in &relaxed.pairs {
                 let [_, ha, hb] = t.to_go(mask)?;
@@ -1498,9 +1517,9 @@ impl<'a> Search<'a> {
         let mut out = Terms([terms.0[0], terms.0[1], known_aerial, 0]);
         let rank = &self.options.rank;
         let aerial_at = rank.iter().position(|&c| c == Criterion::AerialFolds);
-        // The settled panels' box, and the panels that may still move.
-        let moving: Vec<usize> = (0..carton.panels.len()).filter(|&p| self.placing[p] & open != 0).collect();
+        // The settled panels' box.
         let hull = view.hull(|p| self.placing[p] & open == 0);
+        let (mut unmoved, mut covers, mut under) = std::mem::take(&mut self.scratch);
         for (slot, criterion) in [(0, Criterion::Volume), (1, Criterion::MaxDim)] {
             let Some(at) = rank.iter().position(|&c| c == criterion) else { continue };
             let tight_here = if aerial_at.is_some_and(|a| a < at) { tight } else { 0 };
@@ -1510,23 +1529,30 @@ impl<'a> Search<'a> {
                 quantize(if slot == 0 { m.volume } else { m.max_dim })
             };
             let base = figure(hull.0, hull.1);
-            let unmoved: Vec<(i128, usize)> = moving
-                .iter()
-                .map(|&p| {
-                    let (lo, hi) = view.panel_box(p);
-                    (figure(hull.0.min(lo), hull.1.max(hi)), p)
-                })
-                .collect();
-            let unmoved = sorted_by(unmoved, |a, b| b.0.cmp(&a.0).then(a.1.cmp(&b.1)));
+            // The panels that may still move, each with the figure of the box holding it too.
+            unmoved.clear();
+            for p in (0..carton.panels.len()).filter(|&p| self.placing[p] & open != 0) {
+                let (lo, hi) = view.panel_box(p);
+                unmoved.push((figure(hull.0.min(lo), hull.1.max(hi)), p));
+            }
+            // Largest figure first (then by panel): at most 65 panels, by insertion.
+            for i in 1..unmoved.len() {
+                let mut j = i;
+                while j > 0 && unmoved[j].0 > unmoved[j - 1].0 {
+                    unmoved.swap(j, j - 1);
+                    j -= 1;
+                }
+            }
             // A cover is a pass over the crease tree, one per unmoved panel.
             self.checker.meter.spend((unmoved.len() * (carton.creases.len() + 1) * 6) as u64);
             // The folds to move the first j panels, for j = 1, 2, ...
             let below = self.tight_below(tight_here);
             let mut chosen = 0u128;
-            let mut covers = Vec::with_capacity(unmoved.len());
+            covers.clear();
             // Each panel's cover of its subtree: choosing a panel changes only those of the
             // panels above it, recomputed from their children's.
-            let mut under = vec![0u32; carton.panels.len()];
+            under.clear();
+            under.resize(carton.panels.len(), 0);
             for &(_, p) in &unmoved {
                 chosen |= bit(p);
                 let mut at = carton.panels[p].parent_crease;
@@ -1545,13 +1571,14 @@ impl<'a> Search<'a> {
                 out.0[slot] += unmoved.get(j).map_or(base, |&(v, _)| v.max(base));
             }
         }
+        self.scratch = (unmoved, covers, under);
         Some(out)
     }
 
     /// Per crease: how many `tight` creases lie below it (in its child's subtree).
-    fn tight_below(&self, tight: u64) -> Vec<u32> {
+    fn tight_below(&self, tight: u64) -> [u32; MAX_CREASES] {
         let carton = self.carton;
-        let mut below = vec![0u32; carton.creases.len()];
+        let mut below = [0u32; MAX_CREASES];
         // Children before parents: the reverse of the parent-first panel order.
         for &p in carton.order.iter().rev() {
             let Some(c) = carton.panels[p.index()].parent_crease else { continue };
@@ -1663,6 +1690,7 @@ impl<'a> Search<'a> {
             self.dfs(mask | c.bit(), g.plus(t), order, top, count)?;
             order.pop();
         }
+        self.checker.recycle(view);
         Ok(())
     }
 

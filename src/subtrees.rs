@@ -205,6 +205,7 @@ fn fewest_aerial(carton: &Carton, checker: &mut Checker<'_>, creases: u64, side:
                 out.push((j, c, is_aerial_in(carton, view.frames(), c)));
             }
         }
+        checker.recycle(view);
         edges.push(out);
         next += 1;
     }

@@ -218,9 +218,11 @@ fn an_overlapping_folded_carton_counts_zero_without_a_search() {
     assert!(overlapping >= 20, "only {overlapping} overlapping cartons");
 }
 
-/// The corpus's hex box (30 creases, 24 pairs of flaps in one plane when folded), planned with
-/// the default options and with a budget too small to reach `maxStates`: its lattice outlasts
-/// both, and the plan says 0 instead of refusing.
+/// The corpus's hex box (30 creases, 24 pairs of flaps in one plane when folded). With the
+/// default options its 2^30 sets would be explored through their live sets; none is live (no
+/// sequence completes a carton whose folded state overlaps), so the plan says 0 from the overlaps
+/// alone. Visiting every set instead outlasts `maxStates`, or a budget too small to reach it,
+/// and the plan still says 0 instead of refusing.
 #[test]
 fn the_corpus_hex_box_counts_zero_within_the_default_budget() {
     let Ok(text) = std::fs::read_to_string("../shared/real-dielines/corpus/fold/rabbitear_hex-box-new.fold")
@@ -233,8 +235,13 @@ fn the_corpus_hex_box_counts_zero_within_the_default_budget() {
     let hex = dieline::import(&text, Format::Fold, &options).unwrap().carton;
     let p = plan(&hex, &PlanOptions::default()).unwrap();
     assert_eq!((p.count.as_deref(), p.sequences.len(), p.final_overlaps.len()), (Some("0"), 0, 24));
-    let small = PlanOptions { budget: p.stats.work / 4, ..PlanOptions::default() };
+    assert_eq!((p.stats.states_expanded, p.stats.subtree_sets), (0, 0), "answered from the overlaps");
+    let every = PlanOptions { live: false, max_states: 4096, ..PlanOptions::default() };
+    let e = plan(&hex, &every).unwrap();
+    assert_eq!((e.count.as_deref(), e.sequences.len()), (Some("0"), 0));
+    assert!(e.stats.states_expanded > 0, "it visits sets until maxStates stops it");
+    let small = PlanOptions { budget: e.stats.work / 4, ..every };
     let q = plan(&hex, &small).unwrap();
     assert_eq!((q.count.as_deref(), q.sequences.len()), (Some("0"), 0));
-    assert!(q.stats.states_expanded < p.stats.states_expanded, "the budget stopped it first");
+    assert!(q.stats.states_expanded < e.stats.states_expanded, "the budget stopped it first");
 }

@@ -259,6 +259,29 @@ fn wasm_table(native: &[(&str, Duration)], reps: usize) -> String {
 /// this many fold checks; past it the table gives its fold checks (the same transitions) only.
 const PLAIN_RUN_LIMIT: u64 = 200_000;
 
+/// A scale-table plan shorter than this is repeated until it has run this long, and timed per
+/// plan (on both sides): one sub-millisecond run is mostly timer and cache noise.
+const SHORT_PLAN: Duration = Duration::from_millis(20);
+
+/// One timed plan of the scale table: the plan and its hand-over, as the JSON text the command
+/// line prints (the wasm side's time includes building the JS object), repeated while shorter
+/// than [`SHORT_PLAN`]; the time per plan.
+fn scale_plan(case: &ScaleCase) -> (Duration, Result<cartonfold::Plan, cartonfold::PlanError>) {
+    let start = Instant::now();
+    let mut runs = 0u32;
+    loop {
+        let planned = cartonfold::plan(&case.carton, &case.options);
+        if let Ok(p) = &planned {
+            std::hint::black_box(serde_json::to_string(p).map(|t| t.len()).unwrap_or(0));
+        }
+        runs += 1;
+        let spent = start.elapsed();
+        if spent >= SHORT_PLAN {
+            return (spent / runs, planned);
+        }
+    }
+}
+
 /// A carton of the scale table: where it comes from and how it is planned.
 struct ScaleCase {
     name: String,
@@ -330,13 +353,13 @@ fn scale_table(reps: usize) -> Result<String, String> {
         // A plan over two seconds is timed once.
         let spec =
             serde_json::json!({ "name": case.name, "spec": case.carton.spec, "options": case.js_options });
-        let (first, mut planned) = timed(1, || cartonfold::plan(&case.carton, &case.options));
+        let (first, mut planned) = scale_plan(case);
         let long = first.as_secs_f64() > 2.0;
         let rounds = if long { 1 } else { reps.min(5) };
         let (mut native_runs, mut wasm_runs, mut wasm) = (vec![first], Vec::new(), None);
         for round in 0..rounds {
             if round > 0 {
-                let (t, p) = timed(1, || cartonfold::plan(&case.carton, &case.options));
+                let (t, p) = scale_plan(case);
                 native_runs.push(t);
                 planned = p;
             }
@@ -428,7 +451,8 @@ fn scale_table(reps: usize) -> Result<String, String> {
            lattice has at most 2^19 sets, and it is timed where they are at most 200,000. 'count unknown': the\n\
            live sets outnumber maxStates (the bounded best-first search); a refusal names the option that\n\
            stopped it. A carton whose folded state overlaps counts 0 at once. Native and wasm times: the\n\
-           fastest of five alternating rounds each (one, for a plan over two seconds).\n")
+           fastest of five alternating rounds each (one, for a plan over two seconds), each a plan and its\n\
+           hand-over (native: the JSON text; wasm: the JS object), repeated for 20 ms when shorter.\n")
 }
 
 /// Runs `scripts/bench-wasm.mjs` with `request` (JSON) and returns what it prints, if it ran.
