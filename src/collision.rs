@@ -1294,13 +1294,21 @@ impl<'a> Checker<'a> {
                     || (c.parent.index() == j && c.child.index() == i)
             })
         };
+        // Each body's nominal box: two bodies whose boxes are apart do not overlap (the
+        // separating-axis test would find them apart), so they are not queried.
+        let boxed = |solids: std::ops::Range<usize>, f: &Frame| {
+            let boxes: Vec<Aabb> = solids.map(|s| self.nominal_aabb(s, f)).collect();
+            Aabb::of(boxes.iter().flat_map(|b| [b.min, b.max]))
+        };
+        let boxes: Vec<Aabb> =
+            (0..carton.panels.len()).map(|p| boxed(self.panel_solids[p].clone(), &frames[p])).collect();
         let mut out = Vec::new();
         for i in 0..carton.panels.len() {
             let fi = frames[i];
             let others: Vec<Body> = std::iter::once(Body::Table)
                 .chain(
                     (i + 1..carton.panels.len())
-                        .filter(|&j| !hinged(i, j))
+                        .filter(|&j| !hinged(i, j) && boxes[i].overlaps(&boxes[j], 0.0))
                         .map(|j| Body::Panel(PanelId(j as u16))),
                 )
                 .chain((0..carton.fixtures.len()).map(|f| Body::Fixture(f as u16)))

@@ -171,19 +171,26 @@ test('cancel stops a long search within a second and the page stays usable', asy
   const { page, context } = await open();
   await page.selectOption('#preset', 'lidded-tray');
   await page.click('#load-preset');
+  // Long enough to cancel: the tree search with every fold swept (the caches off) takes seconds
+  // to reach maxStates; with them it can end within the wait below.
   await page.selectOption('#mode', 'tree');
+  await page.uncheck('#relevance');
   await page.focus('#run');
   await page.keyboard.press('Enter');
   await page.waitForSelector('body[data-state="planning"]');
   await page.waitForTimeout(400);
-  const elapsed = await page.evaluate(() => new Promise((ok) => {
+  const { elapsed, state } = await page.evaluate(() => new Promise((ok) => {
     const t0 = performance.now();
-    new MutationObserver(() => { if (document.body.dataset.state === 'idle') ok(performance.now() - t0); })
+    const seen = () => document.body.dataset.state !== 'planning';
+    new MutationObserver(() => { if (seen()) ok({ elapsed: performance.now() - t0, state: document.body.dataset.state }); })
       .observe(document.body, { attributes: true, attributeFilter: ['data-state'] });
+    if (seen()) ok({ elapsed: 0, state: document.body.dataset.state });
     document.getElementById('cancel').click();
   }));
   console.log(`# Cancel answered in ${elapsed.toFixed(0)} ms`);
+  assert.equal(state, 'idle', 'the search was still running when cancelled');
   assert.ok(elapsed < 1000, `${elapsed} ms`);
+  await page.check('#relevance');
   assert.equal(await page.textContent('#progress-text'), 'cancelled');
   // Usable: a memo search on the same carton completes.
   await page.selectOption('#mode', 'memo');
