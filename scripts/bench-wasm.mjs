@@ -17,11 +17,12 @@ const warm = request.warm ?? true;
 const time = (carton, options, short = 0) => {
   // Warm up: V8 runs a module's functions in its baseline tier first and optimises the hot ones
   // as they run, so a short plan needs several runs before it runs optimised code throughout
-  // (measured: a 15 ms plan takes 20-24 ms for its first three runs). Three plans at least, and
-  // at least 300 ms of them, at most 30; then memory has grown too.
+  // (measured: a 15 ms plan takes 20-24 ms for its first three runs, a 0.25 ms plan 1 ms for
+  // its first 200 ms of runs). Three plans at least, and at least 300 ms of them; then memory
+  // has grown too.
   if (warm) {
     const start = performance.now();
-    for (let i = 0; i < 30 && (i < 3 || performance.now() - start < 300); i++) carton.plan(options);
+    for (let i = 0; i < 3 || performance.now() - start < 300; i++) carton.plan(options);
   }
   // A plan shorter than `short` ms runs again until that much time has passed, timed per plan
   // (the scale table's native side does the same): one sub-millisecond run is mostly noise.
