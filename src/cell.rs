@@ -484,10 +484,19 @@ impl CellSpec {
             }
             None => DVec2::ZERO,
         };
-        let mut seen = std::collections::HashSet::new();
+        // Which ids an earlier stabilizer already has: by sorting (ids, then places), not a hash
+        // set (the planner module holds no other string hash map).
+        let ids = &self.stabilizers;
+        let order = crate::search::sort_order(ids.len(), &|a, b| ids[a].id.cmp(&ids[b].id).then(a.cmp(&b)));
+        let mut repeated = vec![false; ids.len()];
+        for w in order.windows(2) {
+            if ids[w[0]].id == ids[w[1]].id {
+                repeated[w[1]] = true;
+            }
+        }
         for (i, s) in self.stabilizers.iter().enumerate() {
             signal(&s.id, &at(&format!("stabilizers[{i}].id")))?;
-            if !seen.insert(s.id.clone()) {
+            if repeated[i] {
                 return Err(bad(
                     SpecErrorCode::BadId,
                     at(&format!("stabilizers[{i}].id")),

@@ -847,6 +847,9 @@ struct Search<'a> {
     /// The bound's lists, kept between calls: the panels that may move with their figures,
     /// the covers, each panel's cover below it.
     scratch: (Vec<(i128, usize)>, Vec<u32>, Vec<u32>),
+    /// Per panel, by the folded states of its path creases: [`Self::aerial_cases`]'s answer
+    /// for the crease above it (0: not yet known; 1, 2, 3: always, unless flat, mixed).
+    aerial_kept: Vec<[u8; 64]>,
 }
 
 /// The folded set's order key: states with fewer folds first, then by mask.
@@ -902,6 +905,7 @@ impl<'a> Search<'a> {
             subtrees: None,
             blocked_sets: None,
             scratch: Default::default(),
+            aerial_kept: vec![[0; 64]; carton.panels.len()],
         }
     }
 
@@ -1613,6 +1617,18 @@ impl<'a> Search<'a> {
         let carton = self.carton;
         let path = &self.paths[child.index()];
         self.checker.meter.spend((6 * path.len() as u64 + 6) << others.count_ones());
+        // The answer depends only on which of the child's path creases are folded (`others` is
+        // the rest of them but its own): kept by that key for a child at most six creases deep.
+        let key = (path.len() <= 6)
+            .then(|| path.iter().enumerate().fold(0, |k, (i, c)| k | usize::from(mask & c.bit() != 0) << i));
+        if let Some(k) = key {
+            match self.aerial_kept[child.index()][k] {
+                1 => return Aerial::Always,
+                2 => return Aerial::UnlessFlat,
+                3 => return Aerial::Mixed,
+                _ => {}
+            }
+        }
         // Every subset of `others`, as the bits of a counter spread over them.
         let bits: Vec<u64> = (0..64).map(|k| 1u64 << k).filter(|b| others & b != 0).collect();
         let mut flat_only = true;
@@ -1631,13 +1647,17 @@ impl<'a> Search<'a> {
                 flat_only &= up;
             }
         }
-        if always {
-            Aerial::Always
+        let (answer, code) = if always {
+            (Aerial::Always, 1)
         } else if flat_only {
-            Aerial::UnlessFlat
+            (Aerial::UnlessFlat, 2)
         } else {
-            Aerial::Mixed
+            (Aerial::Mixed, 3)
+        };
+        if let Some(k) = key {
+            self.aerial_kept[child.index()][k] = code;
         }
+        answer
     }
 
     fn tree(&mut self) -> Outcome {
@@ -1844,7 +1864,7 @@ impl Ord for TopKey<'_> {
 /// The indices `0..n` in the stable order `cmp` gives them. Every sort of the search goes through
 /// this one instance of the standard library's sort: each instance is 4 to 6 KB of the
 /// WebAssembly module.
-fn sort_order(n: usize, cmp: &dyn Fn(usize, usize) -> Ordering) -> Vec<usize> {
+pub(crate) fn sort_order(n: usize, cmp: &dyn Fn(usize, usize) -> Ordering) -> Vec<usize> {
     let mut order: Vec<usize> = (0..n).collect();
     order.sort_by(|&a, &b| cmp(a, b));
     order

@@ -260,3 +260,18 @@ fn what_the_export_cannot_verify_heads_the_rapid_module() {
     }
     assert!(unverified.iter().all(|l| l.is_ascii()));
 }
+
+/// A stabilizer id used twice is refused at its second use, whatever the ids' order.
+#[test]
+fn a_repeated_stabilizer_id_is_refused_where_it_repeats() {
+    let c = Carton::from_spec(preset("paper-tray", &PresetParams::default()).unwrap()).unwrap();
+    let mut cell = paper_cell(&c);
+    let cup = cell.stabilizers.first().cloned().expect("the paper cell has stabilizers");
+    let named = |id: &str| cartonfold::cell::StabilizerSpec { id: id.to_owned(), ..cup.clone() };
+    cell.stabilizers = vec![named("z"), named("b"), named("a"), named("b"), named("z")];
+    let e = c.clone().with_cell(cell.clone()).unwrap_err();
+    assert_eq!(e.code, SpecErrorCode::BadId);
+    assert!(e.path.ends_with("stabilizers[3].id"), "{}", e.path);
+    cell.stabilizers.truncate(3);
+    assert!(c.with_cell(cell).is_ok());
+}
