@@ -240,6 +240,10 @@ pub struct Header {
     pub zones: Zones,
     /// Provenance.
     pub provenance: Provenance,
+    /// What the planner could not verify as safe ([`Program::unverified`], the lines the RAPID
+    /// module's warning block lists); absent when every primitive checked out.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub unverified: Vec<String>,
 }
 
 #[allow(missing_docs)]
@@ -629,8 +633,11 @@ pub fn gofa_program(
             planner: format!("cartonfold {}", crate::VERSION),
             cell: if own { "carton" } else { "paper default" }.to_owned(),
         },
+        unverified: Vec::new(),
     };
-    Ok(Program { format: PROGRAM_FORMAT, header, primitives })
+    let mut program = Program { format: PROGRAM_FORMAT, header, primitives };
+    program.header.unverified = program.unverified();
+    Ok(program)
 }
 
 /// An L-support into the inner corner of crease `c` (folded in `folded`).

@@ -182,6 +182,8 @@ export interface GofaProgram {
     speeds: { travel: { tcp: number; orientation: number }; fold: { tcp: number; orientation: number } };
     zones: { travel: string; fold: string };
     provenance: { carton: string; sequence: string[]; rank: number | null; rankBy: string[]; metrics: SequenceMetrics; planner: string; cell: "carton" | "paper default" };
+    /** What could not be verified safe (the RAPID warning block's lines); absent when all was. */
+    unverified?: string[];
   };
   primitives: GofaPrimitive[];
 }

@@ -275,3 +275,46 @@ fn a_repeated_stabilizer_id_is_refused_where_it_repeats() {
     cell.stabilizers.truncate(3);
     assert!(c.with_cell(cell).is_ok());
 }
+
+/// The first-ranked sequence of every style, exported with the carton's own (no) cell and with
+/// the paper's: every primitive the export could not verify — a tool body that hits, a pose out
+/// of reach, a pose below the bench — is named in the program's header (`unverified`, the same
+/// lines as the RAPID module's opening warning block), so none leaves silently.
+#[test]
+fn no_unsafe_primitive_of_any_style_leaves_unmarked() {
+    let mut unsafe_seen = 0;
+    for info in cartonfold::presets() {
+        let bare = Carton::from_spec(preset(info.name, &PresetParams::default()).unwrap()).unwrap();
+        for c in [bare.clone(), with_paper_cell(info.name)] {
+            // fefco-0427 in the paper's cell checks reach on 15,008 sets: past four budgets.
+            let options = PlanOptions { top: 1, budget: 16 * DEFAULT_BUDGET, ..PlanOptions::default() };
+            let p = plan(&c, &options).unwrap();
+            let rank_by: Vec<String> = p.rank_by.iter().map(|s| s.to_string()).collect();
+            let program = gofa_program(&c, &p.sequences[0].order, Some(1), &rank_by).unwrap();
+            let json = serde_json::to_value(&program).unwrap();
+            let listed: Vec<String> = json["header"]["unverified"]
+                .as_array()
+                .map_or(Vec::new(), |a| a.iter().map(|l| l.as_str().unwrap().to_owned()).collect());
+            assert_eq!(listed, program.unverified(), "{}", info.name);
+            let named = |crease: &str| listed.iter().any(|l| l.starts_with(&format!("crease {crease}:")));
+            for p in json["primitives"].as_array().unwrap() {
+                let crease = p["crease"].as_str().unwrap_or("");
+                let mut poses = Vec::new();
+                poses_in(p, &mut poses);
+                let bad = p["toolClear"] == false
+                    || poses
+                        .iter()
+                        .any(|q| q["reachable"] == false || q["position"][2].as_f64().unwrap() < 0.0);
+                if bad {
+                    unsafe_seen += 1;
+                    assert!(named(crease), "{}: {p} is not in {listed:?}", info.name);
+                }
+            }
+            let text = rapid(&program);
+            let warned = text.lines().nth(1).is_some_and(|l| l.contains("WARNING: NOT VERIFIED SAFE"));
+            assert_eq!(warned, !listed.is_empty(), "{}", info.name);
+        }
+    }
+    // The styles' first sequences do hit and dip below the bench: the check meets real cases.
+    assert!(unsafe_seen > 0);
+}
