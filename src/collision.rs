@@ -1296,12 +1296,12 @@ impl<'a> Checker<'a> {
         };
         // Each body's nominal box: two bodies whose boxes are apart do not overlap (the
         // separating-axis test would find them apart), so they are not queried.
-        let boxed = |solids: std::ops::Range<usize>, f: &Frame| {
-            let boxes: Vec<Aabb> = solids.map(|s| self.nominal_aabb(s, f)).collect();
-            Aabb::of(boxes.iter().flat_map(|b| [b.min, b.max]))
-        };
-        let boxes: Vec<Aabb> =
-            (0..carton.panels.len()).map(|p| boxed(self.panel_solids[p].clone(), &frames[p])).collect();
+        let boxes: Vec<Aabb> = (0..carton.panels.len())
+            .map(|p| {
+                let solids = self.panel_solids[p].clone();
+                Aabb::of(solids.map(|s| self.nominal_aabb(s, &frames[p])).flat_map(|b| [b.min, b.max]))
+            })
+            .collect();
         let mut out = Vec::new();
         for i in 0..carton.panels.len() {
             let fi = frames[i];

@@ -765,7 +765,11 @@ impl Outcome {
     }
 }
 
+/// The most path creases a child may have for [`Search::aerial_cases`] to keep its answers.
+const AERIAL_KEPT_DEPTH: usize = 6;
+
 /// Whether a fold is aerial, over the states in which it can happen.
+#[derive(Clone, Copy)]
 enum Aerial {
     /// In every one.
     Always,
@@ -847,9 +851,9 @@ struct Search<'a> {
     /// The bound's lists, kept between calls: the panels that may move with their figures,
     /// the covers, each panel's cover below it.
     scratch: (Vec<(i128, usize)>, Vec<u32>, Vec<u32>),
-    /// Per panel, by the folded states of its path creases: [`Self::aerial_cases`]'s answer
-    /// for the crease above it (0: not yet known; 1, 2, 3: always, unless flat, mixed).
-    aerial_kept: Vec<[u8; 64]>,
+    /// Per panel at most [`AERIAL_KEPT_DEPTH`] creases deep, by the folded states of its path
+    /// creases: [`Self::aerial_cases`]'s answer for the crease above it, once known.
+    aerial_kept: Vec<[Option<Aerial>; 1 << AERIAL_KEPT_DEPTH]>,
 }
 
 /// The folded set's order key: states with fewer folds first, then by mask.
@@ -905,7 +909,7 @@ impl<'a> Search<'a> {
             subtrees: None,
             blocked_sets: None,
             scratch: Default::default(),
-            aerial_kept: vec![[0; 64]; carton.panels.len()],
+            aerial_kept: vec![[None; 1 << AERIAL_KEPT_DEPTH]; carton.panels.len()],
         }
     }
 
@@ -1013,6 +1017,7 @@ impl<'a> Search<'a> {
         let mut index: WordMap<u64, usize> = WordMap::default();
         let mut states: Vec<u64> = vec![0];
         index.insert(0, 0);
+        let flat_live = !live || self.alive(0);
         // One list of folds for all the sets (not one allocation per set).
         let (mut folds, mut starts) = (Vec::new(), vec![0u32]);
         let mut terms = Vec::new();
@@ -1021,11 +1026,11 @@ impl<'a> Search<'a> {
             let mask = states[next];
             let (view, state_terms, aerial) =
                 if costs { self.terms(mask) } else { (self.checker.view(mask), Terms::default(), 0) };
-            // Every set pushed is live, so a fold's set is dead only through a part holding it.
-            let from_live = !live || mask != 0 || self.alive(0);
+            // Every set pushed is live (the flat one checked below), so a fold's set is dead only
+            // through a part holding it.
             for c in self.valid_folds(&view)? {
                 let child = mask | c.bit();
-                if live && !(from_live && self.alive_with(child, c)) {
+                if live && !(flat_live && self.alive_with(child, c)) {
                     continue;
                 }
                 let id = *index.entry(child).or_insert_with(|| {
@@ -1618,17 +1623,13 @@ impl<'a> Search<'a> {
         let path = &self.paths[child.index()];
         self.checker.meter.spend((6 * path.len() as u64 + 6) << others.count_ones());
         // The answer depends only on which of the child's path creases are folded (`others` is
-        // the rest of them but its own): kept by that key for a child at most six creases deep.
-        let key = (path.len() <= 6)
+        // the rest of them but its own): kept by that key for a child not too deep.
+        let key = (path.len() <= AERIAL_KEPT_DEPTH)
             .then(|| path.iter().enumerate().fold(0, |k, (i, c)| k | usize::from(mask & c.bit() != 0) << i));
-        if let Some(k) = key {
-            match self.aerial_kept[child.index()][k] {
-                1 => return Aerial::Always,
-                2 => return Aerial::UnlessFlat,
-                3 => return Aerial::Mixed,
-                _ => {}
-            }
+        if let Some(kept) = key.and_then(|k| self.aerial_kept[child.index()][k]) {
+            return kept;
         }
+        let ends = self.checker.end_frames();
         // Every subset of `others`, as the bits of a counter spread over them.
         let bits: Vec<u64> = (0..64).map(|k| 1u64 << k).filter(|b| others & b != 0).collect();
         let mut flat_only = true;
@@ -1637,7 +1638,6 @@ impl<'a> Search<'a> {
             let extra =
                 bits.iter().enumerate().filter(|(k, _)| combo & (1 << k) != 0).fold(0, |m, (_, b)| m | b);
             let folded = mask | extra;
-            let ends = self.checker.end_frames();
             let frame = path.iter().fold(Frame::IDENTITY, |f, &k| {
                 f.then_local(&ends[k.index()][usize::from(folded & k.bit() != 0)])
             });
@@ -1647,15 +1647,15 @@ impl<'a> Search<'a> {
                 flat_only &= up;
             }
         }
-        let (answer, code) = if always {
-            (Aerial::Always, 1)
+        let answer = if always {
+            Aerial::Always
         } else if flat_only {
-            (Aerial::UnlessFlat, 2)
+            Aerial::UnlessFlat
         } else {
-            (Aerial::Mixed, 3)
+            Aerial::Mixed
         };
         if let Some(k) = key {
-            self.aerial_kept[child.index()][k] = code;
+            self.aerial_kept[child.index()][k] = Some(answer);
         }
         answer
     }
