@@ -87,8 +87,9 @@ const tool = (name, call) => {
 };
 tool('dieline', (t, spec, format) => t.dieline(spec, format));
 tool('foldFrames', (t, spec, order) => t.foldFrames(spec, order));
-tool('gofaProgram', (t, spec, order, cell) => t.gofaProgram(spec, order, cell));
-tool('rapid', (t, spec, order, cell) => t.rapid(spec, order, cell));
+tool('gofaProgram', (t, spec, order, options) => t.gofaProgram(spec, order, options));
+tool('rapid', (t, spec, order, options) => t.rapid(spec, order, options));
+tool('exportVerdicts', (t, spec, orders, options) => t.exportVerdicts(spec, orders, options));
 
 /** The planner's `Carton`, refusing construction before initialisation. */
 export const Carton = new Proxy(planner.Carton, {

@@ -45,8 +45,9 @@ const methods = {
       carton.free();
     }
   },
-  gofaProgram: ({ spec, order, cell }) => withCarton(spec, (c) => c.gofaProgram(order, cell)),
-  rapid: ({ spec, order, cell }) => withCarton(spec, (c) => c.rapid(order, cell)),
+  gofaProgram: ({ spec, order, options }) => withCarton(spec, (c) => c.gofaProgram(order, options)),
+  rapid: ({ spec, order, options }) => withCarton(spec, (c) => c.rapid(order, options)),
+  exportVerdicts: ({ spec, orders, options }) => withCarton(spec, (c) => c.exportVerdicts(orders, options)),
   dieline: ({ spec, format }) => withCarton(spec, (c) => c.dieline(format)),
   foldFrames: ({ spec, order }) => withCarton(spec, (c) => c.foldFrames(order)),
   preset: ({ name, params }) => preset(name, params),

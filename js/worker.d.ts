@@ -1,5 +1,5 @@
 // `cartonfold/worker`: the package's planner in a module worker this client owns.
-import type { CartonSpec, CellSpec, DielineFormat, ImportOptions, Plan, PlanOptions, PresetInfo, PresetName, PresetParams, Progress, GofaProgram } from './types.js';
+import type { CartonSpec, CellSpec, DielineFormat, ExportOptions, ExportVerdict, ImportOptions, Plan, PlanOptions, PresetInfo, PresetName, PresetParams, Progress, GofaProgram } from './types.js';
 export { CartonfoldError, isCartonfoldError } from './common.js';
 
 export interface WorkerOptions {
@@ -29,8 +29,11 @@ export declare class CartonfoldWorker {
   readonly sharedCancel: boolean;
   plan(spec: CartonSpec, request?: PlanRequest): Promise<Plan>;
   importCarton(text: string, format: DielineFormat, options?: ImportOptions, request?: RequestOptions): Promise<{ spec: CartonSpec; warnings: string[] }>;
-  gofaProgram(spec: CartonSpec, order: string[], request?: RequestOptions & { cell?: CellSpec }): Promise<GofaProgram>;
-  rapid(spec: CartonSpec, order: string[], request?: RequestOptions & { cell?: CellSpec }): Promise<string>;
+  /** `request` carries the export options (`cell`, `check`, `rank`, `rankBy`, `allowUnsafe`). */
+  gofaProgram(spec: CartonSpec, order: string[], request?: RequestOptions & ExportOptions): Promise<GofaProgram>;
+  rapid(spec: CartonSpec, order: string[], request?: RequestOptions & ExportOptions): Promise<string>;
+  /** Each order's export verdict (see `Carton.exportVerdicts`). */
+  exportVerdicts(spec: CartonSpec, orders: string[][], request?: RequestOptions & ExportOptions): Promise<ExportVerdict[]>;
   dieline(spec: CartonSpec, format: DielineFormat, request?: RequestOptions): Promise<string>;
   foldFrames(spec: CartonSpec, order: string[], request?: RequestOptions): Promise<string>;
   preset(name: PresetName, params?: PresetParams): Promise<CartonSpec>;

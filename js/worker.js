@@ -42,12 +42,16 @@ export class CartonfoldWorker {
     return this.#request('importCarton', { text, format, options }, signal);
   }
 
-  gofaProgram(spec, order, { cell, signal } = {}) {
-    return this.#request('gofaProgram', { spec, order, cell }, signal);
+  gofaProgram(spec, order, { signal, ...options } = {}) {
+    return this.#request('gofaProgram', { spec, order, options }, signal);
   }
 
-  rapid(spec, order, { cell, signal } = {}) {
-    return this.#request('rapid', { spec, order, cell }, signal);
+  rapid(spec, order, { signal, ...options } = {}) {
+    return this.#request('rapid', { spec, order, options }, signal);
+  }
+
+  exportVerdicts(spec, orders, { signal, ...options } = {}) {
+    return this.#request('exportVerdicts', { spec, orders, options }, signal);
   }
 
   dieline(spec, format, { signal } = {}) {

@@ -189,7 +189,7 @@ export async function fuzz(api, memory, { count = 2000, seed = 1 } = {}) {
           if (m === 0) c.poses(angles);
           else if (m === 1) c.centres(angles);
           else if (m === 2) c.collisions(angles, tol);
-          else if (m === 3) await c.gofaProgram(order, r.chance(0.5) ? undefined : other);
+          else if (m === 3) await c.gofaProgram(order, r.chance(0.5) ? undefined : { cell: other, allowUnsafe: r.chance(0.5) });
           else if (m === 4) await c.rapid(order);
           else if (m === 5) await c.foldFrames(order);
           else if (m === 6) await c.dieline(format);

@@ -15,24 +15,54 @@ use std::fmt::Write as _;
 use glam::{DMat3, DQuat, DVec3};
 use serde::Serialize;
 
-use crate::cell::{paper_cell, Cell, Robot};
-use crate::collision::{CheckOptions, Checker};
+use crate::cell::{paper_cell, Cell, CellSpec, Robot};
+use crate::collision::{CheckMode, CheckOptions, Checker};
+use crate::json::{At, Fields, Json, JsonError, Read};
 use crate::kinematics::{crease_axis, poses, Frame};
 use crate::metrics::is_aerial_in;
-use crate::model::{Carton, CreaseId};
+use crate::model::{Carton, CreaseId, FixtureSpec};
 use crate::rank::Terms;
 use crate::reach::{backed_off, fold_reach, grasp_local, reaches, tcp_at, Face};
 use crate::robot;
-use crate::search::{state_terms, Metrics};
+use crate::search::{state_terms, validate_check, CheckUsed, Metrics, Plan};
 
 /// The program format tag.
 pub const PROGRAM_FORMAT: &str = "cartonfold/gofa-program@1";
 /// The widest circular segment of a fold (degrees): RAPID's `MoveC` needs well-conditioned arcs.
 pub const MAX_SEGMENT: f64 = 90.0;
 
+/// Why a program cannot be made (the JS API exposes it as `.code`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ExportErrorCode {
+    /// The order names an unknown crease, repeats one, misses one or lists one that does not move.
+    BadOrder,
+    /// A fold of the order makes the carton collide (with itself, the table or a fixture).
+    Collision,
+    /// A fold is not verified safe for the robot (its tool hits something, a target is out of
+    /// reach or below the bench) and no draft was asked for.
+    Unsafe,
+    /// The cell or the check options cannot be used.
+    BadCell,
+}
+
+impl ExportErrorCode {
+    /// The code's stable kebab-case name.
+    #[must_use]
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::BadOrder => "bad-order",
+            Self::Collision => "collision",
+            Self::Unsafe => "unsafe",
+            Self::BadCell => "bad-cell",
+        }
+    }
+}
+
 /// A program that cannot be made.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ExportError {
+    /// What kind of refusal it is.
+    pub code: ExportErrorCode,
     /// `order`, `order[3]`, `cell.robot`, ...
     pub path: String,
     /// What is wrong.
@@ -47,8 +77,124 @@ impl std::fmt::Display for ExportError {
 
 impl std::error::Error for ExportError {}
 
-fn fail(path: impl Into<String>, message: impl Into<String>) -> ExportError {
-    ExportError { path: path.into(), message: message.into() }
+fn fail(code: ExportErrorCode, path: impl Into<String>, message: impl Into<String>) -> ExportError {
+    ExportError { code, path: path.into(), message: message.into() }
+}
+
+/// How a program is made: the plan's own check and ranking, and whether an unsafe program may
+/// come out as a marked draft.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ExportOptions {
+    /// The collision check each fold is checked again with: the plan's ([`CheckUsed::options`]).
+    pub check: CheckOptions,
+    /// The sequence's rank in its plan, when known (provenance).
+    pub rank: Option<usize>,
+    /// The plan's criteria (provenance).
+    pub rank_by: Vec<String>,
+    /// Export a program that is not verified safe, each unsafe primitive marked, instead of
+    /// refusing it.
+    pub allow_unsafe: bool,
+}
+
+impl ExportOptions {
+    /// The options that export the sequence ranked `rank` of `plan` as the plan checked it.
+    #[must_use]
+    pub fn of_plan(plan: &Plan, rank: usize) -> Self {
+        ExportOptions {
+            check: plan.check.options(),
+            rank: Some(rank),
+            rank_by: plan.rank_by.iter().map(|s| (*s).to_owned()).collect(),
+            allow_unsafe: false,
+        }
+    }
+}
+
+/// The check a program is made with, as a plan reports it (`plan.check`).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct CheckSpec {
+    /// `continuous` (default) or `sampled`.
+    pub mode: Option<String>,
+    /// The sampled check's step (degrees).
+    pub tolerance_angle: Option<f64>,
+    /// Penetration that still counts as touching (mm).
+    pub contact_tolerance: Option<f64>,
+}
+
+impl Read for CheckSpec {
+    fn read(v: &Json, at: &At) -> Result<Self, JsonError> {
+        let o = Fields::new(v, at, &["mode", "toleranceAngle", "contactTolerance"])?;
+        Ok(CheckSpec {
+            mode: o.opt("mode")?,
+            tolerance_angle: o.opt("toleranceAngle")?,
+            contact_tolerance: o.opt("contactTolerance")?,
+        })
+    }
+}
+
+/// Export options as passed from JavaScript (every field optional): `{ cell, check, rank,
+/// rankBy, allowUnsafe }`, where `check` is a plan's `check` as the plan reports it.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ExportOptionsSpec {
+    /// A cell in place of the carton's.
+    pub cell: Option<CellSpec>,
+    /// The plan's check.
+    pub check: Option<CheckSpec>,
+    /// The sequence's rank in its plan.
+    pub rank: Option<usize>,
+    /// The plan's criteria.
+    pub rank_by: Option<Vec<String>>,
+    /// Export a marked draft instead of refusing an unsafe program.
+    pub allow_unsafe: Option<bool>,
+}
+
+impl Read for ExportOptionsSpec {
+    fn read(v: &Json, at: &At) -> Result<Self, JsonError> {
+        let o = Fields::new(v, at, &["cell", "check", "rank", "rankBy", "allowUnsafe"])?;
+        Ok(ExportOptionsSpec {
+            cell: o.opt("cell")?,
+            check: o.opt("check")?,
+            rank: o.opt("rank")?,
+            rank_by: o.opt("rankBy")?,
+            allow_unsafe: o.opt("allowUnsafe")?,
+        })
+    }
+}
+
+impl ExportOptionsSpec {
+    /// The options, defaults filled in (the cell stays with the spec).
+    ///
+    /// # Errors
+    /// Names the first option that cannot be used (`options.check.mode`, `options.rankBy`, ...).
+    pub fn to_options(&self) -> Result<ExportOptions, ExportError> {
+        let bad =
+            |path: &str, message: String| fail(ExportErrorCode::BadCell, format!("options.{path}"), message);
+        let mut o = ExportOptions {
+            rank: self.rank,
+            allow_unsafe: self.allow_unsafe.unwrap_or(false),
+            ..ExportOptions::default()
+        };
+        if let Some(check) = &self.check {
+            o.check.mode = match (check.mode.as_deref(), check.tolerance_angle) {
+                (None | Some("continuous"), None) => CheckMode::Continuous,
+                (None | Some("continuous"), Some(_)) => {
+                    return Err(bad("check.toleranceAngle", "applies to the sampled check only".to_owned()))
+                }
+                (Some("sampled"), step) => {
+                    CheckMode::Sampled { step_deg: step.unwrap_or(crate::collision::DEFAULT_TOLERANCE_ANGLE) }
+                }
+                (Some(m), _) => {
+                    return Err(bad("check.mode", format!("\"{m}\" is not continuous or sampled")))
+                }
+            };
+            o.check.contact_tolerance = check.contact_tolerance.unwrap_or(o.check.contact_tolerance);
+        }
+        if let Some(names) = &self.rank_by {
+            // Provenance names what the plan ranked by: the same names a plan accepts.
+            crate::rank::parse_criteria(&names.join(",")).map_err(|m| bad("rankBy", m))?;
+            o.rank_by.clone_from(names);
+        }
+        Ok(o)
+    }
 }
 
 /// A TCP pose with its reach verdict.
@@ -125,6 +271,10 @@ pub enum Primitive {
         crease: String,
         /// The pose.
         pose: Pose,
+        /// What is not verified safe about this step (absent when nothing): a target out of
+        /// reach or below the bench, the tool body hitting something. Only a draft has any.
+        #[serde(rename = "unsafe", skip_serializing_if = "Vec::is_empty")]
+        unsafe_because: Vec<String>,
     },
     /// Move onto the panel and switch the vacuum on.
     Grasp {
@@ -140,6 +290,10 @@ pub enum Primitive {
         cup_rows: Vec<usize>,
         /// Dwell after switching (s).
         dwell: f64,
+        /// What is not verified safe about this step (absent when nothing): a target out of
+        /// reach or below the bench, the tool body hitting something. Only a draft has any.
+        #[serde(rename = "unsafe", skip_serializing_if = "Vec::is_empty")]
+        unsafe_because: Vec<String>,
     },
     /// Turn the panel about its crease.
     Fold {
@@ -160,6 +314,10 @@ pub enum Primitive {
         /// What the tool body hits, when it does.
         #[serde(skip_serializing_if = "Option::is_none")]
         tool_hit: Option<String>,
+        /// What is not verified safe about this step (absent when nothing): a target out of
+        /// reach or below the bench, the tool body hitting something. Only a draft has any.
+        #[serde(rename = "unsafe", skip_serializing_if = "Vec::is_empty")]
+        unsafe_because: Vec<String>,
     },
     /// Switch the vacuum off.
     Release {
@@ -174,6 +332,10 @@ pub enum Primitive {
         crease: String,
         /// The pose.
         pose: Pose,
+        /// What is not verified safe about this step (absent when nothing): a target out of
+        /// reach or below the bench, the tool body hitting something. Only a draft has any.
+        #[serde(rename = "unsafe", skip_serializing_if = "Vec::is_empty")]
+        unsafe_because: Vec<String>,
     },
     /// Pick an L-support from the dispenser and press it into the crease just folded.
     PlaceSupport {
@@ -189,6 +351,10 @@ pub enum Primitive {
         place: Pose,
         /// The cup used (row, index).
         cup: [usize; 2],
+        /// What is not verified safe about this step (absent when nothing): a target out of
+        /// reach or below the bench, the tool body hitting something. Only a draft has any.
+        #[serde(rename = "unsafe", skip_serializing_if = "Vec::is_empty")]
+        unsafe_because: Vec<String>,
     },
     /// Wait.
     Wait {
@@ -209,6 +375,8 @@ pub struct Provenance {
     pub rank: Option<usize>,
     /// The plan's criteria, when known.
     pub rank_by: Vec<String>,
+    /// The collision check every fold was checked with (the plan's, when exported from one).
+    pub check: CheckUsed,
     /// The sequence's costs.
     pub metrics: Metrics,
     /// `cartonfold x.y.z`.
@@ -232,6 +400,8 @@ pub struct Header {
     pub work_object: WorkObjectOut,
     /// The tool.
     pub tool: ToolOut,
+    /// The fixtures on the bench every fold was checked against (workbench frame, mm).
+    pub fixtures: Vec<FixtureSpec>,
     /// I/O signal names.
     pub signals: Signals,
     /// Speeds.
@@ -330,50 +500,90 @@ pub struct Program {
 }
 
 impl Program {
-    /// What the planner could not verify as safe, one line per primitive, in program order: a
+    /// What the planner could not verify as safe, one line per point, in program order: a
     /// fold whose tool body hits something, a target outside the envelope, a target below the
-    /// bench surface. Empty when every primitive checked out.
+    /// bench surface (each primitive's `unsafe` list, with its crease). Empty when every primitive
+    /// checked out.
     #[must_use]
     pub fn unverified(&self) -> Vec<String> {
         let mut out = Vec::new();
-        let pose = |crease: &str, what: &str, p: &Pose, out: &mut Vec<String>| {
-            if !p.reachable {
-                out.push(format!("crease {crease}: the {what} target is outside the robot's reach"));
-            }
-            if p.position[2] < 0.0 {
-                let z = round(-p.position[2], 1);
-                out.push(format!("crease {crease}: the {what} target is {z} mm below the bench surface"));
-            }
-        };
         for p in &self.primitives {
-            match p {
-                Primitive::Approach { crease, pose: q } => pose(crease, "approach", q, &mut out),
-                Primitive::Grasp { crease, pose: q, .. } => pose(crease, "grasp", q, &mut out),
-                Primitive::Retreat { crease, pose: q } => pose(crease, "retreat", q, &mut out),
-                Primitive::Fold { crease, segments, tool_hit, .. } => {
-                    if let Some(hit) = tool_hit {
-                        // RAPID comments stay ASCII.
-                        let hit = hit.replace('°', " deg");
-                        out.push(format!("crease {crease}: the tool body hits {hit} during the fold"));
-                    }
-                    for s in segments {
-                        pose(crease, "fold arc", &s.circle_point, &mut out);
-                        pose(crease, "fold arc", &s.end, &mut out);
-                    }
-                }
-                Primitive::PlaceSupport { crease, pick_approach, pick, place_approach, place, .. } => {
-                    for q in [pick_approach, pick, place_approach, place] {
-                        pose(crease, "L-support", q, &mut out);
-                    }
-                }
-                Primitive::Home { .. }
-                | Primitive::Stabilizer { .. }
-                | Primitive::Release { .. }
-                | Primitive::Wait { .. } => {}
+            if let Some((crease, reasons)) = p.unsafe_because() {
+                out.extend(reasons.iter().map(|r| format!("crease {crease}: {r}")));
             }
         }
         out.dedup();
         out
+    }
+}
+
+impl Primitive {
+    /// The crease and the unsafe points of a step that can have any.
+    #[must_use]
+    pub fn unsafe_because(&self) -> Option<(&str, &[String])> {
+        match self {
+            Primitive::Approach { crease, unsafe_because, .. }
+            | Primitive::Grasp { crease, unsafe_because, .. }
+            | Primitive::Fold { crease, unsafe_because, .. }
+            | Primitive::Retreat { crease, unsafe_because, .. }
+            | Primitive::PlaceSupport { crease, unsafe_because, .. } => Some((crease, unsafe_because)),
+            Primitive::Home { .. }
+            | Primitive::Stabilizer { .. }
+            | Primitive::Release { .. }
+            | Primitive::Wait { .. } => None,
+        }
+    }
+
+    /// Fills the step's `unsafe` list from its poses and tool verdict.
+    fn marked(mut self) -> Self {
+        let mut reasons = Vec::new();
+        let pose = |what: &str, p: &Pose, reasons: &mut Vec<String>| {
+            if !p.reachable {
+                reasons.push(format!("the {what} target is outside the robot's reach"));
+            }
+            if p.position[2] < 0.0 {
+                let z = round(-p.position[2], 1);
+                reasons.push(format!("the {what} target is {z} mm below the bench surface"));
+            }
+        };
+        match &self {
+            Primitive::Approach { pose: q, .. } => pose("approach", q, &mut reasons),
+            Primitive::Grasp { pose: q, .. } => pose("grasp", q, &mut reasons),
+            Primitive::Retreat { pose: q, .. } => pose("retreat", q, &mut reasons),
+            Primitive::Fold { segments, tool_hit, .. } => {
+                if let Some(hit) = tool_hit {
+                    // RAPID comments stay ASCII.
+                    let hit = hit.replace('°', " deg");
+                    reasons.push(format!("the tool body hits {hit} during the fold"));
+                }
+                for s in segments {
+                    pose("fold arc", &s.circle_point, &mut reasons);
+                    pose("fold arc", &s.end, &mut reasons);
+                }
+            }
+            Primitive::PlaceSupport { pick_approach, pick, place_approach, place, .. } => {
+                for q in [pick_approach, pick, place_approach, place] {
+                    pose("L-support", q, &mut reasons);
+                }
+            }
+            Primitive::Home { .. }
+            | Primitive::Stabilizer { .. }
+            | Primitive::Release { .. }
+            | Primitive::Wait { .. } => {}
+        }
+        reasons.dedup();
+        match &mut self {
+            Primitive::Approach { unsafe_because, .. }
+            | Primitive::Grasp { unsafe_because, .. }
+            | Primitive::Fold { unsafe_because, .. }
+            | Primitive::Retreat { unsafe_because, .. }
+            | Primitive::PlaceSupport { unsafe_because, .. } => *unsafe_because = reasons,
+            Primitive::Home { .. }
+            | Primitive::Stabilizer { .. }
+            | Primitive::Release { .. }
+            | Primitive::Wait { .. } => {}
+        }
+        self
     }
 }
 
@@ -443,17 +653,22 @@ pub fn parse_order(carton: &Carton, order: &[String]) -> Result<Vec<CreaseId>, E
     let mut out = Vec::with_capacity(order.len());
     let mut seen = 0u64;
     for (i, id) in order.iter().enumerate() {
-        let c = carton
-            .crease_by_id(id)
-            .ok_or_else(|| fail(format!("order[{i}]"), format!("unknown crease \"{id}\"")))?;
+        let c = carton.crease_by_id(id).ok_or_else(|| {
+            fail(ExportErrorCode::BadOrder, format!("order[{i}]"), format!("unknown crease \"{id}\""))
+        })?;
         if !carton.creases[c.index()].is_folded() {
             return Err(fail(
+                ExportErrorCode::BadOrder,
                 format!("order[{i}]"),
                 format!("crease \"{id}\" does not move (initial = final)"),
             ));
         }
         if seen & c.bit() != 0 {
-            return Err(fail(format!("order[{i}]"), format!("crease \"{id}\" is listed twice")));
+            return Err(fail(
+                ExportErrorCode::BadOrder,
+                format!("order[{i}]"),
+                format!("crease \"{id}\" is listed twice"),
+            ));
         }
         seen |= c.bit();
         out.push(c);
@@ -464,37 +679,74 @@ pub fn parse_order(carton: &Carton, order: &[String]) -> Result<Vec<CreaseId>, E
             .filter(|c| seen & c.bit() == 0)
             .map(|c| carton.creases[c.index()].id.as_str())
             .collect();
-        return Err(fail("order", format!("missing creases: {}", missing.join(", "))));
+        return Err(fail(
+            ExportErrorCode::BadOrder,
+            "order",
+            format!("missing creases: {}", missing.join(", ")),
+        ));
     }
     Ok(out)
 }
 
+/// The cell a program is made for, and what provenance calls it: the carton's own when it has
+/// a robot; otherwise the paper's cell placed for this blank ([`paper_cell`]) fills in what the
+/// carton's cell leaves out. The carton's fixtures, stabilizers, dispenser, tool, work object and
+/// motion are kept; the paper's two profiles are added only to a carton without fixtures of its
+/// own (they stand where the paper's blank lies, which may be where the carton's fixtures are).
+fn export_cell(carton: &Carton) -> Option<(CellSpec, &'static str)> {
+    let own = carton.spec.cell.as_ref();
+    if own.is_some_and(|c| c.robot.is_some()) {
+        return None;
+    }
+    let paper = paper_cell(carton);
+    let Some(own) = own else { return Some((paper, "paper default")) };
+    let cell = CellSpec {
+        format: None,
+        fixtures: if own.fixtures.is_empty() { paper.fixtures } else { own.fixtures.clone() },
+        robot: paper.robot,
+        tool: own.tool.clone().or(paper.tool),
+        work_object: own.work_object.clone().or(paper.work_object),
+        stabilizers: if own.stabilizers.is_empty() { paper.stabilizers } else { own.stabilizers.clone() },
+        dispenser: own.dispenser.clone().or(paper.dispenser),
+        motion: own.motion.clone().or(paper.motion),
+    };
+    Some((cell, "carton with the paper's robot"))
+}
+
 /// Builds the program for folding `order` (crease ids) with the carton's cell, or the paper's
-/// cell placed for this blank when the carton has no robot. `rank` and `rank_by` say where the
-/// sequence came from, for the header.
+/// cell placed for this blank when the carton has no robot (see [`export_cell`]). Each fold is
+/// checked again with `options.check` (a plan's own check: [`ExportOptions::of_plan`]).
 ///
 /// # Errors
-/// Names an invalid order, or the fold that collides.
+/// Names an invalid order or check option, the fold that collides, or — unless
+/// `options.allow_unsafe` — the first fold that is not verified safe ([`Program::unverified`]).
 pub fn gofa_program(
     carton: &Carton,
     order: &[String],
-    rank: Option<usize>,
-    rank_by: &[String],
+    options: &ExportOptions,
 ) -> Result<Program, ExportError> {
-    let own = carton.cell.as_ref().is_some_and(|c| c.robot.is_some());
     let with_paper;
-    let carton = if own {
-        carton
-    } else {
-        with_paper = carton.with_cell(paper_cell(carton)).map_err(|e| fail(e.path, e.message))?;
-        &with_paper
+    let (carton, cell_name) = match export_cell(carton) {
+        None => (carton, "carton"),
+        Some((cell, name)) => {
+            with_paper =
+                carton.with_cell(cell).map_err(|e| fail(ExportErrorCode::BadCell, e.path, e.message))?;
+            (&with_paper, name)
+        }
     };
     let sequence = parse_order(carton, order)?;
     let Some((cell, robot)) = carton.cell.as_ref().and_then(|c| c.robot.as_ref().map(|r| (c, r))) else {
-        return Err(fail("cell.robot", "the program needs a robot"));
+        return Err(fail(ExportErrorCode::BadCell, "cell.robot", "the program needs a robot"));
     };
-    let mut checker = Checker::new(carton, CheckOptions::default())
-        .map_err(|e| fail("cell", format!("\"{}\" is too thin", e.body)))?;
+    validate_check(carton, &options.check)
+        .map_err(|(field, m)| fail(ExportErrorCode::BadCell, format!("options.check.{field}"), m))?;
+    let mut checker = Checker::new(carton, options.check).map_err(|e| {
+        fail(
+            ExportErrorCode::BadCell,
+            "options.check.contactTolerance",
+            format!("too large for \"{}\"", e.body),
+        )
+    })?;
     let m = &cell.motion;
     let mut poser = Poser { cell, robot, seed: robot.home };
     let mut primitives = vec![Primitive::Home { joints: robot.home }];
@@ -508,6 +760,7 @@ pub fn gofa_program(
         let crease = &carton.creases[c.index()];
         if let Err(hit) = checker.check_fold(folded, c) {
             return Err(fail(
+                ExportErrorCode::Collision,
                 format!("order[{i}]"),
                 format!(
                     "folding \"{}\" collides: {} hits {} at {:.3}°",
@@ -533,6 +786,7 @@ pub fn gofa_program(
         primitives.push(Primitive::Approach {
             crease: id.clone(),
             pose: poser.pose(&backed_off(&start, m.approach)),
+            unsafe_because: Vec::new(),
         });
         primitives.push(Primitive::Grasp {
             crease: id.clone(),
@@ -541,6 +795,7 @@ pub fn gofa_program(
             pose: poser.pose(&start),
             cup_rows: vec![0, 1],
             dwell: m.dwell,
+            unsafe_because: Vec::new(),
         });
         let axis = crease_axis(carton, c, if a0 != 0.0 { a0 } else { a1 });
         let pieces = ((a1 - a0).abs() / MAX_SEGMENT).ceil().max(1.0) as usize;
@@ -570,11 +825,15 @@ pub fn gofa_program(
             segments,
             tool_clear: verdict.tool_hit.is_none(),
             tool_hit: verdict.tool_hit.map(|(b, a)| format!("{} at {:.3}°", b.name(carton), a)),
+            unsafe_because: Vec::new(),
         });
         primitives.push(Primitive::Release { crease: id.clone(), dwell: m.dwell });
         let end = tcp_at(carton, &parent, c, &grasp, a1);
-        primitives
-            .push(Primitive::Retreat { crease: id.clone(), pose: poser.pose(&backed_off(&end, m.approach)) });
+        primitives.push(Primitive::Retreat {
+            crease: id.clone(),
+            pose: poser.pose(&backed_off(&end, m.approach)),
+            unsafe_because: Vec::new(),
+        });
         folded |= c.bit();
         if let Some(dispenser) = cell.dispenser {
             if (60.0..=120.0).contains(&a1.abs()) {
@@ -614,6 +873,11 @@ pub fn gofa_program(
             body_size: cell.tool.body_size,
             body_standoff: cell.tool.body_standoff,
         },
+        fixtures: carton
+            .fixtures
+            .iter()
+            .map(|f| FixtureSpec { id: f.id.clone(), min: f.min.to_array(), max: f.max.to_array() })
+            .collect(),
         signals: Signals {
             vacuum: m.vacuum_signal.clone(),
             vacuum_ok: m.vacuum_ok_signal.clone(),
@@ -627,16 +891,35 @@ pub fn gofa_program(
         provenance: Provenance {
             carton: carton.name.clone(),
             sequence: order.to_vec(),
-            rank,
-            rank_by: rank_by.to_vec(),
+            rank: options.rank,
+            rank_by: options.rank_by.clone(),
+            check: CheckUsed::of(&options.check),
             metrics: Metrics::of(total, true),
             planner: format!("cartonfold {}", crate::VERSION),
-            cell: if own { "carton" } else { "paper default" }.to_owned(),
+            cell: cell_name.to_owned(),
         },
         unverified: Vec::new(),
     };
+    let primitives: Vec<Primitive> = primitives.into_iter().map(Primitive::marked).collect();
     let mut program = Program { format: PROGRAM_FORMAT, header, primitives };
     program.header.unverified = program.unverified();
+    if !options.allow_unsafe {
+        let first =
+            program.primitives.iter().filter_map(Primitive::unsafe_because).find(|(_, r)| !r.is_empty());
+        if let Some((crease, reasons)) = first {
+            let at = order.iter().position(|id| id == crease).unwrap_or(0);
+            let all = program.header.unverified.len();
+            return Err(fail(
+                ExportErrorCode::Unsafe,
+                format!("order[{at}]"),
+                format!(
+                    "folding \"{crease}\" is not verified safe: {}; {all} unsafe point(s) in the \
+                     program; a draft (allowUnsafe, or --draft) exports it with each one marked",
+                    reasons.join("; ")
+                ),
+            ));
+        }
+    }
     Ok(program)
 }
 
@@ -667,6 +950,7 @@ fn support(
         place_approach: poser.pose(&backed_off(&place, approach)),
         place: poser.pose(&place),
         cup: [0, 0],
+        unsafe_because: Vec::new(),
     }
 }
 
@@ -716,7 +1000,7 @@ pub fn rapid(program: &Program) -> String {
                 let _ = writeln!(body, "    ! stabilizer cups {}", cups.join(", "));
                 let _ = writeln!(body, "    SetDO {}, {};", s.stabilizers, u8::from(*on));
             }
-            Primitive::Approach { crease, pose } => {
+            Primitive::Approach { crease, pose, .. } => {
                 let t = target(pose, &mut targets);
                 let _ = writeln!(body, "    ! crease {crease}");
                 let _ = writeln!(body, "    MoveJ {t}, vTravel, {tz}, {wobj};");

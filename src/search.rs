@@ -430,6 +430,28 @@ pub struct CheckUsed {
     pub contact_tolerance: f64,
 }
 
+impl CheckUsed {
+    /// The report of `options`.
+    #[must_use]
+    pub fn of(options: &CheckOptions) -> Self {
+        let (mode, tolerance_angle) = match options.mode {
+            CheckMode::Continuous => ("continuous", None),
+            CheckMode::Sampled { step_deg } => ("sampled", Some(step_deg)),
+        };
+        CheckUsed { mode, tolerance_angle, contact_tolerance: options.contact_tolerance }
+    }
+
+    /// The check options this report describes, to check again as the plan did.
+    #[must_use]
+    pub fn options(&self) -> CheckOptions {
+        let mode = match self.tolerance_angle {
+            Some(step_deg) if self.mode == "sampled" => CheckMode::Sampled { step_deg },
+            _ => CheckMode::Continuous,
+        };
+        CheckOptions { mode, contact_tolerance: self.contact_tolerance }
+    }
+}
+
 /// The result of [`plan`] (`cartonfold/plan@1`).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(rename_all = "camelCase")]
@@ -555,23 +577,20 @@ fn over_budget(budget: u64) -> PlanError {
     )
 }
 
-/// Validates `options` and builds the collision checker.
-fn checker_for<'a>(
-    carton: &'a Carton,
-    options: &PlanOptions,
-    hook: Option<Hook<'a>>,
-) -> Result<Checker<'a>, PlanError> {
-    let bad = |path: &str, message: String| PlanError { path: format!("options.{path}"), message };
-    let tol = options.check.contact_tolerance;
+/// Checks that a collision check can run on `carton`: the contact tolerance and, for the sampled
+/// check, the step (with its sample count bounded before any is tested). The error is the
+/// option's name and what is wrong.
+pub(crate) fn validate_check(carton: &Carton, check: &CheckOptions) -> Result<(), (&'static str, String)> {
+    let tol = check.contact_tolerance;
     if !tol.is_finite() || tol < MIN_CONTACT_TOLERANCE {
-        return Err(bad(
+        return Err((
             "contactTolerance",
             format!("{} mm must be a number ≥ {} mm", Num(tol), Num(MIN_CONTACT_TOLERANCE)),
         ));
     }
-    if let CheckMode::Sampled { step_deg } = options.check.mode {
+    if let CheckMode::Sampled { step_deg } = check.mode {
         if !step_deg.is_finite() || !(MIN_TOLERANCE_ANGLE..=360.0).contains(&step_deg) {
-            return Err(bad(
+            return Err((
                 "toleranceAngle",
                 format!("{}° must be in [{}, 360]", Num(step_deg), Num(MIN_TOLERANCE_ANGLE)),
             ));
@@ -584,7 +603,7 @@ fn checker_for<'a>(
         if let Some(crease) = widest {
             let span = (crease.final_angle - crease.initial).abs();
             if span / step_deg > MAX_SAMPLES {
-                return Err(bad(
+                return Err((
                     "toleranceAngle",
                     format!(
                         "{}° takes {} samples over crease \"{}\"'s {}° sweep; at most {} \
@@ -600,6 +619,17 @@ fn checker_for<'a>(
             }
         }
     }
+    Ok(())
+}
+
+/// Validates `options` and builds the collision checker.
+fn checker_for<'a>(
+    carton: &'a Carton,
+    options: &PlanOptions,
+    hook: Option<Hook<'a>>,
+) -> Result<Checker<'a>, PlanError> {
+    let bad = |path: &str, message: String| PlanError { path: format!("options.{path}"), message };
+    validate_check(carton, &options.check).map_err(|(field, message)| bad(field, message))?;
     if options.budget == 0 {
         return Err(bad("budget", "0 work units cannot plan anything".to_owned()));
     }
@@ -625,7 +655,7 @@ fn checker_for<'a>(
             "contactTolerance",
             format!(
                 "{} mm is too large for \"{}\": it must be under half the smallest size",
-                Num(tol),
+                Num(options.check.contact_tolerance),
                 e.body
             ),
         )
@@ -1775,18 +1805,7 @@ impl<'a> Search<'a> {
         }
         self.stats.pair_verdicts = self.checker.pair_sweeps + self.stats.pair_cache_hits;
         self.stats.work = self.checker.meter.used();
-        let check = match self.options.check.mode {
-            CheckMode::Continuous => CheckUsed {
-                mode: "continuous",
-                tolerance_angle: None,
-                contact_tolerance: self.options.check.contact_tolerance,
-            },
-            CheckMode::Sampled { step_deg } => CheckUsed {
-                mode: "sampled",
-                tolerance_angle: Some(step_deg),
-                contact_tolerance: self.options.check.contact_tolerance,
-            },
-        };
+        let check = CheckUsed::of(&self.options.check);
         Plan {
             format: PLAN_FORMAT,
             carton: carton.name.clone(),

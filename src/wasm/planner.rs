@@ -64,6 +64,8 @@ export type ErrorCode =
   | "disconnected" | "empty" | "unsupported"
   // arguments and options
   | "bad-argument" | "bad-option" | "bad-order" | "bad-preset"
+  // a GoFa export: the order collides, the program is not verified safe (no draft), the cell or check
+  | "collision" | "unsafe" | "bad-cell"
   // the package
   | "not-initialized" | "freed" | "trap" | "internal";
 export interface PlanOptions {
@@ -146,28 +148,53 @@ export interface Carton {
   collisions(angles?: Angles, contactTolerance?: number): [string, string][];
   /** Plans the carton; `onProgress` returning `false` cancels (the plan says `cancelled: true`). */
   plan(options?: PlanOptions, onProgress?: ProgressCallback): Plan;
-  /** The `cartonfold/gofa-program@1` for `order` with `cell` (omitted: the carton's own cell, or
-   *  the paper's cell placed for this blank). The first call loads the tools module. */
-  gofaProgram(order: string[], cell?: CellSpec): Promise<GofaProgram>;
-  /** The same program as a RAPID module. */
-  rapid(order: string[], cell?: CellSpec): Promise<string>;
+  /** The `cartonfold/gofa-program@1` for `order`, made as `options` say. A program that is not
+   *  verified safe (a tool that hits, a target out of reach or below the bench) is refused with
+   *  code `unsafe`, naming the fold, unless `allowUnsafe` asks for a marked draft. The first call
+   *  loads the tools module. */
+  gofaProgram(order: string[], options?: ExportOptions): Promise<GofaProgram>;
+  /** The same program as a RAPID module (a draft's opens with its warning block). */
+  rapid(order: string[], options?: ExportOptions): Promise<string>;
+  /** For each order, whether its program is executable as far as the export verifies (made as
+   *  `options` say, as a draft): its unsafe points, or why it cannot be exported at all. */
+  exportVerdicts(orders: string[][], options?: ExportOptions): Promise<ExportVerdict[]>;
   /** The blank as a dieline file: a FOLD crease pattern, CF2 or DXF. */
   dieline(format: DielineFormat): Promise<string>;
   /** `order` as a multi-frame FOLD animation (JSON text): the crease pattern, then one 3D frame
    *  per state S0 … Sk. */
   foldFrames(order: string[]): Promise<string>;
 }
+/** How `gofaProgram` and `rapid` make a program; every field optional. */
+export interface ExportOptions {
+  /** In place of the carton's cell (omitted: the carton's own, completed by the paper's cell placed
+   *  for this blank where it has no robot; the carton's fixtures are kept). */
+  cell?: CellSpec;
+  /** The check each fold is checked again with: the plan's `check` (default continuous). */
+  check?: Partial<Plan["check"]>;
+  /** The sequence's rank in its plan, and the plan's `rankBy` (provenance). */
+  rank?: number;
+  rankBy?: string[];
+  /** Export a program that is not verified safe, each unsafe primitive marked (`unsafe`). */
+  allowUnsafe?: boolean;
+}
+export interface ExportVerdict {
+  executable: boolean;
+  /** The program's `header.unverified` lines. */
+  unsafe: string[];
+  /** Why the order cannot be exported at all (a collision under this check, a bad order). */
+  error?: { code: ErrorCode; path: string; message: string };
+}
 export interface GofaPose { position: [number, number, number]; orientation: [number, number, number, number]; reachable: boolean; joints?: [number, number, number, number, number, number]; }
 export interface GofaPlacement { position: [number, number, number]; orientation: [number, number, number, number]; }
 export type GofaPrimitive =
   | { type: "home"; joints: number[] }
   | { type: "stabilizer"; on: boolean; cups: string[] }
-  | { type: "approach" | "retreat"; crease: string; pose: GofaPose }
-  | { type: "grasp"; crease: string; panel: string; face: "inside" | "outside"; pose: GofaPose; cupRows: number[]; dwell: number }
+  | { type: "approach" | "retreat"; crease: string; pose: GofaPose; unsafe?: string[] }
+  | { type: "grasp"; crease: string; panel: string; face: "inside" | "outside"; pose: GofaPose; cupRows: number[]; dwell: number; unsafe?: string[] }
   | { type: "fold"; crease: string; panel: string; axis: { origin: [number, number, number]; direction: [number, number, number] }; angle: number; fromAngle: number;
-      segments: { toAngle: number; sweep: number; circlePoint: GofaPose; end: GofaPose }[]; toolClear: boolean; toolHit?: string }
+      segments: { toAngle: number; sweep: number; circlePoint: GofaPose; end: GofaPose }[]; toolClear: boolean; toolHit?: string; unsafe?: string[] }
   | { type: "release"; crease: string; dwell: number }
-  | { type: "place_support"; crease: string; pickApproach: GofaPose; pick: GofaPose; placeApproach: GofaPose; place: GofaPose; cup: [number, number] }
+  | { type: "place_support"; crease: string; pickApproach: GofaPose; pick: GofaPose; placeApproach: GofaPose; place: GofaPose; cup: [number, number]; unsafe?: string[] }
   | { type: "wait"; seconds: number };
 /** `cartonfold/gofa-program@1` (schema/gofa-program.schema.json). */
 export interface GofaProgram {
@@ -178,10 +205,13 @@ export interface GofaProgram {
     robot: { variant: string; base: GofaPlacement; home: number[] };
     workObject: { name: string; userFrame: GofaPlacement; objectFrame: GofaPlacement };
     tool: { name: string; tcp: GofaPlacement; mass: number; cupRows: [number, number][][]; bodySize: [number, number, number]; bodyStandoff: number };
+    /** The fixtures every fold was checked against. */
+    fixtures: { id: string; min: [number, number, number]; max: [number, number, number] }[];
     signals: { vacuum: string; vacuumOk: string; stabilizers: string };
     speeds: { travel: { tcp: number; orientation: number }; fold: { tcp: number; orientation: number } };
     zones: { travel: string; fold: string };
-    provenance: { carton: string; sequence: string[]; rank: number | null; rankBy: string[]; metrics: SequenceMetrics; planner: string; cell: "carton" | "paper default" };
+    provenance: { carton: string; sequence: string[]; rank: number | null; rankBy: string[]; check: Plan["check"]; metrics: SequenceMetrics; planner: string;
+      cell: "carton" | "carton with the paper's robot" | "paper default" };
     /** What could not be verified safe (the RAPID warning block's lines); absent when all was. */
     unverified?: string[];
   };

@@ -6,9 +6,8 @@ use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
 use super::{carton_of, error, from_js, optional, spec_error, text, to_js};
-use crate::cell::CellSpec;
 use crate::dieline::{self, Format, ImportError, ImportOptions};
-use crate::export;
+use crate::export::{self, ExportOptionsSpec};
 use crate::model::Carton;
 
 fn import_error(e: &ImportError) -> JsValue {
@@ -58,24 +57,79 @@ pub fn fold_frames(spec: JsValue, order: JsValue) -> Result<String, JsValue> {
     dieline::fold::frames(&carton, &order).map_err(|e| import_error(&e))
 }
 
-/// The GoFa program for `order` (crease ids) with `cell` (omitted: the carton's own cell, or
-/// the paper's cell placed for this blank).
+/// The GoFa program for `order` (crease ids), made as `options` say (`{ cell, check, rank,
+/// rankBy, allowUnsafe }`, every field optional; `check`, `rank` and `rankBy` as the plan reports
+/// them). Without `cell`, the carton's own cell, completed by the paper's placed for this blank
+/// where it has no robot. A program that is not verified safe is refused (code `unsafe`, naming
+/// the fold) unless `allowUnsafe` asks for a marked draft.
 #[wasm_bindgen(js_name = gofaProgram)]
-pub fn gofa_program(spec: JsValue, order: JsValue, cell: JsValue) -> Result<JsValue, JsValue> {
-    to_js(&program(&spec, &order, &cell)?)
+pub fn gofa_program(spec: JsValue, order: JsValue, options: JsValue) -> Result<JsValue, JsValue> {
+    to_js(&program(&spec, &order, &options)?)
 }
 
-/// The same program as a RAPID module.
+/// The same program as a RAPID module (a draft's starts with its warning block).
 #[wasm_bindgen]
-pub fn rapid(spec: JsValue, order: JsValue, cell: JsValue) -> Result<String, JsValue> {
-    Ok(export::rapid(&program(&spec, &order, &cell)?))
+pub fn rapid(spec: JsValue, order: JsValue, options: JsValue) -> Result<String, JsValue> {
+    Ok(export::rapid(&program(&spec, &order, &options)?))
 }
 
-fn program(spec: &JsValue, order: &JsValue, cell: &JsValue) -> Result<export::Program, JsValue> {
-    let mut carton = carton(spec)?;
-    let order: Vec<String> = from_js(order, "order")?;
-    if let Some(cell) = optional::<CellSpec>(cell, "cell")? {
+/// For each order of `orders`, whether its program (made as `options` say, as a draft) is
+/// executable as far as the export can verify: `{ executable, unsafe }` with the header's
+/// `unverified` lines, or `{ executable: false, error: { code, path, message } }` for an order
+/// that cannot be exported at all. For a plan's table: one call checks many rows.
+#[wasm_bindgen(js_name = exportVerdicts)]
+pub fn export_verdicts(spec: JsValue, orders: JsValue, options: JsValue) -> Result<JsValue, JsValue> {
+    #[derive(Serialize)]
+    struct Refusal {
+        code: &'static str,
+        path: String,
+        message: String,
+    }
+    #[derive(Serialize)]
+    struct Verdict {
+        executable: bool,
+        #[serde(rename = "unsafe")]
+        unsafe_because: Vec<String>,
+        #[serde(skip_serializing_if = "Option::is_none")]
+        error: Option<Refusal>,
+    }
+    let mut carton = carton(&spec)?;
+    let orders: Vec<Vec<String>> = from_js(&orders, "orders")?;
+    let spec: ExportOptionsSpec = optional(&options, "options")?.unwrap_or_default();
+    if let Some(cell) = spec.cell.clone() {
         carton = carton.with_cell(cell).map_err(|e| spec_error(&e))?;
     }
-    export::gofa_program(&carton, &order, None, &[]).map_err(|e| error("bad-order", &e.path, &e.message))
+    let options =
+        export::ExportOptions { allow_unsafe: true, ..spec.to_options().map_err(|e| export_error(&e))? };
+    let verdicts: Vec<Verdict> = orders
+        .iter()
+        .map(|order| match export::gofa_program(&carton, order, &options) {
+            Ok(p) => Verdict {
+                executable: p.header.unverified.is_empty(),
+                unsafe_because: p.header.unverified,
+                error: None,
+            },
+            Err(e) => Verdict {
+                executable: false,
+                unsafe_because: Vec::new(),
+                error: Some(Refusal { code: e.code.as_str(), path: e.path, message: e.message }),
+            },
+        })
+        .collect();
+    to_js(&verdicts)
+}
+
+fn export_error(e: &export::ExportError) -> JsValue {
+    error(e.code.as_str(), &e.path, &e.message)
+}
+
+fn program(spec: &JsValue, order: &JsValue, options: &JsValue) -> Result<export::Program, JsValue> {
+    let mut carton = carton(spec)?;
+    let order: Vec<String> = from_js(order, "order")?;
+    let spec: ExportOptionsSpec = optional(options, "options")?.unwrap_or_default();
+    if let Some(cell) = spec.cell.clone() {
+        carton = carton.with_cell(cell).map_err(|e| spec_error(&e))?;
+    }
+    let options = spec.to_options().map_err(|e| export_error(&e))?;
+    export::gofa_program(&carton, &order, &options).map_err(|e| export_error(&e))
 }

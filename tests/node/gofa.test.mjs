@@ -32,7 +32,7 @@ test('every CLI export of every preset validates against the schema', () => {
       for (const [rank, pick] of [['aerial,maxDim', '1'], ['outOfReach,aerial,maxDim', '1'], ['volume', '3']]) {
         const out = join(dir, `${name}.json`);
         const mod = join(dir, `${name}.mod`);
-        cli('plan', `preset:${name}`, '--cell', 'paper', '--rank', rank, '--top', '3', '--pick', pick, '--budget', String(BUDGET), '--gofa', out, '--rapid', mod);
+        cli('plan', `preset:${name}`, '--cell', 'paper', '--rank', rank, '--top', '3', '--pick', pick, '--budget', String(BUDGET), '--gofa', out, '--rapid', mod, '--draft');
         const program = JSON.parse(readFileSync(out, 'utf8'));
         assertValid(program, `${name} ${rank}`);
         assert.equal(program.header.provenance.rank, Number(pick));
@@ -57,29 +57,33 @@ test('the JS API exports the same programs and plans by reach like the CLI', asy
     const native = JSON.parse(cli('plan', `preset:${name}`, '--cell', 'paper', '--rank', 'outOfReach,aerial,maxDim', '--top', '5', '--budget', String(BUDGET)));
     assert.equal(canonical(plan), canonical(native), name);
     const order = plan.sequences[0].order;
-    const program = await carton.gofaProgram(order);
+    // As the plan checked it; a draft, since the reach-first row may still hit with the tool.
+    const asPlanned = { check: plan.check, rank: 1, rankBy: plan.rankBy, allowUnsafe: true };
+    const program = await carton.gofaProgram(order, asPlanned);
     assertValid(program, `${name} via JS`);
+    assert.deepEqual(program.header.provenance.rankBy, ['outOfReach', 'aerialFolds', 'maxDim']);
+    assert.equal(program.header.provenance.rank, 1);
     // Native and wasm give the same program, joint solutions included.
     const dir = mkdtempSync(join(tmpdir(), 'cartonfold-'));
     try {
       const out = join(dir, 'p.json');
-      cli('plan', `preset:${name}`, '--cell', 'paper', '--rank', 'outOfReach,aerial,maxDim', '--top', '1', '--budget', String(BUDGET), '--gofa', out);
+      cli('plan', `preset:${name}`, '--cell', 'paper', '--rank', 'outOfReach,aerial,maxDim', '--top', '1', '--budget', String(BUDGET), '--gofa', out, '--draft');
       const native = JSON.parse(readFileSync(out, 'utf8'));
       assert.equal(canonical(program.primitives), canonical(native.primitives), `${name}: primitives`);
-      assert.equal(canonical(program.header.robot), canonical(native.header.robot));
+      assert.equal(canonical(program.header), canonical(native.header));
     } finally {
       rmSync(dir, { recursive: true, force: true });
     }
     assert.deepEqual(program.header.provenance.sequence, order);
     assert.equal(program.header.provenance.metrics.outOfReach, plan.sequences[0].metrics.outOfReach);
     // Without a robot of its own the carton exports with the paper's cell and says so.
-    const fallback = await plain.gofaProgram(order);
+    const fallback = await plain.gofaProgram(order, { allowUnsafe: true });
     assertValid(fallback, `${name} default cell`);
     assert.equal(fallback.header.provenance.cell, 'paper default');
     // With an explicit cell argument.
-    const explicit = await plain.gofaProgram(order, plain.paperCell());
+    const explicit = await plain.gofaProgram(order, { cell: plain.paperCell(), allowUnsafe: true });
     assert.deepEqual(explicit.primitives, program.primitives);
-    const text = await carton.rapid(order);
+    const text = await carton.rapid(order, { allowUnsafe: true });
     assert.ok(text.startsWith('MODULE CartonFold'));
     assert.equal(text.match(/MoveC /g).length, program.primitives.filter((p) => p.type === 'fold').reduce((n, f) => n + f.segments.length, 0));
     plain.free();
@@ -94,8 +98,13 @@ test('bad orders and cells throw Errors naming the field', async () => {
     [() => c.gofaProgram(['1', '1', '2', '3', '4', '5', '6']), 'order[1]'],
     [() => c.gofaProgram(['x', '2', '3', '4', '5', '6', '7']), 'order[0]'],
     [() => c.gofaProgram('1234567'), 'order'],
-    [() => c.gofaProgram(['1', '2', '5', '4', '6', '3', '7'], { robot: { variant: 'CRB 15000-3/0.5', position: [0, 800, 0] } }), 'cell.robot.variant'],
-    [() => c.gofaProgram(['1', '2', '5', '4', '6', '3', '7'], { robot: { position: [NaN, 800, 0] } }), 'cell.robot.position[0]'],
+    [() => c.gofaProgram(['1', '2', '5', '4', '6', '3', '7'], { cell: { robot: { variant: 'CRB 15000-3/0.5', position: [0, 800, 0] } } }), 'cell.robot.variant'],
+    [() => c.gofaProgram(['1', '2', '5', '4', '6', '3', '7'], { cell: { robot: { position: [NaN, 800, 0] } } }), 'options.cell.robot.position[0]'],
+    [() => c.gofaProgram(['1', '2', '5', '4', '6', '3', '7'], { check: { mode: 'exact' } }), 'options.check.mode'],
+    [() => c.gofaProgram(['1', '2', '5', '4', '6', '3', '7'], { check: { toleranceAngle: 5 } }), 'options.check.toleranceAngle'],
+    [() => c.gofaProgram(['1', '2', '5', '4', '6', '3', '7'], { rankBy: ['speed'] }), 'options.rankBy'],
+    [() => c.gofaProgram(['1', '2', '5', '4', '6', '3', '7'], { allowUnsafe: 'yes' }), 'options.allowUnsafe'],
+    [() => c.gofaProgram(['1', '2', '5', '4', '6', '3', '7'], { robot: {} }), 'options.robot'],
     [() => c.withCell({ robot: { position: [100, 100, 0] } }), 'cell.robot.position'],
     [() => c.withCell({ robots: [] }), 'cell.robots'],
     [() => c.plan({ rank: 'outOfReach' }), 'options.rank'],
@@ -137,7 +146,7 @@ test('300 random mutations of a cell return or throw cleanly, never trap', async
       const withCell = carton.withCell(cell);
       built++;
       try {
-        if (i % 10 === 0) await withCell.gofaProgram(order);
+        if (i % 10 === 0) await withCell.gofaProgram(order, { allowUnsafe: true });
       } finally {
         withCell.free();
       }
@@ -148,6 +157,33 @@ test('300 random mutations of a cell return or throw cleanly, never trap', async
     }
   }
   assert.ok(threw > 50 && built > 20, `${threw} refused, ${built} built`);
-  assert.equal((await carton.withCell(base).gofaProgram(order)).format, 'cartonfold/gofa-program@1');
+  assert.equal((await carton.withCell(base).gofaProgram(order, { allowUnsafe: true })).format, 'cartonfold/gofa-program@1');
   carton.free();
+});
+
+test('an unsafe program is refused naming the fold, and a draft marks every unsafe primitive', async () => {
+  const c = new Carton(preset('paper-tray'));
+  const plan = c.plan({ top: 1 });
+  const order = plan.sequences[0].order;
+  const asPlanned = { check: plan.check, rank: 1, rankBy: plan.rankBy };
+  await assert.rejects(() => c.gofaProgram(order, asPlanned), (e) => {
+    assert.ok(isCartonfoldError(e), String(e));
+    assert.equal(e.code, 'unsafe');
+    assert.match(e.path, /^order\[\d\]$/);
+    assert.match(e.message, /is not verified safe/);
+    return true;
+  });
+  await assert.rejects(() => c.rapid(order, asPlanned), (e) => e.code === 'unsafe');
+  const draft = await c.gofaProgram(order, { ...asPlanned, allowUnsafe: true });
+  assertValid(draft, 'draft');
+  const marked = draft.primitives.filter((p) => p.unsafe);
+  assert.ok(marked.length > 0);
+  // The refusal names the first marked step's fold.
+  const at = Number((await c.gofaProgram(order, asPlanned).catch((e) => e)).path.match(/\d+/)[0]);
+  assert.equal(order[at], marked[0].crease);
+  assert.deepEqual([...new Set(marked.flatMap((p) => p.unsafe.map((r) => `crease ${p.crease}: ${r}`)))], [...new Set(draft.header.unverified)]);
+  assert.deepEqual(draft.header.provenance.check, plan.check);
+  const text = await c.rapid(order, { ...asPlanned, allowUnsafe: true });
+  assert.match(text.split('\n')[1], /WARNING: NOT VERIFIED SAFE/);
+  c.free();
 });

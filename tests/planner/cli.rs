@@ -42,6 +42,7 @@ fn help_and_version_print_to_stdout_and_exit_0() {
                 "--gofa",
                 "--rapid",
                 "--pick",
+                "--draft",
                 "--thickness",
             ],
         ),
@@ -76,8 +77,29 @@ fn bad_input_exits_2_and_other_failures_1() {
         assert!(!o.stderr.is_empty(), "{args:?} says why");
     }
     let dir = std::env::temp_dir().join("cartonfold-cli-no-such-dir").join("p.json");
-    let o = cartonfold(&["plan", "preset:paper-tray", "--top", "1", "--gofa", dir.to_str().unwrap()]);
+    let o =
+        cartonfold(&["plan", "preset:paper-tray", "--top", "1", "--gofa", dir.to_str().unwrap(), "--draft"]);
     assert_eq!(o.status.code(), Some(1), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+/// Paper-tray's first row is not safe for the tool: without `--draft` nothing is written and the
+/// refusal names the fold; with it the program is written with its warning block.
+#[test]
+fn an_unsafe_export_is_refused_without_draft() {
+    let dir = std::env::temp_dir().join(format!("cartonfold-cli-draft-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let rapid = dir.join("p.mod");
+    let args = ["plan", "preset:paper-tray", "--top", "1", "--rapid", rapid.to_str().unwrap()];
+    let o = cartonfold(&args);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("--pick 1: order[") && err.contains("is not verified safe"), "{err}");
+    assert!(!rapid.exists(), "nothing is written");
+    let o = cartonfold(&[&args[..], &["--draft"]].concat());
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&rapid).unwrap();
+    assert!(text.lines().nth(1).unwrap().contains("WARNING: NOT VERIFIED SAFE"), "{text}");
+    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]

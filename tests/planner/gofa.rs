@@ -1,7 +1,7 @@
 //! The robot cell and the GoFa export.
 
 use cartonfold::cell::paper_cell;
-use cartonfold::export::{gofa_program, rapid, Primitive, Program};
+use cartonfold::export::{gofa_program, rapid, ExportErrorCode, ExportOptions, Primitive, Program};
 use cartonfold::kinematics::poses;
 use cartonfold::reach::grasp_local;
 use cartonfold::search::PlanOptions;
@@ -14,6 +14,12 @@ fn with_paper_cell(name: &str) -> Carton {
     c.with_cell(paper_cell(&c)).unwrap()
 }
 
+/// Export options that draft: the program comes out with its unsafe points marked.
+fn draft() -> ExportOptions {
+    ExportOptions { allow_unsafe: true, ..ExportOptions::default() }
+}
+
+/// The first-ranked sequence's program, as a draft.
 fn best_program(c: &Carton, rank: Vec<Criterion>) -> Program {
     // The lidded tray ranked by reach spends about 3.5 × 10⁸ units, past the default budget.
     let p =
@@ -21,8 +27,7 @@ fn best_program(c: &Carton, rank: Vec<Criterion>) -> Program {
     gofa_program(
         c,
         &p.sequences[0].order,
-        Some(1),
-        &p.rank_by.iter().map(|s| s.to_string()).collect::<Vec<_>>(),
+        &ExportOptions { allow_unsafe: true, ..ExportOptions::of_plan(&p, 1) },
     )
     .unwrap()
 }
@@ -47,8 +52,7 @@ fn the_papers_ranking_puts_unexecutable_sequences_first_and_out_of_reach_first_f
     assert!(ours.sequences[0].metrics.aerial_folds >= paper.sequences[0].metrics.aerial_folds);
     assert_eq!(ours.count, paper.count);
     // The arm model agrees: every pose of the executable sequence has a joint solution.
-    let rank_by: Vec<String> = ours.rank_by.iter().map(|s| s.to_string()).collect();
-    let program = gofa_program(&c, &ours.sequences[0].order, Some(1), &rank_by).unwrap();
+    let program = gofa_program(&c, &ours.sequences[0].order, &ExportOptions::of_plan(&ours, 1)).unwrap();
     let json = serde_json::to_value(&program).unwrap();
     let mut verdicts = Vec::new();
     poses_in(&json, &mut verdicts);
@@ -180,7 +184,7 @@ fn every_quaternion_is_unit_and_rapid_declares_before_use() {
 fn a_180_fold_is_two_arcs() {
     let c = with_paper_cell("paper-tray");
     let order: Vec<String> = ["1", "2", "5", "4", "6", "3", "7"].iter().map(|s| s.to_string()).collect();
-    let program = gofa_program(&c, &order, None, &[]).unwrap();
+    let program = gofa_program(&c, &order, &ExportOptions::default()).unwrap();
     let liner = program.primitives.iter().find_map(|p| match p {
         Primitive::Fold { crease, segments, .. } if crease == "7" => Some(segments.len()),
         _ => None,
@@ -188,10 +192,10 @@ fn a_180_fold_is_two_arcs() {
     assert_eq!(liner, Some(2));
     // An order that collides is refused, naming the step.
     let bad: Vec<String> = ["2", "3", "5", "1", "4", "6", "7"].iter().map(|s| s.to_string()).collect();
-    let e = gofa_program(&c, &bad, None, &[]).unwrap_err();
-    assert_eq!(e.path, "order[2]");
-    let e = gofa_program(&c, &order[..6], None, &[]).unwrap_err();
-    assert_eq!(e.path, "order");
+    let e = gofa_program(&c, &bad, &draft()).unwrap_err();
+    assert_eq!((e.path.as_str(), e.code), ("order[2]", ExportErrorCode::Collision));
+    let e = gofa_program(&c, &order[..6], &draft()).unwrap_err();
+    assert_eq!((e.path.as_str(), e.code), ("order", ExportErrorCode::BadOrder));
 }
 
 #[test]
@@ -229,7 +233,7 @@ fn without_a_robot_the_export_uses_the_papers_cell_and_says_so() {
     let c = Carton::from_spec(preset("paper-tray", &PresetParams::default()).unwrap()).unwrap();
     let p = plan(&c, &PlanOptions { top: 1, ..PlanOptions::default() }).unwrap();
     assert_eq!(p.sequences[0].metrics.out_of_reach, None, "no robot, no reach figure");
-    let program = gofa_program(&c, &p.sequences[0].order, Some(1), &[]).unwrap();
+    let program = gofa_program(&c, &p.sequences[0].order, &draft()).unwrap();
     assert_eq!(program.header.provenance.cell, "paper default");
     assert_eq!(program.header.robot.variant, "CRB 15000-5/0.95");
 }
@@ -289,8 +293,8 @@ fn no_unsafe_primitive_of_any_style_leaves_unmarked() {
             // fefco-0427 in the paper's cell checks reach on 15,008 sets: past four budgets.
             let options = PlanOptions { top: 1, budget: 16 * DEFAULT_BUDGET, ..PlanOptions::default() };
             let p = plan(&c, &options).unwrap();
-            let rank_by: Vec<String> = p.rank_by.iter().map(|s| s.to_string()).collect();
-            let program = gofa_program(&c, &p.sequences[0].order, Some(1), &rank_by).unwrap();
+            let options = ExportOptions { allow_unsafe: true, ..ExportOptions::of_plan(&p, 1) };
+            let program = gofa_program(&c, &p.sequences[0].order, &options).unwrap();
             let json = serde_json::to_value(&program).unwrap();
             let listed: Vec<String> = json["header"]["unverified"]
                 .as_array()
@@ -317,4 +321,99 @@ fn no_unsafe_primitive_of_any_style_leaves_unmarked() {
     }
     // The styles' first sequences do hit and dip below the bench: the check meets real cases.
     assert!(unsafe_seen > 0);
+}
+
+/// Paper-tray's first row under the paper's ranking is not safe for the tool: the export refuses
+/// it, naming the first unsafe fold, unless a draft is asked for — whose primitives then carry
+/// their own `unsafe` lists, the header's lines in program order.
+#[test]
+fn an_unsafe_program_is_refused_naming_the_fold_unless_drafted() {
+    let c = with_paper_cell("paper-tray");
+    let p = plan(&c, &PlanOptions { top: 1, ..PlanOptions::default() }).unwrap();
+    let order = &p.sequences[0].order;
+    let e = gofa_program(&c, order, &ExportOptions::of_plan(&p, 1)).unwrap_err();
+    assert_eq!(e.code, ExportErrorCode::Unsafe, "{e}");
+    let program =
+        gofa_program(&c, order, &ExportOptions { allow_unsafe: true, ..ExportOptions::of_plan(&p, 1) })
+            .unwrap();
+    let (first, reasons) = program
+        .primitives
+        .iter()
+        .filter_map(Primitive::unsafe_because)
+        .find(|(_, r)| !r.is_empty())
+        .expect("the draft marks its unsafe steps");
+    let at = order.iter().position(|id| id == first).unwrap();
+    assert_eq!(e.path, format!("order[{at}]"));
+    assert!(e.message.contains(&format!("folding \"{first}\"")) && e.message.contains(&reasons[0]), "{e}");
+    let json = serde_json::to_value(&program).unwrap();
+    let mut lines = Vec::new();
+    for step in json["primitives"].as_array().unwrap() {
+        for r in step["unsafe"].as_array().into_iter().flatten() {
+            let line = format!("crease {}: {}", step["crease"].as_str().unwrap(), r.as_str().unwrap());
+            if lines.last() != Some(&line) {
+                lines.push(line);
+            }
+        }
+    }
+    assert_eq!(lines, program.header.unverified);
+    assert_eq!(json["header"]["provenance"]["rank"], 1);
+    assert_eq!(json["header"]["provenance"]["rankBy"], serde_json::json!(["aerialFolds", "maxDim"]));
+    assert!(rapid(&program).lines().nth(1).unwrap().contains("WARNING: NOT VERIFIED SAFE"));
+}
+
+/// A carton with fixtures of its own but no robot: the export adds the paper's robot and keeps
+/// the carton's fixtures (the ones its plan was checked against), not the paper's profiles.
+#[test]
+fn a_no_robot_export_keeps_the_cartons_fixtures() {
+    let mut spec = preset("paper-tray", &PresetParams::default()).unwrap();
+    let fence = cartonfold::model::FixtureSpec {
+        id: "fence".to_owned(),
+        min: [-400.0, -400.0, 0.0],
+        max: [-380.0, 400.0, 30.0],
+    };
+    spec.cell =
+        Some(cartonfold::cell::CellSpec { fixtures: vec![fence], ..cartonfold::cell::CellSpec::default() });
+    let c = Carton::from_spec(spec).unwrap();
+    let p = plan(&c, &PlanOptions { top: 1, ..PlanOptions::default() }).unwrap();
+    let program = gofa_program(&c, &p.sequences[0].order, &draft()).unwrap();
+    assert_eq!(program.header.provenance.cell, "carton with the paper's robot");
+    let ids: Vec<&str> = program.header.fixtures.iter().map(|f| f.id.as_str()).collect();
+    assert_eq!(ids, ["fence"]);
+    assert_eq!(program.header.robot.variant, "CRB 15000-5/0.95");
+    // Without a cell at all, the paper's profiles are the fixtures.
+    let bare = Carton::from_spec(preset("paper-tray", &PresetParams::default()).unwrap()).unwrap();
+    let program = gofa_program(&bare, &p.sequences[0].order, &draft()).unwrap();
+    let ids: Vec<&str> = program.header.fixtures.iter().map(|f| f.id.as_str()).collect();
+    assert_eq!(ids, ["profile-x", "profile-y"]);
+}
+
+/// A coarse sampled check lists orders the continuous check refuses: the export checks each
+/// fold as the plan did, so what a plan lists it exports (and says which check in provenance).
+#[test]
+fn the_export_checks_the_folds_as_the_plan_did() {
+    use cartonfold::collision::CheckMode;
+    let mut found = 0;
+    for name in ["paper-tray", "tray", "lidded-tray", "fefco-0201"] {
+        let c = Carton::from_spec(preset(name, &PresetParams::default()).unwrap()).unwrap();
+        let options = PlanOptions {
+            top: 200,
+            check: cartonfold::collision::CheckOptions {
+                mode: CheckMode::Sampled { step_deg: 45.0 },
+                ..Default::default()
+            },
+            ..PlanOptions::default()
+        };
+        let p = plan(&c, &options).unwrap();
+        for s in &p.sequences {
+            let continuous = gofa_program(&c, &s.order, &draft());
+            if continuous.as_ref().is_err_and(|e| e.code == ExportErrorCode::Collision) {
+                found += 1;
+                let as_planned = ExportOptions { allow_unsafe: true, ..ExportOptions::of_plan(&p, s.rank) };
+                let program = gofa_program(&c, &s.order, &as_planned).unwrap();
+                assert_eq!(program.header.provenance.check.tolerance_angle, Some(45.0));
+                assert_eq!(program.header.provenance.rank, Some(s.rank));
+            }
+        }
+    }
+    assert!(found > 0, "a 45° sampled plan lists an order the continuous check refuses");
 }

@@ -5,6 +5,7 @@ use std::process::ExitCode;
 
 use cartonfold::cell::{paper_cell, CellSpec, CELL_FORMAT};
 use cartonfold::dieline::{self, Format, ImportOptions};
+use cartonfold::export::{ExportErrorCode, ExportOptions};
 use cartonfold::search::{PlanOptionsSpec, Progress, RankSpec};
 use cartonfold::{preset, presets, Carton, Plan, PlanOptions, PresetParams};
 use clap::{Args, Parser, Subcommand};
@@ -98,6 +99,11 @@ struct PlanArgs {
     /// The rank of the sequence --gofa, --rapid and --fold write.
     #[arg(long, value_name = "RANK", default_value_t = 1)]
     pick: usize,
+    /// Writes --gofa and --rapid even when the program is not verified safe (a tool that hits
+    /// something, a target out of reach or below the bench), each such point marked; without it
+    /// such a program is refused, naming the fold.
+    #[arg(long)]
+    draft: bool,
 }
 
 /// A preset's sizes (mm), over its defaults.
@@ -308,7 +314,8 @@ fn run(command: Command) -> Result<String, Fail> {
             Ok(json(&carton.spec)?)
         }
         Command::Plan(plan) => {
-            let PlanArgs { source, size, import, search, table, cell, gofa, rapid, fold, pick } = *plan;
+            let PlanArgs { source, size, import, search, table, cell, gofa, rapid, fold, pick, draft } =
+                *plan;
             let mut carton = load(&source, &size, &import)?;
             if let Some(cell) = cell {
                 carton = with_cell(&carton, &cell)?;
@@ -316,7 +323,7 @@ fn run(command: Command) -> Result<String, Fail> {
             let options = plan_options(&search)?;
             let plan = plan_with_progress_line(&carton, &options)?;
             if gofa.is_some() || rapid.is_some() {
-                export(&carton, &plan, pick, gofa.as_deref(), rapid.as_deref())?;
+                export(&carton, &plan, pick, draft, gofa.as_deref(), rapid.as_deref())?;
             }
             if let Some(path) = fold {
                 let chosen = picked(&plan, pick)?;
@@ -438,20 +445,28 @@ fn picked(plan: &Plan, pick: usize) -> Result<&cartonfold::search::RankedSequenc
     })
 }
 
-/// Writes the program for the sequence ranked `pick` as JSON and/or RAPID.
+/// Writes the program for the sequence ranked `pick` as JSON and/or RAPID, checked as the plan
+/// checked it; a draft writes an unsafe program marked instead of refusing it.
 fn export(
     carton: &Carton,
     plan: &Plan,
     pick: usize,
+    draft: bool,
     gofa: Option<&str>,
     rapid: Option<&str>,
 ) -> Result<(), Fail> {
     let chosen = picked(plan, pick)?;
-    let rank_by: Vec<String> = plan.rank_by.iter().map(|s| (*s).to_owned()).collect();
-    let program = cartonfold::export::gofa_program(carton, &chosen.order, Some(pick), &rank_by)
-        .map_err(|e| e.to_string())?;
+    let options = ExportOptions { allow_unsafe: draft, ..ExportOptions::of_plan(plan, pick) };
+    // A refused unsafe program is not bad input: the sequence is valid, the cell cannot run it.
+    let program = cartonfold::export::gofa_program(carton, &chosen.order, &options).map_err(|e| {
+        if e.code == ExportErrorCode::Unsafe {
+            Fail::Other(format!("--pick {pick}: {e}"))
+        } else {
+            Fail::Input(format!("--pick {pick}: {e}"))
+        }
+    })?;
     for line in program.unverified() {
-        eprintln!("cartonfold: warning: the exported program is not verified safe: {line}");
+        eprintln!("cartonfold: warning: the draft program is not verified safe: {line}");
     }
     if let Some(path) = gofa {
         write(path, &json(&program)?)?;
