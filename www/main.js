@@ -225,6 +225,9 @@ view.addEventListener('drop', (e) => {
 // The package's worker client: each run is one request with its own AbortController, so a
 // cancel can only ever stop the run it was pressed for.
 const planner = new CartonfoldWorker();
+// The export verdicts of a plan's rows run in a worker of their own: a cancelled run restarts
+// the planner's worker, and a long table must not hold up the next run.
+const checker = new CartonfoldWorker();
 
 // The page's worker plans with a budget far above the library's default (about a second of
 // work): here a plan shows its progress and can be cancelled, so the budget only stops a runaway
@@ -325,6 +328,9 @@ document.addEventListener('keydown', (e) => {
 
 // ---- results --------------------------------------------------------------------------------
 function clearResults() {
+  state.verdicts?.abort();
+  state.verdicts = null;
+  delete document.body.dataset.verdicts;
   state.plan = null;
   state.rows = [];
   state.selected = null;
@@ -337,6 +343,7 @@ function clearResults() {
   $('progress-text').textContent = '';
   viewer.setTool(null);
   viewer.highlight([]);
+  showVerdict();
   drawPlot();
 }
 
@@ -366,12 +373,104 @@ function showPlan(plan) {
   drawPlot();
   setState('done');
   if (state.rows.length) select(state.rows[0]);
+  checkRows();
+}
+
+// ---- export verdicts ------------------------------------------------------------------------
+/** The export options of a plan's row: the plan's own check, rank and criteria. */
+function exportOptions(row) {
+  return { check: state.plan.check, rank: row.rank, rankBy: state.plan.rankBy };
+}
+/** The carton the robot program is made for: with the page's cell when it is on. */
+const exportCarton = () => state.planCarton ?? state.carton;
+
+/** Checks every row's robot program (the export's own checks: tool clear, targets in reach and
+ *  above the bench), best ranks first, a few rows per request so the table fills in as it goes. */
+async function checkRows() {
+  const run = (state.verdicts = new AbortController());
+  const plan = state.plan;
+  const spec = exportCarton().spec();
+  const rows = [...state.rows].sort((a, b) => a.rank - b.rank);
+  document.body.dataset.verdicts = 'checking';
+  for (let i = 0; i < rows.length; i += 25) {
+    const chunk = rows.slice(i, i + 25).filter((r) => r.executable === undefined);
+    if (!chunk.length) continue;
+    let verdicts;
+    try {
+      verdicts = await checker.exportVerdicts(spec, chunk.map((r) => r.order), { check: plan.check, rankBy: plan.rankBy, signal: run.signal });
+    } catch (e) {
+      if (run.signal.aborted) return;
+      say(`export check: ${e.message}`, true);
+      return;
+    }
+    if (run.signal.aborted || state.plan !== plan) return;
+    chunk.forEach((r, k) => setVerdict(r, verdicts[k]));
+    if ($('only-executable').checked) renderTable();
+  }
+  state.verdicts = null;
+  document.body.dataset.verdicts = 'done';
+  drawPlot();
+}
+
+function setVerdict(row, v) {
+  row.executable = v.executable;
+  row.unsafe = v.error ? [`${v.error.path}: ${v.error.message}`] : v.unsafe;
+  if (row.td) fillVerdict(row.td, row);
+}
+
+function fillVerdict(td, row) {
+  td.classList.toggle('ok', row.executable === true);
+  td.classList.toggle('bad', row.executable === false);
+  if (row.executable === undefined) {
+    td.textContent = '…';
+    td.title = 'checking the robot program';
+  } else if (row.executable) {
+    td.textContent = 'yes';
+    td.title = 'every check the export makes passes';
+  } else {
+    td.textContent = `no (${row.unsafe.length})`;
+    td.title = row.unsafe.slice(0, 8).join('\n') + (row.unsafe.length > 8 ? `\n… ${row.unsafe.length - 8} more` : '');
+  }
+}
+
+/** The selected row's verdict beside the downloads, and the downloads it allows. */
+function showVerdict() {
+  const row = state.selected;
+  const p = state.program;
+  const list = $('export-unsafe');
+  list.replaceChildren();
+  const draft = $('draft').checked;
+  if (!row || !p) {
+    $('export-verdict').textContent = row ? 'no robot program for this sequence (see the message above)' : '';
+    $('export-verdict').className = 'small';
+    $('dl-gofa').disabled = $('dl-rapid').disabled = true;
+    return;
+  }
+  const unsafe = p.header.unverified ?? [];
+  if (!unsafe.length) {
+    $('export-verdict').textContent = `#${row.rank}: executable as far as the export checks (tool clear, every target in reach and above the bench), ${p.header.robot.variant}, ${p.header.provenance.cell} cell`;
+    $('export-verdict').className = 'small ok';
+  } else {
+    $('export-verdict').textContent = `#${row.rank}: NOT verified safe, ${unsafe.length} point(s)${draft ? ' — a draft: each is marked in the JSON and heads the RAPID module' : ' — the robot program cannot be downloaded unless Draft is ticked'}`;
+    $('export-verdict').className = 'small bad';
+    for (const line of unsafe.slice(0, 12)) list.append(Object.assign(document.createElement('li'), { textContent: line }));
+    if (unsafe.length > 12) list.append(Object.assign(document.createElement('li'), { textContent: `… ${unsafe.length - 12} more` }));
+  }
+  $('dl-gofa').disabled = $('dl-rapid').disabled = unsafe.length > 0 && !draft;
+}
+$('draft').addEventListener('change', showVerdict);
+for (const id of ['only-executable', 'only-ground']) $(id).addEventListener('change', () => { renderTable(); drawPlot(); });
+
+/** The rows the filters let through. */
+function shownRows() {
+  return state.rows.filter((r) => (!$('only-executable').checked || r.executable === true) && (!$('only-ground').checked || r.aerialFolds === 0));
 }
 
 function renderTable() {
   const { key, dir } = state.sort;
-  const rows = [...state.rows].sort((a, b) => {
-    const [x, y] = key === 'order' ? [a.order.join(' '), b.order.join(' ')] : [a[key] ?? 0, b[key] ?? 0];
+  const value = (r) => (key === 'order' ? r.order.join(' ') : key === 'executable' ? (r.executable === undefined ? 0.5 : Number(!r.executable)) : r[key] ?? 0);
+  const rows = shownRows().sort((a, b) => {
+    const [x, y] = [value(a), value(b)];
     return (x < y ? -1 : x > y ? 1 : a.rank - b.rank) * dir;
   });
   const body = document.createElement('tbody');
@@ -380,13 +479,17 @@ function renderTable() {
     tr.dataset.rank = r.rank;
     tr.tabIndex = 0;
     if (state.selected === r) tr.classList.add('selected');
-    const cells = [r.rank, r.order.join(' '), Math.round(r.volume).toLocaleString('en'), r.maxDim.toFixed(1), r.aerialFolds, r.outOfReach ?? ''];
+    const cells = [r.rank, r.order.join(' '), Math.round(r.volume).toLocaleString('en'), r.maxDim.toLocaleString('en', { minimumFractionDigits: 1, maximumFractionDigits: 1 }), r.aerialFolds, r.outOfReach ?? ''];
     cells.forEach((v, i) => {
       const td = document.createElement('td');
       td.textContent = v;
       if (i === 5) td.className = 'reach';
       tr.appendChild(td);
     });
+    r.td = document.createElement('td');
+    r.td.className = 'verdict';
+    fillVerdict(r.td, r);
+    tr.appendChild(r.td);
     tr.addEventListener('click', () => select(r));
     tr.addEventListener('keydown', (e) => { if (e.key === 'Enter') select(r); });
     body.appendChild(tr);
@@ -469,18 +572,20 @@ async function select(row) {
   state.program = null;
   let program = null;
   try {
-    const exporter = state.planCarton ?? state.carton;
-    program = await exporter.gofaProgram(row.order);
+    // The view shows the program whatever its verdict (as a draft); the downloads ask again.
+    program = await exportCarton().gofaProgram(row.order, { ...exportOptions(row), allowUnsafe: true });
   } catch (e) {
     say(`export: ${e.message}`);
   }
   // A newer selection (or carton) wins over this one's late answer.
   if (state.selected !== row) return;
   state.program = program;
+  if (program && row.executable === undefined) setVerdict(row, { executable: !program.header.unverified, unsafe: program.header.unverified ?? [] });
   for (const tr of $('table').tBodies[0].rows) tr.classList.toggle('selected', Number(tr.dataset.rank) === row.rank);
   $('table').tBodies[0].querySelector('tr.selected')?.scrollIntoView({ block: 'nearest' });
-  for (const id of ['dl-gofa', 'dl-rapid', 'play', 'step-back', 'step-fwd', 'scrub']) $(id).disabled = !state.program && id.startsWith('dl');
+  for (const id of ['play', 'step-back', 'step-fwd', 'scrub']) $(id).disabled = false;
   $('dl-fold').disabled = false;
+  showVerdict();
   $('scrub').max = row.order.length;
   showState(0);
   drawPlot();
@@ -586,15 +691,21 @@ function download(name, text, type) {
   setTimeout(() => URL.revokeObjectURL(a.href), 1000);
 }
 const baseName = () => (state.carton?.name || 'carton').replace(/[^A-Za-z0-9_-]+/g, '-');
-$('dl-gofa').addEventListener('click', () => state.program && download(`${baseName()}.gofa.json`, JSON.stringify(state.program, null, 2), 'application/json'));
-$('dl-rapid').addEventListener('click', async () => {
-  if (!state.selected) return;
+// The robot program is made again for the download, by the one export path: it refuses an
+// unsafe program unless Draft is ticked, whatever the buttons' state.
+async function downloadProgram(kind) {
+  const row = state.selected;
+  if (!row || !state.plan) return;
+  const options = { ...exportOptions(row), allowUnsafe: $('draft').checked };
   try {
-    download(`${baseName()}.mod`, await (state.planCarton ?? state.carton).rapid(state.selected.order), 'text/plain');
+    if (kind === 'gofa') download(`${baseName()}.gofa.json`, JSON.stringify(await exportCarton().gofaProgram(row.order, options), null, 2), 'application/json');
+    else download(`${baseName()}.mod`, await exportCarton().rapid(row.order, options), 'text/plain');
   } catch (e) {
     say(`export: ${e.message}`, true);
   }
-});
+}
+$('dl-gofa').addEventListener('click', () => downloadProgram('gofa'));
+$('dl-rapid').addEventListener('click', () => downloadProgram('rapid'));
 $('dl-plan').addEventListener('click', () => state.plan && download(`${baseName()}.plan.json`, JSON.stringify(state.plan, null, 2), 'application/json'));
 $('dl-fold').addEventListener('click', async () => {
   if (!state.selected) return;

@@ -83,13 +83,32 @@ test('the default carton renders, plans with more than 100 rows, plays and expor
   core.free();
   await shot(page, 'folded');
 
-  // Downloads: the GoFa program validates against the schema; RAPID and the plan come too.
+  // Every row gets its export verdict; without a cell of its own paper-tray's rows are not safe
+  // for the tool, so the robot program cannot be downloaded until Draft is ticked.
+  await page.waitForSelector('body[data-verdicts="done"]', { timeout: 60000 });
+  const verdicts = await page.$$eval('#table tbody td.verdict', (tds) => tds.map((td) => td.textContent));
+  assert.equal(verdicts.length, rows);
+  assert.ok(verdicts.every((v) => /^(yes|no \(\d+\))$/.test(v)), verdicts.slice(0, 5).join());
+  assert.match(await page.textContent('#table tbody tr.selected td.verdict'), /^no \(\d+\)$/);
+  assert.match(await page.textContent('#export-verdict'), /NOT verified safe/);
+  assert.ok(await page.isDisabled('#dl-gofa') && await page.isDisabled('#dl-rapid'), 'an unsafe row cannot be downloaded');
+  await shot(page, 'unsafe-row');
+  await page.check('#draft');
+  // Downloads: the draft GoFa program validates against the schema and carries the plan's rank,
+  // criteria and check; its RAPID module opens with the warning block; the plan comes too.
   const [gofa] = await Promise.all([page.waitForEvent('download'), page.click('#dl-gofa')]);
   const program = JSON.parse(readFileSync(await gofa.path(), 'utf8'));
   assert.ok(validate(program), JSON.stringify(validate.errors?.slice(0, 3)));
   assert.deepEqual(program.header.provenance.sequence, order);
+  assert.equal(program.header.provenance.rank, 6);
+  assert.deepEqual(program.header.provenance.rankBy, ['aerialFolds', 'maxDim']);
+  assert.equal(program.header.provenance.check.mode, 'continuous');
+  assert.ok(program.header.unverified.length > 0);
+  assert.ok(program.primitives.some((p) => p.unsafe?.length), 'the draft marks its unsafe steps');
   const [mod] = await Promise.all([page.waitForEvent('download'), page.click('#dl-rapid')]);
-  assert.match(readFileSync(await mod.path(), 'utf8'), /^MODULE CartonFold/);
+  const rapidText = readFileSync(await mod.path(), 'utf8');
+  assert.match(rapidText, /^MODULE CartonFold\n {2}! WARNING: NOT VERIFIED SAFE/);
+  await shot(page, 'draft');
   const [planFile] = await Promise.all([page.waitForEvent('download'), page.click('#dl-plan')]);
   assert.equal(JSON.parse(readFileSync(await planFile.path(), 'utf8')).count, '2352');
 
@@ -108,11 +127,45 @@ test('with the robot cell the table ranks by reach and shows the envelope', asyn
   await page.selectOption('#rank-1', 'aerial');
   await page.selectOption('#rank-2', 'maxDim');
   await run(page);
-  const first = await page.evaluate(() => document.querySelector('#table tbody tr:first-child td:last-child').textContent);
+  const first = await page.evaluate(() => document.querySelector('#table tbody tr:first-child td.reach').textContent);
   assert.equal(first, '0', 'an executable sequence comes first');
   await page.click('#table tbody tr:first-child');
+  // Its robot program passes every check the export makes: downloadable without a draft.
+  await page.waitForFunction(() => document.querySelector('#table tbody tr:first-child td.verdict').textContent === 'yes');
+  await page.waitForFunction(() => !document.getElementById('dl-gofa').disabled);
+  assert.match(await page.textContent('#export-verdict'), /executable/);
+  const [gofa] = await Promise.all([page.waitForEvent('download'), page.click('#dl-gofa')]);
+  const program = JSON.parse(readFileSync(await gofa.path(), 'utf8'));
+  assert.ok(validate(program), JSON.stringify(validate.errors?.slice(0, 3)));
+  assert.equal(program.header.unverified, undefined);
+  assert.deepEqual(program.header.provenance.rankBy, ['outOfReach', 'aerialFolds', 'maxDim']);
+  assert.equal(program.header.provenance.cell, 'carton');
+  // "executable only" keeps exactly the rows whose verdict is yes.
+  await page.waitForSelector('body[data-verdicts="done"]', { timeout: 60000 });
+  const yes = await page.$$eval('#table tbody td.verdict', (tds) => tds.filter((td) => td.textContent === 'yes').length);
+  await page.check('#only-executable');
+  assert.equal(await page.locator('#table tbody tr').count(), yes);
   await page.fill('#scrub', '3.5');
   await shot(page, 'cell');
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
+test('a carton with fixtures of its own and no robot exports with its fixtures', async () => {
+  const { page, errors, context } = await open();
+  const spec = preset('paper-tray');
+  spec.name = 'fenced tray';
+  spec.cell = { fixtures: [{ id: 'fence', min: [-400, -400, 0], max: [-380, 400, 30] }] };
+  await page.setInputFiles('#file', { name: 'fenced.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(spec)) });
+  await page.waitForFunction(() => document.body.dataset.source === 'fenced.json');
+  await run(page);
+  await page.check('#draft');
+  await page.waitForFunction(() => !document.getElementById('dl-gofa').disabled);
+  const [gofa] = await Promise.all([page.waitForEvent('download'), page.click('#dl-gofa')]);
+  const program = JSON.parse(readFileSync(await gofa.path(), 'utf8'));
+  assert.ok(validate(program), JSON.stringify(validate.errors?.slice(0, 3)));
+  assert.deepEqual(program.header.fixtures.map((f) => f.id), ['fence']);
+  assert.equal(program.header.provenance.cell, "carton with the paper's robot");
   assert.deepEqual(errors, []);
   await context.close();
 });
