@@ -6,7 +6,7 @@ import { Viewer } from './viewer.js';
 
 const $ = (id) => document.getElementById(id);
 const CRITERIA = [['aerial', 'aerial folds'], ['maxDim', 'max dimension'], ['volume', 'volume'], ['outOfReach', 'out of reach']];
-const METRICS = [['maxDim', 'maxDim (mm)'], ['volume', 'volume (mm³)'], ['aerialFolds', 'aerial folds'], ['outOfReach', 'out of reach']];
+const METRICS = [['maxDim', 'Σ max side (mm)'], ['volume', 'volume (cm³)'], ['aerialFolds', 'aerial folds'], ['outOfReach', 'folds out of reach']];
 const AERIAL_COLOURS = ['#1f9d55', '#d4a72c', '#e5484d', '#8e4ec6', '#444'];
 
 const state = {
@@ -343,6 +343,7 @@ function clearResults() {
   $('progress-text').textContent = '';
   viewer.setTool(null);
   viewer.highlight([]);
+  $('steps').replaceChildren();
   showVerdict();
   drawPlot();
 }
@@ -461,6 +462,23 @@ function showVerdict() {
 $('draft').addEventListener('change', showVerdict);
 for (const id of ['only-executable', 'only-ground']) $(id).addEventListener('change', () => { renderTable(); drawPlot(); });
 
+/** Arrow keys, Page keys, Home and End move the selection within the table (one Tab stop). */
+function tableKey(e) {
+  const rows = [...e.currentTarget.rows];
+  const at = rows.indexOf(e.target.closest('tr'));
+  if (at < 0) return;
+  const page = Math.max(1, Math.floor($('table-wrap').clientHeight / (rows[0].offsetHeight || 20)) - 1);
+  const to = { ArrowDown: at + 1, ArrowUp: at - 1, PageDown: at + page, PageUp: at - page, Home: 0, End: rows.length - 1 }[e.key];
+  if (e.key === 'Enter') { select(state.rows.find((r) => r.rank === Number(rows[at].dataset.rank))); return; }
+  if (to === undefined) return;
+  e.preventDefault();
+  const tr = rows[Math.max(0, Math.min(rows.length - 1, to))];
+  for (const x of rows) x.tabIndex = -1;
+  tr.tabIndex = 0;
+  tr.focus();
+  select(state.rows.find((r) => r.rank === Number(tr.dataset.rank)));
+}
+
 /** The rows the filters let through. */
 function shownRows() {
   return state.rows.filter((r) => (!$('only-executable').checked || r.executable === true) && (!$('only-ground').checked || r.aerialFolds === 0));
@@ -477,9 +495,10 @@ function renderTable() {
   for (const r of rows) {
     const tr = document.createElement('tr');
     tr.dataset.rank = r.rank;
-    tr.tabIndex = 0;
+    // One Tab stop for the whole table (the selected row); arrows move within it.
+    tr.tabIndex = -1;
     if (state.selected === r) tr.classList.add('selected');
-    const cells = [r.rank, r.order.join(' '), Math.round(r.volume).toLocaleString('en'), r.maxDim.toLocaleString('en', { minimumFractionDigits: 1, maximumFractionDigits: 1 }), r.aerialFolds, r.outOfReach ?? ''];
+    const cells = [r.rank, r.order.join(' '), Math.round(r.volume / 1000).toLocaleString('en'), r.maxDim.toLocaleString('en', { minimumFractionDigits: 1, maximumFractionDigits: 1 }), r.aerialFolds, r.outOfReach ?? ''];
     cells.forEach((v, i) => {
       const td = document.createElement('td');
       td.textContent = v;
@@ -491,9 +510,10 @@ function renderTable() {
     fillVerdict(r.td, r);
     tr.appendChild(r.td);
     tr.addEventListener('click', () => select(r));
-    tr.addEventListener('keydown', (e) => { if (e.key === 'Enter') select(r); });
     body.appendChild(tr);
   }
+  (body.querySelector('tr.selected') ?? body.rows[0])?.setAttribute('tabindex', '0');
+  body.addEventListener('keydown', tableKey);
   $('table').tBodies[0].replaceWith(body);
   for (const th of $('table').tHead.rows[0].cells) th.removeAttribute('aria-sort');
   $('table').querySelector(`th[data-key="${key}"]`).setAttribute('aria-sort', dir > 0 ? 'ascending' : 'descending');
@@ -510,8 +530,42 @@ for (const th of $('table').tHead.rows[0].cells) {
 }
 
 // ---- the scatter plot -----------------------------------------------------------------------
+// Every metric is a cost (lower is better). Rows with the same two figures share one point,
+// drawn once with a count badge; the Pareto front of the two metrics is drawn as a staircase
+// and its points listed under the plot.
 const plot = $('plot');
 let plotPoints = [];
+const compact = new Intl.NumberFormat('en', { notation: 'compact', maximumFractionDigits: 3 });
+const METRIC_UNIT = { maxDim: 'mm', volume: 'cm³', aerialFolds: '', outOfReach: '' };
+/** A row's figure as the page shows it: volumes in cm³ (the plan's are mm³). */
+const shownValue = (r, k) => (k === 'volume' ? r.volume / 1000 : r[k] ?? 0);
+const metricLabel = (k) => METRICS.find(([v]) => v === k)[1];
+const figure = (k, v) => `${Math.abs(v) >= 1e5 ? compact.format(v) : v.toLocaleString('en', { maximumFractionDigits: 1 })}${METRIC_UNIT[k] ? ` ${METRIC_UNIT[k]}` : ''}`;
+
+/** About `n` round tick values (1, 2 or 5 × 10^k apart) covering lo..hi. */
+function ticks(lo, hi, n = 5) {
+  const raw = (hi - lo) / n;
+  const mag = 10 ** Math.floor(Math.log10(raw));
+  const step = [1, 2, 5, 10].map((m) => m * mag).find((s) => s >= raw) ?? 10 * mag;
+  const out = [];
+  for (let v = Math.ceil(lo / step) * step; v <= hi + step * 1e-9; v += step) out.push(Math.abs(v) < step * 1e-9 ? 0 : v);
+  return out;
+}
+
+/** The distinct (x, y) points of `rows` that no other point beats on both (lower is better). */
+function paretoFront(points) {
+  const sorted = [...points].sort((a, b) => a.x - b.x || a.y - b.y);
+  const front = [];
+  let best = Infinity;
+  for (const p of sorted) {
+    if (p.y < best) {
+      front.push(p);
+      best = p.y;
+    }
+  }
+  return front;
+}
+
 function drawPlot() {
   const dpr = window.devicePixelRatio || 1;
   const w = plot.clientWidth || 420, h = plot.clientHeight || 220;
@@ -521,38 +575,99 @@ function drawPlot() {
   g.setTransform(dpr, 0, 0, dpr, 0, 0);
   g.clearRect(0, 0, w, h);
   plotPoints = [];
-  if (!state.rows.length) return;
+  const rows = shownRows();
+  $('pareto').replaceChildren();
+  if (!rows.length) return;
   const [kx, ky] = [$('plot-x').value, $('plot-y').value];
-  const xs = state.rows.map((r) => r[kx] ?? 0), ys = state.rows.map((r) => r[ky] ?? 0);
-  const range = (v) => { const lo = Math.min(...v), hi = Math.max(...v); return [lo, hi > lo ? hi : lo + 1]; };
-  const [[x0, x1], [y0, y1]] = [range(xs), range(ys)];
-  const m = { l: 46, r: 10, t: 10, b: 28 };
+  // One point per distinct pair of figures, holding its rows best rank first.
+  const byPair = new Map();
+  for (const r of [...rows].sort((a, b) => a.rank - b.rank)) {
+    const [x, y] = [shownValue(r, kx), shownValue(r, ky)];
+    const key = `${x}|${y}`;
+    if (!byPair.has(key)) byPair.set(key, { x, y, rows: [] });
+    byPair.get(key).rows.push(r);
+  }
+  const points = [...byPair.values()];
+  const span = (v) => { const lo = Math.min(...v), hi = Math.max(...v); return hi > lo ? [lo - (hi - lo) * 0.04, hi + (hi - lo) * 0.04] : [lo - 1, lo + 1]; };
+  const [[x0, x1], [y0, y1]] = [span(points.map((p) => p.x)), span(points.map((p) => p.y))];
+  const m = { l: 52, r: 12, t: 10, b: 34 };
   const px = (x) => m.l + ((x - x0) / (x1 - x0)) * (w - m.l - m.r);
   const py = (y) => h - m.b - ((y - y0) / (y1 - y0)) * (h - m.t - m.b);
   g.strokeStyle = '#aab2bd';
   g.strokeRect(m.l, m.t, w - m.l - m.r, h - m.t - m.b);
   g.fillStyle = '#56606c';
   g.font = '10px system-ui';
-  g.fillText(`${x0.toPrecision(4)}`, m.l, h - 14);
-  g.fillText(`${x1.toPrecision(4)}`, w - m.r - 40, h - 14);
-  g.fillText(kx, w / 2 - 20, h - 3);
-  g.save(); g.translate(10, h / 2 + 20); g.rotate(-Math.PI / 2); g.fillText(ky, 0, 0); g.restore();
-  g.fillText(`${y1.toPrecision(4)}`, 2, m.t + 8);
-  g.fillText(`${y0.toPrecision(4)}`, 2, h - m.b);
-  state.rows.forEach((r, i) => {
-    const p = { x: px(xs[i]), y: py(ys[i]), row: r };
-    plotPoints.push(p);
-    g.fillStyle = AERIAL_COLOURS[Math.min(r.aerialFolds, AERIAL_COLOURS.length - 1)];
-    g.globalAlpha = 0.7;
-    g.beginPath(); g.arc(p.x, p.y, 3, 0, 2 * Math.PI); g.fill();
-  });
-  g.globalAlpha = 1;
-  if (state.selected) {
-    const p = plotPoints.find((q) => q.row === state.selected);
-    if (p) { g.strokeStyle = '#000'; g.lineWidth = 2; g.beginPath(); g.arc(p.x, p.y, 6, 0, 2 * Math.PI); g.stroke(); g.lineWidth = 1; }
+  const integer = (k) => k === 'aerialFolds' || k === 'outOfReach';
+  g.textAlign = 'center';
+  for (const v of ticks(x0, x1).filter((v) => !integer(kx) || Number.isInteger(v))) {
+    g.fillRect(px(v), h - m.b, 1, 4);
+    g.fillText(figure(kx, v).replace(/ .*/, ''), px(v), h - m.b + 14);
   }
+  g.fillText(`${metricLabel(kx)}`, m.l + (w - m.l - m.r) / 2, h - 3);
+  g.textAlign = 'right';
+  for (const v of ticks(y0, y1, 4).filter((v) => !integer(ky) || Number.isInteger(v))) {
+    g.fillRect(m.l - 4, py(v), 4, 1);
+    g.fillText(figure(ky, v).replace(/ .*/, ''), m.l - 6, py(v) + 3);
+  }
+  g.save(); g.translate(10, m.t + (h - m.t - m.b) / 2); g.rotate(-Math.PI / 2); g.textAlign = 'center'; g.fillText(metricLabel(ky), 0, 0); g.restore();
+  g.textAlign = 'left';
+  // The Pareto front: a staircase through its points.
+  const front = paretoFront(points);
+  g.strokeStyle = '#1f6feb';
+  g.lineWidth = 1.5;
+  g.beginPath();
+  front.forEach((p, k) => {
+    if (k === 0) g.moveTo(px(p.x), py(p.y));
+    else { g.lineTo(px(p.x), py(front[k - 1].y)); g.lineTo(px(p.x), py(p.y)); }
+  });
+  g.stroke();
+  g.lineWidth = 1;
+  // A point's area grows with the sequences it holds; the largest stacks get a count badge, as
+  // many as fit without overlapping another badge.
+  const radius = (n) => Math.min(8, 2.5 + 1.3 * Math.sqrt(n - 1));
+  for (const p of points) {
+    const q = { x: px(p.x), y: py(p.y), point: p, row: p.rows[0] };
+    plotPoints.push(q);
+    g.fillStyle = AERIAL_COLOURS[Math.min(q.row.aerialFolds, AERIAL_COLOURS.length - 1)];
+    g.globalAlpha = 0.75;
+    g.beginPath(); g.arc(q.x, q.y, radius(p.rows.length), 0, 2 * Math.PI); g.fill();
+    g.globalAlpha = 1;
+  }
+  const placed = [];
+  for (const q of [...plotPoints].filter((q) => q.point.rows.length > 1).sort((a, b) => b.point.rows.length - a.point.rows.length)) {
+    const text = String(q.point.rows.length);
+    const box = { x: q.x + radius(q.point.rows.length), y: q.y - 12, w: g.measureText(text).width + 4, h: 11 };
+    if (box.x + box.w > w - m.r || placed.some((b) => b.x < box.x + box.w && box.x < b.x + b.w && b.y < box.y + box.h && box.y < b.y + b.h)) continue;
+    placed.push(box);
+    g.fillStyle = 'rgba(255,255,255,.85)';
+    g.fillRect(box.x, box.y, box.w, box.h);
+    g.fillStyle = '#1d232b';
+    g.fillText(text, box.x + 2, box.y + 9);
+  }
+  for (const p of front) {
+    g.strokeStyle = '#1f6feb';
+    g.beginPath(); g.arc(px(p.x), py(p.y), 5, 0, 2 * Math.PI); g.stroke();
+  }
+  if (state.selected) {
+    const p = plotPoints.find((q) => q.point.rows.includes(state.selected));
+    if (p) { g.strokeStyle = '#000'; g.lineWidth = 2; g.beginPath(); g.arc(p.x, p.y, 7, 0, 2 * Math.PI); g.stroke(); g.lineWidth = 1; }
+  }
+  const list = $('pareto');
+  for (const p of front) {
+    const li = document.createElement('li');
+    li.dataset.ranks = p.rows.map((r) => r.rank).join(' ');
+    const ranks = p.rows.length > 3 ? `${p.rows.slice(0, 3).map((r) => `#${r.rank}`).join(', ')} +${p.rows.length - 3}` : p.rows.map((r) => `#${r.rank}`).join(', ');
+    li.textContent = `${ranks}: ${figure(kx, p.x)}, ${figure(ky, p.y)}`;
+    li.tabIndex = 0;
+    const go = () => select(p.rows[0]);
+    li.addEventListener('click', go);
+    li.addEventListener('keydown', (e) => { if (e.key === 'Enter') go(); });
+    list.append(li);
+  }
+  $('pareto-title').textContent = `Pareto front of ${metricLabel(kx)} and ${metricLabel(ky)}: ${front.length} point(s), ${front.reduce((n, p) => n + p.rows.length, 0)} sequence(s)`;
 }
-plot.addEventListener('click', (e) => {
+
+function nearest(e) {
   const r = plot.getBoundingClientRect();
   const [x, y] = [e.clientX - r.left, e.clientY - r.top];
   let best = null, d = 64;
@@ -560,8 +675,25 @@ plot.addEventListener('click', (e) => {
     const dd = (p.x - x) ** 2 + (p.y - y) ** 2;
     if (dd < d) { d = dd; best = p; }
   }
+  return best;
+}
+plot.addEventListener('click', (e) => {
+  const best = nearest(e);
   if (best) select(best.row);
 });
+plot.addEventListener('mousemove', (e) => {
+  const best = nearest(e);
+  const tip = $('plot-tip');
+  if (!best) { tip.hidden = true; return; }
+  const [kx, ky] = [$('plot-x').value, $('plot-y').value];
+  const p = best.point;
+  const ranks = p.rows.slice(0, 6).map((r) => `#${r.rank}`).join(', ') + (p.rows.length > 6 ? ` … (${p.rows.length})` : '');
+  tip.textContent = `${ranks} — ${metricLabel(kx)} ${figure(kx, p.x)}, ${metricLabel(ky)} ${figure(ky, p.y)}, ${best.row.aerialFolds} aerial; order ${best.row.order.join(' ')}`;
+  tip.style.left = `${Math.min(best.x + 10, plot.clientWidth - 200)}px`;
+  tip.style.top = `${best.y + 10}px`;
+  tip.hidden = false;
+});
+plot.addEventListener('mouseleave', () => { $('plot-tip').hidden = true; });
 for (const id of ['plot-x', 'plot-y']) $(id).addEventListener('change', drawPlot);
 new ResizeObserver(drawPlot).observe(plot);
 
@@ -581,12 +713,16 @@ async function select(row) {
   if (state.selected !== row) return;
   state.program = program;
   if (program && row.executable === undefined) setVerdict(row, { executable: !program.header.unverified, unsafe: program.header.unverified ?? [] });
-  for (const tr of $('table').tBodies[0].rows) tr.classList.toggle('selected', Number(tr.dataset.rank) === row.rank);
+  for (const tr of $('table').tBodies[0].rows) {
+    tr.classList.toggle('selected', Number(tr.dataset.rank) === row.rank);
+    tr.tabIndex = Number(tr.dataset.rank) === row.rank ? 0 : -1;
+  }
   $('table').tBodies[0].querySelector('tr.selected')?.scrollIntoView({ block: 'nearest' });
   for (const id of ['play', 'step-back', 'step-fwd', 'scrub']) $(id).disabled = false;
   $('dl-fold').disabled = false;
   showVerdict();
   $('scrub').max = row.order.length;
+  showSteps(row.order);
   showState(0);
   drawPlot();
 }
@@ -612,9 +748,51 @@ function showState(t) {
   viewer.highlight([]);
   $('scrub').value = t;
   const order = state.selected?.order ?? [];
-  const k = Math.min(order.length - 1, Math.floor(t));
-  $('fold-label').textContent = order.length ? `fold ${Math.min(order.length, k + 1)}/${order.length}: crease ${order[Math.max(0, k)]}` : '';
+  const n = order.length;
+  // Fold k + 1 is in progress for t in (k, k + 1); at a whole t, t folds are done.
+  let label = '';
+  if (n && t > 0 && t < n && !Number.isInteger(t)) {
+    const k = Math.floor(t);
+    const c = creaseOf(order[k]);
+    const now = state.angles[c.id];
+    label = `fold ${k + 1}/${n} in progress: crease ${c.id} at ${now.toFixed(0)}° of ${c.final}°`;
+  } else if (n) {
+    const k = Math.round(t);
+    label = k === 0 ? `flat blank; first: crease ${order[0]}` : k === n ? `all ${n} folds done` : `${k}/${n} folds done; next: crease ${order[k]}`;
+  }
+  $('fold-label').textContent = label;
+  const current = n && t > 0 ? Math.min(n, Math.ceil(t)) - 1 : -1;
+  for (const li of $('steps').children) {
+    if (Number(li.dataset.step) === current) li.setAttribute('aria-current', 'step');
+    else li.removeAttribute('aria-current');
+  }
   viewer.setTool(toolAt(t), state.program?.header.tool.bodySize, state.program?.header.tool.bodyStandoff);
+}
+
+/** The spec's crease `id`, with its panels and angles. */
+function creaseOf(id) {
+  return state.carton.spec().creases.find((c) => c.id === id);
+}
+
+/** "3. crease liner: +180° valley, flat onto front", one per fold of the selected sequence; a
+ *  click goes to the state after that fold. */
+function showSteps(order) {
+  const list = $('steps');
+  list.replaceChildren();
+  order.forEach((id, k) => {
+    const c = creaseOf(id);
+    const turn = c.final - (c.initial ?? 0);
+    const valley = c.final > 0 || (c.final === 0 && turn < 0);
+    const where = Math.abs(c.final) >= 150 ? (valley ? 'flat onto' : 'flat under') : valley ? 'up from' : 'down from';
+    const li = document.createElement('li');
+    li.dataset.step = k;
+    li.tabIndex = 0;
+    li.append(`${k + 1}. crease `, Object.assign(document.createElement('code'), { textContent: id }), `: ${c.child} ${turn > 0 ? '+' : ''}${turn}° ${valley ? 'valley' : 'mountain'}, ${where} ${c.parent}`);
+    const go = () => { state.playing = false; $('play').textContent = 'Play'; showState(k + 1); };
+    li.addEventListener('click', go);
+    li.addEventListener('keydown', (e) => { if (e.key === 'Enter') go(); });
+    list.append(li);
+  });
 }
 
 /** The TCP during fold ⌊t⌋, turned about the fold's axis from its grasp pose. */
@@ -727,6 +905,7 @@ window.cartonfold = {
   poses: () => Array.from(state.carton.poses(state.angles)),
   firstRowMs: () => state.firstRowMs,
   rows: () => state.rows.length,
+  plan: () => state.plan,
 };
 document.body.dataset.ready = 'true';
 

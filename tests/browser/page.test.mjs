@@ -170,6 +170,46 @@ test('a carton with fixtures of its own and no robot exports with its fixtures',
   await context.close();
 });
 
+test('the plot draws the Pareto front (exactly the non-dominated rows), the table moves by arrows, the steps by click', async () => {
+  const { page, errors, context } = await open();
+  await run(page);
+  const plan = await page.evaluate(() => window.cartonfold.plan());
+  const front = async () => (await page.$$eval('#pareto li', (lis) => lis.flatMap((li) => li.dataset.ranks.split(' ').map(Number)))).sort((a, b) => a - b);
+  const nonDominated = (kx, ky) => plan.sequences.filter((r) => !plan.sequences.some((s) =>
+    s.metrics[kx] <= r.metrics[kx] && s.metrics[ky] <= r.metrics[ky] && (s.metrics[kx] < r.metrics[kx] || s.metrics[ky] < r.metrics[ky]))).map((r) => r.rank).sort((a, b) => a - b);
+  const expected = nonDominated('maxDim', 'volume');
+  assert.ok(expected.length > 1 && expected.length < plan.sequences.length / 2, `${expected.length} non-dominated`);
+  assert.deepEqual(await front(), expected);
+  await page.selectOption('#plot-x', 'aerialFolds');
+  assert.deepEqual(await front(), nonDominated('aerialFolds', 'volume'));
+  await page.click('#pareto-title');
+  await shot(page, 'pareto');
+  // One Tab stop in the table; arrows move the selection.
+  assert.equal(await page.locator('#table tbody tr[tabindex="0"]').count(), 1);
+  await page.focus('#table tbody tr[tabindex="0"]');
+  await page.keyboard.press('ArrowDown');
+  await page.keyboard.press('ArrowDown');
+  await page.waitForFunction(() => document.querySelector('#table tbody tr.selected')?.dataset.rank === '3');
+  assert.equal(await page.evaluate(() => document.activeElement.dataset.rank), '3');
+  await page.keyboard.press('End');
+  await page.waitForFunction((n) => document.querySelector('#table tbody tr.selected')?.dataset.rank === String(n), plan.sequences.length);
+  assert.equal(await page.locator('#table tbody tr[tabindex="0"]').count(), 1);
+  // The step list: a click goes to the state after that fold; the label names what is done and next.
+  await page.click('#table tbody tr:first-child');
+  await page.waitForFunction(() => document.querySelectorAll('#steps li').length === 7);
+  const order = plan.sequences[0].order;
+  assert.match(await page.textContent('#steps li:nth-child(3)'), new RegExp(`^3\\. crease ${order[2]}: \\S+ [+-]\\d+° (valley|mountain), `));
+  await page.click('#steps li:nth-child(3)');
+  assert.equal(await page.inputValue('#scrub'), '3');
+  assert.equal(await page.textContent('#fold-label'), `3/7 folds done; next: crease ${order[3]}`);
+  assert.equal(await page.getAttribute('#steps li:nth-child(3)', 'aria-current'), 'step');
+  await page.fill('#scrub', '3.5');
+  assert.match(await page.textContent('#fold-label'), new RegExp(`^fold 4/7 in progress: crease ${order[3]} at -?\\d+° of -?\\d+°$`));
+  await shot(page, 'steps');
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
 test('a bad file shows a readable error in the page', async () => {
   const { page, context } = await open();
   await page.setInputFiles('#file', { name: 'broken.json', mimeType: 'application/json', buffer: Buffer.from('{"format": "cartonfold/carton@1", "thickness": -1}') });
