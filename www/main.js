@@ -73,14 +73,105 @@ function loadSpec(spec, source) {
   $('carton-name').textContent = `${carton.name || source} — ${carton.thickness} mm board`;
   document.body.dataset.source = source;
   const ids = carton.panelIds;
-  const creases = carton.spec().creases.map((c) => ({ child: ids.indexOf(c.child), line: c.line }));
+  const creases = carton.spec().creases.map((c) => ({ id: c.id, child: ids.indexOf(c.child), line: c.line, final: c.final }));
   viewer.setCarton(carton.outlines(), creases, carton.thickness);
+  fillCreaseEditor();
   applyCell();
   clearResults();
   showState(0);
   say('');
   setState('idle');
   return true;
+}
+
+// ---- the crease editor ----------------------------------------------------------------------
+// Edits go to the carton spec, which is loaded again (validated by the core) like any other:
+// a final angle, a mountain/valley flip, the base panel. For presets and imports alike.
+
+function fillCreaseEditor() {
+  const spec = state.carton.spec();
+  const base = $('base');
+  base.replaceChildren(...spec.panels.map((p) => new Option(p.id, p.id)));
+  base.value = spec.base;
+  const list = $('crease');
+  const keep = list.value;
+  list.replaceChildren(...spec.creases.map((c) => new Option(`${c.id}: ${c.child} on ${c.parent}, ${c.final > 0 ? '+' : ''}${c.final}°`, c.id)));
+  list.value = spec.creases.some((c) => c.id === keep) ? keep : spec.creases[0]?.id ?? '';
+  showCrease();
+}
+
+/** The picked crease's figures in the editor, and marked in the view with its angle now. */
+function showCrease() {
+  const c = creaseOf($('crease').value);
+  if (!c) return;
+  $('crease-final').value = c.final;
+  const kind = c.final > 0 ? 'valley' : c.final < 0 ? 'mountain' : 'flat';
+  $('crease-info').textContent = `${c.child} turns about its edge with ${c.parent}: ${kind}, ${c.initial ?? 0}° → ${c.final}°`;
+  viewer.pickCrease(c.id, state.angles?.[c.id] ?? c.initial ?? 0);
+}
+
+/** Loads the spec with `edit` applied to a copy, named as edited. */
+function editSpec(edit, what) {
+  const spec = structuredClone(state.carton.spec());
+  edit(spec);
+  const source = document.body.dataset.source.replace(/ \(edited\)$/, '');
+  const picked = $('crease').value;
+  if (loadSpec(spec, `${source} (edited)`)) {
+    $('crease').value = picked;
+    showCrease();
+    say(`${what}: plan again to see its sequences`);
+  }
+}
+
+$('crease').addEventListener('change', showCrease);
+$('crease-final').addEventListener('change', () => {
+  const id = $('crease').value;
+  const v = Number($('crease-final').value);
+  editSpec((spec) => { spec.creases.find((c) => c.id === id).final = v; }, `crease ${id} now folds to ${v}°`);
+});
+$('crease-flip').addEventListener('click', () => {
+  const id = $('crease').value;
+  editSpec((spec) => {
+    const c = spec.creases.find((x) => x.id === id);
+    c.final = -c.final;
+    c.initial = -(c.initial ?? 0);
+  }, `crease ${id} flipped between mountain and valley`);
+});
+$('base').addEventListener('change', () => {
+  const base = $('base').value;
+  editSpec((spec) => rebase(spec, base), `${base} is the base`);
+});
+$('show-crease-ids').addEventListener('change', () => { $('view').classList.toggle('no-crease-ids', !$('show-crease-ids').checked); });
+// A click on a crease's id, or on a panel (the crease that turns it), picks that crease.
+viewer.onPick = ({ crease, panel }) => {
+  const spec = state.carton.spec();
+  const c = crease ? spec.creases.find((x) => x.id === crease) : spec.creases.find((x) => x.child === panel);
+  if (!c) return;
+  $('crease').value = c.id;
+  showCrease();
+};
+
+/** Makes `base` the panel that stays on the bench: every crease's parent becomes the panel on
+ *  the base's side of it (a valley stays a valley from either side). */
+function rebase(spec, base) {
+  const next = new Map(spec.panels.map((p) => [p.id, []]));
+  for (const c of spec.creases) {
+    next.get(c.parent).push(c);
+    next.get(c.child).push(c);
+  }
+  const seen = new Set([base]);
+  const queue = [base];
+  while (queue.length) {
+    const at = queue.shift();
+    for (const c of next.get(at)) {
+      const other = c.parent === at ? c.child : c.parent;
+      if (seen.has(other)) continue;
+      seen.add(other);
+      [c.parent, c.child] = [at, other];
+      queue.push(other);
+    }
+  }
+  spec.base = base;
 }
 
 function applyCell() {
@@ -767,6 +858,8 @@ function showState(t) {
     else li.removeAttribute('aria-current');
   }
   viewer.setTool(toolAt(t), state.program?.header.tool.bodySize, state.program?.header.tool.bodyStandoff);
+  const picked = $('crease').value;
+  if (picked && state.angles[picked] !== undefined) viewer.pickCrease(picked, state.angles[picked]);
 }
 
 /** The spec's crease `id`, with its panels and angles. */

@@ -5,6 +5,9 @@ import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { CSS2DRenderer, CSS2DObject } from 'three/addons/renderers/CSS2DRenderer.js';
 
 const HIGHLIGHT = new THREE.Color(0xe5484d);
+const VALLEY = 0x1f6feb;
+const MOUNTAIN = 0xd92d20;
+const PICKED = 0xf59e0b;
 
 export class Viewer {
   constructor(container) {
@@ -39,6 +42,17 @@ export class Viewer {
     this.scene.add(this.tool);
     this.panels = [];
 
+    // A click (not a drag) on a panel picks it: `onPick({ panel })`.
+    const raycaster = new THREE.Raycaster();
+    let down = null;
+    this.renderer.domElement.addEventListener('pointerdown', (e) => { down = [e.clientX, e.clientY]; });
+    this.renderer.domElement.addEventListener('pointerup', (e) => {
+      if (!down || Math.hypot(e.clientX - down[0], e.clientY - down[1]) > 4) return;
+      const r = this.renderer.domElement.getBoundingClientRect();
+      raycaster.setFromCamera(new THREE.Vector2(((e.clientX - r.left) / r.width) * 2 - 1, -((e.clientY - r.top) / r.height) * 2 + 1), this.camera);
+      const hit = raycaster.intersectObjects(this.panels, false)[0];
+      if (hit) this.onPick?.({ panel: hit.object.userData.id });
+    });
     new ResizeObserver(() => this.resize()).observe(container);
     this.resize();
     // Rendered on demand: when a method below changed the scene, or the camera moved (the
@@ -54,7 +68,7 @@ export class Viewer {
       requestAnimationFrame(loop);
     };
     requestAnimationFrame(loop);
-    for (const name of ['resize', 'setCarton', 'layoutTable', 'frame', 'setPoses', 'highlight', 'setCell', 'setTool']) {
+    for (const name of ['resize', 'setCarton', 'layoutTable', 'frame', 'setPoses', 'highlight', 'setCell', 'setTool', 'pickCrease']) {
       const method = this[name];
       this[name] = (...args) => { this.dirty = true; return method.apply(this, args); };
     }
@@ -98,9 +112,26 @@ export class Viewer {
       this.cartonGroup.add(mesh);
       return mesh;
     });
-    for (const { child, line } of creases) {
+    // Creases in Origami Simulator's colours: valley (positive) blue, mountain (negative) red,
+    // each with its id at its middle, riding on the panel it turns.
+    this.creases = new Map();
+    for (const { id, child, line, final } of creases) {
+      const valley = final >= 0;
       const g = new THREE.BufferGeometry().setFromPoints(line.map(([x, y]) => new THREE.Vector3(x, y, thickness + 0.3)));
-      this.panels[child].add(new THREE.Line(g, new THREE.LineDashedMaterial({ color: 0x1f6feb, dashSize: 6, gapSize: 4 })).computeLineDistances());
+      const material = valley
+        ? new THREE.LineDashedMaterial({ color: VALLEY, dashSize: 6, gapSize: 4 })
+        : new THREE.LineDashedMaterial({ color: MOUNTAIN, dashSize: 10, gapSize: 3 });
+      const drawn = new THREE.Line(g, material).computeLineDistances();
+      this.panels[child].add(drawn);
+      const tag = document.createElement('div');
+      tag.className = `label3d crease ${valley ? 'valley' : 'mountain'}`;
+      tag.textContent = id;
+      tag.dataset.crease = id;
+      tag.addEventListener('click', () => this.onPick?.({ crease: id }));
+      const label = new CSS2DObject(tag);
+      label.position.set((line[0][0] + line[1][0]) / 2, (line[0][1] + line[1][1]) / 2, thickness + 1);
+      this.panels[child].add(label);
+      this.creases.set(id, { drawn, tag, colour: valley ? VALLEY : MOUNTAIN });
     }
     const box = new THREE.Box3();
     outlines.forEach(({ outline }) => outline.forEach(([x, y]) => box.expandByPoint(new THREE.Vector3(x, y, 0))));
@@ -123,6 +154,16 @@ export class Viewer {
     const r = this.extent.getSize(new THREE.Vector3()).length();
     this.controls.target.copy(centre);
     this.camera.position.set(centre.x - 0.35 * r, centre.y - 1.1 * r, centre.z + 0.9 * r);
+  }
+
+  /** Marks crease `id` as the picked one, its label showing `angle` (degrees); null: none. */
+  pickCrease(id, angle) {
+    for (const [key, c] of this.creases ?? []) {
+      const on = key === id;
+      c.drawn.material.color.set(on ? PICKED : c.colour);
+      c.tag.classList.toggle('picked', on);
+      c.tag.textContent = on && angle !== undefined ? `${key}: ${Math.round(angle)}°` : key;
+    }
   }
 
   /** Poses every panel: 16 numbers per panel, column-major. */

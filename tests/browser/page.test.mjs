@@ -210,6 +210,51 @@ test('the plot draws the Pareto front (exactly the non-dominated rows), the tabl
   await context.close();
 });
 
+test('creases are labelled and coloured by kind, and an edited angle, flip or base feeds the plan', async () => {
+  const { page, errors, context } = await open();
+  // Every crease id is drawn at its line, valley or mountain, with the legend beside.
+  const spec = preset('paper-tray');
+  const labels = await page.$$eval('.label3d.crease', (tags) => tags.map((t) => [t.dataset.crease, t.classList.contains('valley') ? 'valley' : 'mountain']));
+  assert.deepEqual(labels.map(([id]) => id).sort(), spec.creases.map((c) => c.id).sort());
+  assert.ok(labels.every(([, kind]) => kind === 'valley'), 'paper-tray folds up everywhere');
+  assert.match(await page.textContent('#view-legend'), /valley crease \(\+\)[\s\S]*mountain crease \(−\)/);
+  await run(page);
+  assert.match(await page.textContent('#count'), /^2352 valid/);
+  // Picking a crease by its label shows its angle; editing its final angle plans another carton.
+  await page.click('.label3d.crease[data-crease="7"]');
+  assert.equal(await page.inputValue('#crease'), '7');
+  assert.equal(await page.inputValue('#crease-final'), '180');
+  assert.equal(await page.textContent('.label3d.crease.picked'), '7: 0°');
+  // The liner left flat: its crease no longer takes part.
+  await page.fill('#crease-final', '0');
+  await page.press('#crease-final', 'Enter');
+  await page.waitForFunction(() => document.body.dataset.source === 'paper-tray (edited)');
+  assert.equal(await page.textContent('#count'), '', 'the old results are gone');
+  await run(page);
+  const edited = await page.textContent('#count');
+  assert.match(edited, /^\d+ valid/);
+  assert.notEqual(edited.split(' ')[0], '2352', 'the edited carton has another count');
+  const plan = await page.evaluate(() => window.cartonfold.plan());
+  const core = new Carton({ ...spec, creases: spec.creases.map((c) => (c.id === '7' ? { ...c, final: 0 } : c)) });
+  assert.equal(plan.count, core.plan({ top: 1 }).count, 'the page planned the edited spec');
+  core.free();
+  await shot(page, 'crease-edited');
+  // A flip makes a crease a mountain one (drawn so); a new base re-roots the tree.
+  await page.selectOption('#crease', '5');
+  await page.click('#crease-flip');
+  await page.waitForFunction(() => document.querySelector('.label3d.crease[data-crease="5"]')?.classList.contains('mountain'));
+  assert.equal(await page.inputValue('#crease-final'), '-90');
+  await page.selectOption('#base', 'front');
+  await page.waitForFunction(() => document.getElementById('base').value === 'front');
+  await run(page);
+  assert.match(await page.textContent('#count'), /^\d+ valid/);
+  // Unchecking the toggle hides the ids.
+  await page.uncheck('#show-crease-ids');
+  assert.equal(await page.locator('.label3d.crease:visible').count(), 0);
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
 test('a bad file shows a readable error in the page', async () => {
   const { page, context } = await open();
   await page.setInputFiles('#file', { name: 'broken.json', mimeType: 'application/json', buffer: Buffer.from('{"format": "cartonfold/carton@1", "thickness": -1}') });
