@@ -58,7 +58,7 @@ $('plot-x').value = 'maxDim';
 $('plot-y').value = 'volume';
 $('check').addEventListener('change', () => { $('tol-angle').disabled = $('check').value !== 'sampled'; });
 
-function loadSpec(spec, source) {
+function loadSpec(spec, source, keepView = false) {
   let carton;
   try {
     carton = new Carton(spec);
@@ -74,9 +74,9 @@ function loadSpec(spec, source) {
   document.body.dataset.source = source;
   const ids = carton.panelIds;
   const creases = carton.spec().creases.map((c) => ({ id: c.id, child: ids.indexOf(c.child), line: c.line, final: c.final }));
-  viewer.setCarton(carton.outlines(), creases, carton.thickness);
+  viewer.setCarton(carton.outlines(), creases, carton.thickness, keepView);
   fillCreaseEditor();
-  applyCell();
+  applyCell(keepView);
   clearResults();
   showState(0);
   say('');
@@ -116,7 +116,7 @@ function editSpec(edit, what) {
   edit(spec);
   const source = document.body.dataset.source.replace(/ \(edited\)$/, '');
   const picked = $('crease').value;
-  if (loadSpec(spec, `${source} (edited)`)) {
+  if (loadSpec(spec, `${source} (edited)`, true)) {
     $('crease').value = picked;
     showCrease();
     say(`${what}: plan again to see its sequences`);
@@ -174,7 +174,7 @@ function rebase(spec, base) {
   spec.base = base;
 }
 
-function applyCell() {
+function applyCell(keepView = false) {
   state.planCarton?.free();
   state.planCarton = null;
   state.cell = null;
@@ -189,6 +189,7 @@ function applyCell() {
     state.variant = state.cell.robot ? variants.find((v) => v.name === (state.cell.robot.variant ?? variants[0].name)) : null;
   }
   viewer.setCell(state.cell, state.variant);
+  if (!keepView) viewer.frame();
 }
 
 function loadPreset() {
@@ -925,27 +926,45 @@ function showBlocked(b) {
   $('fold-label').textContent = `blocked: ${b.moving} hits ${b.other} at ${b.angle}°`;
 }
 
+/** Plays the selected sequence at the chosen speed (one fold per 0.7 s at 1×); with Loop, it
+ *  rests a moment on the folded box and starts again. */
 function togglePlay() {
   if (!state.selected) return;
-  if (state.t >= state.selected.order.length) showState(0);
+  const n = state.selected.order.length;
+  if (state.t >= n) showState(0);
   state.playing = !state.playing;
   $('play').textContent = state.playing ? 'Pause' : 'Play';
+  const token = (state.playToken = (state.playToken ?? 0) + 1);
   let last = performance.now();
+  let rest = 0;
   const tick = (now) => {
-    if (!state.playing) return;
-    const t = Math.min(state.selected.order.length, state.t + (now - last) / 700);
+    if (!state.playing || token !== state.playToken || !state.selected) return;
+    const dt = now - last;
     last = now;
-    showState(t);
-    if (t >= state.selected.order.length) {
-      state.playing = false;
-      $('play').textContent = 'Play';
-      document.body.dataset.played = 'true';
+    if (rest > 0) {
+      rest -= dt;
+      if (rest <= 0) showState(0);
+      requestAnimationFrame(tick);
       return;
+    }
+    const t = Math.min(n, state.t + (dt / 700) * Number($('speed').value));
+    showState(t);
+    if (t >= n) {
+      document.body.dataset.played = 'true';
+      if ($('loop').checked) {
+        rest = 800;
+      } else {
+        state.playing = false;
+        $('play').textContent = 'Play';
+        return;
+      }
     }
     requestAnimationFrame(tick);
   };
   requestAnimationFrame(tick);
 }
+$('fit').addEventListener('click', () => viewer.fit());
+$('reset-view').addEventListener('click', () => viewer.frame());
 $('play').addEventListener('click', togglePlay);
 $('step-fwd').addEventListener('click', () => state.selected && showState(Math.min(state.selected.order.length, Math.floor(state.t) + 1)));
 $('step-back').addEventListener('click', () => state.selected && showState(Math.max(0, Math.ceil(state.t) - 1)));

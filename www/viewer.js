@@ -44,6 +44,7 @@ export class Viewer {
 
     // A click (not a drag) on a panel picks it: `onPick({ panel })`.
     const raycaster = new THREE.Raycaster();
+    this.ray = new THREE.Raycaster();
     let down = null;
     this.renderer.domElement.addEventListener('pointerdown', (e) => { down = [e.clientX, e.clientY]; });
     this.renderer.domElement.addEventListener('pointerup', (e) => {
@@ -64,11 +65,12 @@ export class Viewer {
         this.dirty = false;
         this.renderer.render(this.scene, this.camera);
         this.labels.render(this.scene, this.camera);
+        this.declutter();
       }
       requestAnimationFrame(loop);
     };
     requestAnimationFrame(loop);
-    for (const name of ['resize', 'setCarton', 'layoutTable', 'frame', 'setPoses', 'highlight', 'setCell', 'setTool', 'pickCrease']) {
+    for (const name of ['resize', 'setCarton', 'layoutTable', 'frame', 'fit', 'setPoses', 'highlight', 'setCell', 'setTool', 'pickCrease']) {
       const method = this[name];
       this[name] = (...args) => { this.dirty = true; return method.apply(this, args); };
     }
@@ -83,8 +85,9 @@ export class Viewer {
     this.camera.updateProjectionMatrix();
   }
 
-  /** Builds the panels: `outlines` [{id, outline}], `creases` [{child index, line}], thickness. */
-  setCarton(outlines, creases, thickness) {
+  /** Builds the panels: `outlines` [{id, outline}], `creases` [{id, child index, line, final}],
+   *  thickness; the camera is framed on them unless `keepView`. */
+  setCarton(outlines, creases, thickness, keepView = false) {
     // Clearing the group detaches the meshes only: the labels under them keep their DOM nodes
     // and the geometries their buffers unless released here.
     this.cartonGroup.traverse((o) => {
@@ -137,7 +140,7 @@ export class Viewer {
     outlines.forEach(({ outline }) => outline.forEach(([x, y]) => box.expandByPoint(new THREE.Vector3(x, y, 0))));
     this.extent = box;
     this.layoutTable();
-    this.frame();
+    if (!keepView) this.frame();
   }
 
   layoutTable() {
@@ -149,11 +152,61 @@ export class Viewer {
     this.table.position.set(centre.x, centre.y, -10.2);
   }
 
+  /** What the camera should frame: the blank, and with a cell its fixtures, cups, dispenser and
+   *  robot base (not the reach envelope, which would dwarf the carton). */
+  framed() {
+    const box = this.extent.clone();
+    for (const m of this.cellGroup.children) if (m.userData.bench) box.union(new THREE.Box3().setFromObject(m));
+    return box;
+  }
+
+  /** The default view: from the front left, above, the whole of `framed()` in sight. */
   frame() {
-    const centre = this.extent.getCenter(new THREE.Vector3());
-    const r = this.extent.getSize(new THREE.Vector3()).length();
+    this.look(this.framed(), new THREE.Vector3(-0.3, -1, 0.85));
+  }
+
+  /** Keeps the viewing direction and fits what is shown now: the carton as posed, and the cell. */
+  fit() {
+    const box = this.framed();
+    for (const mesh of this.panels) box.union(new THREE.Box3().setFromObject(mesh));
+    this.look(box, this.camera.position.clone().sub(this.controls.target));
+  }
+
+  /** Aims at `box`'s centre from `direction`, far enough that its bounding sphere fits both ways. */
+  look(box, direction) {
+    const centre = box.getCenter(new THREE.Vector3());
+    const radius = Math.max(1, box.getSize(new THREE.Vector3()).length() / 2);
+    const half = THREE.MathUtils.degToRad(this.camera.fov / 2);
+    const narrow = Math.min(half, Math.atan(Math.tan(half) * this.camera.aspect));
+    const distance = (radius / Math.sin(narrow)) * 1.05;
     this.controls.target.copy(centre);
-    this.camera.position.set(centre.x - 0.35 * r, centre.y - 1.1 * r, centre.z + 0.9 * r);
+    this.camera.position.copy(centre).addScaledVector(direction.normalize(), distance);
+    this.camera.far = Math.max(20000, distance * 4);
+    this.camera.updateProjectionMatrix();
+  }
+
+  /** Hides labels that a panel hides or that overlap a label of higher rank (the picked crease,
+   *  then panels, then creases), so that what is shown can be read. */
+  declutter() {
+    const labels = [];
+    this.cartonGroup.traverse((o) => { if (o.isCSS2DObject && o.element.style.display !== 'none') labels.push(o); });
+    const rank = (o) => (o.element.classList.contains('picked') ? 0 : o.element.classList.contains('crease') ? 2 : 1);
+    labels.sort((a, b) => rank(a) - rank(b));
+    const eye = this.camera.position;
+    const placed = [];
+    for (const o of labels) {
+      const at = o.getWorldPosition(new THREE.Vector3());
+      const towards = at.clone().sub(eye);
+      const far = towards.length();
+      this.ray.set(eye, towards.normalize());
+      this.ray.far = far - 2;
+      const hit = this.ray.intersectObjects(this.panels, false)[0];
+      let hidden = Boolean(hit);
+      const r = o.element.getBoundingClientRect();
+      if (!hidden) hidden = placed.some((q) => q.left < r.right && r.left < q.right && q.top < r.bottom && r.top < q.bottom);
+      if (!hidden) placed.push(r);
+      o.element.classList.toggle('hidden-label', hidden);
+    }
   }
 
   /** Marks crease `id` as the picked one, its label showing `angle` (degrees); null: none. */
@@ -207,6 +260,14 @@ export class Viewer {
       const rim = new THREE.LineSegments(new THREE.EdgesGeometry(new THREE.SphereGeometry(variant.wristReach, 24, 12)), new THREE.LineBasicMaterial({ color: 0x1f6feb, transparent: true, opacity: 0.15 }));
       rim.position.copy(envelope.position);
       this.cellGroup.add(rim);
+    }
+    if (cell?.dispenser) {
+      // The L-support dispenser: a stack of supports the tool picks from the top.
+      const [x, y, z] = cell.dispenser.position;
+      const m = new THREE.Mesh(new THREE.BoxGeometry(60, 60, Math.max(1, z)), new THREE.MeshStandardMaterial({ color: 0xc9a66b }));
+      m.position.set(x, y, Math.max(1, z) / 2);
+      m.userData = { bench: true };
+      this.cellGroup.add(m);
     }
     for (const s of cell?.stabilizers ?? []) {
       const cup = new THREE.Mesh(new THREE.CylinderGeometry(10, 10, 8, 16), new THREE.MeshStandardMaterial({ color: 0x2b2f36 }));

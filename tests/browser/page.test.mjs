@@ -289,8 +289,10 @@ test('dielines open through the file picker, plan, and export as FOLD frames', a
   await page.dispatchEvent('#scrub', 'input');
   await shot(page, 'dieline-folded');
   // Only this carton's labels are on the page (none left from the cartons before).
-  const labels = await page.$$eval('.label3d', (ls) => ls.map((l) => l.textContent).sort());
+  const labels = await page.$$eval('.label3d:not(.crease)', (ls) => ls.map((l) => l.textContent).sort());
   assert.deepEqual(labels, ['p1', 'p2', 'p3', 'p4', 'p5', 'p6', 'p7', 'p8', 'p9']);
+  const creases = await page.$$eval('.label3d.crease', (ls) => ls.map((l) => l.dataset.crease).sort());
+  assert.deepEqual(creases, ['c1', 'c2', 'c3', 'c4', 'c5', 'c6', 'c7', 'c8']);
   const [file] = await Promise.all([page.waitForEvent('download'), page.click('#dl-fold')]);
   const fold = JSON.parse(readFileSync(await file.path(), 'utf8'));
   assert.deepEqual(fold.file_classes, ['animation']);
@@ -429,6 +431,9 @@ test('the layout works in a narrow window', async () => {
   const { page, context } = await open({ width: 420, height: 900 });
   const overflow = await page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
   assert.ok(overflow <= 1, `${overflow} px of horizontal overflow`);
+  // The view is on the first screen, above the controls.
+  const view = await page.evaluate(() => document.getElementById('view').getBoundingClientRect().toJSON());
+  assert.ok(view.top < 100 && view.bottom <= 900, JSON.stringify(view));
   await shot(page, 'narrow');
   await context.close();
 });
