@@ -364,6 +364,9 @@ async function run() {
     // A trap kills the worker's instance; the client has started a fresh one.
     if (e.code === 'trap') say(`the planner stopped (${e.message}); it was restarted: try again or report the carton`, true);
     else say(`${e.path ? '' : 'search: '}${e.message}`, true);
+    // The bar stops: this run is over.
+    $('progress').value = 0;
+    $('progress-text').textContent = 'not planned (see the message above)';
     setState('idle');
   }
 }

@@ -416,6 +416,17 @@ test('the 20-crease bench carton plans with a progress bar that reaches its end'
   await context.close();
 });
 
+test('a plan that cannot start says why and its progress bar stops', async () => {
+  const { page, context } = await open();
+  await page.selectOption('#rank-0', 'outOfReach');
+  await page.click('#run');
+  await page.waitForFunction(() => document.getElementById('message').textContent.includes('options.rank'));
+  await page.waitForFunction(() => document.getElementById('run').disabled === false);
+  assert.equal(await page.getAttribute('#progress', 'value'), '0');
+  assert.match(await page.textContent('#progress-text'), /^not planned/);
+  await context.close();
+});
+
 test('choosing a preset loads it', async () => {
   const { page, errors, context } = await open();
   await page.selectOption('#preset', 'tray');
