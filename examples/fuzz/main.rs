@@ -24,7 +24,7 @@ use std::time::{Duration, Instant};
 
 use cartonfold::cell::{paper_cell, CellSpec};
 use cartonfold::dieline::{self, Format, ImportOptions};
-use cartonfold::export::gofa_program;
+use cartonfold::export::{gofa_program, ExportOptions};
 use cartonfold::search::PlanOptionsSpec;
 use cartonfold::{plan, preset, presets, Carton, CartonSpec, PresetParams};
 use gen::{mutate_json, mutate_text, random_carton, round_trip, Rng};
@@ -140,7 +140,13 @@ fn plan_and_export(rng: &mut Rng, carton: &Carton, options: &Value) {
             let k = rng.below(order.len());
             order[k] = (*rng.pick(&["c1", "", "base"])).to_owned();
         }
-        let _ = gofa_program(carton, &order, Some(1), &[]);
+        // Both ways: refused as unsafe, and drafted.
+        let draft = rng.below(2) == 0;
+        let _ = gofa_program(
+            carton,
+            &order,
+            &ExportOptions { rank: Some(1), allow_unsafe: draft, ..ExportOptions::default() },
+        );
         let _ = dieline::fold::frames(carton, &order);
     }
 }
@@ -210,7 +216,11 @@ fn run_one(kind: &str, rng: &mut Rng, seeds: &Seeds, saved: &mut Input) -> Resul
             if let Ok(order) = serde_json::from_value::<Vec<String>>(v) {
                 ids = order;
             }
-            let _ = gofa_program(&carton, &ids, None, &[]);
+            let _ = gofa_program(
+                &carton,
+                &ids,
+                &ExportOptions { allow_unsafe: true, ..ExportOptions::default() },
+            );
             let _ = dieline::fold::frames(&carton, &ids);
         }
         "dieline" | "corpus" => {

@@ -56,7 +56,8 @@ function checkReport(r, bundler) {
   assert.match(r.queued[0], /^[1-9][0-9]*$/);
   assert.equal(r.queued[1], 'AbortError');
   assert.deepEqual(r.error, [true, 'syntax', 'options.top']);
-  assert.equal(r.rapid, 'MODULE CartonFold');
+  assert.equal(r.refused, 'unsafe');
+  assert.match(r.rapid, /^MODULE CartonFold\n {2}! WARNING: NOT VERIFIED SAFE/);
   console.log(`# ${bundler}: cancel answered ${r.cancelMs - 500} ms after the abort; the next plan, on a new worker (one more instantiation), took ${r.againMs} ms`);
 }
 

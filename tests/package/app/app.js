@@ -37,7 +37,10 @@ try {
   } catch (e) {
     out.error = [isCartonfoldError(e), e.code, e.path];
   }
-  out.rapid = (await worker.rapid(tray, plan.sequences[0].order)).split('\n')[0];
+  // The first row is not safe for the tool: refused, then exported as a draft.
+  const asPlanned = { check: plan.check, rank: 1, rankBy: plan.rankBy };
+  out.refused = await worker.rapid(tray, plan.sequences[0].order, asPlanned).then(() => 'exported', (e) => e.code);
+  out.rapid = (await worker.rapid(tray, plan.sequences[0].order, { ...asPlanned, allowUnsafe: true })).split('\n').slice(0, 2).join('\n');
 } catch (e) {
   out.failed = `${e.name}: ${e.message}`;
 }

@@ -12,8 +12,12 @@ const sized = new Carton(preset('tray', { L: 300, H: 80 }));
 const text = await sized.dieline('cf2');
 const imported: Carton = await importCarton(text, 'cf2', { thickness: 2 });
 const warnings: string[] = imported.importWarnings;
-const program = await carton.gofaProgram(plan.sequences[0].order);
-const rapid: string = await carton.rapid(plan.sequences[0].order);
+const asPlanned = { check: plan.check, rank: 1, rankBy: plan.rankBy };
+const program = await carton.gofaProgram(plan.sequences[0].order, { ...asPlanned, allowUnsafe: true });
+const unsafe: string[] | undefined = program.primitives.find((p) => p.type === 'fold' && p.unsafe)?.type === 'fold' ? program.header.unverified : undefined;
+const rapid: string = await carton.rapid(plan.sequences[0].order, asPlanned);
+const verdicts = await carton.exportVerdicts(plan.sequences.map((s) => s.order), asPlanned);
+const executable: boolean = verdicts[0].executable;
 {
   using scoped = new Carton(preset('fefco-0201'));
   scoped.poses();
@@ -49,5 +53,7 @@ carton.plan({ rank: 'speed,aerial' });
 void importCarton('', 'svg');
 // @ts-expect-error: the exports answer promises
 const notText: string = carton.rapid(plan.sequences[0].order);
+// @ts-expect-error: a cell goes in the options' `cell`, not in their place
+void carton.gofaProgram(plan.sequences[0].order, { fixtures: [] });
 
-export { program, rapid, warnings, planned, notText };
+export { program, rapid, warnings, planned, notText, unsafe, executable };
