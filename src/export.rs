@@ -41,8 +41,10 @@ pub enum ExportErrorCode {
     /// A fold is not verified safe for the robot (its tool hits something, a target is out of
     /// reach or below the bench) and no draft was asked for.
     Unsafe,
-    /// The cell or the check options cannot be used.
+    /// The cell cannot be used.
     BadCell,
+    /// An export option (the check, the criteria) cannot be used.
+    BadOption,
 }
 
 impl ExportErrorCode {
@@ -54,6 +56,7 @@ impl ExportErrorCode {
             Self::Collision => "collision",
             Self::Unsafe => "unsafe",
             Self::BadCell => "bad-cell",
+            Self::BadOption => "bad-option",
         }
     }
 }
@@ -166,8 +169,9 @@ impl ExportOptionsSpec {
     /// # Errors
     /// Names the first option that cannot be used (`options.check.mode`, `options.rankBy`, ...).
     pub fn to_options(&self) -> Result<ExportOptions, ExportError> {
-        let bad =
-            |path: &str, message: String| fail(ExportErrorCode::BadCell, format!("options.{path}"), message);
+        let bad = |path: &str, message: String| {
+            fail(ExportErrorCode::BadOption, format!("options.{path}"), message)
+        };
         let mut o = ExportOptions {
             rank: self.rank,
             allow_unsafe: self.allow_unsafe.unwrap_or(false),
@@ -739,10 +743,10 @@ pub fn gofa_program(
         return Err(fail(ExportErrorCode::BadCell, "cell.robot", "the program needs a robot"));
     };
     validate_check(carton, &options.check)
-        .map_err(|(field, m)| fail(ExportErrorCode::BadCell, format!("options.check.{field}"), m))?;
+        .map_err(|(field, m)| fail(ExportErrorCode::BadOption, format!("options.check.{field}"), m))?;
     let mut checker = Checker::new(carton, options.check).map_err(|e| {
         fail(
-            ExportErrorCode::BadCell,
+            ExportErrorCode::BadOption,
             "options.check.contactTolerance",
             format!("too large for \"{}\"", e.body),
         )

@@ -635,7 +635,8 @@ const METRIC_UNIT = { maxDim: 'mm', volume: 'cm³', aerialFolds: '', outOfReach:
 /** A row's figure as the page shows it: volumes in cm³ (the plan's are mm³). */
 const shownValue = (r, k) => (k === 'volume' ? r.volume / 1000 : r[k] ?? 0);
 const metricLabel = (k) => METRICS.find(([v]) => v === k)[1];
-const figure = (k, v) => `${Math.abs(v) >= 1e5 ? compact.format(v) : v.toLocaleString('en', { maximumFractionDigits: 1 })}${METRIC_UNIT[k] ? ` ${METRIC_UNIT[k]}` : ''}`;
+const figure = (k, v) => `${v.toLocaleString('en', { maximumFractionDigits: 1 })}${METRIC_UNIT[k] ? ` ${METRIC_UNIT[k]}` : ''}`;
+const tick = (v) => (Math.abs(v) >= 1e5 ? compact.format(v) : v.toLocaleString('en', { maximumFractionDigits: 1 }));
 
 /** About `n` round tick values (1, 2 or 5 × 10^k apart) covering lo..hi. */
 function ticks(lo, hi, n = 5) {
@@ -696,13 +697,13 @@ function drawPlot() {
   g.textAlign = 'center';
   for (const v of ticks(x0, x1).filter((v) => !integer(kx) || Number.isInteger(v))) {
     g.fillRect(px(v), h - m.b, 1, 4);
-    g.fillText(figure(kx, v).replace(/ .*/, ''), px(v), h - m.b + 14);
+    g.fillText(tick(v), px(v), h - m.b + 14);
   }
   g.fillText(`${metricLabel(kx)}`, m.l + (w - m.l - m.r) / 2, h - 3);
   g.textAlign = 'right';
   for (const v of ticks(y0, y1, 4).filter((v) => !integer(ky) || Number.isInteger(v))) {
     g.fillRect(m.l - 4, py(v), 4, 1);
-    g.fillText(figure(ky, v).replace(/ .*/, ''), m.l - 6, py(v) + 3);
+    g.fillText(tick(v), m.l - 6, py(v) + 3);
   }
   g.save(); g.translate(10, m.t + (h - m.t - m.b) / 2); g.rotate(-Math.PI / 2); g.textAlign = 'center'; g.fillText(metricLabel(ky), 0, 0); g.restore();
   g.textAlign = 'left';

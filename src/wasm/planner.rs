@@ -64,7 +64,7 @@ export type ErrorCode =
   | "disconnected" | "empty" | "unsupported"
   // arguments and options
   | "bad-argument" | "bad-option" | "bad-order" | "bad-preset"
-  // a GoFa export: the order collides, the program is not verified safe (no draft), the cell or check
+  // a GoFa export: the order collides, the program is not verified safe (no draft), the cell
   | "collision" | "unsafe" | "bad-cell"
   // the package
   | "not-initialized" | "freed" | "trap" | "internal";

@@ -95,11 +95,13 @@ test('tsc --strict accepts the README examples and rejects wrong names, for a br
   check('tsconfig.browser.json', 'browser.ts', { lib: ['es2022', 'dom'], module: 'esnext', moduleResolution: 'bundler', types: [] });
   check('tsconfig.node.json', 'node.ts', { lib: ['es2022'], module: 'nodenext', moduleResolution: 'nodenext', types: ['node'], typeRoots: [join(repo, 'node_modules/@types')] });
   // The @ts-expect-error lines are real errors: without them the browser file fails.
-  const stripped = readFileSync(new URL('types/browser.ts', import.meta.url), 'utf8').replace(/\/\/ @ts-expect-error.*\n/g, '');
+  const source = readFileSync(new URL('types/browser.ts', import.meta.url), 'utf8');
+  const expected = source.match(/\/\/ @ts-expect-error/g).length;
+  const stripped = source.replace(/\/\/ @ts-expect-error.*\n/g, '');
   write('browser.ts', stripped);
   assert.throws(() => execFileSync(process.execPath, [tsc, '-p', 'tsconfig.browser.json'], { cwd: project.dir, stdio: 'pipe' }), (e) => {
     const errors = String(e.stdout).match(/error TS\d+/g) ?? [];
-    assert.equal(errors.length, 6, String(e.stdout));
+    assert.equal(errors.length, expected, String(e.stdout));
     return true;
   });
 });
