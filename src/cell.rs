@@ -382,15 +382,19 @@ fn point3(p: [f64; 3], path: &str) -> Result<DVec3, SpecError> {
     Ok(DVec3::from(p))
 }
 
+/// RAPID's predefined `zonedata` (a module may only name these without declaring its own).
+pub const ZONES: [&str; 15] = [
+    "fine", "z0", "z1", "z5", "z10", "z15", "z20", "z30", "z40", "z50", "z60", "z80", "z100", "z150", "z200",
+];
+
 fn zone(z: &str, path: &str) -> Result<(), SpecError> {
-    let ok = z == "fine" || z.strip_prefix('z').and_then(|n| n.parse::<u32>().ok()).is_some_and(|n| n <= 200);
-    if ok {
+    if ZONES.contains(&z) {
         Ok(())
     } else {
         Err(bad(
             SpecErrorCode::OutOfRange,
             path.to_owned(),
-            format!("\"{z}\" is not a zone (fine, z0 … z200)"),
+            format!("\"{z}\" is not one of RAPID's predefined zones ({})", ZONES.join(", ")),
         ))
     }
 }

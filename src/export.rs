@@ -1022,7 +1022,7 @@ pub fn rapid(program: &Program) -> String {
                 let _ = writeln!(body, "    WaitTime {};", num(*dwell));
             }
             Primitive::Fold { segments, angle, .. } => {
-                let _ = writeln!(body, "    ! fold {}° in {} arc(s)", num(*angle), segments.len());
+                let _ = writeln!(body, "    ! fold {} deg in {} arc(s)", num(*angle), segments.len());
                 let _ = writeln!(body, "    CirPathMode \\PathFrame;");
                 for seg in segments {
                     let (c, e) = (target(&seg.circle_point, &mut targets), target(&seg.end, &mut targets));
@@ -1080,7 +1080,7 @@ pub fn rapid(program: &Program) -> String {
     }
     let _ = writeln!(
         out,
-        "  ! {} — carton \"{}\", sequence {}",
+        "  ! {} - carton \"{}\", sequence {}",
         p.planner,
         p.carton.replace('"', "'"),
         p.sequence.join(" ")
@@ -1121,5 +1121,22 @@ pub fn rapid(program: &Program) -> String {
     out += &body;
     let _ = writeln!(out, "  ENDPROC");
     let _ = writeln!(out, "ENDMODULE");
+    ascii(&out)
+}
+
+/// The module as ASCII, which every RAPID controller reads: degrees spelled out, dashes and
+/// ellipses plain, any other character outside ASCII (in a carton's, panel's or crease's name:
+/// comments only, the module's own names being ASCII) as `?`.
+fn ascii(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for ch in text.chars() {
+        match ch {
+            _ if ch.is_ascii() => out.push(ch),
+            '°' => out.push_str(" deg"),
+            '—' | '–' | '−' => out.push('-'),
+            '…' => out.push_str("..."),
+            _ => out.push('?'),
+        }
+    }
     out
 }

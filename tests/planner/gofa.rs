@@ -417,3 +417,43 @@ fn the_export_checks_the_folds_as_the_plan_did() {
     }
     assert!(found > 0, "a 45° sampled plan lists an order the continuous check refuses");
 }
+
+/// RAPID modules are ASCII whatever the carton's names, and name only RAPID's predefined zones.
+#[test]
+fn rapid_is_ascii_and_names_only_predefined_zones() {
+    let mut spec = preset("paper-tray", &PresetParams::default()).unwrap();
+    spec.name = "Bäckerei-Schachtel — 30×20".to_owned();
+    for p in &mut spec.panels {
+        if p.id == "liner" {
+            p.id = "Einlage°".to_owned();
+        }
+    }
+    for c in &mut spec.creases {
+        for end in [&mut c.parent, &mut c.child] {
+            if end == "liner" {
+                *end = "Einlage°".to_owned();
+            }
+        }
+    }
+    let c = Carton::from_spec(spec).unwrap();
+    let c = c.with_cell(paper_cell(&c)).unwrap();
+    let program = best_program(&c, vec![Criterion::AerialFolds, Criterion::MaxDim]);
+    let text = rapid(&program);
+    assert!(text.is_ascii(), "{}", text.lines().find(|l| !l.is_ascii()).unwrap_or_default());
+    assert!(
+        text.contains("carton \"B?ckerei-Schachtel - 30?20\""),
+        "{}",
+        text.lines().nth(1).unwrap_or_default()
+    );
+    assert!(text.contains("panel Einlage deg"));
+    for line in text.lines().filter(|l| l.trim_start().starts_with("Move")) {
+        let zone = line.split(", ").nth(if line.trim_start().starts_with("MoveC") { 3 } else { 2 }).unwrap();
+        assert!(cartonfold::cell::ZONES.contains(&zone), "{line}");
+    }
+    // A zone RAPID does not predefine is refused where the cell names it.
+    let mut cell = paper_cell(&c);
+    cell.motion.as_mut().unwrap().fold_zone = "z7".to_owned();
+    let e = c.with_cell(cell).unwrap_err();
+    assert_eq!((e.path.as_str(), e.code), ("cell.motion.foldZone", SpecErrorCode::OutOfRange), "{e}");
+    assert!(e.message.contains("z5, z10"), "{e}");
+}
