@@ -215,6 +215,10 @@ pub struct Pose {
     /// That solution (J1..J6, degrees), continuing from the previous pose's.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub joints: Option<[f64; 6]>,
+    /// The link ([`robot::LINKS`]) that solution puts below the bench surface, and how deep
+    /// (mm): said in the step's `unsafe` list.
+    #[serde(skip)]
+    pub link_below: Option<(&'static str, f64)>,
 }
 
 /// A rigid frame without a verdict (robot base, work object, tool).
@@ -549,6 +553,12 @@ impl Primitive {
                 let z = round(-p.position[2], 1);
                 reasons.push(format!("the {what} target is {z} mm below the bench surface"));
             }
+            if let Some((link, depth)) = p.link_below {
+                let depth = round(depth, 1);
+                reasons.push(format!(
+                    "at the {what} target the arm's {link} is {depth} mm below the bench surface"
+                ));
+            }
         };
         match &self {
             Primitive::Approach { pose: q, .. } => pose("approach", q, &mut reasons),
@@ -633,11 +643,17 @@ impl Poser<'_> {
         if let Some(q) = joints {
             self.seed = q;
         }
+        // The arm's links against the bench (the carton and fixtures are not checked yet).
+        let link_below = joints
+            .map(|q| robot::lowest_link(&self.robot.base, &q))
+            .filter(|(_, z)| *z < 0.0)
+            .map(|(name, z)| (name, -z));
         Pose {
             position: f.translation.to_array().map(|v| round(v, 3)),
             orientation: quat(f.rotation),
             reachable: envelope && (joints.is_some() || !modelled),
             joints: joints.map(|q| q.map(|a| round(a, 3))),
+            link_below,
         }
     }
 }

@@ -142,6 +142,61 @@ fn solve_linear(mut a: [[f64; 6]; 6], mut b: [f64; 6]) -> Option<[f64; 6]> {
     Some(x)
 }
 
+/// A capsule: every point within `radius` of the segment `a`–`b` (mm, in its link's frame).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Capsule {
+    /// One end of the axis.
+    pub a: DVec3,
+    /// The other end.
+    pub b: DVec3,
+    /// Radius (mm).
+    pub radius: f64,
+}
+
+/// The CRB 15000-5/0.95's links as capsules, each in its link's frame (`base_link` in the base
+/// frame, `link_k` in joint k's frame after its rotation): fitted to ROS-Industrial's collision
+/// meshes, one capsule per link, of least volume along a coordinate axis through the mesh, then
+/// rounded up to 0.1 mm. Each holds every triangle of its mesh (a test reads the meshes). The
+/// `link_6` capsule is the flange housing (a 52.5 mm disc 32.6 mm deep behind the flange face).
+/// Conservative: the elbow (`link_3`) and wrist (`link_5`) capsules are 115 and 112 mm in radius.
+pub const LINKS: [(&str, Capsule); 7] = [
+    (
+        "base_link",
+        Capsule { a: DVec3::new(-13.1, 0.0, 34.9), b: DVec3::new(-13.1, 0.0, 85.8), radius: 127.1 },
+    ),
+    ("link_1", Capsule { a: DVec3::new(-1.1, -60.7, -21.4), b: DVec3::new(-1.1, 75.1, -21.4), radius: 88.5 }),
+    ("link_2", Capsule { a: DVec3::new(0.0, -122.7, -3.7), b: DVec3::new(0.0, -122.7, 447.2), radius: 73.4 }),
+    ("link_3", Capsule { a: DVec3::new(0.4, 9.4, 2.2), b: DVec3::new(0.4, 9.4, 103.5), radius: 115.2 }),
+    ("link_4", Capsule { a: DVec3::new(109.3, 34.1, 0.0), b: DVec3::new(468.6, 34.1, 0.0), radius: 87.9 }),
+    ("link_5", Capsule { a: DVec3::new(-23.9, -5.6, 13.1), b: DVec3::new(-23.9, -5.6, 71.8), radius: 112.2 }),
+    ("link_6", Capsule { a: DVec3::new(-32.5, 0.0, 0.0), b: DVec3::new(-32.5, 0.0, 0.0), radius: 52.6 }),
+];
+
+/// The frame of each of [`LINKS`] in the robot's base frame, for joint angles `deg`.
+#[must_use]
+pub fn link_frames(deg: &[f64; 6]) -> [Frame; 7] {
+    let (joints, _) = chain(&deg.map(f64::to_radians), 0.0);
+    let mut out = [Frame::IDENTITY; 7];
+    out[1..].copy_from_slice(&joints);
+    out
+}
+
+/// The moving link (`link_2` … `link_6`: the base and shoulder stand on the bench) that comes
+/// lowest in the frame `base` places the robot in, and the height of its lowest point (mm).
+#[must_use]
+pub fn lowest_link(base: &Frame, deg: &[f64; 6]) -> (&'static str, f64) {
+    let frames = link_frames(deg);
+    let mut low = ("link_2", f64::INFINITY);
+    for ((name, c), f) in LINKS.iter().zip(&frames).skip(2) {
+        let at = base.then_local(f);
+        let z = at.point(c.a).z.min(at.point(c.b).z) - c.radius;
+        if z < low.1 {
+            low = (name, z);
+        }
+    }
+    low
+}
+
 /// RAPID's confdata `[cf1, cf4, cf6, cfx]` for joint angles (degrees): the quadrants of J1, J4
 /// and J6, and the arm configuration bits (J5 flipped: 1; J3 behind the J2 line: 2).
 #[must_use]

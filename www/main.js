@@ -505,6 +505,7 @@ async function checkRows() {
   }
   state.verdicts = null;
   document.body.dataset.verdicts = 'done';
+  if ($('only-executable').checked) renderTable();
   drawPlot();
 }
 
@@ -544,7 +545,7 @@ function showVerdict() {
   }
   const unsafe = p.header.unverified ?? [];
   if (!unsafe.length) {
-    $('export-verdict').textContent = `#${row.rank}: executable as far as the export checks (tool clear, every target in reach and above the bench), ${p.header.robot.variant}, ${p.header.provenance.cell} cell`;
+    $('export-verdict').textContent = `#${row.rank}: executable as far as the export checks (tool clear, every target in reach and above the bench, the arm's links above it at every target; not yet the arm against the carton, nor joint continuity), ${p.header.robot.variant}, ${p.header.provenance.cell} cell`;
     $('export-verdict').className = 'small ok';
   } else {
     $('export-verdict').textContent = `#${row.rank}: NOT verified safe, ${unsafe.length} point(s)${draft ? ' — a draft: each is marked in the JSON and heads the RAPID module' : ' — the robot program cannot be downloaded unless Draft is ticked'}`;
@@ -608,6 +609,9 @@ function renderTable() {
     body.appendChild(tr);
   }
   (body.querySelector('tr.selected') ?? body.rows[0])?.setAttribute('tabindex', '0');
+  $('table-empty').textContent = state.rows.length && !rows.length
+    ? `none of the ${state.rows.length.toLocaleString('en')} listed sequences passes the filters${state.verdicts ? ' (the robot programs are still being checked)' : ''}`
+    : '';
   body.addEventListener('keydown', tableKey);
   $('table').tBodies[0].replaceWith(body);
   for (const th of $('table').tHead.rows[0].cells) th.removeAttribute('aria-sort');
@@ -673,6 +677,7 @@ function drawPlot() {
   plotPoints = [];
   const rows = shownRows();
   $('pareto').replaceChildren();
+  $('pareto-title').textContent = 'Pareto front';
   if (!rows.length) return;
   const [kx, ky] = [$('plot-x').value, $('plot-y').value];
   // One point per distinct pair of figures, holding its rows best rank first.

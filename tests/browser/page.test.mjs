@@ -130,14 +130,18 @@ test('with the robot cell the table ranks by reach and shows the envelope', asyn
   const first = await page.evaluate(() => document.querySelector('#table tbody tr:first-child td.reach').textContent);
   assert.equal(first, '0', 'an executable sequence comes first');
   await page.click('#table tbody tr:first-child');
-  // Its robot program passes every check the export makes: downloadable without a draft.
-  await page.waitForFunction(() => document.querySelector('#table tbody tr:first-child td.verdict').textContent === 'yes');
+  // Every target is reachable, but with the tool level and low on the walls the arm's wrist goes
+  // below the bench: the row is not executable, and its program downloads only as a draft.
+  await page.waitForFunction(() => /^no \(\d+\)$/.test(document.querySelector('#table tbody tr:first-child td.verdict').textContent));
+  assert.match(await page.getAttribute('#table tbody tr:first-child td.verdict', 'title'), /the arm's link_\d is [\d.]+ mm below the bench surface/);
+  assert.match(await page.textContent('#export-unsafe'), /the arm's link_/);
+  assert.ok(await page.isDisabled('#dl-gofa'));
+  await page.check('#draft');
   await page.waitForFunction(() => !document.getElementById('dl-gofa').disabled);
-  assert.match(await page.textContent('#export-verdict'), /executable/);
   const [gofa] = await Promise.all([page.waitForEvent('download'), page.click('#dl-gofa')]);
   const program = JSON.parse(readFileSync(await gofa.path(), 'utf8'));
   assert.ok(validate(program), JSON.stringify(validate.errors?.slice(0, 3)));
-  assert.equal(program.header.unverified, undefined);
+  assert.ok(program.header.unverified.some((l) => l.includes("the arm's")));
   assert.deepEqual(program.header.provenance.rankBy, ['outOfReach', 'aerialFolds', 'maxDim']);
   assert.equal(program.header.provenance.cell, 'carton');
   // "executable only" keeps exactly the rows whose verdict is yes.
@@ -145,6 +149,7 @@ test('with the robot cell the table ranks by reach and shows the envelope', asyn
   const yes = await page.$$eval('#table tbody td.verdict', (tds) => tds.filter((td) => td.textContent === 'yes').length);
   await page.check('#only-executable');
   assert.equal(await page.locator('#table tbody tr').count(), yes);
+  if (!yes) assert.match(await page.textContent('#table-empty'), /^none of the 1,000 listed sequences passes the filters$/);
   await page.fill('#scrub', '3.5');
   await shot(page, 'cell');
   assert.deepEqual(errors, []);

@@ -51,8 +51,14 @@ fn the_papers_ranking_puts_unexecutable_sequences_first_and_out_of_reach_first_f
     assert_eq!(ours.sequences[0].metrics.out_of_reach, Some(0), "an executable sequence comes first");
     assert!(ours.sequences[0].metrics.aerial_folds >= paper.sequences[0].metrics.aerial_folds);
     assert_eq!(ours.count, paper.count);
-    // The arm model agrees: every pose of the executable sequence has a joint solution.
-    let program = gofa_program(&c, &ours.sequences[0].order, &ExportOptions::of_plan(&ours, 1)).unwrap();
+    // Every pose of the sequence the reach ranking puts first has a joint solution; but with the
+    // tool level and low on the walls, the arm's wrist goes below the bench (the link check), so
+    // the export refuses it unless drafted.
+    let e = gofa_program(&c, &ours.sequences[0].order, &ExportOptions::of_plan(&ours, 1)).unwrap_err();
+    assert_eq!(e.code, ExportErrorCode::Unsafe);
+    assert!(e.message.contains("the arm's link_"), "{e}");
+    let draft = ExportOptions { allow_unsafe: true, ..ExportOptions::of_plan(&ours, 1) };
+    let program = gofa_program(&c, &ours.sequences[0].order, &draft).unwrap();
     let json = serde_json::to_value(&program).unwrap();
     let mut verdicts = Vec::new();
     poses_in(&json, &mut verdicts);
@@ -184,7 +190,7 @@ fn every_quaternion_is_unit_and_rapid_declares_before_use() {
 fn a_180_fold_is_two_arcs() {
     let c = with_paper_cell("paper-tray");
     let order: Vec<String> = ["1", "2", "5", "4", "6", "3", "7"].iter().map(|s| s.to_string()).collect();
-    let program = gofa_program(&c, &order, &ExportOptions::default()).unwrap();
+    let program = gofa_program(&c, &order, &draft()).unwrap();
     let liner = program.primitives.iter().find_map(|p| match p {
         Primitive::Fold { crease, segments, .. } if crease == "7" => Some(segments.len()),
         _ => None,
@@ -456,4 +462,66 @@ fn rapid_is_ascii_and_names_only_predefined_zones() {
     let e = c.with_cell(cell).unwrap_err();
     assert_eq!((e.path.as_str(), e.code), ("cell.motion.foldZone", SpecErrorCode::OutOfRange), "{e}");
     assert!(e.message.contains("z5, z10"), "{e}");
+}
+
+/// Each link's capsule holds every triangle of the link's collision mesh (ROS-Industrial's, in
+/// `../shared/gofa-crb15000/`): a capsule is convex, so holding a triangle's corners holds it.
+#[test]
+fn each_link_capsule_contains_its_collision_mesh() {
+    let dir =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/gofa-crb15000/meshes/collision");
+    if !dir.exists() {
+        println!("skipped: ../shared/gofa-crb15000 is absent");
+        return;
+    }
+    for (name, c) in cartonfold::robot::LINKS {
+        let bytes = std::fs::read(dir.join(format!("{name}.stl"))).unwrap();
+        let count = u32::from_le_bytes(bytes[80..84].try_into().unwrap()) as usize;
+        assert_eq!(bytes.len(), 84 + 50 * count, "{name}: a binary STL");
+        let mut worst = f64::NEG_INFINITY;
+        for t in 0..count {
+            for k in 0..3 {
+                let at = 84 + 50 * t + 12 + 12 * k;
+                let v: Vec<f64> = (0..3)
+                    .map(|i| {
+                        f64::from(f32::from_le_bytes(bytes[at + 4 * i..at + 4 * i + 4].try_into().unwrap()))
+                    })
+                    .collect();
+                // Metres in the mesh, millimetres in the model.
+                let p = glam::DVec3::new(v[0], v[1], v[2]) * 1000.0;
+                let ab = c.b - c.a;
+                let s = if ab.length_squared() == 0.0 {
+                    0.0
+                } else {
+                    ((p - c.a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0)
+                };
+                worst = worst.max((p - (c.a + ab * s)).length() - c.radius);
+            }
+        }
+        assert!(worst <= 0.0, "{name}: a vertex {worst:.3} mm outside its capsule");
+        assert!(worst > -5.0, "{name}: the capsule is {:.1} mm loose everywhere", -worst);
+        println!("{name}: {count} triangles, tightest {:.2} mm inside", -worst);
+    }
+}
+
+/// The link check on poses built to be clear and to hit: the zero pose stands well above the
+/// bench; a pose that folds the arm down to a low horizontal wrist puts a link below it.
+#[test]
+fn the_lowest_link_is_found_in_the_bench_frame() {
+    use cartonfold::kinematics::Frame;
+    use cartonfold::robot::{link_frames, lowest_link, LINKS};
+    let base = Frame::IDENTITY;
+    let (_, z) = lowest_link(&base, &[0.0; 6]);
+    // Zero pose: link_2 upright from the shoulder (265 mm), its capsule's foot at -3.7 mm.
+    assert!((z - (265.0 - 3.7 - 73.4)).abs() < 1e-9, "{z}");
+    // Raised by the robot's base frame.
+    let raised = Frame { translation: glam::DVec3::new(0.0, 0.0, 100.0), ..Frame::IDENTITY };
+    assert!((lowest_link(&raised, &[0.0; 6]).1 - z - 100.0).abs() < 1e-9);
+    // Leaning 90 deg forward at J2 points the forearm straight down, into the bench.
+    let (name, low) = lowest_link(&base, &[0.0, 90.0, 0.0, 0.0, 0.0, 0.0]);
+    assert!(low < 0.0, "{name} {low}");
+    let frames = link_frames(&[0.0, 90.0, 0.0, 0.0, 0.0, 0.0]);
+    let at =
+        |k: usize| frames[k].point(LINKS[k].1.a).z.min(frames[k].point(LINKS[k].1.b).z) - LINKS[k].1.radius;
+    assert_eq!(low, (2..7).map(at).fold(f64::INFINITY, f64::min));
 }
