@@ -137,6 +137,8 @@ pub struct ToolSpec {
     pub mass: f64,
     /// Two rows of cup centres in the tool's xy plane (mm).
     pub cup_rows: [Vec<[f64; 2]>; 2],
+    /// Each cup's diameter at the board (mm); every cup must seal on the grasped panel.
+    pub cup_diameter: f64,
     /// The tool body for collisions: a box of this size (mm, along tool x, y, z) ...
     pub body_size: [f64; 3],
     /// ... whose face nearest the work is this far behind the TCP (the cups' length, mm).
@@ -151,6 +153,7 @@ impl Default for ToolSpec {
             tcp_length: 130.0,
             mass: 1.0,
             cup_rows: [row(-18.0), row(18.0)],
+            cup_diameter: 16.0,
             body_size: [120.0, 60.0, 100.0],
             body_standoff: 15.0,
         }
@@ -259,11 +262,13 @@ impl Read for RobotSpec {
 
 impl Read for ToolSpec {
     fn read(v: &Json, at: &At) -> Result<Self, JsonError> {
-        let o = Fields::new(v, at, &["tcpLength", "mass", "cupRows", "bodySize", "bodyStandoff"])?;
+        let o =
+            Fields::new(v, at, &["tcpLength", "mass", "cupRows", "cupDiameter", "bodySize", "bodyStandoff"])?;
         Ok(ToolSpec {
             tcp_length: o.req("tcpLength")?,
             mass: o.req("mass")?,
             cup_rows: o.req("cupRows")?,
+            cup_diameter: o.opt("cupDiameter")?.unwrap_or(16.0),
             body_size: o.req("bodySize")?,
             body_standoff: o.req("bodyStandoff")?,
         })
@@ -464,6 +469,7 @@ impl CellSpec {
         within(tool.tcp_length, 0.0, 1000.0, &at("tool.tcpLength"), "mm")?;
         within(tool.mass, 0.0, 12.0, &at("tool.mass"), "kg")?;
         within(tool.body_standoff, 0.0, 500.0, &at("tool.bodyStandoff"), "mm")?;
+        within(tool.cup_diameter, 1.0, 200.0, &at("tool.cupDiameter"), "mm")?;
         for (k, v) in tool.body_size.iter().enumerate() {
             within(*v, 1.0, 1000.0, &at(&format!("tool.bodySize[{k}]")), "mm")?;
         }

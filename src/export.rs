@@ -296,6 +296,10 @@ pub enum Primitive {
         pose: Pose,
         /// The cup rows switched on (0, 1).
         cup_rows: Vec<usize>,
+        /// The cups ([row, index]) that hang off the grasped panel, and by how much (mm): said
+        /// in the step's `unsafe` list.
+        #[serde(skip)]
+        cups_off: Vec<([usize; 2], f64)>,
         /// Dwell after switching (s).
         dwell: f64,
         /// What is not verified safe about this step (absent when nothing): a target out of
@@ -458,6 +462,7 @@ pub struct ToolOut {
     pub tcp: Placement,
     pub mass: f64,
     pub cup_rows: Vec<Vec<[f64; 2]>>,
+    pub cup_diameter: f64,
     pub body_size: [f64; 3],
     pub body_standoff: f64,
 }
@@ -562,7 +567,27 @@ impl Primitive {
         };
         match &self {
             Primitive::Approach { pose: q, .. } => pose("approach", q, &mut reasons),
-            Primitive::Grasp { pose: q, .. } => pose("grasp", q, &mut reasons),
+            Primitive::Grasp { pose: q, cups_off, panel, .. } => {
+                pose("grasp", q, &mut reasons);
+                if !cups_off.is_empty() {
+                    let most = round(cups_off.iter().map(|(_, off)| *off).fold(0.0, f64::max), 1);
+                    let rows: Vec<String> = (0..2)
+                        .filter_map(|r| {
+                            let ks: Vec<String> = cups_off
+                                .iter()
+                                .filter(|([row, _], _)| *row == r)
+                                .map(|([_, k], _)| (k + 1).to_string())
+                                .collect();
+                            (!ks.is_empty()).then(|| format!("row {} cup(s) {}", r + 1, ks.join(", ")))
+                        })
+                        .collect();
+                    reasons.push(format!(
+                        "{} suction cup(s) hang off panel {panel}, by up to {most} mm ({})",
+                        cups_off.len(),
+                        rows.join("; ")
+                    ));
+                }
+            }
             Primitive::Retreat { pose: q, .. } => pose("retreat", q, &mut reasons),
             Primitive::Fold { segments, tool_hit, .. } => {
                 if let Some(hit) = tool_hit {
@@ -814,6 +839,7 @@ pub fn gofa_program(
             face: verdict.face,
             pose: poser.pose(&start),
             cup_rows: vec![0, 1],
+            cups_off: cups_off(carton, cell, c, &grasp),
             dwell: m.dwell,
             unsafe_because: Vec::new(),
         });
@@ -890,6 +916,7 @@ pub fn gofa_program(
             }),
             mass: cell.tool.mass,
             cup_rows: cell.tool.cup_rows.to_vec(),
+            cup_diameter: cell.tool.cup_diameter,
             body_size: cell.tool.body_size,
             body_standoff: cell.tool.body_standoff,
         },
@@ -941,6 +968,32 @@ pub fn gofa_program(
         }
     }
     Ok(program)
+}
+
+/// The cups of the grasp `grasp` (in the crease child's frame) whose disc is not wholly on the
+/// child panel, with how far it reaches past the outline (mm): the cup centre's distance outside
+/// the outline plus the radius, or the radius less its distance inside.
+fn cups_off(carton: &Carton, cell: &Cell, c: CreaseId, grasp: &Frame) -> Vec<([usize; 2], f64)> {
+    let outline = &carton.panels[carton.creases[c.index()].child.index()].outline;
+    let radius = cell.tool.cup_diameter * 0.5;
+    let mut out = Vec::new();
+    for (row, cups) in cell.tool.cup_rows.iter().enumerate() {
+        for (k, [x, y]) in cups.iter().enumerate() {
+            let at = grasp.point(DVec3::new(*x, *y, 0.0)).truncate();
+            let edge = (0..outline.len())
+                .map(|i| {
+                    let (a, b) = (outline[i], outline[(i + 1) % outline.len()]);
+                    let t = ((at - a).dot(b - a) / (b - a).length_squared()).clamp(0.0, 1.0);
+                    (at - (a + (b - a) * t)).length()
+                })
+                .fold(f64::INFINITY, f64::min);
+            let off = if crate::geometry::inside(at, outline) { radius - edge } else { radius + edge };
+            if off > 1e-6 {
+                out.push(([row, k], off));
+            }
+        }
+    }
+    out
 }
 
 /// An L-support into the inner corner of crease `c` (folded in `folded`).

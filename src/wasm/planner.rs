@@ -37,7 +37,7 @@ export interface CellSpec {
   format?: "cartonfold/cell@1";
   fixtures?: FixtureSpec[];
   robot?: { variant?: "CRB 15000-5/0.95" | "CRB 15000-10/1.52" | "CRB 15000-12/1.27"; position: [number, number, number]; yaw?: number; home?: [number, number, number, number, number, number] };
-  tool?: { tcpLength: number; mass: number; cupRows: [[number, number][], [number, number][]]; bodySize: [number, number, number]; bodyStandoff: number };
+  tool?: { tcpLength: number; mass: number; cupRows: [[number, number][], [number, number][]]; cupDiameter?: number; bodySize: [number, number, number]; bodyStandoff: number };
   workObject?: { datum: [number, number] };
   stabilizers?: { id: string; position: [number, number, number] }[];
   dispenser?: { position: [number, number, number] };
@@ -204,7 +204,7 @@ export interface GofaProgram {
     quaternionOrder: "w,x,y,z";
     robot: { variant: string; base: GofaPlacement; home: number[] };
     workObject: { name: string; userFrame: GofaPlacement; objectFrame: GofaPlacement };
-    tool: { name: string; tcp: GofaPlacement; mass: number; cupRows: [number, number][][]; bodySize: [number, number, number]; bodyStandoff: number };
+    tool: { name: string; tcp: GofaPlacement; mass: number; cupRows: [number, number][][]; cupDiameter: number; bodySize: [number, number, number]; bodyStandoff: number };
     /** The fixtures every fold was checked against. */
     fixtures: { id: string; min: [number, number, number]; max: [number, number, number] }[];
     signals: { vacuum: string; vacuumOk: string; stabilizers: string };

@@ -525,3 +525,33 @@ fn the_lowest_link_is_found_in_the_bench_frame() {
         |k: usize| frames[k].point(LINKS[k].1.a).z.min(frames[k].point(LINKS[k].1.b).z) - LINKS[k].1.radius;
     assert_eq!(low, (2..7).map(at).fold(f64::INFINITY, f64::min));
 }
+
+/// Every suction cup must seal on the grasped panel: on the tray's narrow corner flaps the outer
+/// cups hang off (the grasp is marked unsafe, naming them), on its walls every cup is on the board.
+#[test]
+fn cups_that_hang_off_the_grasped_panel_are_named() {
+    let c = Carton::from_spec(preset("tray", &PresetParams::default()).unwrap()).unwrap();
+    let p = plan(&c, &PlanOptions { top: 1, ..PlanOptions::default() }).unwrap();
+    let program = gofa_program(&c, &p.sequences[0].order, &draft()).unwrap();
+    assert_eq!(program.header.tool.cup_diameter, 16.0);
+    let mut off = 0;
+    for step in &program.primitives {
+        let Primitive::Grasp { panel, unsafe_because, .. } = step else { continue };
+        let cups: Vec<&String> = unsafe_because.iter().filter(|r| r.contains("suction cup(s) hang off")).collect();
+        if panel.contains('-') {
+            // back-left, front-right, ...: corner flaps narrower than the cup rows.
+            assert_eq!(cups.len(), 1, "{panel}: {unsafe_because:?}");
+            assert!(cups[0].starts_with(&format!("4 suction cup(s) hang off panel {panel}, by up to ")), "{}", cups[0]);
+            assert!(cups[0].ends_with("(row 1 cup(s) 1, 4; row 2 cup(s) 1, 4)"), "{}", cups[0]);
+            off += 1;
+        } else {
+            assert!(cups.is_empty(), "{panel}: {cups:?}");
+        }
+    }
+    assert_eq!(off, 4);
+    // A cup diameter the tool cannot have is refused where the cell names it.
+    let mut cell = paper_cell(&c);
+    cell.tool.as_mut().unwrap().cup_diameter = 0.0;
+    let e = c.with_cell(cell).unwrap_err();
+    assert_eq!((e.path.as_str(), e.code), ("cell.tool.cupDiameter", SpecErrorCode::OutOfRange), "{e}");
+}
