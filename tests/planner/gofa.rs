@@ -537,11 +537,16 @@ fn cups_that_hang_off_the_grasped_panel_are_named() {
     let mut off = 0;
     for step in &program.primitives {
         let Primitive::Grasp { panel, unsafe_because, .. } = step else { continue };
-        let cups: Vec<&String> = unsafe_because.iter().filter(|r| r.contains("suction cup(s) hang off")).collect();
+        let cups: Vec<&String> =
+            unsafe_because.iter().filter(|r| r.contains("suction cup(s) hang off")).collect();
         if panel.contains('-') {
             // back-left, front-right, ...: corner flaps narrower than the cup rows.
             assert_eq!(cups.len(), 1, "{panel}: {unsafe_because:?}");
-            assert!(cups[0].starts_with(&format!("4 suction cup(s) hang off panel {panel}, by up to ")), "{}", cups[0]);
+            assert!(
+                cups[0].starts_with(&format!("4 suction cup(s) hang off panel {panel}, by up to ")),
+                "{}",
+                cups[0]
+            );
             assert!(cups[0].ends_with("(row 1 cup(s) 1, 4; row 2 cup(s) 1, 4)"), "{}", cups[0]);
             off += 1;
         } else {
