@@ -1,5 +1,6 @@
-//! The GoFa CRB 15000-5/0.95's arm: forward kinematics from ROS-Industrial's joint origins and a
-//! numerical inverse (damped least squares on the geometric Jacobian) within the joint limits.
+//! The GoFa CRB 15000-5/0.95's arm: forward kinematics from ROS-Industrial's joint origins, a
+//! numerical inverse (damped least squares on the geometric Jacobian) within the joint limits,
+//! and the links as capsules fitted to the model's collision meshes.
 //! The wrist is not spherical (J6 sits 80 mm off the J4 axis), so there is no closed form.
 //!
 //! Frames: the robot's base frame (mm); the tool frame is `tool0` (the flange, z out of it)
@@ -157,8 +158,9 @@ pub struct Capsule {
 /// frame, `link_k` in joint k's frame after its rotation): fitted to ROS-Industrial's collision
 /// meshes, one capsule per link, of least volume along a coordinate axis through the mesh, then
 /// rounded up to 0.1 mm. Each holds every triangle of its mesh (a test reads the meshes). The
-/// `link_6` capsule is the flange housing (a 52.5 mm disc 32.6 mm deep behind the flange face).
-/// Conservative: the elbow (`link_3`) and wrist (`link_5`) capsules are 115 and 112 mm in radius.
+/// `link_6` one is a ball about the flange housing (a 52.5 mm disc 32.6 mm deep behind the
+/// flange face). Conservative: the elbow (`link_3`) and wrist (`link_5`) capsules are 115 and
+/// 112 mm in radius (the meshes' long triangles leave a split into two capsules no smaller).
 pub const LINKS: [(&str, Capsule); 7] = [
     (
         "base_link",
