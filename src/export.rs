@@ -441,6 +441,9 @@ pub struct Units {
 #[serde(rename_all = "camelCase")]
 pub struct RobotOut {
     pub variant: String,
+    /// Whether the variant's arm is modelled (joint solutions, links against the bench); `false`:
+    /// its reach is the wrist-centre envelope only, and the program cannot be verified.
+    pub arm_model: bool,
     pub base: Placement,
     pub home: [f64; 6],
 }
@@ -520,6 +523,13 @@ impl Program {
     #[must_use]
     pub fn unverified(&self) -> Vec<String> {
         let mut out = Vec::new();
+        if !self.header.robot.arm_model {
+            out.push(format!(
+                "the {} has no arm model here: only its wrist-centre envelope was checked, not its \
+                 joint solutions nor its links",
+                self.header.robot.variant
+            ));
+        }
         for p in &self.primitives {
             if let Some((crease, reasons)) = p.unsafe_because() {
                 out.extend(reasons.iter().map(|r| format!("crease {crease}: {r}")));
@@ -897,6 +907,7 @@ pub fn gofa_program(
         quaternion_order: "w,x,y,z",
         robot: RobotOut {
             variant: robot.variant.name.to_owned(),
+            arm_model: robot.variant.name == crate::cell::VARIANTS[0].name,
             base: placement(&robot.base),
             home: robot.home,
         },
@@ -951,6 +962,17 @@ pub fn gofa_program(
     let mut program = Program { format: PROGRAM_FORMAT, header, primitives };
     program.header.unverified = program.unverified();
     if !options.allow_unsafe {
+        if !program.header.robot.arm_model {
+            return Err(fail(
+                ExportErrorCode::Unsafe,
+                "cell.robot.variant",
+                format!(
+                    "the {} has no arm model here, so its program cannot be verified; a draft \
+                     (allowUnsafe, or --draft) exports it marked",
+                    program.header.robot.variant
+                ),
+            ));
+        }
         let first =
             program.primitives.iter().filter_map(Primitive::unsafe_because).find(|(_, r)| !r.is_empty());
         if let Some((crease, reasons)) = first {

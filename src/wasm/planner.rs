@@ -202,7 +202,7 @@ export interface GofaProgram {
   header: {
     units: { length: "mm"; angle: "deg"; time: "s" };
     quaternionOrder: "w,x,y,z";
-    robot: { variant: string; base: GofaPlacement; home: number[] };
+    robot: { variant: string; armModel: boolean; base: GofaPlacement; home: number[] };
     workObject: { name: string; userFrame: GofaPlacement; objectFrame: GofaPlacement };
     tool: { name: string; tcp: GofaPlacement; mass: number; cupRows: [number, number][][]; cupDiameter: number; bodySize: [number, number, number]; bodyStandoff: number };
     /** The fixtures every fold was checked against. */

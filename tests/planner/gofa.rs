@@ -560,3 +560,25 @@ fn cups_that_hang_off_the_grasped_panel_are_named() {
     let e = c.with_cell(cell).unwrap_err();
     assert_eq!((e.path.as_str(), e.code), ("cell.tool.cupDiameter", SpecErrorCode::OutOfRange), "{e}");
 }
+
+/// The 10/1.52 and 12/1.27 have no arm model here: their programs say so in the header, head the
+/// RAPID module's warning block with it, and are refused unless drafted.
+#[test]
+fn a_variant_without_an_arm_model_is_marked_envelope_only() {
+    let c = Carton::from_spec(preset("paper-tray", &PresetParams::default()).unwrap()).unwrap();
+    let p = plan(&c, &PlanOptions { top: 1, ..PlanOptions::default() }).unwrap();
+    for variant in ["CRB 15000-10/1.52", "CRB 15000-12/1.27"] {
+        let mut cell = paper_cell(&c);
+        cell.robot.as_mut().unwrap().variant = variant.to_owned();
+        let big = c.with_cell(cell).unwrap();
+        let e = gofa_program(&big, &p.sequences[0].order, &ExportOptions::default()).unwrap_err();
+        assert_eq!((e.code, e.path.as_str()), (ExportErrorCode::Unsafe, "cell.robot.variant"), "{e}");
+        let program = gofa_program(&big, &p.sequences[0].order, &draft()).unwrap();
+        assert!(!program.header.robot.arm_model);
+        let first = &program.header.unverified[0];
+        assert!(first.starts_with(&format!("the {variant} has no arm model here")), "{first}");
+        assert!(rapid(&program).lines().nth(2).unwrap().contains("has no arm model here"));
+    }
+    let modelled = gofa_program(&with_paper_cell("paper-tray"), &p.sequences[0].order, &draft()).unwrap();
+    assert!(modelled.header.robot.arm_model);
+}
