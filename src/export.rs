@@ -16,7 +16,7 @@ use glam::{DMat3, DQuat, DVec3};
 use serde::Serialize;
 
 use crate::cell::{paper_cell, Cell, CellSpec, Robot};
-use crate::collision::{CheckMode, CheckOptions, Checker};
+use crate::collision::{CheckOptions, Checker};
 use crate::json::{At, Fields, Json, JsonError, Read};
 use crate::kinematics::{crease_axis, poses, Frame};
 use crate::metrics::is_aerial_in;
@@ -24,7 +24,7 @@ use crate::model::{Carton, CreaseId, FixtureSpec};
 use crate::rank::Terms;
 use crate::reach::{backed_off, fold_reach, grasp_local, reaches, tcp_at, Face};
 use crate::robot;
-use crate::search::{state_terms, validate_check, CheckUsed, Metrics, Plan};
+use crate::search::{check_mode, state_terms, validate_check, CheckField, CheckUsed, Metrics, Plan};
 
 /// The program format tag.
 pub const PROGRAM_FORMAT: &str = "cartonfold/gofa-program@1";
@@ -178,18 +178,10 @@ impl ExportOptionsSpec {
             ..ExportOptions::default()
         };
         if let Some(check) = &self.check {
-            o.check.mode = match (check.mode.as_deref(), check.tolerance_angle) {
-                (None | Some("continuous"), None) => CheckMode::Continuous,
-                (None | Some("continuous"), Some(_)) => {
-                    return Err(bad("check.toleranceAngle", "applies to the sampled check only".to_owned()))
-                }
-                (Some("sampled"), step) => {
-                    CheckMode::Sampled { step_deg: step.unwrap_or(crate::collision::DEFAULT_TOLERANCE_ANGLE) }
-                }
-                (Some(m), _) => {
-                    return Err(bad("check.mode", format!("\"{m}\" is not continuous or sampled")))
-                }
-            };
+            o.check.mode =
+                check_mode(check.mode.as_deref(), check.tolerance_angle).map_err(|(field, m)| {
+                    bad(if field == CheckField::Mode { "check.mode" } else { "check.toleranceAngle" }, m)
+                })?;
             o.check.contact_tolerance = check.contact_tolerance.unwrap_or(o.check.contact_tolerance);
         }
         if let Some(names) = &self.rank_by {
@@ -1158,14 +1150,14 @@ pub fn rapid(program: &Program) -> String {
     let mut out = String::new();
     let _ = writeln!(out, "MODULE CartonFold");
     // Never silently unsafe: what the planner could not verify heads the module.
-    let unverified = program.unverified();
+    let unverified = &h.unverified;
     if !unverified.is_empty() {
         let _ = writeln!(
             out,
             "  ! WARNING: NOT VERIFIED SAFE. Check these {} points before running:",
             unverified.len()
         );
-        for line in &unverified {
+        for line in unverified {
             let _ = writeln!(out, "  !   {line}");
         }
     }

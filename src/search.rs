@@ -247,23 +247,39 @@ impl PlanOptionsSpec {
             Some("tree") => SearchMode::Tree,
             Some(m) => return Err(PlanError::new("options.mode", format!("\"{m}\" is not memo or tree"))),
         };
-        o.check.mode = match (self.check.as_deref(), self.tolerance_angle) {
-            (None | Some("continuous"), None) => CheckMode::Continuous,
-            (None | Some("continuous"), Some(_)) => {
-                return Err(PlanError::new(
-                    "options.toleranceAngle",
-                    "applies to the sampled check only".to_owned(),
-                ))
-            }
-            (Some("sampled"), step) => {
-                CheckMode::Sampled { step_deg: step.unwrap_or(DEFAULT_TOLERANCE_ANGLE) }
-            }
-            (Some(m), _) => {
-                return Err(PlanError::new("options.check", format!("\"{m}\" is not continuous or sampled")))
-            }
-        };
+        o.check.mode = check_mode(self.check.as_deref(), self.tolerance_angle).map_err(|(field, m)| {
+            PlanError::new(
+                if field == CheckField::Mode { "options.check" } else { "options.toleranceAngle" },
+                m,
+            )
+        })?;
         o.check.contact_tolerance = self.contact_tolerance.unwrap_or(o.check.contact_tolerance);
         Ok(o)
+    }
+}
+
+/// Which of a check's two fields [`check_mode`] refuses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum CheckField {
+    /// `continuous` or `sampled`.
+    Mode,
+    /// The sampled check's step.
+    ToleranceAngle,
+}
+
+/// The check mode a mode name (default `continuous`) and a sampling step (default
+/// [`DEFAULT_TOLERANCE_ANGLE`], for the sampled check only) ask for: plan and export options
+/// read it alike.
+pub(crate) fn check_mode(mode: Option<&str>, step: Option<f64>) -> Result<CheckMode, (CheckField, String)> {
+    match (mode, step) {
+        (None | Some("continuous"), None) => Ok(CheckMode::Continuous),
+        (None | Some("continuous"), Some(_)) => {
+            Err((CheckField::ToleranceAngle, "applies to the sampled check only".to_owned()))
+        }
+        (Some("sampled"), step) => {
+            Ok(CheckMode::Sampled { step_deg: step.unwrap_or(DEFAULT_TOLERANCE_ANGLE) })
+        }
+        (Some(m), _) => Err((CheckField::Mode, format!("\"{m}\" is not continuous or sampled"))),
     }
 }
 

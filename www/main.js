@@ -69,11 +69,13 @@ function loadSpec(spec, source, keepView = false) {
   state.carton?.free();
   state.spec = spec;
   state.carton = carton;
+  // The validated spec (every field filled in), read once: the animation asks for it each frame.
+  state.cartonSpec = carton.spec();
   document.body.classList.remove('stale');
   $('carton-name').textContent = `${carton.name || source} — ${carton.thickness} mm board`;
   document.body.dataset.source = source;
   const ids = carton.panelIds;
-  const creases = carton.spec().creases.map((c) => ({ id: c.id, child: ids.indexOf(c.child), line: c.line, final: c.final }));
+  const creases = state.cartonSpec.creases.map((c) => ({ id: c.id, child: ids.indexOf(c.child), line: c.line, final: c.final }));
   viewer.setCarton(carton.outlines(), creases, carton.thickness, keepView);
   fillCreaseEditor();
   applyCell(keepView);
@@ -89,7 +91,7 @@ function loadSpec(spec, source, keepView = false) {
 // a final angle, a mountain/valley flip, the base panel. For presets and imports alike.
 
 function fillCreaseEditor() {
-  const spec = state.carton.spec();
+  const spec = state.cartonSpec;
   const base = $('base');
   base.replaceChildren(...spec.panels.map((p) => new Option(p.id, p.id)));
   base.value = spec.base;
@@ -112,7 +114,7 @@ function showCrease() {
 
 /** Loads the spec with `edit` applied to a copy, named as edited. */
 function editSpec(edit, what) {
-  const spec = structuredClone(state.carton.spec());
+  const spec = structuredClone(state.cartonSpec);
   edit(spec);
   const source = document.body.dataset.source.replace(/ \(edited\)$/, '');
   const picked = $('crease').value;
@@ -144,7 +146,7 @@ $('base').addEventListener('change', () => {
 $('show-crease-ids').addEventListener('change', () => { $('view').classList.toggle('no-crease-ids', !$('show-crease-ids').checked); });
 // A click on a crease's id, or on a panel (the crease that turns it), picks that crease.
 viewer.onPick = ({ crease, panel }) => {
-  const spec = state.carton.spec();
+  const spec = state.cartonSpec;
   const c = crease ? spec.creases.find((x) => x.id === crease) : spec.creases.find((x) => x.child === panel);
   if (!c) return;
   $('crease').value = c.id;
@@ -830,7 +832,7 @@ async function select(row) {
 
 /** The crease angles at time t (fold k runs from t = k to k + 1). */
 function anglesAt(t) {
-  const spec = state.carton.spec();
+  const spec = state.cartonSpec;
   const order = state.selected?.order ?? [];
   const angles = Object.fromEntries(spec.creases.map((c) => [c.id, c.initial ?? 0]));
   order.forEach((id, k) => {
@@ -874,7 +876,7 @@ function showState(t) {
 
 /** The spec's crease `id`, with its panels and angles. */
 function creaseOf(id) {
-  return state.carton.spec().creases.find((c) => c.id === id);
+  return state.cartonSpec.creases.find((c) => c.id === id);
 }
 
 /** "3. crease liner: +180° valley, flat onto front", one per fold of the selected sequence; a
@@ -925,7 +927,7 @@ function toolAt(t) {
 }
 
 function showBlocked(b) {
-  const spec = state.carton.spec();
+  const spec = state.cartonSpec;
   const angles = Object.fromEntries(spec.creases.map((c) => [c.id, b.folded.includes(c.id) ? c.final : c.initial ?? 0]));
   angles[b.crease] = b.angle;
   state.playing = false;

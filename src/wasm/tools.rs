@@ -93,14 +93,10 @@ pub fn export_verdicts(spec: JsValue, orders: JsValue, options: JsValue) -> Resu
         #[serde(skip_serializing_if = "Option::is_none")]
         error: Option<Refusal>,
     }
-    let mut carton = carton(&spec)?;
+    let carton = carton(&spec)?;
     let orders: Vec<Vec<String>> = from_js(&orders, "orders")?;
-    let spec: ExportOptionsSpec = optional(&options, "options")?.unwrap_or_default();
-    if let Some(cell) = spec.cell.clone() {
-        carton = carton.with_cell(cell).map_err(|e| spec_error(&e))?;
-    }
-    let options =
-        export::ExportOptions { allow_unsafe: true, ..spec.to_options().map_err(|e| export_error(&e))? };
+    let (carton, options) = exporting(carton, &options)?;
+    let options = export::ExportOptions { allow_unsafe: true, ..options };
     let verdicts: Vec<Verdict> = orders
         .iter()
         .map(|order| match export::gofa_program(&carton, order, &options) {
@@ -123,13 +119,18 @@ fn export_error(e: &export::ExportError) -> JsValue {
     error(e.code.as_str(), &e.path, &e.message)
 }
 
-fn program(spec: &JsValue, order: &JsValue, options: &JsValue) -> Result<export::Program, JsValue> {
-    let mut carton = carton(spec)?;
-    let order: Vec<String> = from_js(order, "order")?;
+/// `carton` with the options' cell in place of its own, when given, and the export options.
+fn exporting(mut carton: Carton, options: &JsValue) -> Result<(Carton, export::ExportOptions), JsValue> {
     let spec: ExportOptionsSpec = optional(options, "options")?.unwrap_or_default();
     if let Some(cell) = spec.cell.clone() {
         carton = carton.with_cell(cell).map_err(|e| spec_error(&e))?;
     }
-    let options = spec.to_options().map_err(|e| export_error(&e))?;
+    Ok((carton, spec.to_options().map_err(|e| export_error(&e))?))
+}
+
+fn program(spec: &JsValue, order: &JsValue, options: &JsValue) -> Result<export::Program, JsValue> {
+    let carton = carton(spec)?;
+    let order: Vec<String> = from_js(order, "order")?;
+    let (carton, options) = exporting(carton, options)?;
     export::gofa_program(&carton, &order, &options).map_err(|e| export_error(&e))
 }

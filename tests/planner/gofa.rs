@@ -307,14 +307,30 @@ fn no_unsafe_primitive_of_any_style_leaves_unmarked() {
                 .map_or(Vec::new(), |a| a.iter().map(|l| l.as_str().unwrap().to_owned()).collect());
             assert_eq!(listed, program.unverified(), "{}", info.name);
             let named = |crease: &str| listed.iter().any(|l| l.starts_with(&format!("crease {crease}:")));
+            // The robot's base as the header places it, for the arm's links.
+            let base = &json["header"]["robot"]["base"];
+            let [x, y, z] = [0, 1, 2].map(|k| base["position"][k].as_f64().unwrap());
+            let [w, qx, qy, qz] = [0, 1, 2, 3].map(|k| base["orientation"][k].as_f64().unwrap());
+            let base = cartonfold::kinematics::Frame {
+                rotation: glam::DQuat::from_xyzw(qx, qy, qz, w),
+                translation: glam::DVec3::new(x, y, z),
+            };
             for p in json["primitives"].as_array().unwrap() {
                 let crease = p["crease"].as_str().unwrap_or("");
                 let mut poses = Vec::new();
                 poses_in(p, &mut poses);
+                let link_low = |q: &Value| {
+                    q["joints"].as_array().is_some_and(|j| {
+                        let j: [f64; 6] = std::array::from_fn(|k| j[k].as_f64().unwrap());
+                        // The exported joints are rounded to 0.001°: a link within 0.1 mm of the
+                        // bench may land either side.
+                        cartonfold::robot::lowest_link(&base, &j).1 < -0.1
+                    })
+                };
                 let bad = p["toolClear"] == false
-                    || poses
-                        .iter()
-                        .any(|q| q["reachable"] == false || q["position"][2].as_f64().unwrap() < 0.0);
+                    || poses.iter().any(|q| {
+                        q["reachable"] == false || q["position"][2].as_f64().unwrap() < 0.0 || link_low(q)
+                    });
                 if bad {
                     unsafe_seen += 1;
                     assert!(named(crease), "{}: {p} is not in {listed:?}", info.name);
@@ -323,6 +339,13 @@ fn no_unsafe_primitive_of_any_style_leaves_unmarked() {
             let text = rapid(&program);
             let warned = text.lines().nth(1).is_some_and(|l| l.contains("WARNING: NOT VERIFIED SAFE"));
             assert_eq!(warned, !listed.is_empty(), "{}", info.name);
+            // Without a draft, exactly the programs with something listed are refused.
+            let strict = gofa_program(&c, &p.sequences[0].order, &ExportOptions::of_plan(&p, 1));
+            assert_eq!(strict.is_err(), !listed.is_empty(), "{}", info.name);
+            if let Err(e) = strict {
+                assert_eq!(e.code, ExportErrorCode::Unsafe, "{}: {e}", info.name);
+            }
+            println!("{} ({}): {} unsafe point(s)", info.name, program.header.provenance.cell, listed.len());
         }
     }
     // The styles' first sequences do hit and dip below the bench: the check meets real cases.

@@ -465,7 +465,7 @@ fn export(
             Fail::Input(format!("--pick {pick}: {e}"))
         }
     })?;
-    for line in program.unverified() {
+    for line in &program.header.unverified {
         eprintln!("cartonfold: warning: the draft program is not verified safe: {line}");
     }
     if let Some(path) = gofa {
