@@ -207,7 +207,7 @@ pub struct Pose {
     /// That solution (J1..J6, degrees), continuing from the previous pose's.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub joints: Option<[f64; 6]>,
-    /// The link ([`robot::LINKS`]) that solution puts below the bench surface, and how deep
+    /// The link ([`robot::ARM`]) that solution puts below the bench surface, and how deep
     /// (mm): said in the step's `unsafe` list.
     #[serde(skip)]
     pub link_below: Option<(&'static str, f64)>,
@@ -841,7 +841,7 @@ pub fn gofa_program(
             face: verdict.face,
             pose: poser.pose(&start),
             cup_rows: vec![0, 1],
-            cups_off: cups_off(carton, cell, c, &grasp),
+            cups_off: cups_off_panel(carton, cell, c, &grasp),
             dwell: m.dwell,
             unsafe_because: Vec::new(),
         });
@@ -987,7 +987,12 @@ pub fn gofa_program(
 /// The cups of the grasp `grasp` (in the crease child's frame) whose disc is not wholly on the
 /// child panel, with how far it reaches past the outline (mm): the cup centre's distance outside
 /// the outline plus the radius, or the radius less its distance inside.
-fn cups_off(carton: &Carton, cell: &Cell, c: CreaseId, grasp: &Frame) -> Vec<([usize; 2], f64)> {
+pub(crate) fn cups_off_panel(
+    carton: &Carton,
+    cell: &Cell,
+    c: CreaseId,
+    grasp: &Frame,
+) -> Vec<([usize; 2], f64)> {
     let outline = &carton.panels[carton.creases[c.index()].child.index()].outline;
     let radius = cell.tool.cup_diameter * 0.5;
     let mut out = Vec::new();

@@ -30,6 +30,7 @@ pub mod json;
 pub mod kinematics;
 pub mod metrics;
 pub mod model;
+pub mod motion;
 pub mod presets;
 pub mod rank;
 pub mod reach;

@@ -38,13 +38,22 @@ pub enum Face {
 /// The TCP frame at the grasp, in the crease child's local frame.
 #[must_use]
 pub fn grasp_local(carton: &Carton, c: CreaseId, face: Face) -> Frame {
+    grasp_at(carton, c, face, 0.5, 0.0)
+}
+
+/// The TCP frame of a grasp on `face` at fraction `along` of the crease (0 its start, 1 its
+/// end), the tool turned `roll` degrees about its axis from x along the crease.
+#[must_use]
+pub fn grasp_at(carton: &Carton, c: CreaseId, face: Face, along: f64, roll: f64) -> Frame {
     let crease = &carton.creases[c.index()];
     let outline = &carton.panels[crease.child.index()].outline;
-    let along = (crease.end - crease.start).normalize();
-    let into = DVec2::new(-along.y, along.x);
+    let dir = (crease.end - crease.start).normalize();
+    let into = DVec2::new(-dir.y, dir.x);
     let reach = outline.iter().map(|v| (*v - crease.start).dot(into)).fold(0.0, f64::max);
     let depth = (reach - EDGE_MARGIN).max(0.5 * reach);
-    let mut point = (crease.start + crease.end) * 0.5 + into * depth;
+    let on_crease =
+        if along == 0.5 { (crease.start + crease.end) * 0.5 } else { crease.start.lerp(crease.end, along) };
+    let mut point = on_crease + into * depth;
     if !crate::geometry::inside(point, outline) {
         point = crate::geometry::interior_point(outline);
     }
@@ -52,8 +61,15 @@ pub fn grasp_local(carton: &Carton, c: CreaseId, face: Face) -> Frame {
         Face::Inside => (carton.thickness, -DVec3::Z),
         Face::Outside => (0.0, DVec3::Z),
     };
-    let x = along.extend(0.0);
+    let x = dir.extend(0.0);
     let rotation = DQuat::from_mat3(&DMat3::from_cols(x, axis.cross(x), axis));
+    // (No turn leaves the rotation exactly as it was.)
+    let half = roll.to_radians() * 0.5;
+    let rotation = if roll == 0.0 {
+        rotation
+    } else {
+        rotation * DQuat::from_xyzw(0.0, 0.0, libm::sin(half), libm::cos(half))
+    };
     Frame { rotation, translation: point.extend(z) }
 }
 

@@ -487,43 +487,46 @@ fn rapid_is_ascii_and_names_only_predefined_zones() {
     assert!(e.message.contains("z5, z10"), "{e}");
 }
 
-/// Each link's capsule holds every triangle of the link's collision mesh (ROS-Industrial's, in
-/// `../shared/gofa-crb15000/`): a capsule is convex, so holding a triangle's corners holds it.
+/// Each link's shape holds every vertex of the link's collision mesh (ROS-Industrial's, in
+/// `../shared/gofa-crb15000/`), so every triangle (the shape is convex), and is tight.
 #[test]
-fn each_link_capsule_contains_its_collision_mesh() {
+fn each_link_shape_contains_its_collision_mesh() {
+    use parry3d::query::PointQuery;
     let dir =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/gofa-crb15000/meshes/collision");
     if !dir.exists() {
         println!("skipped: ../shared/gofa-crb15000 is absent");
         return;
     }
-    for (name, c) in cartonfold::robot::LINKS {
-        let bytes = std::fs::read(dir.join(format!("{name}.stl"))).unwrap();
+    for hull in cartonfold::robot::ARM {
+        let bytes = std::fs::read(dir.join(format!("{}.stl", hull.name))).unwrap();
         let count = u32::from_le_bytes(bytes[80..84].try_into().unwrap()) as usize;
-        assert_eq!(bytes.len(), 84 + 50 * count, "{name}: a binary STL");
-        let mut worst = f64::NEG_INFINITY;
+        assert_eq!(bytes.len(), 84 + 50 * count, "{}: a binary STL", hull.name);
+        let points: Vec<glam::Vec3> = hull.points.iter().map(|p| glam::DVec3::from(*p).as_vec3()).collect();
+        let shape = parry3d::shape::ConvexPolyhedron::from_convex_hull(&points).unwrap();
+        let mut worst = 0.0f64;
         for t in 0..count {
             for k in 0..3 {
                 let at = 84 + 50 * t + 12 + 12 * k;
-                let v: Vec<f64> = (0..3)
-                    .map(|i| {
-                        f64::from(f32::from_le_bytes(bytes[at + 4 * i..at + 4 * i + 4].try_into().unwrap()))
-                    })
+                let v: Vec<f32> = (0..3)
+                    .map(|i| f32::from_le_bytes(bytes[at + 4 * i..at + 4 * i + 4].try_into().unwrap()))
                     .collect();
                 // Metres in the mesh, millimetres in the model.
-                let p = glam::DVec3::new(v[0], v[1], v[2]) * 1000.0;
-                let ab = c.b - c.a;
-                let s = if ab.length_squared() == 0.0 {
-                    0.0
-                } else {
-                    ((p - c.a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0)
-                };
-                worst = worst.max((p - (c.a + ab * s)).length() - c.radius);
+                let p = glam::Vec3::new(v[0], v[1], v[2]) * 1000.0;
+                worst = worst.max(f64::from(shape.distance_to_local_point(p, true)));
             }
         }
-        assert!(worst <= 0.0, "{name}: a vertex {worst:.3} mm outside its capsule");
-        assert!(worst > -5.0, "{name}: the capsule is {:.1} mm loose everywhere", -worst);
-        println!("{name}: {count} triangles, tightest {:.2} mm inside", -worst);
+        assert!(
+            worst <= hull.rounding,
+            "{}: a vertex {worst:.3} mm outside, rounding {}",
+            hull.name,
+            hull.rounding
+        );
+        assert!(worst > hull.rounding - 0.2, "{}: the rounding is loose ({worst:.2} mm needed)", hull.name);
+        println!(
+            "{}: {count} triangles, the farthest vertex {worst:.2} mm out of the hull, rounding {}",
+            hull.name, hull.rounding
+        );
     }
 }
 
@@ -532,21 +535,25 @@ fn each_link_capsule_contains_its_collision_mesh() {
 #[test]
 fn the_lowest_link_is_found_in_the_bench_frame() {
     use cartonfold::kinematics::Frame;
-    use cartonfold::robot::{link_frames, lowest_link, LINKS};
+    use cartonfold::robot::{link_frames, lowest_link, ARM};
     let base = Frame::IDENTITY;
+    let frames = link_frames(&[0.0; 6]);
+    let low = |k: usize, frames: &[Frame; 7]| {
+        ARM[k].points.iter().map(|p| frames[k].point(glam::DVec3::from(*p)).z).fold(f64::INFINITY, f64::min)
+            - ARM[k].rounding
+    };
     let (_, z) = lowest_link(&base, &[0.0; 6]);
-    // Zero pose: link_2 upright from the shoulder (265 mm), its capsule's foot at -3.7 mm.
-    assert!((z - (265.0 - 3.7 - 73.4)).abs() < 1e-9, "{z}");
+    assert_eq!(z, (2..7).map(|k| low(k, &frames)).fold(f64::INFINITY, f64::min));
+    // Zero pose: link_2 upright from the shoulder (265 mm), its mesh's foot 65.7 mm below it.
+    assert!(z > 150.0 && z < 265.0 - 60.0, "{z}");
     // Raised by the robot's base frame.
     let raised = Frame { translation: glam::DVec3::new(0.0, 0.0, 100.0), ..Frame::IDENTITY };
     assert!((lowest_link(&raised, &[0.0; 6]).1 - z - 100.0).abs() < 1e-9);
     // Leaning 90 deg forward at J2 points the forearm straight down, into the bench.
-    let (name, low) = lowest_link(&base, &[0.0, 90.0, 0.0, 0.0, 0.0, 0.0]);
-    assert!(low < 0.0, "{name} {low}");
+    let (name, low_z) = lowest_link(&base, &[0.0, 90.0, 0.0, 0.0, 0.0, 0.0]);
+    assert!(low_z < 0.0, "{name} {low_z}");
     let frames = link_frames(&[0.0, 90.0, 0.0, 0.0, 0.0, 0.0]);
-    let at =
-        |k: usize| frames[k].point(LINKS[k].1.a).z.min(frames[k].point(LINKS[k].1.b).z) - LINKS[k].1.radius;
-    assert_eq!(low, (2..7).map(at).fold(f64::INFINITY, f64::min));
+    assert_eq!(low_z, (2..7).map(|k| low(k, &frames)).fold(f64::INFINITY, f64::min));
 }
 
 /// Every suction cup must seal on the grasped panel: on the tray's narrow corner flaps the outer

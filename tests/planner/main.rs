@@ -686,6 +686,7 @@ mod gen;
 mod gofa;
 mod groups;
 mod json;
+mod motion;
 mod relevance;
 mod robustness;
 mod roundtrip;

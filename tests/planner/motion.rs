@@ -1,0 +1,142 @@
+//! The arm's motion check: one inverse-kinematics branch tracked along each fold, the whole arm
+//! clear of the bench, the carton and the fixtures.
+
+use cartonfold::cell::paper_cell;
+use cartonfold::collision::{CheckOptions, Checker};
+use cartonfold::kinematics::{poses, Frame};
+use cartonfold::motion::{grasps, FoldMotion, Scene, CLEARANCE, MAX_JUMP, MIN_DEXTERITY};
+use cartonfold::reach::Face;
+use cartonfold::robot::{self, ARM, LIMITS};
+use cartonfold::search::PlanOptions;
+use cartonfold::{plan, preset, Carton, Criterion, PresetParams};
+use parry3d::shape::ConvexPolyhedron;
+use serde_json::json;
+
+fn with_paper_cell(c: Carton) -> Carton {
+    let cell = paper_cell(&c);
+    c.with_cell(cell).unwrap()
+}
+
+/// Checks a tracked fold independently of the module: every station's joints give its TCP by
+/// forward kinematics, within the limits, no joint stepping more than `MAX_JUMP`, the arc sampled
+/// every degree at most, the dexterity kept, and every link (parry's own convex polyhedra of the
+/// arm model, grown by their rounding) `CLEARANCE` clear of the bench and of every panel posed at
+/// the station's crease angle.
+fn verify(c: &Carton, folded: u64, crease: usize, m: &FoldMotion) {
+    let cell = c.cell.as_ref().unwrap();
+    let robot = cell.robot.as_ref().unwrap();
+    let tcp_length = cell.tool.tcp_length;
+    let links: Vec<ConvexPolyhedron> = ARM
+        .iter()
+        .map(|h| {
+            let pts: Vec<glam::Vec3> = h.points.iter().map(|p| glam::DVec3::from(*p).as_vec3()).collect();
+            ConvexPolyhedron::from_convex_hull(&pts).unwrap()
+        })
+        .collect();
+    let t = c.thickness;
+    let pieces: Vec<(usize, ConvexPolyhedron)> = c
+        .panels
+        .iter()
+        .enumerate()
+        .flat_map(|(p, panel)| {
+            panel.pieces.iter().map(move |piece| {
+                let pts: Vec<glam::Vec3> =
+                    piece.iter().flat_map(|v| [v.extend(0.0).as_vec3(), v.extend(t).as_vec3()]).collect();
+                (p, ConvexPolyhedron::from_convex_hull(&pts).unwrap())
+            })
+        })
+        .collect();
+    let pose = |f: &Frame| parry3d::math::Pose::from_parts(f.translation.as_vec3(), f.rotation.as_quat());
+    assert_eq!(m.path.len(), m.tcps.len());
+    let mut least = f64::INFINITY;
+    for (k, q) in m.path.iter().enumerate() {
+        let tcp = robot.base.then_local(&robot::forward(q, tcp_length));
+        assert!((tcp.translation - m.tcps[k].translation).length() < 0.1, "station {k}: TCP off");
+        assert!(tcp.rotation.angle_between(m.tcps[k].rotation) < 0.1f64.to_radians(), "station {k}");
+        for (j, l) in LIMITS.iter().enumerate() {
+            assert!(q[j] >= l[0] - 1e-9 && q[j] <= l[1] + 1e-9, "station {k}: J{} {}", j + 1, q[j]);
+        }
+        if k > 0 {
+            let step = q.iter().zip(&m.path[k - 1]).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+            assert!(step <= MAX_JUMP, "station {k}: a joint steps {step}°");
+            assert!((m.angles[k] - m.angles[k - 1]).abs() <= 1.0 + 1e-9, "station {k}: the arc jumps");
+            assert!(robot::dexterity(q, tcp_length) >= MIN_DEXTERITY, "station {k}");
+        }
+        let (_, low) = robot::lowest_link(&robot.base, q);
+        assert!(low >= CLEARANCE, "station {k}: a link {low} mm over the bench");
+        let mut angles = c.angles(folded);
+        angles[crease] = m.angles[k];
+        let frames = poses(c, &angles);
+        let posed = robot::link_frames(q);
+        for ((hull, shape), f) in ARM.iter().zip(&links).zip(&posed) {
+            let at = pose(&robot.base.then_local(f));
+            for (p, piece) in &pieces {
+                let d = f64::from(
+                    parry3d::query::distance(&at, shape, &pose(&frames[*p]), piece).unwrap().distance,
+                );
+                least = least.min(d - hull.rounding);
+                assert!(d - hull.rounding >= CLEARANCE, "station {k}: {} {d} mm from panel {p}", hull.name);
+            }
+        }
+    }
+    println!("{} stations; least link clearance to the carton {least:.1} mm", m.path.len());
+}
+
+fn scene_fold(c: &Carton, order: &[&str], index: usize) -> Result<FoldMotion, String> {
+    let order: Vec<String> = order.iter().map(|s| (*s).to_owned()).collect();
+    let order = cartonfold::export::parse_order(c, &order).unwrap();
+    let cell = c.cell.as_ref().unwrap();
+    let robot = cell.robot.as_ref().unwrap();
+    let scene = Scene::new(c, cell, robot);
+    let mut checker = Checker::new(c, CheckOptions::default()).unwrap();
+    let folded = order[..index].iter().fold(0u64, |m, k| m | k.bit());
+    scene.fold(&mut checker, folded, order[index], &robot.home, 1).map_err(|e| e.reason)
+}
+
+/// Paper-tray's reach-first rank 1 with the paper's cell: the left wall's fold (after the front)
+/// tracks one branch and stays clear; the front wall's does not (the first link that meets the
+/// carton is named).
+#[test]
+fn paper_tray_folds_track_one_branch_clear_of_the_carton() {
+    let c =
+        with_paper_cell(Carton::from_spec(preset("paper-tray", &PresetParams::default()).unwrap()).unwrap());
+    let rank = vec![Criterion::OutOfReach, Criterion::AerialFolds, Criterion::MaxDim];
+    let p = plan(&c, &PlanOptions { rank, top: 1, ..PlanOptions::default() }).unwrap();
+    let order: Vec<&str> = p.sequences[0].order.iter().map(String::as_str).collect();
+    assert_eq!(order, ["1", "2", "5", "4", "6", "3", "7"]);
+    let m = scene_fold(&c, &order, 1).unwrap();
+    verify(&c, 1 << 0, 1, &m);
+    assert_eq!(m.grasp.face, Face::Inside);
+    // The liner's 180° fold: on the inside face the tool is trapped between liner and front
+    // wall; on the outside face the arm meets a singularity. Said in the reason.
+    let e = scene_fold(&c, &order, 6).unwrap_err();
+    assert!(e.contains("singularity") || e.contains("tool body hits front"), "{e}");
+    println!("liner: {e}");
+}
+
+/// A wall standing at 90° folded down onto the base: grasped on its inside face, the tool would be
+/// pressed between wall and base; only the outside face makes it.
+#[test]
+fn a_fold_only_the_outside_face_can_make() {
+    let rect = |x0: f64, y0: f64, x1: f64, y1: f64| json!([[x0, y0], [x1, y0], [x1, y1], [x0, y1]]);
+    let spec = json!({
+        "format": "cartonfold/carton@1", "name": "lid down", "thickness": 2, "base": "B",
+        "panels": [
+            { "id": "B", "outline": rect(0.0, 0.0, 300.0, 200.0) },
+            { "id": "W", "outline": rect(0.0, -150.0, 300.0, 0.0) }
+        ],
+        "creases": [{ "id": "1", "parent": "B", "child": "W", "line": [[300, 0], [0, 0]], "initial": 90, "final": 178 }]
+    });
+    let c = with_paper_cell(Carton::from_json(&spec.to_string()).unwrap());
+    let cell = c.cell.as_ref().unwrap();
+    let robot = cell.robot.as_ref().unwrap();
+    let scene = Scene::new(&c, cell, robot);
+    let mut checker = Checker::new(&c, CheckOptions::default()).unwrap();
+    let crease = cartonfold::export::parse_order(&c, &["1".to_owned()]).unwrap()[0];
+    let inside: Vec<_> = grasps().into_iter().filter(|g| g.face == Face::Inside).collect();
+    let e = scene.fold_with(&mut checker, 0, crease, &robot.home, 1, &inside).unwrap_err();
+    println!("inside: {}", e.reason);
+    let m = scene.fold(&mut checker, 0, crease, &robot.home, 1).unwrap();
+    assert_eq!(m.grasp.face, Face::Outside);
+    verify(&c, 0, 0, &m);
+}
