@@ -342,12 +342,16 @@ test('cancel stops a long search within a second and the page stays usable', asy
   await page.fill('#top', '50');
   await run(page);
   assert.equal(await page.locator('#table tbody tr').count(), 50);
-  // Cancel then Run at once: the cancel belongs to the first run only, the second finishes.
+  // Cancel then Run at once: the cancel belongs to the first run only, the second finishes. The
+  // first is the long tree search without the caches again (with them it may end before the
+  // cancel), the second a memo search with them.
   await page.selectOption('#mode', 'tree');
+  await page.uncheck('#relevance');
   await page.click('#run');
   await page.waitForSelector('body[data-state="planning"]');
   await page.waitForTimeout(200);
   await page.selectOption('#mode', 'memo');
+  await page.check('#relevance');
   await page.evaluate(() => { document.getElementById('cancel').click(); document.getElementById('run').click(); });
   await page.waitForSelector('body[data-state="done"]', { timeout: 120000 });
   assert.notEqual(await page.textContent('#progress-text'), 'cancelled');
