@@ -740,7 +740,7 @@ pub fn parse_order(carton: &Carton, order: &[String]) -> Result<Vec<CreaseId>, E
 /// carton's cell leaves out. The carton's fixtures, stabilizers, dispenser, tool, work object and
 /// motion are kept; the paper's two profiles are added only to a carton without fixtures of its
 /// own (they stand where the paper's blank lies, which may be where the carton's fixtures are).
-fn export_cell(carton: &Carton) -> Option<(CellSpec, &'static str)> {
+pub fn export_cell(carton: &Carton) -> Option<(CellSpec, &'static str)> {
     let own = carton.spec.cell.as_ref();
     if own.is_some_and(|c| c.robot.is_some()) {
         return None;

@@ -9,7 +9,7 @@
 //!   solution is found, where a joint steps more than [`MAX_JUMP`] between stations (a branch
 //!   switch or a wrist flip: the controller would not follow it) or where the dexterity (the
 //!   weighted Jacobian's smallest singular value, [`robot::dexterity`]) drops under
-//!   [`MIN_DEXTERITY`] mm/rad on a Cartesian leg. Solutions stay within the joint limits.
+//!   [`MIN_DEXTERITY`] on a Cartesian leg. Solutions stay within the joint limits.
 //! - **Clear.** At every station and along the joint move (sampled every [`JOINT_STEP`] of the
 //!   joint that moves most) each link of [`robot::ARM`] and the tool body keep [`CLEARANCE`] plus
 //!   half the sampling bound from the bench surface, every panel (posed at that station's crease
@@ -19,9 +19,11 @@
 //!   z = 0; the base and the first link stand on it and are tested against the carton only. The
 //!   suction cups, which touch the grasped panel by design, are not bodies.
 //! - **Grasps.** The choices are tried in a fixed order, the first that passes is kept: the inside
-//!   face then the outside, the grasp point at the crease's middle then at 30 % and 70 % of it, the
-//!   tool turned 0°, 180°, 90° and 270° about its axis; each must also keep the tool body clear
-//!   for the whole fold (the continuous check) and every cup on the panel.
+//!   face then the outside, the grasp point at the crease's middle then at 30 % and 70 % of it,
+//!   40 then 28 mm from the panel's far edge, the tool turned 0°, 180°, 90° and 270° about its
+//!   axis; each must also keep the tool body clear for the whole fold (the continuous check) and
+//!   every cup on the panel. When no single grasp makes the whole fold, two stages are tried: the
+//!   panel turned [`SWITCHES`] of the way with one grasp, then the rest with the other face.
 //! - **The joint move** goes from the arm's last joints straight to the branch's approach
 //!   solution, or, when that is not clear, through the home position.
 
@@ -32,6 +34,7 @@ use parry3d::shape::SupportMap;
 
 use crate::cell::{Cell, Robot};
 use crate::collision::Checker;
+use crate::export::MAX_SEGMENT;
 use crate::kinematics::{crease_axis, poses, Frame};
 use crate::model::{Carton, CreaseId};
 use crate::reach::{backed_off, grasp_at, tcp_at, tool_body, Face};
@@ -45,9 +48,13 @@ pub const LINE_STEP: f64 = 2.0;
 pub const JOINT_STEP: f64 = 1.0;
 /// The largest step of any joint between two stations of a Cartesian leg (degrees).
 pub const MAX_JUMP: f64 = 5.0;
-/// The least dexterity on a Cartesian leg (mm/rad): below it the arm is near a singularity (a
-/// 2 mm step would ask more than 0.05 rad, 2.9°, of some joint combination).
-pub const MIN_DEXTERITY: f64 = 40.0;
+/// The least dexterity on a Cartesian leg (mm/rad): under it a 2 mm step asks more than 0.1 rad
+/// (5.7°) of some joint combination. Measured on this arm: a bent wrist (J5 = 90°) 198, J5 = 5°
+/// 49.5, J5 = 0 (the offset wrist's singularity, which a continuous path may cross: the
+/// [`MAX_JUMP`] limit still holds, and the program will need RAPID's `SingArea \Wrist` for it) 32.8,
+/// an elbow near straight 9.8. So the margin keeps the arm off the elbow and shoulder
+/// singularities.
+pub const MIN_DEXTERITY: f64 = 20.0;
 /// The clearance every body keeps beyond the sampling bound (mm).
 pub const CLEARANCE: f64 = 2.0;
 /// The farthest any point of the arm and tool gets from a joint axis (mm): the arm's reach,
@@ -55,8 +62,16 @@ pub const CLEARANCE: f64 = 2.0;
 pub const SPAN: f64 = 1300.0;
 /// The tool body's name in messages.
 const TOOL: &str = "tool body";
+/// Where a two-stage fold changes grasp, as shares of the turn.
+pub const SWITCHES: [f64; 3] = [0.85, 0.7, 0.5];
+/// How many first stages that pass a two-stage fold tries, per switch.
+const SWITCH_FIRSTS: usize = 2;
 /// The grasp points tried, as fractions of the crease.
 pub const GRASP_POINTS: [f64; 3] = [0.5, 0.3, 0.7];
+/// The grasp points' distances from the panel's far edge tried (mm): the planner's, then one
+/// nearer the edge (higher on a standing wall), which keeps the default tool's cup rows (±18 mm,
+/// 16 mm cups) on the board.
+pub const EDGES: [f64; 2] = [crate::reach::EDGE_MARGIN, 28.0];
 /// The tool turns about its axis tried (degrees).
 pub const ROLLS: [f64; 4] = [0.0, 180.0, 90.0, 270.0];
 
@@ -133,31 +148,53 @@ pub struct Grasp {
     pub face: Face,
     /// The grasp point as a fraction of the crease from its start.
     pub along: f64,
+    /// How far the grasp point stays from the panel's far edge (mm).
+    pub edge: f64,
     /// The tool's turn about its axis (degrees).
     pub roll: f64,
 }
 
-/// A fold the robot can run.
+/// One grasp's share of a fold: the crease turned from `from` to `to` with one grasp.
 #[derive(Clone, Debug, PartialEq)]
-pub struct FoldMotion {
-    /// The grasp chosen.
+pub struct Stage {
+    /// The grasp.
     pub grasp: Grasp,
-    /// The joint move goes through home.
+    /// The crease angle the stage starts at (degrees).
+    pub from: f64,
+    /// The crease angle it ends at (degrees).
+    pub to: f64,
+    /// The joint move to its approach goes through home.
     pub via_home: bool,
-    /// The joints (degrees) at the approach, grasp, each arc segment's middle and end (for
-    /// `segments` segments, the exporter's), and the retreat.
+    /// The joints (degrees) at the approach, the grasp, each arc segment's middle and end
+    /// (segments of at most [`MAX_SEGMENT`], as the exporter writes them) and the retreat.
     pub targets: Vec<[f64; 6]>,
-    /// The joints (degrees) at every station of the primitive, in order: the approach, the
-    /// approach line, the arc, the retreat line.
+    /// The joints (degrees) at every station, in order: the approach, the approach line, the
+    /// arc, the retreat line.
     pub path: Vec<[f64; 6]>,
     /// The TCP (bench frame) at every station.
     pub tcps: Vec<Frame>,
     /// The crease angle (degrees) at every station.
     pub angles: Vec<f64>,
-    /// The least clearance met beyond the sampling bound (mm).
+    /// The least clearance met beyond the sampling bound (mm), among bodies within 50 mm.
     pub clearance: f64,
     /// The least dexterity met on the Cartesian legs (mm/rad).
     pub dexterity: f64,
+}
+
+/// A fold the robot can run: one stage, or two when one grasp cannot turn the panel all the way
+/// (the tool lets go and grasps the other face).
+#[derive(Clone, Debug, PartialEq)]
+pub struct FoldMotion {
+    /// The stages, in order.
+    pub stages: Vec<Stage>,
+}
+
+impl FoldMotion {
+    /// The joints the arm ends the fold at.
+    #[must_use]
+    pub fn end(&self) -> Option<[f64; 6]> {
+        self.stages.last().and_then(|s| s.path.last().copied())
+    }
 }
 
 /// Why a fold cannot be run: the attempt that went farthest, said in words.
@@ -471,7 +508,7 @@ impl<'a> Scene<'a> {
 
     /// Judges folding `c` from the state `folded` with the arm at joints `from`: the first of
     /// [`grasps`] (in that order) whose tool stays clear, whose cups sit on the panel and whose
-    /// primitive tracks; `segments` arc segments as the exporter writes them.
+    /// primitive tracks, or the first two-stage fold that does (see [`fold_with`](Self::fold_with)).
     ///
     /// # Errors
     /// The reason of the attempt that went farthest.
@@ -481,12 +518,13 @@ impl<'a> Scene<'a> {
         folded: u64,
         c: CreaseId,
         from: &[f64; 6],
-        segments: usize,
     ) -> Result<FoldMotion, NotExecutable> {
-        self.fold_with(checker, folded, c, from, segments, &grasps())
+        self.fold_with(checker, folded, c, from, &grasps())
     }
 
-    /// [`fold`](Self::fold) trying only `choices`, in their order.
+    /// [`fold`](Self::fold) trying only `choices`, in their order: each alone over the whole
+    /// fold, then as two stages, the panel turned [`SWITCHES`] of the way with one grasp and the
+    /// rest with a grasp of the other face.
     ///
     /// # Errors
     /// The reason of the attempt that went farthest.
@@ -496,63 +534,112 @@ impl<'a> Scene<'a> {
         folded: u64,
         c: CreaseId,
         from: &[f64; 6],
-        segments: usize,
         choices: &[Grasp],
     ) -> Result<FoldMotion, NotExecutable> {
+        let crease = &self.carton.creases[c.index()];
+        let (a0, a1) = (crease.initial, crease.final_angle);
         let mut best: Option<(usize, String)> = None;
+        let keep = |stop: (usize, String), best: &mut Option<(usize, String)>| {
+            if best.as_ref().is_none_or(|b| stop.0 > b.0) {
+                *best = Some(stop);
+            }
+        };
         for &grasp in choices {
-            let Grasp { face, along, roll } = grasp;
-            let named = format!(
-                "with the {} face at {} % of the crease, tool at {}°",
-                if face == Face::Inside { "inside" } else { "outside" },
-                mm(along * 100.0),
-                mm(roll)
-            );
-            let local = grasp_at(self.carton, c, face, along, roll);
-            let child = self.carton.creases[c.index()].child;
-            if let Err((body, angle)) = checker.check_tool(folded, c, child, tool_body(self.cell, &local)) {
-                let why = format!("{named}: the tool body hits {} at {}°", body.name(self.carton), mm(angle));
-                if best.is_none() {
-                    best = Some((0, why));
-                }
-                continue;
+            match self.stage(Some(&mut *checker), folded, c, from, grasp, a0, a1) {
+                Ok(s) => return Ok(FoldMotion { stages: vec![s] }),
+                Err(stop) => keep(stop, &mut best),
             }
-            if let Some(off) = cups_off(self.carton, self.cell, c, &local) {
-                if best.as_ref().is_none_or(|b| b.0 == 0) {
-                    best = Some((0, format!("{named}: {off}")));
-                }
-                continue;
-            }
-            let (path, marks) = self.fold_path(folded, c, &local, segments);
-            match self.track(&path, from) {
-                Ok((joints, via_home, clearance, dexterity)) => {
-                    return Ok(FoldMotion {
-                        grasp,
-                        via_home,
-                        targets: marks.iter().map(|&m| joints[m]).collect(),
-                        tcps: path.stations.iter().map(|s| s.tcp).collect(),
-                        angles: path.stations.iter().map(|s| s.angle).collect(),
-                        path: joints,
-                        clearance,
-                        dexterity,
-                    })
-                }
-                Err(stop) => {
-                    if best.as_ref().is_none_or(|b| stop.reached > b.0) {
-                        best = Some((stop.reached, format!("{named}: {}", stop.why)));
+        }
+        for share in SWITCHES {
+            let at = a0 + (a1 - a0) * share;
+            let mut firsts = 0;
+            for &g1 in choices {
+                let first = match self.stage(None, folded, c, from, g1, a0, at) {
+                    Ok(s) => s,
+                    Err((n, why)) => {
+                        keep((n, format!("turning it to {}° first {why}", mm(at))), &mut best);
+                        continue;
                     }
+                };
+                let Some(end) = first.path.last().copied() else { continue };
+                for &g2 in choices.iter().filter(|g| g.face != g1.face) {
+                    match self.stage(None, folded, c, &end, g2, at, a1) {
+                        Ok(second) => return Ok(FoldMotion { stages: vec![first, second] }),
+                        Err((n, why)) => keep(
+                            (first.path.len() + n, format!("after turning it to {}°, {why}", mm(at))),
+                            &mut best,
+                        ),
+                    }
+                }
+                firsts += 1;
+                if firsts == SWITCH_FIRSTS {
+                    break;
                 }
             }
         }
         Err(NotExecutable { reason: best.map_or_else(|| "no grasp was tried".to_owned(), |b| b.1) })
     }
 
+    /// One stage: `grasp` turning the crease from `a` to `b`, from joints `from`. With a checker
+    /// the tool body is also checked continuously over the stage (which must be the whole fold);
+    /// the sampled check covers it either way.
+    #[allow(clippy::too_many_arguments)]
+    fn stage(
+        &self,
+        checker: Option<&mut Checker<'_>>,
+        folded: u64,
+        c: CreaseId,
+        from: &[f64; 6],
+        grasp: Grasp,
+        a: f64,
+        b: f64,
+    ) -> Result<Stage, (usize, String)> {
+        let Grasp { face, along, edge, roll } = grasp;
+        let named = format!(
+            "with the {} face at {} % of the crease and {} mm from the edge, tool at {}°",
+            if face == Face::Inside { "inside" } else { "outside" },
+            mm(along * 100.0),
+            mm(edge),
+            mm(roll)
+        );
+        let local = grasp_at(self.carton, c, face, along, edge, roll);
+        if let Some(checker) = checker {
+            let child = self.carton.creases[c.index()].child;
+            if let Err((body, angle)) = checker.check_tool(folded, c, child, tool_body(self.cell, &local)) {
+                return Err((
+                    0,
+                    format!("{named}: the tool body hits {} at {}°", body.name(self.carton), mm(angle)),
+                ));
+            }
+        }
+        if let Some(off) = cups_off(self.carton, self.cell, c, &local) {
+            return Err((0, format!("{named}: {off}")));
+        }
+        let (path, marks) = self.fold_path(folded, c, &local, a, b);
+        match self.track(&path, from) {
+            Ok((joints, via_home, clearance, dexterity)) => Ok(Stage {
+                grasp,
+                from: a,
+                to: b,
+                via_home,
+                targets: marks.iter().map(|&m| joints[m]).collect(),
+                tcps: path.stations.iter().map(|s| s.tcp).collect(),
+                angles: path.stations.iter().map(|s| s.angle).collect(),
+                path: joints,
+                clearance,
+                dexterity,
+            }),
+            Err(stop) => Err((stop.reached, format!("{named}: {}", stop.why))),
+        }
+    }
+
     /// The fold's stations and the indices of the exported targets among them.
-    fn fold_path(&self, folded: u64, c: CreaseId, grasp: &Frame, segments: usize) -> (Path, Vec<usize>) {
+    fn fold_path(&self, folded: u64, c: CreaseId, grasp: &Frame, a0: f64, a1: f64) -> (Path, Vec<usize>) {
         let carton = self.carton;
         let crease = &carton.creases[c.index()];
-        let (a0, a1) = (crease.initial, crease.final_angle);
+        let segments = ((a1 - a0).abs() / MAX_SEGMENT).ceil().max(1.0) as usize;
         let mut angles = carton.angles(folded);
+        angles[c.index()] = a0;
         let frames = poses(carton, &angles);
         let parent = frames[crease.parent.index()];
         let approach = self.cell.motion.approach;
@@ -586,7 +673,8 @@ impl<'a> Scene<'a> {
         line(&mut path, &backed_off(&start, approach), &start, 0, a0, "approach line");
         marks.push(path.stations.len() - 1);
         // The arc: each exported segment in an even number of steps, so its middle is a station.
-        let axis = crease_axis(carton, c, if a0 != 0.0 { a0 } else { a1 });
+        let axis =
+            crease_axis(carton, c, if crease.initial != 0.0 { crease.initial } else { crease.final_angle });
         let radius = (start.translation - parent.point(axis.point)).length();
         let seg = (a1 - a0) / segments as f64;
         let by_length = (seg.abs().to_radians() * radius / LINE_STEP).ceil();
@@ -623,8 +711,10 @@ pub fn grasps() -> Vec<Grasp> {
     let mut out = Vec::new();
     for face in [Face::Inside, Face::Outside] {
         for along in GRASP_POINTS {
-            for roll in ROLLS {
-                out.push(Grasp { face, along, roll });
+            for edge in EDGES {
+                for roll in ROLLS {
+                    out.push(Grasp { face, along, edge, roll });
+                }
             }
         }
     }
@@ -649,4 +739,131 @@ fn cups_off(carton: &Carton, cell: &Cell, c: CreaseId, grasp: &Frame) -> Option<
     let most = off.iter().map(|(_, d)| *d).fold(0.0, f64::max);
     (!off.is_empty())
         .then(|| format!("{} suction cup(s) hang off the panel by up to {} mm", off.len(), mm(most)))
+}
+
+/// A robot base placement around the blank: the base origin on the bench and its yaw, facing the
+/// blank's centre.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Placement {
+    /// E.g. "+y side, 250 mm off, shifted -25 %".
+    pub label: String,
+    /// The base origin in the workbench frame (mm).
+    pub position: [f64; 3],
+    /// The base's turn about z (degrees).
+    pub yaw: f64,
+}
+
+/// The placements [`suggest`] tries: each side of the blank's bounding box, [`SUGGEST_GAPS`] off
+/// its edge, centred on it or shifted a quarter of its length either way, facing the centre.
+#[must_use]
+pub fn placements(carton: &Carton) -> Vec<Placement> {
+    let (lo, hi) = carton.extents();
+    let centre = (lo + hi) * 0.5;
+    let half = (hi - lo) * 0.5;
+    let mut out = Vec::new();
+    for (side, dir) in
+        [("+y", glam::DVec2::Y), ("-y", -glam::DVec2::Y), ("+x", glam::DVec2::X), ("-x", -glam::DVec2::X)]
+    {
+        let across = glam::DVec2::new(-dir.y, dir.x);
+        for gap in SUGGEST_GAPS {
+            for shift in [0.0, -0.25, 0.25] {
+                let at = centre
+                    + dir * (dir.abs().dot(half) + gap)
+                    + across * shift * 2.0 * across.abs().dot(half);
+                let yaw = libm::atan2(-dir.y, -dir.x).to_degrees();
+                let label = if shift == 0.0 {
+                    format!("{side} side, {gap} mm off, centred")
+                } else {
+                    format!("{side} side, {gap} mm off, shifted {} %", mm(shift * 100.0))
+                };
+                out.push(Placement {
+                    label,
+                    position: [at.x, at.y, 0.0],
+                    yaw: if yaw == 0.0 { 0.0 } else { yaw },
+                });
+            }
+        }
+    }
+    out
+}
+
+/// How far off the blank's edge [`placements`] puts the base (mm).
+pub const SUGGEST_GAPS: [f64; 3] = [100.0, 250.0, 400.0];
+
+/// How one sequence fares as motions.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SequenceMotion {
+    /// The folds that are executable (each tried from where the arm ends the fold before, or home
+    /// after one that is not).
+    pub executable: usize,
+    /// The folds.
+    pub folds: usize,
+    /// The first fold that is not, and why.
+    pub first_failure: Option<(CreaseId, String)>,
+}
+
+/// Judges every fold of `order` with the carton's cell (which must have a robot), in order.
+#[must_use]
+pub fn sequence_motion(carton: &Carton, order: &[CreaseId]) -> Option<SequenceMotion> {
+    let cell = carton.cell.as_ref()?;
+    let robot = cell.robot.as_ref()?;
+    let mut checker = Checker::new(carton, crate::collision::CheckOptions::default()).ok()?;
+    let scene = Scene::new(carton, cell, robot);
+    let mut out = SequenceMotion { executable: 0, folds: order.len(), first_failure: None };
+    let (mut folded, mut from) = (0u64, robot.home);
+    for &c in order {
+        match scene.fold(&mut checker, folded, c, &from) {
+            Ok(m) => {
+                out.executable += 1;
+                from = m.end().unwrap_or(robot.home);
+            }
+            Err(e) => {
+                from = robot.home;
+                if out.first_failure.is_none() {
+                    out.first_failure = Some((c, e.reason));
+                }
+            }
+        }
+        folded |= c.bit();
+    }
+    Some(out)
+}
+
+/// Each of `placements` with the robot of `template` (a cell spec with a robot) moved there,
+/// judged on every one of `orders`: one entry per placement, in order, with one
+/// [`SequenceMotion`] per order; `Err` names a placement the cell refuses.
+///
+/// # Errors
+/// The carton refuses the cell at a placement (a fixture overlapping the base, say).
+pub fn suggest(
+    carton: &Carton,
+    template: &crate::cell::CellSpec,
+    placements: &[Placement],
+    orders: &[Vec<CreaseId>],
+) -> Result<Vec<Vec<SequenceMotion>>, String> {
+    let judge = |p: &Placement| -> Result<Vec<SequenceMotion>, String> {
+        let mut spec = template.clone();
+        let robot = spec.robot.as_mut().ok_or("the cell has no robot")?;
+        robot.position = p.position;
+        robot.yaw = p.yaw;
+        let placed = carton.with_cell(spec).map_err(|e| format!("{}: {e}", p.label))?;
+        Ok(orders.iter().filter_map(|o| sequence_motion(&placed, o)).collect())
+    };
+    // Two halves at once where threads exist (the native command line); one after the other in
+    // wasm. The answer is the same either way.
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        let (a, b) = placements.split_at(placements.len() / 2);
+        let (left, right) = std::thread::scope(|s| {
+            let h = s.spawn(|| a.iter().map(judge).collect::<Vec<_>>());
+            let right: Vec<_> = b.iter().map(judge).collect();
+            (h.join(), right)
+        });
+        let left = left.map_err(|_| "a placement's check failed".to_owned())?;
+        left.into_iter().chain(right).collect()
+    }
+    #[cfg(target_arch = "wasm32")]
+    {
+        placements.iter().map(judge).collect()
+    }
 }

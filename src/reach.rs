@@ -38,19 +38,20 @@ pub enum Face {
 /// The TCP frame at the grasp, in the crease child's local frame.
 #[must_use]
 pub fn grasp_local(carton: &Carton, c: CreaseId, face: Face) -> Frame {
-    grasp_at(carton, c, face, 0.5, 0.0)
+    grasp_at(carton, c, face, 0.5, EDGE_MARGIN, 0.0)
 }
 
 /// The TCP frame of a grasp on `face` at fraction `along` of the crease (0 its start, 1 its
-/// end), the tool turned `roll` degrees about its axis from x along the crease.
+/// end), `edge` mm short of the panel's far edge (and at least halfway across it), the tool
+/// turned `roll` degrees about its axis from x along the crease.
 #[must_use]
-pub fn grasp_at(carton: &Carton, c: CreaseId, face: Face, along: f64, roll: f64) -> Frame {
+pub fn grasp_at(carton: &Carton, c: CreaseId, face: Face, along: f64, edge: f64, roll: f64) -> Frame {
     let crease = &carton.creases[c.index()];
     let outline = &carton.panels[crease.child.index()].outline;
     let dir = (crease.end - crease.start).normalize();
     let into = DVec2::new(-dir.y, dir.x);
     let reach = outline.iter().map(|v| (*v - crease.start).dot(into)).fold(0.0, f64::max);
-    let depth = (reach - EDGE_MARGIN).max(0.5 * reach);
+    let depth = (reach - edge).max(0.5 * reach);
     let on_crease =
         if along == 0.5 { (crease.start + crease.end) * 0.5 } else { crease.start.lerp(crease.end, along) };
     let mut point = on_crease + into * depth;

@@ -18,7 +18,7 @@ fn help_and_version_print_to_stdout_and_exit_0() {
         let o = cartonfold(args);
         assert_eq!(o.status.code(), Some(0), "{args:?}");
         let text = stdout(&o);
-        for command in ["presets", "preset", "import", "plan", "bench"] {
+        for command in ["presets", "preset", "import", "plan", "suggest", "bench"] {
             assert!(text.contains(&format!("  {command} ")), "{args:?} lists {command}:\n{text}");
         }
         assert!(text.contains("Exit codes: 0 done; 2 bad input"), "{text}");
@@ -27,7 +27,7 @@ fn help_and_version_print_to_stdout_and_exit_0() {
     assert_eq!(version.status.code(), Some(0));
     assert_eq!(stdout(&version).trim(), format!("cartonfold {}", cartonfold::VERSION));
     // Each command's help, both spellings, names its own options.
-    let options: [(&str, &[&str]); 5] = [
+    let options: [(&str, &[&str]); 6] = [
         ("presets", &[]),
         ("preset", &["--cf2", "--dxf", "--fold", "--L <MM>"]),
         ("import", &["--thickness", "--unit", "--flip", "--options"]),
@@ -46,6 +46,7 @@ fn help_and_version_print_to_stdout_and_exit_0() {
                 "--thickness",
             ],
         ),
+        ("suggest", &["--rank", "--top", "--cell", "--write-cell"]),
         ("bench", &["--quick"]),
     ];
     for (command, flags) in options {
@@ -122,4 +123,46 @@ fn a_long_plan_shows_its_progress_on_a_terminal() {
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(text.contains("folded sets,") && text.contains("% of the budget"), "{text}");
     assert!(text.contains('\r'), "the line is rewritten in place");
+}
+
+/// `suggest` tries 36 base placements around a one-wall blank, lists them best first with the
+/// executable folds of each listed sequence, and writes the best as a cell file that `plan --cell`
+/// reads and with which the motion check finds the count the table gave.
+#[test]
+fn suggest_ranks_base_placements_and_writes_the_best_cell() {
+    let dir = std::env::temp_dir().join(format!("cartonfold-suggest-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let carton = dir.join("wall.json");
+    let spec = serde_json::json!({
+        "format": "cartonfold/carton@1", "name": "one wall", "thickness": 2, "base": "B",
+        "panels": [
+            { "id": "B", "outline": [[0, 0], [300, 0], [300, 200], [0, 200]] },
+            { "id": "W", "outline": [[0, -150], [300, -150], [300, 0], [0, 0]] }
+        ],
+        "creases": [{ "id": "1", "parent": "B", "child": "W", "line": [[300, 0], [0, 0]], "final": 90 }]
+    });
+    std::fs::write(&carton, spec.to_string()).unwrap();
+    let cell = dir.join("best-cell.json");
+    let o = cartonfold(&["suggest", carton.to_str().unwrap(), "--write-cell", cell.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = stdout(&o);
+    let rows: Vec<&str> = text.lines().filter(|l| l.contains(" base ")).collect();
+    assert_eq!(rows.len(), 36, "{text}");
+    let counts: Vec<usize> =
+        rows.iter().map(|r| r.split_whitespace().last().unwrap().parse().unwrap()).collect();
+    assert!(counts.windows(2).all(|w| w[0] >= w[1]), "best first:\n{text}");
+    assert_eq!(counts[0], 1, "some placement folds the wall:\n{text}");
+    assert!(counts.contains(&0), "and some cannot:\n{text}");
+    assert!(text.lines().last().unwrap().starts_with("best: "), "{text}");
+    // The written cell plans, and with it the wall's fold is executable as a motion.
+    let o = cartonfold(&["plan", carton.to_str().unwrap(), "--cell", cell.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let c = cartonfold::Carton::from_json(&spec.to_string()).unwrap();
+    let cell: cartonfold::cell::CellSpec =
+        cartonfold::json::from_str(&std::fs::read_to_string(&cell).unwrap()).unwrap();
+    let c = c.with_cell(cell).unwrap();
+    let order = cartonfold::export::parse_order(&c, &["1".to_owned()]).unwrap();
+    let m = cartonfold::motion::sequence_motion(&c, &order).unwrap();
+    assert_eq!((m.executable, m.folds), (1, 1), "{:?}", m.first_failure);
+    std::fs::remove_dir_all(&dir).unwrap();
 }

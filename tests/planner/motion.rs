@@ -4,7 +4,7 @@
 use cartonfold::cell::paper_cell;
 use cartonfold::collision::{CheckOptions, Checker};
 use cartonfold::kinematics::{poses, Frame};
-use cartonfold::motion::{grasps, FoldMotion, Scene, CLEARANCE, MAX_JUMP, MIN_DEXTERITY};
+use cartonfold::motion::{grasps, FoldMotion, Scene, Stage, CLEARANCE, MAX_JUMP, MIN_DEXTERITY};
 use cartonfold::reach::Face;
 use cartonfold::robot::{self, ARM, LIMITS};
 use cartonfold::search::PlanOptions;
@@ -22,7 +22,7 @@ fn with_paper_cell(c: Carton) -> Carton {
 /// every degree at most, the dexterity kept, and every link (parry's own convex polyhedra of the
 /// arm model, grown by their rounding) `CLEARANCE` clear of the bench and of every panel posed at
 /// the station's crease angle.
-fn verify(c: &Carton, folded: u64, crease: usize, m: &FoldMotion) {
+fn verify(c: &Carton, folded: u64, crease: usize, m: &Stage) {
     let cell = c.cell.as_ref().unwrap();
     let robot = cell.robot.as_ref().unwrap();
     let tcp_length = cell.tool.tcp_length;
@@ -90,7 +90,7 @@ fn scene_fold(c: &Carton, order: &[&str], index: usize) -> Result<FoldMotion, St
     let scene = Scene::new(c, cell, robot);
     let mut checker = Checker::new(c, CheckOptions::default()).unwrap();
     let folded = order[..index].iter().fold(0u64, |m, k| m | k.bit());
-    scene.fold(&mut checker, folded, order[index], &robot.home, 1).map_err(|e| e.reason)
+    scene.fold(&mut checker, folded, order[index], &robot.home).map_err(|e| e.reason)
 }
 
 /// Paper-tray's reach-first rank 1 with the paper's cell: the left wall's fold (after the front)
@@ -105,13 +105,12 @@ fn paper_tray_folds_track_one_branch_clear_of_the_carton() {
     let order: Vec<&str> = p.sequences[0].order.iter().map(String::as_str).collect();
     assert_eq!(order, ["1", "2", "5", "4", "6", "3", "7"]);
     let m = scene_fold(&c, &order, 1).unwrap();
-    verify(&c, 1 << 0, 1, &m);
-    assert_eq!(m.grasp.face, Face::Inside);
-    // The liner's 180° fold: on the inside face the tool is trapped between liner and front
-    // wall; on the outside face the arm meets a singularity. Said in the reason.
-    let e = scene_fold(&c, &order, 6).unwrap_err();
-    assert!(e.contains("singularity") || e.contains("tool body hits front"), "{e}");
-    println!("liner: {e}");
+    assert_eq!(m.stages.len(), 1);
+    verify(&c, 1 << 0, 1, &m.stages[0]);
+    assert_eq!(m.stages[0].grasp.face, Face::Inside);
+    // The liner's 180° fold is not executable with this cell, in one stage or two.
+    let liner = scene_fold(&c, &order, 6).unwrap_err();
+    println!("liner: {liner}");
 }
 
 /// A wall standing at 90° folded down onto the base: grasped on its inside face, the tool would be
@@ -134,9 +133,10 @@ fn a_fold_only_the_outside_face_can_make() {
     let mut checker = Checker::new(&c, CheckOptions::default()).unwrap();
     let crease = cartonfold::export::parse_order(&c, &["1".to_owned()]).unwrap()[0];
     let inside: Vec<_> = grasps().into_iter().filter(|g| g.face == Face::Inside).collect();
-    let e = scene.fold_with(&mut checker, 0, crease, &robot.home, 1, &inside).unwrap_err();
+    let e = scene.fold_with(&mut checker, 0, crease, &robot.home, &inside).unwrap_err();
     println!("inside: {}", e.reason);
-    let m = scene.fold(&mut checker, 0, crease, &robot.home, 1).unwrap();
-    assert_eq!(m.grasp.face, Face::Outside);
-    verify(&c, 0, 0, &m);
+    let m: FoldMotion = scene.fold(&mut checker, 0, crease, &robot.home).unwrap();
+    assert_eq!(m.stages.len(), 1);
+    assert_eq!(m.stages[0].grasp.face, Face::Outside);
+    verify(&c, 0, 0, &m.stages[0]);
 }

@@ -58,6 +58,10 @@ enum Command {
     ///
     /// A long plan shows its progress on stderr when stderr is a terminal.
     Plan(Box<PlanArgs>),
+    /// Tries robot base placements around the blank and reports, for each, how many folds of
+    /// the best-ranked sequences the arm can run as motions (one joint branch, the whole arm
+    /// clear); the best placement first. --write-cell writes it as a cell file for --cell.
+    Suggest(Box<SuggestArgs>),
     /// Measures the planner (native and wasm side by side) and prints the tables.
     Bench {
         /// Fewer repetitions.
@@ -104,6 +108,26 @@ struct PlanArgs {
     /// such a program is refused, naming the fold.
     #[arg(long)]
     draft: bool,
+}
+
+/// `cartonfold suggest`.
+#[derive(Args)]
+struct SuggestArgs {
+    /// FILE.json (a cartonfold/carton@1 spec), a dieline FILE.(fold|cf2|dxf), or preset:NAME.
+    source: String,
+    #[command(flatten)]
+    size: Size,
+    #[command(flatten)]
+    import: ImportArgs,
+    #[command(flatten)]
+    search: SearchArgs,
+    /// The cell whose robot is moved: `paper` or a cartonfold/cell@1 file (default: the
+    /// carton's, completed by the paper's as the export does).
+    #[arg(long, value_name = "paper|cell.json")]
+    cell: Option<String>,
+    /// Writes the best placement's cell (cartonfold/cell@1) to this file.
+    #[arg(long, value_name = "out.json")]
+    write_cell: Option<String>,
 }
 
 /// A preset's sizes (mm), over its defaults.
@@ -332,9 +356,84 @@ fn run(command: Command) -> Result<String, Fail> {
             }
             Ok(if table { render_table(&plan) } else { plan.to_json() + "\n" })
         }
+        Command::Suggest(args) => suggest(*args),
         // A bench that cannot run (no wasm build, no node) is not bad input.
         Command::Bench { quick, scale } => bench::run(quick, scale).map_err(Fail::Other),
     }
+}
+
+/// `cartonfold suggest`: the placements' table, best first (most sequences every fold of which
+/// runs, then most executable folds in one sequence, then in all; ties keep the order tried).
+fn suggest(args: SuggestArgs) -> Result<String, Fail> {
+    use cartonfold::motion::{placements, suggest};
+    let SuggestArgs { source, size, import, mut search, cell, write_cell } = args;
+    let mut carton = load(&source, &size, &import)?;
+    if let Some(cell) = cell {
+        carton = with_cell(&carton, &cell)?;
+    }
+    let template = match cartonfold::export::export_cell(&carton) {
+        Some((spec, _)) => spec,
+        None => carton.spec.cell.clone().ok_or("the carton has no cell")?,
+    };
+    search.top = Some(search.top.unwrap_or(3));
+    let options = plan_options(&search)?;
+    let plan =
+        plan_with_progress_line(&carton.with_cell(template.clone()).map_err(|e| e.to_string())?, &options)?;
+    let orders = plan
+        .sequences
+        .iter()
+        .map(|s| cartonfold::export::parse_order(&carton, &s.order).map_err(|e| Fail::Other(e.to_string())))
+        .collect::<Result<Vec<_>, _>>()?;
+    let tried = placements(&carton);
+    let judged = suggest(&carton, &template, &tried, &orders).map_err(Fail::Input)?;
+    let score = |j: &[cartonfold::motion::SequenceMotion]| {
+        let whole = j.iter().filter(|s| s.executable == s.folds).count();
+        let most = j.iter().map(|s| s.executable).max().unwrap_or(0);
+        let all: usize = j.iter().map(|s| s.executable).sum();
+        (whole, most, all)
+    };
+    let mut rows: Vec<usize> = (0..tried.len()).collect();
+    rows.sort_by(|&a, &b| score(&judged[b]).cmp(&score(&judged[a])));
+    let folds = orders.first().map_or(0, Vec::len);
+    let mut out = format!(
+        "{} placements × the {} best sequences ({}); executable folds of each sequence, of {folds}:\n",
+        tried.len(),
+        orders.len(),
+        plan.rank_by.join(",")
+    );
+    for &r in &rows {
+        let p = &tried[r];
+        let counts: Vec<String> = judged[r].iter().map(|s| s.executable.to_string()).collect();
+        let _ = std::fmt::Write::write_fmt(
+            &mut out,
+            format_args!(
+                "{:<36} base {:>7.1} {:>7.1} yaw {:>6.1}  {}\n",
+                p.label,
+                p.position[0],
+                p.position[1],
+                p.yaw,
+                counts.join(" ")
+            ),
+        );
+    }
+    let best = &tried[rows[0]];
+    let failure =
+        judged[rows[0]].iter().max_by_key(|s| s.executable).and_then(|s| s.first_failure.clone()).map(
+            |(c, why)| {
+                format!("; its best sequence first stops at crease {}: {why}", carton.creases[c.index()].id)
+            },
+        );
+    out += &format!("best: {}{}\n", best.label, failure.unwrap_or_default());
+    if let Some(path) = write_cell {
+        let mut spec = template;
+        spec.format = Some(CELL_FORMAT.to_owned());
+        if let Some(robot) = spec.robot.as_mut() {
+            robot.position = best.position;
+            robot.yaw = best.yaw;
+        }
+        write(&path, &json(&spec)?)?;
+    }
+    Ok(out)
 }
 
 fn json<T: serde::Serialize>(value: &T) -> Result<String, Fail> {
