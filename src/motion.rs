@@ -25,7 +25,9 @@
 //!   every cup on the panel. When no single grasp makes the whole fold, two stages are tried: the
 //!   panel turned [`SWITCHES`] of the way with one grasp, then the rest with the other face.
 //! - **The joint move** goes from the arm's last joints straight to the branch's approach
-//!   solution, or, when that is not clear, through the home position.
+//!   solution, or, when that is not clear, through the home position. A fold's verdict does not
+//!   depend on where the arm comes from (branches are tried nearest home first), so it can be
+//!   kept per transition; the caller checks the joint move ([`Scene::joint_move_from`]).
 
 use glam::DVec3;
 use parry3d::math::{Pose, Vector};
@@ -66,6 +68,8 @@ const TOOL: &str = "tool body";
 pub const SWITCHES: [f64; 3] = [0.85, 0.7, 0.5];
 /// How many first stages that pass a two-stage fold tries, per switch.
 const SWITCH_FIRSTS: usize = 2;
+/// The inverse-kinematics steps a seed of the approach pose gets.
+const SEED_ITERATIONS: usize = 60;
 /// The grasp points tried, as fractions of the crease.
 pub const GRASP_POINTS: [f64; 3] = [0.5, 0.3, 0.7];
 /// The grasp points' distances from the panel's far edge tried (mm): the planner's, then one
@@ -163,11 +167,14 @@ pub struct Stage {
     pub from: f64,
     /// The crease angle it ends at (degrees).
     pub to: f64,
-    /// The joint move to its approach goes through home.
+    /// The joint move to its approach goes through home (the second of two stages; the first's
+    /// move is the caller's to check, from wherever the arm is: [`Scene::joint_move_from`]).
     pub via_home: bool,
     /// The joints (degrees) at the approach, the grasp, each arc segment's middle and end
     /// (segments of at most [`MAX_SEGMENT`], as the exporter writes them) and the retreat.
     pub targets: Vec<[f64; 6]>,
+    /// Which stations those targets are.
+    pub marks: Vec<usize>,
     /// The joints (degrees) at every station, in order: the approach, the approach line, the
     /// arc, the retreat line.
     pub path: Vec<[f64; 6]>,
@@ -399,7 +406,7 @@ impl<'a> Scene<'a> {
         }
         let mut out: Vec<[f64; 6]> = Vec::new();
         for s in &seeds {
-            if let Some(q) = robot::inverse(&target, len, s) {
+            if let Some(q) = robot::inverse_within(&target, len, s, SEED_ITERATIONS) {
                 if !out.iter().any(|o| max_step(o, &q) < 2.0) {
                     out.push(q);
                 }
@@ -422,13 +429,33 @@ impl<'a> Scene<'a> {
         Ok(())
     }
 
-    /// Tracks the path from joints `from`: the first branch whose joint move and legs pass, with
-    /// the joints at every station; else the branch that got farthest.
-    fn track(&self, path: &Path, from: &[f64; 6]) -> Result<Tracked, Stop> {
+    /// Checks the joint move from `from` to `to` with the panels at `frames`: straight, else
+    /// through home; whether it goes through home.
+    ///
+    /// # Errors
+    /// What the straight move meets, when neither is clear.
+    pub fn joint_move_from(&self, from: &[f64; 6], to: &[f64; 6], frames: &[Frame]) -> Result<bool, String> {
+        match self.joint_move(from, to, frames) {
+            Ok(()) => Ok(false),
+            Err(why) => {
+                let home = &self.robot.home;
+                if self.joint_move(from, home, frames).is_ok() && self.joint_move(home, to, frames).is_ok() {
+                    Ok(true)
+                } else {
+                    Err(why)
+                }
+            }
+        }
+    }
+
+    /// Tracks the path: the first branch (nearest `near` first) whose legs pass, and, given
+    /// `from`, whose joint move from there passes too; with the joints at every station; else the
+    /// branch that got farthest.
+    fn track(&self, path: &Path, near: &[f64; 6], from: Option<&[f64; 6]>) -> Result<Tracked, Stop> {
         let len = self.cell.tool.tcp_length;
         let mut best =
             Stop { reached: 0, why: format!("at {} no joint solution is found", path.stations[0].at) };
-        for q0 in self.solutions(&path.stations[0].tcp, from) {
+        for q0 in self.solutions(&path.stations[0].tcp, near) {
             // A first look at the approach pose alone (the full test, with the sampling bound,
             // comes once the next station is solved).
             if let Err(why) = self.clearance(&q0, &path.states[0], CLEARANCE, path.held) {
@@ -482,21 +509,14 @@ impl<'a> Scene<'a> {
                 check(joints.len() - 1, before, &mut least, &joints)
             })();
             let stop = match failed {
-                Ok(()) => {
-                    let frames = &path.states[0];
-                    let direct = self.joint_move(from, &q0, frames);
-                    let via_home = direct.is_err()
-                        && self.joint_move(from, &self.robot.home, frames).is_ok()
-                        && self.joint_move(&self.robot.home, &q0, frames).is_ok();
-                    match direct {
-                        Ok(()) => return Ok((joints, false, least, dexterity)),
-                        Err(_) if via_home => return Ok((joints, true, least, dexterity)),
-                        Err(why) => Stop {
-                            reached: 0,
-                            why: format!("on the joint move to {} {why}", path.stations[0].at),
-                        },
-                    }
-                }
+                Ok(()) => match from.map(|f| self.joint_move_from(f, &q0, &path.states[0])) {
+                    None => return Ok((joints, false, least, dexterity)),
+                    Some(Ok(via_home)) => return Ok((joints, via_home, least, dexterity)),
+                    Some(Err(why)) => Stop {
+                        reached: 0,
+                        why: format!("on the joint move to {} {why}", path.stations[0].at),
+                    },
+                },
                 Err(stop) => stop,
             };
             if stop.reached >= best.reached {
@@ -517,9 +537,8 @@ impl<'a> Scene<'a> {
         checker: &mut Checker<'_>,
         folded: u64,
         c: CreaseId,
-        from: &[f64; 6],
     ) -> Result<FoldMotion, NotExecutable> {
-        self.fold_with(checker, folded, c, from, &grasps())
+        self.fold_with(checker, folded, c, &grasps())
     }
 
     /// [`fold`](Self::fold) trying only `choices`, in their order: each alone over the whole
@@ -533,7 +552,6 @@ impl<'a> Scene<'a> {
         checker: &mut Checker<'_>,
         folded: u64,
         c: CreaseId,
-        from: &[f64; 6],
         choices: &[Grasp],
     ) -> Result<FoldMotion, NotExecutable> {
         let crease = &self.carton.creases[c.index()];
@@ -545,7 +563,7 @@ impl<'a> Scene<'a> {
             }
         };
         for &grasp in choices {
-            match self.stage(Some(&mut *checker), folded, c, from, grasp, a0, a1) {
+            match self.stage(Some(&mut *checker), folded, c, None, grasp, a0, a1) {
                 Ok(s) => return Ok(FoldMotion { stages: vec![s] }),
                 Err(stop) => keep(stop, &mut best),
             }
@@ -554,7 +572,7 @@ impl<'a> Scene<'a> {
             let at = a0 + (a1 - a0) * share;
             let mut firsts = 0;
             for &g1 in choices {
-                let first = match self.stage(None, folded, c, from, g1, a0, at) {
+                let first = match self.stage(None, folded, c, None, g1, a0, at) {
                     Ok(s) => s,
                     Err((n, why)) => {
                         keep((n, format!("turning it to {}° first {why}", mm(at))), &mut best);
@@ -563,7 +581,7 @@ impl<'a> Scene<'a> {
                 };
                 let Some(end) = first.path.last().copied() else { continue };
                 for &g2 in choices.iter().filter(|g| g.face != g1.face) {
-                    match self.stage(None, folded, c, &end, g2, at, a1) {
+                    match self.stage(None, folded, c, Some(&end), g2, at, a1) {
                         Ok(second) => return Ok(FoldMotion { stages: vec![first, second] }),
                         Err((n, why)) => keep(
                             (first.path.len() + n, format!("after turning it to {}°, {why}", mm(at))),
@@ -580,16 +598,17 @@ impl<'a> Scene<'a> {
         Err(NotExecutable { reason: best.map_or_else(|| "no grasp was tried".to_owned(), |b| b.1) })
     }
 
-    /// One stage: `grasp` turning the crease from `a` to `b`, from joints `from`. With a checker
-    /// the tool body is also checked continuously over the stage (which must be the whole fold);
-    /// the sampled check covers it either way.
+    /// One stage: `grasp` turning the crease from `a` to `b`; given `from`, the joint move from
+    /// there is checked too (else it is the caller's, and branches are tried nearest home first).
+    /// With a checker the tool body is also checked continuously over the stage (which must be
+    /// the whole fold); the sampled check covers it either way.
     #[allow(clippy::too_many_arguments)]
     fn stage(
         &self,
         checker: Option<&mut Checker<'_>>,
         folded: u64,
         c: CreaseId,
-        from: &[f64; 6],
+        from: Option<&[f64; 6]>,
         grasp: Grasp,
         a: f64,
         b: f64,
@@ -616,13 +635,14 @@ impl<'a> Scene<'a> {
             return Err((0, format!("{named}: {off}")));
         }
         let (path, marks) = self.fold_path(folded, c, &local, a, b);
-        match self.track(&path, from) {
+        match self.track(&path, from.unwrap_or(&self.robot.home), from) {
             Ok((joints, via_home, clearance, dexterity)) => Ok(Stage {
                 grasp,
                 from: a,
                 to: b,
                 via_home,
                 targets: marks.iter().map(|&m| joints[m]).collect(),
+                marks,
                 tcps: path.stations.iter().map(|s| s.tcp).collect(),
                 angles: path.stations.iter().map(|s| s.angle).collect(),
                 path: joints,
@@ -812,15 +832,23 @@ pub fn sequence_motion(carton: &Carton, order: &[CreaseId]) -> Option<SequenceMo
     let mut out = SequenceMotion { executable: 0, folds: order.len(), first_failure: None };
     let (mut folded, mut from) = (0u64, robot.home);
     for &c in order {
-        match scene.fold(&mut checker, folded, c, &from) {
+        let frames = poses(carton, &carton.angles(folded));
+        let judged = scene.fold(&mut checker, folded, c).map_err(|e| e.reason).and_then(|m| {
+            let start = m.stages[0].path[0];
+            scene
+                .joint_move_from(&from, &start, &frames)
+                .map(|_| m)
+                .map_err(|why| format!("the joint move to its approach is not clear: {why}"))
+        });
+        match judged {
             Ok(m) => {
                 out.executable += 1;
                 from = m.end().unwrap_or(robot.home);
             }
-            Err(e) => {
+            Err(why) => {
                 from = robot.home;
                 if out.first_failure.is_none() {
-                    out.first_failure = Some((c, e.reason));
+                    out.first_failure = Some((c, why));
                 }
             }
         }

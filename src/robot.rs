@@ -56,11 +56,23 @@ pub fn forward(deg: &[f64; 6], tcp_length: f64) -> Frame {
 /// `seed`; `None` when no solution within the limits is found (0.05 mm, 0.05°).
 #[must_use]
 pub fn inverse(target: &Frame, tcp_length: f64, seed: &[f64; 6]) -> Option<[f64; 6]> {
+    inverse_within(target, tcp_length, seed, 200)
+}
+
+/// [`inverse`] giving up after `iterations` steps (a seed far from any solution rarely converges
+/// late).
+#[must_use]
+pub fn inverse_within(
+    target: &Frame,
+    tcp_length: f64,
+    seed: &[f64; 6],
+    iterations: usize,
+) -> Option<[f64; 6]> {
     let lo = LIMITS.map(|l| l[0].to_radians());
     let hi = LIMITS.map(|l| l[1].to_radians());
     let mut q = seed.map(f64::to_radians);
     let lambda2 = 25.0; // damping² (mm²): keeps steps sane near singularities
-    for _ in 0..200 {
+    for _ in 0..iterations {
         let (joints, tcp) = chain(&q, tcp_length);
         let dp = target.translation - tcp.translation;
         let dr = target.rotation * tcp.rotation.inverse();

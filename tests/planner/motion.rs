@@ -90,7 +90,7 @@ fn scene_fold(c: &Carton, order: &[&str], index: usize) -> Result<FoldMotion, St
     let scene = Scene::new(c, cell, robot);
     let mut checker = Checker::new(c, CheckOptions::default()).unwrap();
     let folded = order[..index].iter().fold(0u64, |m, k| m | k.bit());
-    scene.fold(&mut checker, folded, order[index], &robot.home).map_err(|e| e.reason)
+    scene.fold(&mut checker, folded, order[index]).map_err(|e| e.reason)
 }
 
 /// Paper-tray's reach-first rank 1 with the paper's cell: the left wall's fold (after the front)
@@ -133,9 +133,9 @@ fn a_fold_only_the_outside_face_can_make() {
     let mut checker = Checker::new(&c, CheckOptions::default()).unwrap();
     let crease = cartonfold::export::parse_order(&c, &["1".to_owned()]).unwrap()[0];
     let inside: Vec<_> = grasps().into_iter().filter(|g| g.face == Face::Inside).collect();
-    let e = scene.fold_with(&mut checker, 0, crease, &robot.home, &inside).unwrap_err();
+    let e = scene.fold_with(&mut checker, 0, crease, &inside).unwrap_err();
     println!("inside: {}", e.reason);
-    let m: FoldMotion = scene.fold(&mut checker, 0, crease, &robot.home).unwrap();
+    let m: FoldMotion = scene.fold(&mut checker, 0, crease).unwrap();
     assert_eq!(m.stages.len(), 1);
     assert_eq!(m.stages[0].grasp.face, Face::Outside);
     verify(&c, 0, 0, &m.stages[0]);
