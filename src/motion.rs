@@ -326,10 +326,14 @@ impl<'a> Scene<'a> {
     /// a vertex, the move being affine in the point), plus what a rounding turns through, plus
     /// the bow of a turn off its chord (r θ² / 8 for r up to [`SPAN`]).
     fn motion_bound(&self, a: &[f64; 6], b: &[f64; 6]) -> f64 {
-        let (fa, fb) = (self.part_frames(a), self.part_frames(b));
+        self.motion_bound_posed(a, b, &self.part_frames(a), &self.part_frames(b))
+    }
+
+    /// [`motion_bound`](Self::motion_bound) with the parts already posed at `a` and `b`.
+    fn motion_bound_posed(&self, a: &[f64; 6], b: &[f64; 6], fa: &[Frame; 8], fb: &[Frame; 8]) -> f64 {
         let turn: f64 = a.iter().zip(b).map(|(x, y)| (x - y).abs().to_radians()).sum();
         let mut far = 0.0f64;
-        for ((p, x), y) in self.parts.iter().zip(&fa).zip(&fb) {
+        for ((p, x), y) in self.parts.iter().zip(fa).zip(fb) {
             for v in &p.points {
                 far = far.max((x.point(*v) - y.point(*v)).length() + p.rounding * turn);
             }
@@ -341,7 +345,17 @@ impl<'a> Scene<'a> {
     /// `frames`: the part, what it meets and how close it comes (negative: into it); else the
     /// least clearance beyond `need`.
     fn clearance(&self, q: &[f64; 6], frames: &[Frame], need: f64, held: u128) -> Result<f64, String> {
-        let posed = self.part_frames(q);
+        self.clearance_posed(&self.part_frames(q), frames, need, held)
+    }
+
+    /// [`clearance`](Self::clearance) with the parts already posed.
+    fn clearance_posed(
+        &self,
+        posed: &[Frame; 8],
+        frames: &[Frame],
+        need: f64,
+        held: u128,
+    ) -> Result<f64, String> {
         let mut least = f64::INFINITY;
         let placed: Vec<(Frame, (DVec3, DVec3))> = self
             .obstacles
@@ -352,7 +366,7 @@ impl<'a> Scene<'a> {
                 (f, b)
             })
             .collect();
-        for (part, pf) in self.parts.iter().zip(&posed) {
+        for (part, pf) in self.parts.iter().zip(posed) {
             let pb = bounds(part.points.iter().map(|v| pf.point(*v)));
             if part.on_bench {
                 let z = pb.0.z - part.rounding;
@@ -470,15 +484,20 @@ impl<'a> Scene<'a> {
                 // Station k's clearance is checked once k + 1 is solved: the sampling bound
                 // takes the larger step on either side.
                 let mut before = 0.0;
-                let check =
-                    |k: usize, bound: f64, least: &mut f64, joints: &[[f64; 6]]| -> Result<(), Stop> {
-                        let s = &path.stations[k];
-                        let c = self
-                            .clearance(&joints[k], &path.states[s.state], CLEARANCE + 0.5 * bound, path.held)
-                            .map_err(|why| Stop { reached: k, why: format!("at {} {why}", s.at) })?;
-                        *least = least.min(c);
-                        Ok(())
-                    };
+                // The parts posed at each station, posed once.
+                let mut posed = vec![self.part_frames(&joints[0])];
+                let check = |k: usize,
+                             bound: f64,
+                             least: &mut f64,
+                             posed: &[[Frame; 8]]|
+                 -> Result<(), Stop> {
+                    let s = &path.stations[k];
+                    let c = self
+                        .clearance_posed(&posed[k], &path.states[s.state], CLEARANCE + 0.5 * bound, path.held)
+                        .map_err(|why| Stop { reached: k, why: format!("at {} {why}", s.at) })?;
+                    *least = least.min(c);
+                    Ok(())
+                };
                 for k in 1..path.stations.len() {
                     let s = &path.stations[k];
                     let prev = joints[k - 1];
@@ -502,11 +521,12 @@ impl<'a> Scene<'a> {
                     }
                     dexterity = dexterity.min(dex);
                     joints.push(q);
-                    let after = self.motion_bound(&prev, &q);
-                    check(k - 1, f64::max(before, after), &mut least, &joints)?;
+                    posed.push(self.part_frames(&q));
+                    let after = self.motion_bound_posed(&prev, &q, &posed[k - 1], &posed[k]);
+                    check(k - 1, f64::max(before, after), &mut least, &posed)?;
                     before = after;
                 }
-                check(joints.len() - 1, before, &mut least, &joints)
+                check(joints.len() - 1, before, &mut least, &posed)
             })();
             let stop = match failed {
                 Ok(()) => match from.map(|f| self.joint_move_from(f, &q0, &path.states[0])) {
