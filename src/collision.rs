@@ -337,12 +337,13 @@ struct Plane {
 /// An axis-aligned box (mm).
 #[derive(Clone, Copy, Debug)]
 pub struct Aabb {
-    min: DVec3,
-    max: DVec3,
+    pub(crate) min: DVec3,
+    pub(crate) max: DVec3,
 }
 
 impl Aabb {
-    fn of(points: impl Iterator<Item = DVec3>) -> Self {
+    /// The box of `points`.
+    pub(crate) fn of(points: impl Iterator<Item = DVec3>) -> Self {
         let mut a = Aabb { min: DVec3::splat(f64::INFINITY), max: DVec3::splat(f64::NEG_INFINITY) };
         for p in points {
             a.min = DVec3::select(p.cmplt(a.min), p, a.min);
@@ -350,12 +351,14 @@ impl Aabb {
         }
         a
     }
-    fn overlaps(&self, o: &Aabb, margin: f64) -> bool {
+    /// Whether the boxes come within `margin` of each other.
+    pub(crate) fn overlaps(&self, o: &Aabb, margin: f64) -> bool {
         (self.min - margin).cmple(o.max).all() && (o.min - margin).cmple(self.max).all()
     }
 }
 
-fn to_pose(f: &Frame) -> Pose {
+/// `f` as parry's (f32) pose.
+pub(crate) fn to_pose(f: &Frame) -> Pose {
     Pose::from_parts(f.translation.as_vec3(), f.rotation.as_quat())
 }
 

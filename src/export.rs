@@ -628,7 +628,8 @@ impl Primitive {
     }
 }
 
-fn round(v: f64, digits: i32) -> f64 {
+/// `v` rounded to `digits` decimals, without a negative zero.
+pub(crate) fn round(v: f64, digits: i32) -> f64 {
     let k = 10f64.powi(digits);
     let r = libm::round(v * k) / k;
     if r == 0.0 {

@@ -14,8 +14,9 @@
 //!   joint that moves most) each link of [`robot::ARM`] and the tool body keep [`CLEARANCE`] plus
 //!   half the sampling bound from the bench surface, every panel (posed at that station's crease
 //!   angle) and every fixture. The sampling bound is how far any point of the arm can move
-//!   between two stations: Σ |Δq_k| · r_k, with r_k the farthest point of the bodies joint k moves
-//!   from its origin, so the swept arm between two clear stations is clear too. The bench is
+//!   between two stations: the farthest a hull vertex moves, plus what a rounding turns through,
+//!   plus the bow of the turn off its chord, so the swept arm between two clear stations is clear
+//!   too. The bench is
 //!   z = 0; the base and the first link stand on it and are tested against the carton only. The
 //!   suction cups, which touch the grasped panel by design, are not bodies.
 //! - **Grasps.** The choices are tried in a fixed order, the first that passes is kept: the inside
@@ -30,13 +31,13 @@
 //!   kept per transition; the caller checks the joint move ([`Scene::joint_move_from`]).
 
 use glam::DVec3;
-use parry3d::math::{Pose, Vector};
+use parry3d::math::Vector;
 use parry3d::query::details::distance_support_map_support_map;
 use parry3d::shape::SupportMap;
 
 use crate::cell::{Cell, Robot};
-use crate::collision::Checker;
-use crate::export::MAX_SEGMENT;
+use crate::collision::{to_pose, Aabb, Checker};
+use crate::export::{round, MAX_SEGMENT};
 use crate::kinematics::{crease_axis, poses, Frame};
 use crate::model::{Carton, CreaseId};
 use crate::reach::{backed_off, grasp_at, tcp_at, tool_body, Face};
@@ -97,10 +98,6 @@ impl SupportMap for Cloud {
     }
 }
 
-fn to_pose(f: &Frame) -> Pose {
-    Pose::from_parts(f.translation.as_vec3(), f.rotation.as_quat())
-}
-
 /// An obstacle: a convex solid of a panel (in the panel's frame) or a fixture (in the bench's).
 struct Obstacle {
     /// The panel whose pose places it; `None` for a fixture.
@@ -121,11 +118,14 @@ struct Part {
     on_bench: bool,
 }
 
+/// Each obstacle's frame and box in one state of the carton.
+type Placed = Vec<(Frame, Aabb)>;
+
 /// One station of a Cartesian leg: the TCP in the bench frame and the carton's state there.
 #[derive(Clone, Debug)]
 struct Station {
     tcp: Frame,
-    /// Index into the path's panel frames.
+    /// Index into the path's states.
     state: usize,
     /// The crease angle there (degrees).
     angle: f64,
@@ -137,8 +137,8 @@ struct Station {
 #[derive(Clone, Debug, Default)]
 struct Path {
     stations: Vec<Station>,
-    /// Panel frames of each state the stations name; the joint move is made in state 0.
-    states: Vec<Vec<Frame>>,
+    /// The obstacles placed in each state the stations name; the joint move is made in state 0.
+    states: Vec<Placed>,
     /// The panels the tool holds on the Cartesian legs (bits by panel index): the tool body is
     /// not tested against them there (it stands off the grasped face by design, and the fold's
     /// continuous tool check covers the arc).
@@ -170,10 +170,8 @@ pub struct Stage {
     /// The joint move to its approach goes through home (the second of two stages; the first's
     /// move is the caller's to check, from wherever the arm is: [`Scene::joint_move_from`]).
     pub via_home: bool,
-    /// The joints (degrees) at the approach, the grasp, each arc segment's middle and end
-    /// (segments of at most [`MAX_SEGMENT`], as the exporter writes them) and the retreat.
-    pub targets: Vec<[f64; 6]>,
-    /// Which stations those targets are.
+    /// The stations the exporter writes as targets: the approach, the grasp, each arc segment's
+    /// middle and end (segments of at most [`MAX_SEGMENT`]) and the retreat.
     pub marks: Vec<usize>,
     /// The joints (degrees) at every station, in order: the approach, the approach line, the
     /// arc, the retreat line.
@@ -235,16 +233,6 @@ pub struct Scene<'a> {
 
 fn cloud(points: &[DVec3]) -> Cloud {
     Cloud(points.iter().map(|p| p.as_vec3()).collect())
-}
-
-fn bounds(points: impl Iterator<Item = DVec3>) -> (DVec3, DVec3) {
-    points.fold((DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)), |(lo, hi), p| {
-        (lo.min(p), hi.max(p))
-    })
-}
-
-fn apart(a: &(DVec3, DVec3), b: &(DVec3, DVec3), gap: f64) -> bool {
-    (a.0 - b.1).max_element() > gap || (b.0 - a.1).max_element() > gap
 }
 
 impl<'a> Scene<'a> {
@@ -341,35 +329,37 @@ impl<'a> Scene<'a> {
         far + SPAN * turn * turn / 8.0
     }
 
-    /// The first body that comes closer than `need` (mm) at joints `q` with the panels at
-    /// `frames`: the part, what it meets and how close it comes (negative: into it); else the
+    /// Every obstacle placed with the panels at `frames`: its frame and its box.
+    fn place(&self, frames: &[Frame]) -> Placed {
+        self.obstacles
+            .iter()
+            .map(|o| {
+                let f = o.panel.map_or(Frame::IDENTITY, |p| frames[p]);
+                (f, Aabb::of(o.corners.iter().map(|c| f.point(*c))))
+            })
+            .collect()
+    }
+
+    /// The first body that comes closer than `need` (mm) at joints `q` with the obstacles
+    /// `placed`: the part, what it meets and how close it comes (negative: into it); else the
     /// least clearance beyond `need`.
-    fn clearance(&self, q: &[f64; 6], frames: &[Frame], need: f64, held: u128) -> Result<f64, String> {
-        self.clearance_posed(&self.part_frames(q), frames, need, held)
+    fn clearance(&self, q: &[f64; 6], placed: &Placed, need: f64, held: u128) -> Result<f64, String> {
+        self.clearance_posed(&self.part_frames(q), placed, need, held)
     }
 
     /// [`clearance`](Self::clearance) with the parts already posed.
     fn clearance_posed(
         &self,
         posed: &[Frame; 8],
-        frames: &[Frame],
+        placed: &Placed,
         need: f64,
         held: u128,
     ) -> Result<f64, String> {
         let mut least = f64::INFINITY;
-        let placed: Vec<(Frame, (DVec3, DVec3))> = self
-            .obstacles
-            .iter()
-            .map(|o| {
-                let f = o.panel.map_or(Frame::IDENTITY, |p| frames[p]);
-                let b = bounds(o.corners.iter().map(|c| f.point(*c)));
-                (f, b)
-            })
-            .collect();
         for (part, pf) in self.parts.iter().zip(posed) {
-            let pb = bounds(part.points.iter().map(|v| pf.point(*v)));
+            let pb = Aabb::of(part.points.iter().map(|v| pf.point(*v)));
             if part.on_bench {
-                let z = pb.0.z - part.rounding;
+                let z = pb.min.z - part.rounding;
                 if z < need {
                     return Err(format!("{} comes {} mm from the bench surface", part.name, mm(z)));
                 }
@@ -377,11 +367,12 @@ impl<'a> Scene<'a> {
             }
             let reach = part.rounding + need;
             let tool = part.name == TOOL;
-            for (o, (of, ob)) in self.obstacles.iter().zip(&placed) {
+            for (o, (of, ob)) in self.obstacles.iter().zip(placed) {
                 if tool && o.panel.is_some_and(|p| held & (1u128 << p) != 0) {
                     continue;
                 }
-                if apart(&pb, ob, reach + 50.0) {
+                // Bodies more than 50 mm apart are clear, and not counted in the least clearance.
+                if !pb.overlaps(ob, reach + 50.0) {
                     continue;
                 }
                 let pos12 = to_pose(&pf.inverse().then_local(of));
@@ -403,7 +394,10 @@ impl<'a> Scene<'a> {
         let p = target.translation;
         let towards = libm::atan2(p.y, p.x).to_degrees();
         let back = if towards > 0.0 { towards - 180.0 } else { towards + 180.0 };
-        let mut seeds = vec![*near, self.robot.home];
+        let mut seeds = vec![*near];
+        if *near != self.robot.home {
+            seeds.push(self.robot.home);
+        }
         for j1 in [towards, back] {
             for (j2, j3) in [(-20.0, 20.0), (30.0, -30.0), (-30.0, -150.0)] {
                 let j2 = if j1 == back { -j2 } else { j2 };
@@ -426,19 +420,19 @@ impl<'a> Scene<'a> {
                 }
             }
         }
-        // Nearest the arm's joints first: the shortest joint move.
+        // Nearest `near` first: the shortest joint move from there.
         out.sort_by(|a, b| max_step(a, near).total_cmp(&max_step(b, near)));
         out
     }
 
-    /// Checks the joint move from `a` to `b` with the panels at `frames`.
-    fn joint_move(&self, a: &[f64; 6], b: &[f64; 6], frames: &[Frame]) -> Result<(), String> {
+    /// Checks the joint move from `a` to `b` among the obstacles `placed`.
+    fn joint_move(&self, a: &[f64; 6], b: &[f64; 6], placed: &Placed) -> Result<(), String> {
         let n = (max_step(a, b) / JOINT_STEP).ceil().max(1.0) as usize;
         let at =
             |k: usize| -> [f64; 6] { std::array::from_fn(|j| a[j] + (b[j] - a[j]) * k as f64 / n as f64) };
         let step = self.motion_bound(a, &at(1)).max(self.motion_bound(b, &at(n - 1)));
         for k in 0..=n {
-            self.clearance(&at(k), frames, CLEARANCE + 0.5 * step, 0)?;
+            self.clearance(&at(k), placed, CLEARANCE + 0.5 * step, 0)?;
         }
         Ok(())
     }
@@ -449,11 +443,16 @@ impl<'a> Scene<'a> {
     /// # Errors
     /// What the straight move meets, when neither is clear.
     pub fn joint_move_from(&self, from: &[f64; 6], to: &[f64; 6], frames: &[Frame]) -> Result<bool, String> {
-        match self.joint_move(from, to, frames) {
+        self.joint_move_among(from, to, &self.place(frames))
+    }
+
+    /// [`joint_move_from`](Self::joint_move_from) among obstacles already placed.
+    fn joint_move_among(&self, from: &[f64; 6], to: &[f64; 6], placed: &Placed) -> Result<bool, String> {
+        match self.joint_move(from, to, placed) {
             Ok(()) => Ok(false),
             Err(why) => {
                 let home = &self.robot.home;
-                if self.joint_move(from, home, frames).is_ok() && self.joint_move(home, to, frames).is_ok() {
+                if self.joint_move(from, home, placed).is_ok() && self.joint_move(home, to, placed).is_ok() {
                     Ok(true)
                 } else {
                     Err(why)
@@ -529,7 +528,7 @@ impl<'a> Scene<'a> {
                 check(joints.len() - 1, before, &mut least, &posed)
             })();
             let stop = match failed {
-                Ok(()) => match from.map(|f| self.joint_move_from(f, &q0, &path.states[0])) {
+                Ok(()) => match from.map(|f| self.joint_move_among(f, &q0, &path.states[0])) {
                     None => return Ok((joints, false, least, dexterity)),
                     Some(Ok(via_home)) => return Ok((joints, via_home, least, dexterity)),
                     Some(Err(why)) => Stop {
@@ -546,7 +545,7 @@ impl<'a> Scene<'a> {
         Err(best)
     }
 
-    /// Judges folding `c` from the state `folded` with the arm at joints `from`: the first of
+    /// Judges folding `c` from the state `folded`: the first of
     /// [`grasps`] (in that order) whose tool stays clear, whose cups sit on the panel and whose
     /// primitive tracks, or the first two-stage fold that does (see [`fold_with`](Self::fold_with)).
     ///
@@ -661,7 +660,6 @@ impl<'a> Scene<'a> {
                 from: a,
                 to: b,
                 via_home,
-                targets: marks.iter().map(|&m| joints[m]).collect(),
                 marks,
                 tcps: path.stations.iter().map(|s| s.tcp).collect(),
                 angles: path.stations.iter().map(|s| s.angle).collect(),
@@ -684,7 +682,7 @@ impl<'a> Scene<'a> {
         let parent = frames[crease.parent.index()];
         let approach = self.cell.motion.approach;
         let mut path =
-            Path { stations: Vec::new(), states: vec![frames.clone()], held: carton.moved[c.index()] };
+            Path { stations: Vec::new(), states: vec![self.place(&frames)], held: carton.moved[c.index()] };
         let mut marks = Vec::new();
         let start = tcp_at(carton, &parent, c, grasp, a0);
         let line = |path: &mut Path, from: &Frame, to: &Frame, state: usize, angle: f64, what: &str| {
@@ -723,7 +721,7 @@ impl<'a> Scene<'a> {
             for j in 1..=2 * half {
                 let a = a0 + seg * (k as f64 + j as f64 / (2 * half) as f64);
                 angles[c.index()] = a;
-                path.states.push(poses(carton, &angles));
+                path.states.push(self.place(&poses(carton, &angles)));
                 let state = path.states.len() - 1;
                 path.stations.push(Station {
                     tcp: tcp_at(carton, &parent, c, grasp, a),
@@ -768,8 +766,7 @@ fn max_step(a: &[f64; 6], b: &[f64; 6]) -> f64 {
 
 /// A length or angle to one decimal, for messages.
 fn mm(v: f64) -> String {
-    let r = libm::round(v * 10.0) / 10.0;
-    format!("{}", if r == 0.0 { 0.0 } else { r })
+    round(v, 1).to_string()
 }
 
 /// Says which cups of the grasp `grasp` (in the crease child's frame) are not wholly on the

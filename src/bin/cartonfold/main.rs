@@ -76,12 +76,8 @@ enum Command {
 /// `cartonfold plan`.
 #[derive(Args)]
 struct PlanArgs {
-    /// FILE.json (a cartonfold/carton@1 spec), a dieline FILE.(fold|cf2|dxf), or preset:NAME.
-    source: String,
     #[command(flatten)]
-    size: Size,
-    #[command(flatten)]
-    import: ImportArgs,
+    carton: CartonArgs,
     #[command(flatten)]
     search: SearchArgs,
     /// A ranked table instead of JSON.
@@ -110,15 +106,28 @@ struct PlanArgs {
     draft: bool,
 }
 
-/// `cartonfold suggest`.
+/// The carton a command plans: its source, and how to size or read it.
 #[derive(Args)]
-struct SuggestArgs {
+struct CartonArgs {
     /// FILE.json (a cartonfold/carton@1 spec), a dieline FILE.(fold|cf2|dxf), or preset:NAME.
     source: String,
     #[command(flatten)]
     size: Size,
     #[command(flatten)]
     import: ImportArgs,
+}
+
+impl CartonArgs {
+    fn load(&self) -> Result<Carton, Fail> {
+        load(&self.source, &self.size, &self.import)
+    }
+}
+
+/// `cartonfold suggest`.
+#[derive(Args)]
+struct SuggestArgs {
+    #[command(flatten)]
+    carton: CartonArgs,
     #[command(flatten)]
     search: SearchArgs,
     /// The cell whose robot is moved: `paper` or a cartonfold/cell@1 file (default: the
@@ -338,9 +347,8 @@ fn run(command: Command) -> Result<String, Fail> {
             Ok(json(&carton.spec)?)
         }
         Command::Plan(plan) => {
-            let PlanArgs { source, size, import, search, table, cell, gofa, rapid, fold, pick, draft } =
-                *plan;
-            let mut carton = load(&source, &size, &import)?;
+            let PlanArgs { carton, search, table, cell, gofa, rapid, fold, pick, draft } = *plan;
+            let mut carton = carton.load()?;
             if let Some(cell) = cell {
                 carton = with_cell(&carton, &cell)?;
             }
@@ -366,8 +374,8 @@ fn run(command: Command) -> Result<String, Fail> {
 /// runs, then most executable folds in one sequence, then in all; ties keep the order tried).
 fn suggest(args: SuggestArgs) -> Result<String, Fail> {
     use cartonfold::motion::{placements, suggest};
-    let SuggestArgs { source, size, import, mut search, cell, write_cell } = args;
-    let mut carton = load(&source, &size, &import)?;
+    let SuggestArgs { carton, mut search, cell, write_cell } = args;
+    let mut carton = carton.load()?;
     if let Some(cell) = cell {
         carton = with_cell(&carton, &cell)?;
     }
