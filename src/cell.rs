@@ -11,9 +11,10 @@ use glam::{DQuat, DVec2, DVec3};
 use serde::Serialize;
 
 use crate::decimal::Num;
+use crate::error::{Error, ErrorCode};
 use crate::json::{At, Fields, Json, JsonError, Read};
 use crate::kinematics::Frame;
-use crate::model::{FixtureSpec, SpecError, SpecErrorCode};
+use crate::model::FixtureSpec;
 
 /// The format tag of a standalone cell file.
 pub const CELL_FORMAT: &str = "cartonfold/cell@1";
@@ -356,23 +357,23 @@ pub struct Cell {
     pub motion: MotionSpec,
 }
 
-fn bad(code: SpecErrorCode, path: String, message: String) -> SpecError {
-    SpecError::new(code, path, message)
+fn bad(code: ErrorCode, path: String, message: String) -> Error {
+    Error::new(code, path, message)
 }
 
-fn finite(v: f64, path: &str) -> Result<f64, SpecError> {
+fn finite(v: f64, path: &str) -> Result<f64, Error> {
     if v.is_finite() {
         Ok(v)
     } else {
-        Err(bad(SpecErrorCode::NotFinite, path.to_owned(), format!("{} is not a finite number", Num(v))))
+        Err(bad(ErrorCode::NotFinite, path.to_owned(), format!("{} is not a finite number", Num(v))))
     }
 }
 
-fn within(v: f64, lo: f64, hi: f64, path: &str, unit: &str) -> Result<f64, SpecError> {
+fn within(v: f64, lo: f64, hi: f64, path: &str, unit: &str) -> Result<f64, Error> {
     finite(v, path)?;
     if v < lo || v > hi {
         return Err(bad(
-            SpecErrorCode::OutOfRange,
+            ErrorCode::OutOfRange,
             path.to_owned(),
             format!("{} {unit} must be in [{}, {}]", Num(v), Num(lo), Num(hi)),
         ));
@@ -380,7 +381,7 @@ fn within(v: f64, lo: f64, hi: f64, path: &str, unit: &str) -> Result<f64, SpecE
     Ok(v)
 }
 
-fn point3(p: [f64; 3], path: &str) -> Result<DVec3, SpecError> {
+fn point3(p: [f64; 3], path: &str) -> Result<DVec3, Error> {
     for (k, v) in p.iter().enumerate() {
         within(*v, -100_000.0, 100_000.0, &format!("{path}[{k}]"), "mm")?;
     }
@@ -392,19 +393,19 @@ pub const ZONES: [&str; 15] = [
     "fine", "z0", "z1", "z5", "z10", "z15", "z20", "z30", "z40", "z50", "z60", "z80", "z100", "z150", "z200",
 ];
 
-fn zone(z: &str, path: &str) -> Result<(), SpecError> {
+fn zone(z: &str, path: &str) -> Result<(), Error> {
     if ZONES.contains(&z) {
         Ok(())
     } else {
         Err(bad(
-            SpecErrorCode::OutOfRange,
+            ErrorCode::OutOfRange,
             path.to_owned(),
             format!("\"{z}\" is not one of RAPID's predefined zones ({})", ZONES.join(", ")),
         ))
     }
 }
 
-fn signal(s: &str, path: &str) -> Result<(), SpecError> {
+fn signal(s: &str, path: &str) -> Result<(), Error> {
     let ok = !s.is_empty()
         && s.len() <= 32
         && s.chars().next().is_some_and(|c| c.is_ascii_alphabetic())
@@ -412,7 +413,7 @@ fn signal(s: &str, path: &str) -> Result<(), SpecError> {
     if ok {
         Ok(())
     } else {
-        Err(bad(SpecErrorCode::BadId, path.to_owned(), format!("\"{s}\" is not a RAPID signal name")))
+        Err(bad(ErrorCode::BadId, path.to_owned(), format!("\"{s}\" is not a RAPID signal name")))
     }
 }
 
@@ -422,12 +423,12 @@ impl CellSpec {
     ///
     /// # Errors
     /// Names the first offending field.
-    pub fn validate(&self, prefix: &str, blank: Option<(DVec2, DVec2)>) -> Result<Cell, SpecError> {
+    pub fn validate(&self, prefix: &str, blank: Option<(DVec2, DVec2)>) -> Result<Cell, Error> {
         let at = |f: &str| format!("{prefix}.{f}");
         if let Some(f) = &self.format {
             if f != CELL_FORMAT {
                 return Err(bad(
-                    SpecErrorCode::Format,
+                    ErrorCode::Format,
                     at("format"),
                     format!("expected \"{CELL_FORMAT}\", found \"{f}\""),
                 ));
@@ -439,7 +440,7 @@ impl CellSpec {
                 let variant = *VARIANTS.iter().find(|v| v.name == r.variant).ok_or_else(|| {
                     let names: Vec<&str> = VARIANTS.iter().map(|v| v.name).collect();
                     bad(
-                        SpecErrorCode::UnknownId,
+                        ErrorCode::UnknownId,
                         at("robot.variant"),
                         format!("unknown variant \"{}\" (expected one of {})", r.variant, names.join(", ")),
                     )
@@ -454,7 +455,7 @@ impl CellSpec {
                         position.x > lo.x && position.x < hi.x && position.y > lo.y && position.y < hi.y;
                     if inside && position.z < 50.0 {
                         return Err(bad(
-                            SpecErrorCode::OutOfRange,
+                            ErrorCode::OutOfRange,
                             at("robot.position"),
                             "the robot's base stands inside the blank on the table".to_owned(),
                         ));
@@ -476,7 +477,7 @@ impl CellSpec {
         for (r, row) in tool.cup_rows.iter().enumerate() {
             if row.is_empty() {
                 return Err(bad(
-                    SpecErrorCode::Degenerate,
+                    ErrorCode::Degenerate,
                     at(&format!("tool.cupRows[{r}]")),
                     "a row needs a cup".to_owned(),
                 ));
@@ -508,7 +509,7 @@ impl CellSpec {
             signal(&s.id, &at(&format!("stabilizers[{i}].id")))?;
             if repeated[i] {
                 return Err(bad(
-                    SpecErrorCode::BadId,
+                    ErrorCode::BadId,
                     at(&format!("stabilizers[{i}].id")),
                     format!("id \"{}\" is used twice", s.id),
                 ));

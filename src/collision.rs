@@ -35,6 +35,8 @@ use parry3d::math::{Pose, Vector};
 use parry3d::query::gjk::{self, CsoPoint, GJKResult, VoronoiSimplex};
 use parry3d::shape::{Cuboid, SupportMap};
 
+use crate::decimal::{Fixed, Num};
+use crate::error::{Error, ErrorCode};
 use crate::kinematics::{crease_axis, end_frames, poses, prism_corners, Frame};
 use crate::model::{Carton, CreaseId, PanelId};
 use crate::relevance::{Contact, Relevance};
@@ -44,6 +46,13 @@ use crate::work::Meter;
 pub const DEFAULT_CONTACT_TOLERANCE: f64 = 0.05;
 /// The default sampling step of the paper's check (degrees).
 pub const DEFAULT_TOLERANCE_ANGLE: f64 = 1.0;
+/// The finest sampling step accepted (degrees).
+pub const MIN_TOLERANCE_ANGLE: f64 = 0.001;
+/// The most states the sampled check tests in one fold's sweep.
+pub const MAX_SAMPLES: f64 = 20_000.0;
+/// The smallest contact tolerance accepted (mm): below it, rounding in the poses of a 1 m blank
+/// (about 10⁻¹³ mm) would read as penetration.
+pub const MIN_CONTACT_TOLERANCE: f64 = 1e-6;
 /// A GJK plane is used when it verifies with at least this gap (mm); closer pairs go to SAT.
 const GJK_TRUSTED_GAP: f64 = 0.01;
 /// A forced step moves no corner further than this (mm).
@@ -112,11 +121,73 @@ pub struct FoldCollision {
     pub angle: f64,
 }
 
-/// The reason a carton cannot be checked with the given options.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ShrinkError {
-    /// The panel or fixture that is too thin.
-    pub body: String,
+/// The check mode a mode name (default `continuous`) and a sampling step (default
+/// [`DEFAULT_TOLERANCE_ANGLE`], for the sampled check only) ask for: plan and export options
+/// read it alike. An error's path is `mode` or `toleranceAngle`.
+pub(crate) fn check_mode(mode: Option<&str>, step: Option<f64>) -> Result<CheckMode, Error> {
+    match (mode, step) {
+        (None | Some("continuous"), None) => Ok(CheckMode::Continuous),
+        (None | Some("continuous"), Some(_)) => {
+            Err(Error::new(ErrorCode::BadOption, "toleranceAngle", "applies to the sampled check only"))
+        }
+        (Some("sampled"), step) => {
+            Ok(CheckMode::Sampled { step_deg: step.unwrap_or(DEFAULT_TOLERANCE_ANGLE) })
+        }
+        (Some(m), _) => {
+            Err(Error::new(ErrorCode::BadOption, "mode", format!("\"{m}\" is not continuous or sampled")))
+        }
+    }
+}
+
+impl CheckOptions {
+    /// Checks that the check can run on `carton`: the contact tolerance and, for the sampled
+    /// check, the step (with its sample count bounded before any is tested). An error's path is
+    /// `contactTolerance` or `toleranceAngle`.
+    fn validate(&self, carton: &Carton) -> Result<(), Error> {
+        let tol = self.contact_tolerance;
+        if !tol.is_finite() || tol < MIN_CONTACT_TOLERANCE {
+            let code = if tol.is_finite() { ErrorCode::OutOfRange } else { ErrorCode::NotFinite };
+            return Err(Error::new(
+                code,
+                "contactTolerance",
+                format!("{} mm must be a number ≥ {} mm", Num(tol), Num(MIN_CONTACT_TOLERANCE)),
+            ));
+        }
+        if let CheckMode::Sampled { step_deg } = self.mode {
+            if !step_deg.is_finite() || !(MIN_TOLERANCE_ANGLE..=360.0).contains(&step_deg) {
+                let code = if step_deg.is_finite() { ErrorCode::OutOfRange } else { ErrorCode::NotFinite };
+                return Err(Error::new(
+                    code,
+                    "toleranceAngle",
+                    format!("{}° must be in [{}, 360]", Num(step_deg), Num(MIN_TOLERANCE_ANGLE)),
+                ));
+            }
+            // The samples of the widest sweep, bounded before any is tested.
+            let widest = carton.folded_creases().map(|c| &carton.creases[c.index()]).max_by(|a, b| {
+                (a.final_angle - a.initial).abs().total_cmp(&(b.final_angle - b.initial).abs())
+            });
+            if let Some(crease) = widest {
+                let span = (crease.final_angle - crease.initial).abs();
+                if span / step_deg > MAX_SAMPLES {
+                    return Err(Error::new(
+                        ErrorCode::OutOfRange,
+                        "toleranceAngle",
+                        format!(
+                            "{}° takes {} samples over crease \"{}\"'s {}° sweep; at most {} \
+                             (a step of at least {}°)",
+                            Num(step_deg),
+                            Fixed((span / step_deg).ceil(), 0),
+                            crease.id,
+                            Num(span),
+                            Num(MAX_SAMPLES),
+                            Fixed(span / MAX_SAMPLES, 4)
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
 }
 
 /// A convex prism (a panel's convex piece × [z0, z1]) as a parry support map.
@@ -483,20 +554,31 @@ impl<'a> Checker<'a> {
     /// Builds the shapes of `carton` for `options`.
     ///
     /// # Errors
-    /// Returns the body that is too thin to shrink by half the contact tolerance.
-    pub fn new(carton: &'a Carton, options: CheckOptions) -> Result<Self, ShrinkError> {
+    /// Names the option that cannot be used (`contactTolerance`, `toleranceAngle`): out of its
+    /// range, or a tolerance too large for the thinnest body, which is shrunk by half of it.
+    pub fn new(carton: &'a Carton, options: CheckOptions) -> Result<Self, Error> {
+        options.validate(carton)?;
+        let too_thin = |body: &str| {
+            Error::new(
+                ErrorCode::OutOfRange,
+                "contactTolerance",
+                format!(
+                    "{} mm is too large for \"{body}\": it must be under half the smallest size",
+                    Num(options.contact_tolerance)
+                ),
+            )
+        };
         let e = options.contact_tolerance * 0.5;
         let t = carton.thickness;
         if t <= 2.0 * e {
-            return Err(ShrinkError { body: "thickness".to_owned() });
+            return Err(too_thin("thickness"));
         }
         let mut solids = Vec::new();
         let mut panel_solids = Vec::with_capacity(carton.panels.len());
         for (i, panel) in carton.panels.iter().enumerate() {
             let first = solids.len();
             if panel.pieces.len() == 1 {
-                let outline = shrink_outline(&panel.outline, e)
-                    .ok_or_else(|| ShrinkError { body: panel.id.clone() })?;
+                let outline = shrink_outline(&panel.outline, e).ok_or_else(|| too_thin(&panel.id))?;
                 solids.push(Solid::prism(&outline, prism_corners(carton, PanelId(i as u16)), e, t - e));
             } else {
                 // A non-convex panel: one rigid body, a prism per convex piece. A piece narrower
@@ -509,7 +591,7 @@ impl<'a> Checker<'a> {
                     solids.push(Solid::prism(&outline, nominal.collect(), e, t - e));
                 }
                 if solids.len() == first {
-                    return Err(ShrinkError { body: panel.id.clone() });
+                    return Err(too_thin(&panel.id));
                 }
             }
             panel_solids.push(first..solids.len());
@@ -518,7 +600,7 @@ impl<'a> Checker<'a> {
         for f in &carton.fixtures {
             let nominal = (f.max - f.min) * 0.5;
             if nominal.min_element() <= e {
-                return Err(ShrinkError { body: f.id.clone() });
+                return Err(too_thin(&f.id));
             }
             solids.push(Solid::cuboid(nominal - e, nominal));
             fixture_frames

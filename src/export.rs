@@ -16,72 +16,26 @@ use glam::{DMat3, DQuat, DVec3};
 use serde::Serialize;
 
 use crate::cell::{paper_cell, Cell, CellSpec, Robot};
+use crate::collision::check_mode;
 use crate::collision::{CheckOptions, Checker};
+use crate::error::{Error, ErrorCode};
 use crate::json::{At, Fields, Json, JsonError, Read};
 use crate::kinematics::{crease_axis, poses, Frame};
 use crate::metrics::is_aerial_in;
 use crate::model::{Carton, CreaseId, FixtureSpec};
+use crate::order::parse_order;
 use crate::rank::Terms;
 use crate::reach::{backed_off, fold_reach, grasp_local, reaches, tcp_at, Face};
 use crate::robot;
-use crate::search::{check_mode, state_terms, validate_check, CheckField, CheckUsed, Metrics, Plan};
+use crate::search::{state_terms, CheckUsed, Metrics, Plan};
 
 /// The program format tag.
 pub const PROGRAM_FORMAT: &str = "cartonfold/gofa-program@1";
 /// The widest circular segment of a fold (degrees): RAPID's `MoveC` needs well-conditioned arcs.
 pub const MAX_SEGMENT: f64 = 90.0;
 
-/// Why a program cannot be made (the JS API exposes it as `.code`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ExportErrorCode {
-    /// The order names an unknown crease, repeats one, misses one or lists one that does not move.
-    BadOrder,
-    /// A fold of the order makes the carton collide (with itself, the table or a fixture).
-    Collision,
-    /// A fold is not verified safe for the robot (its tool hits something, a target is out of
-    /// reach or below the bench) and no draft was asked for.
-    Unsafe,
-    /// The cell cannot be used.
-    BadCell,
-    /// An export option (the check, the criteria) cannot be used.
-    BadOption,
-}
-
-impl ExportErrorCode {
-    /// The code's stable kebab-case name.
-    #[must_use]
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Self::BadOrder => "bad-order",
-            Self::Collision => "collision",
-            Self::Unsafe => "unsafe",
-            Self::BadCell => "bad-cell",
-            Self::BadOption => "bad-option",
-        }
-    }
-}
-
-/// A program that cannot be made.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ExportError {
-    /// What kind of refusal it is.
-    pub code: ExportErrorCode,
-    /// `order`, `order[3]`, `cell.robot`, ...
-    pub path: String,
-    /// What is wrong.
-    pub message: String,
-}
-
-impl std::fmt::Display for ExportError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{}: {}", self.path, self.message)
-    }
-}
-
-impl std::error::Error for ExportError {}
-
-fn fail(code: ExportErrorCode, path: impl Into<String>, message: impl Into<String>) -> ExportError {
-    ExportError { code, path: path.into(), message: message.into() }
+fn fail(code: ErrorCode, path: impl Into<String>, message: impl Into<String>) -> Error {
+    Error::new(code, path, message)
 }
 
 /// How a program is made: the plan's own check and ranking, and whether an unsafe program may
@@ -168,20 +122,17 @@ impl ExportOptionsSpec {
     ///
     /// # Errors
     /// Names the first option that cannot be used (`options.check.mode`, `options.rankBy`, ...).
-    pub fn to_options(&self) -> Result<ExportOptions, ExportError> {
-        let bad = |path: &str, message: String| {
-            fail(ExportErrorCode::BadOption, format!("options.{path}"), message)
-        };
+    pub fn to_options(&self) -> Result<ExportOptions, Error> {
+        let bad =
+            |path: &str, message: String| fail(ErrorCode::BadOption, format!("options.{path}"), message);
         let mut o = ExportOptions {
             rank: self.rank,
             allow_unsafe: self.allow_unsafe.unwrap_or(false),
             ..ExportOptions::default()
         };
         if let Some(check) = &self.check {
-            o.check.mode =
-                check_mode(check.mode.as_deref(), check.tolerance_angle).map_err(|(field, m)| {
-                    bad(if field == CheckField::Mode { "check.mode" } else { "check.toleranceAngle" }, m)
-                })?;
+            o.check.mode = check_mode(check.mode.as_deref(), check.tolerance_angle)
+                .map_err(|e| e.under("options.check"))?;
             o.check.contact_tolerance = check.contact_tolerance.unwrap_or(o.check.contact_tolerance);
         }
         if let Some(names) = &self.rank_by {
@@ -693,49 +644,6 @@ fn facing(at: DVec3, axis: DVec3, x_hint: DVec3) -> Frame {
     Frame { rotation: DQuat::from_mat3(&DMat3::from_cols(x, z.cross(x), z)), translation: at }
 }
 
-/// Reads crease ids into a valid folding order of every folded crease.
-///
-/// # Errors
-/// Names the offending entry of `order`.
-pub fn parse_order(carton: &Carton, order: &[String]) -> Result<Vec<CreaseId>, ExportError> {
-    let mut out = Vec::with_capacity(order.len());
-    let mut seen = 0u64;
-    for (i, id) in order.iter().enumerate() {
-        let c = carton.crease_by_id(id).ok_or_else(|| {
-            fail(ExportErrorCode::BadOrder, format!("order[{i}]"), format!("unknown crease \"{id}\""))
-        })?;
-        if !carton.creases[c.index()].is_folded() {
-            return Err(fail(
-                ExportErrorCode::BadOrder,
-                format!("order[{i}]"),
-                format!("crease \"{id}\" does not move (initial = final)"),
-            ));
-        }
-        if seen & c.bit() != 0 {
-            return Err(fail(
-                ExportErrorCode::BadOrder,
-                format!("order[{i}]"),
-                format!("crease \"{id}\" is listed twice"),
-            ));
-        }
-        seen |= c.bit();
-        out.push(c);
-    }
-    if seen != carton.full_mask() {
-        let missing: Vec<&str> = carton
-            .folded_creases()
-            .filter(|c| seen & c.bit() == 0)
-            .map(|c| carton.creases[c.index()].id.as_str())
-            .collect();
-        return Err(fail(
-            ExportErrorCode::BadOrder,
-            "order",
-            format!("missing creases: {}", missing.join(", ")),
-        ));
-    }
-    Ok(out)
-}
-
 /// The cell a program is made for, and what provenance calls it: the carton's own when it has
 /// a robot; otherwise the paper's cell placed for this blank ([`paper_cell`]) fills in what the
 /// carton's cell leaves out. The carton's fixtures, stabilizers, dispenser, tool, work object and
@@ -768,33 +676,20 @@ pub fn export_cell(carton: &Carton) -> Option<(CellSpec, &'static str)> {
 /// # Errors
 /// Names an invalid order or check option, the fold that collides, or — unless
 /// `options.allow_unsafe` — the first fold that is not verified safe ([`Program::unverified`]).
-pub fn gofa_program(
-    carton: &Carton,
-    order: &[String],
-    options: &ExportOptions,
-) -> Result<Program, ExportError> {
+pub fn gofa_program(carton: &Carton, order: &[String], options: &ExportOptions) -> Result<Program, Error> {
     let with_paper;
     let (carton, cell_name) = match export_cell(carton) {
         None => (carton, "carton"),
         Some((cell, name)) => {
-            with_paper =
-                carton.with_cell(cell).map_err(|e| fail(ExportErrorCode::BadCell, e.path, e.message))?;
+            with_paper = carton.with_cell(cell).map_err(|e| fail(ErrorCode::BadCell, e.path, e.message))?;
             (&with_paper, name)
         }
     };
     let sequence = parse_order(carton, order)?;
     let Some((cell, robot)) = carton.cell.as_ref().and_then(|c| c.robot.as_ref().map(|r| (c, r))) else {
-        return Err(fail(ExportErrorCode::BadCell, "cell.robot", "the program needs a robot"));
+        return Err(fail(ErrorCode::BadCell, "cell.robot", "the program needs a robot"));
     };
-    validate_check(carton, &options.check)
-        .map_err(|(field, m)| fail(ExportErrorCode::BadOption, format!("options.check.{field}"), m))?;
-    let mut checker = Checker::new(carton, options.check).map_err(|e| {
-        fail(
-            ExportErrorCode::BadOption,
-            "options.check.contactTolerance",
-            format!("too large for \"{}\"", e.body),
-        )
-    })?;
+    let mut checker = Checker::new(carton, options.check).map_err(|e| e.under("options.check"))?;
     let m = &cell.motion;
     let mut poser = Poser { cell, robot, seed: robot.home };
     let mut primitives = vec![Primitive::Home { joints: robot.home }];
@@ -808,7 +703,7 @@ pub fn gofa_program(
         let crease = &carton.creases[c.index()];
         if let Err(hit) = checker.check_fold(folded, c) {
             return Err(fail(
-                ExportErrorCode::Collision,
+                ErrorCode::Collision,
                 format!("order[{i}]"),
                 format!(
                     "folding \"{}\" collides: {} hits {} at {:.3}°",
@@ -957,7 +852,7 @@ pub fn gofa_program(
     if !options.allow_unsafe {
         if !program.header.robot.arm_model {
             return Err(fail(
-                ExportErrorCode::Unsafe,
+                ErrorCode::Unsafe,
                 "cell.robot.variant",
                 format!(
                     "the {} has no arm model here, so its program cannot be verified; a draft \
@@ -972,7 +867,7 @@ pub fn gofa_program(
             let at = order.iter().position(|id| id == crease).unwrap_or(0);
             let all = program.header.unverified.len();
             return Err(fail(
-                ExportErrorCode::Unsafe,
+                ErrorCode::Unsafe,
                 format!("order[{at}]"),
                 format!(
                     "folding \"{crease}\" is not verified safe: {}; {all} unsafe point(s) in the \

@@ -14,14 +14,14 @@
 use std::collections::BTreeMap;
 
 use crate::decimal::Num;
-use crate::model::SpecErrorCode;
+use crate::error::ErrorCode;
 
 /// A document that is not the expected JSON: where, and what is wrong.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct JsonError {
-    /// [`SpecErrorCode::Syntax`] (not JSON, a wrong type, a missing or unknown field), or
-    /// [`SpecErrorCode::NotFinite`] (a number no double holds, or NaN from JavaScript).
-    pub code: SpecErrorCode,
+    /// [`ErrorCode::Syntax`] (not JSON, a wrong type, a missing or unknown field), or
+    /// [`ErrorCode::NotFinite`] (a number no double holds, or NaN from JavaScript).
+    pub code: ErrorCode,
     /// The offending value (`creases[0].final`); a missing field is named in the path itself.
     pub path: String,
     /// What is wrong, without a position suffix.
@@ -133,7 +133,7 @@ impl<'a> At<'a> {
     /// A syntax error at this value.
     #[must_use]
     pub fn error(&self, message: impl Into<String>) -> JsonError {
-        JsonError { code: SpecErrorCode::Syntax, path: self.path(), message: message.into() }
+        JsonError { code: ErrorCode::Syntax, path: self.path(), message: message.into() }
     }
 
     /// `invalid type: string "x", expected a number`.
@@ -163,8 +163,8 @@ pub fn from_str<T: Read>(text: &str) -> Result<T, JsonError> {
 /// Parses `text` into a tree.
 ///
 /// # Errors
-/// A [`JsonError`] naming the value serde_json stopped in: [`SpecErrorCode::Syntax`], or
-/// [`SpecErrorCode::NotFinite`] for a number beyond the doubles (`1e999`, which `JSON.parse`
+/// A [`JsonError`] naming the value serde_json stopped in: [`ErrorCode::Syntax`], or
+/// [`ErrorCode::NotFinite`] for a number beyond the doubles (`1e999`, which `JSON.parse`
 /// reads as Infinity).
 pub fn parse(text: &str) -> Result<Json, JsonError> {
     serde_json::from_str(text).map_err(|e| {
@@ -174,11 +174,8 @@ pub fn parse(text: &str) -> Result<Json, JsonError> {
             _ => full,
         };
         let path = path_at(text, offset(text, e.line(), e.column()));
-        let code = if message.starts_with("number out of range") {
-            SpecErrorCode::NotFinite
-        } else {
-            SpecErrorCode::Syntax
-        };
+        let code =
+            if message.starts_with("number out of range") { ErrorCode::NotFinite } else { ErrorCode::Syntax };
         JsonError { code, path, message }
     })
 }
@@ -323,7 +320,7 @@ impl Read for f64 {
         match v {
             Json::Number(x) if x.is_finite() => Ok(*x),
             Json::Number(x) => Err(JsonError {
-                code: SpecErrorCode::NotFinite,
+                code: ErrorCode::NotFinite,
                 path: at.path(),
                 message: format!("{} is not a finite number", Num(*x)),
             }),

@@ -23,6 +23,7 @@ pub mod collision;
 pub mod count;
 pub mod decimal;
 pub mod dieline;
+pub mod error;
 pub mod export;
 mod geometry;
 pub mod groups;
@@ -31,6 +32,7 @@ pub mod kinematics;
 pub mod metrics;
 pub mod model;
 pub mod motion;
+pub mod order;
 pub mod presets;
 pub mod rank;
 pub mod reach;
@@ -43,10 +45,12 @@ mod wasm;
 pub mod work;
 
 pub use collision::{Body, CheckMode, CheckOptions, Checker, FoldCollision};
-pub use model::{Carton, CartonSpec, CreaseId, PanelId, SpecError, SpecErrorCode};
+pub use error::{Error, ErrorCode};
+pub use model::{Carton, CartonSpec, CreaseId, PanelId};
+pub use order::parse_order;
 pub use presets::{preset, presets, PresetParams};
 pub use rank::Criterion;
-pub use search::{plan, plan_with_progress, Plan, PlanError, PlanOptions, SearchMode};
+pub use search::{plan, plan_with_progress, Plan, PlanOptions, SearchMode};
 
 /// The planner's version.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");

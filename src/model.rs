@@ -4,13 +4,12 @@
 //! union of convex pieces) joined by creases (revolute joints), rooted at the base panel that
 //! stays on the workbench (paper Section 3.1).
 
-use std::fmt;
-
 use glam::DVec2;
 use serde::Serialize;
 
 use crate::cell::{Cell, CellSpec};
 use crate::decimal::Num;
+use crate::error::{Error, ErrorCode};
 use crate::geometry;
 use crate::json::{At, Fields, Json, JsonError, Read};
 
@@ -134,83 +133,6 @@ impl Read for FixtureSpec {
     }
 }
 
-/// What kind of mistake a [`SpecError`] reports (the JS API exposes it as `.code`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-#[non_exhaustive]
-pub enum SpecErrorCode {
-    /// The text is not JSON, or a field has the wrong type, is missing or unknown.
-    Syntax,
-    /// The `format` tag is not `cartonfold/carton@1`.
-    Format,
-    /// A number is NaN or infinite.
-    NotFinite,
-    /// A number is outside its allowed range.
-    OutOfRange,
-    /// An outline or crease has no extent.
-    Degenerate,
-    /// An outline crosses itself.
-    SelfCrossing,
-    /// An id is empty or used twice.
-    BadId,
-    /// A reference names no panel.
-    UnknownId,
-    /// A crease segment does not lie on its panel's outline.
-    NotOnOutline,
-    /// The creases do not form a tree rooted at the base.
-    NotATree,
-    /// More creases than [`MAX_CREASES`].
-    TooMany,
-}
-
-impl SpecErrorCode {
-    /// The code's stable kebab-case name.
-    #[must_use]
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Self::Syntax => "syntax",
-            Self::Format => "format",
-            Self::NotFinite => "not-finite",
-            Self::OutOfRange => "out-of-range",
-            Self::Degenerate => "degenerate",
-            Self::SelfCrossing => "self-crossing",
-            Self::BadId => "bad-id",
-            Self::UnknownId => "unknown-id",
-            Self::NotOnOutline => "not-on-outline",
-            Self::NotATree => "not-a-tree",
-            Self::TooMany => "too-many",
-        }
-    }
-}
-
-/// A carton spec that cannot be used, with the path of the offending field.
-#[derive(Clone, Debug, PartialEq)]
-pub struct SpecError {
-    /// What kind of mistake it is.
-    pub code: SpecErrorCode,
-    /// The field's path, e.g. `creases[3].parent`; empty for the whole document.
-    pub path: String,
-    /// What is wrong, in words.
-    pub message: String,
-}
-
-impl SpecError {
-    pub(crate) fn new(code: SpecErrorCode, path: impl Into<String>, message: impl Into<String>) -> Self {
-        Self { code, path: path.into(), message: message.into() }
-    }
-}
-
-impl fmt::Display for SpecError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        if self.path.is_empty() {
-            write!(f, "{}", self.message)
-        } else {
-            write!(f, "{}: {}", self.path, self.message)
-        }
-    }
-}
-
-impl std::error::Error for SpecError {}
-
 /// Index of a panel in [`Carton::panels`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct PanelId(pub u16);
@@ -321,13 +243,13 @@ impl Carton {
     /// Parses and validates a `cartonfold/carton@1` JSON text.
     ///
     /// # Errors
-    /// Returns a [`SpecError`] naming the first offending field.
-    pub fn from_json(text: &str) -> Result<Self, SpecError> {
+    /// Returns a [`Error`] naming the first offending field.
+    pub fn from_json(text: &str) -> Result<Self, Error> {
         // 65 panels of 1,024 vertices are about 2 MB of JSON: more is not a carton, and is
         // refused before it is parsed.
         if text.len() > MAX_JSON_BYTES {
             return Err(err(
-                SpecErrorCode::TooMany,
+                ErrorCode::TooMany,
                 "",
                 format!("{} bytes of JSON; a carton spec has at most {MAX_JSON_BYTES}", text.len()),
             ));
@@ -339,8 +261,8 @@ impl Carton {
     /// Validates a parsed spec.
     ///
     /// # Errors
-    /// Returns a [`SpecError`] naming the first offending field.
-    pub fn from_spec(spec: CartonSpec) -> Result<Self, SpecError> {
+    /// Returns a [`Error`] naming the first offending field.
+    pub fn from_spec(spec: CartonSpec) -> Result<Self, Error> {
         validate(spec)
     }
 
@@ -365,7 +287,7 @@ impl Carton {
     ///
     /// # Errors
     /// Returns the cell's first offending field.
-    pub fn with_cell(&self, cell: CellSpec) -> Result<Carton, SpecError> {
+    pub fn with_cell(&self, cell: CellSpec) -> Result<Carton, Error> {
         let mut spec = self.spec.clone();
         spec.cell = Some(cell);
         Carton::from_spec(spec)
@@ -395,8 +317,8 @@ impl Carton {
 }
 
 /// A document that is not a spec, as a spec error at the same path.
-pub(crate) fn json_error(e: JsonError) -> SpecError {
-    SpecError::new(e.code, e.path, e.message)
+pub(crate) fn json_error(e: JsonError) -> Error {
+    Error::new(e.code, e.path, e.message)
 }
 
 fn outline_extents(panels: &[Panel]) -> (DVec2, DVec2) {
@@ -408,23 +330,23 @@ fn outline_extents(panels: &[Panel]) -> (DVec2, DVec2) {
         })
 }
 
-fn err(code: SpecErrorCode, path: impl Into<String>, message: impl Into<String>) -> SpecError {
-    SpecError::new(code, path, message)
+fn err(code: ErrorCode, path: impl Into<String>, message: impl Into<String>) -> Error {
+    Error::new(code, path, message)
 }
 
-fn check_finite(value: f64, path: &str) -> Result<(), SpecError> {
+fn check_finite(value: f64, path: &str) -> Result<(), Error> {
     if value.is_finite() {
         Ok(())
     } else {
-        Err(err(SpecErrorCode::NotFinite, path, format!("{} is not a finite number", Num(value))))
+        Err(err(ErrorCode::NotFinite, path, format!("{} is not a finite number", Num(value))))
     }
 }
 
-fn check_length(value: f64, path: &str) -> Result<(), SpecError> {
+fn check_length(value: f64, path: &str) -> Result<(), Error> {
     check_finite(value, path)?;
     if value.abs() > MAX_LENGTH {
         return Err(err(
-            SpecErrorCode::OutOfRange,
+            ErrorCode::OutOfRange,
             path,
             format!("{} mm is beyond ±{} mm", Num(value), Num(MAX_LENGTH)),
         ));
@@ -434,12 +356,12 @@ fn check_length(value: f64, path: &str) -> Result<(), SpecError> {
 
 /// Checks that `id` is not empty and not among the ids `seen` so far (each with its path; at
 /// most 65 of them, so a list, not a map), then adds it.
-fn check_id(id: &str, path: &str, seen: &mut Vec<(String, String)>) -> Result<(), SpecError> {
+fn check_id(id: &str, path: &str, seen: &mut Vec<(String, String)>) -> Result<(), Error> {
     if id.is_empty() {
-        return Err(err(SpecErrorCode::BadId, path, "an id must not be empty"));
+        return Err(err(ErrorCode::BadId, path, "an id must not be empty"));
     }
     if let Some((_, first)) = seen.iter().find(|(s, _)| s == id) {
-        return Err(err(SpecErrorCode::BadId, path, format!("id \"{id}\" is already used by {first}")));
+        return Err(err(ErrorCode::BadId, path, format!("id \"{id}\" is already used by {first}")));
     }
     seen.push((id.to_owned(), path.to_owned()));
     Ok(())
@@ -450,14 +372,14 @@ fn cross(a: DVec2, b: DVec2) -> f64 {
 }
 
 /// Normalises an outline: finite, counter-clockwise, no repeated or collinear vertices, simple.
-fn normalise_outline(points: &[[f64; 2]], path: &str) -> Result<Vec<DVec2>, SpecError> {
+fn normalise_outline(points: &[[f64; 2]], path: &str) -> Result<Vec<DVec2>, Error> {
     for (k, p) in points.iter().enumerate() {
         check_length(p[0], &format!("{path}[{k}][0]"))?;
         check_length(p[1], &format!("{path}[{k}][1]"))?;
     }
     if points.len() > MAX_OUTLINE_VERTICES {
         return Err(err(
-            SpecErrorCode::TooMany,
+            ErrorCode::TooMany,
             path,
             format!("{} vertices; an outline has at most {MAX_OUTLINE_VERTICES}", points.len()),
         ));
@@ -473,12 +395,12 @@ fn normalise_outline(points: &[[f64; 2]], path: &str) -> Result<Vec<DVec2>, Spec
         pts.pop();
     }
     if pts.len() < 3 {
-        return Err(err(SpecErrorCode::Degenerate, path, "an outline needs at least 3 distinct vertices"));
+        return Err(err(ErrorCode::Degenerate, path, "an outline needs at least 3 distinct vertices"));
     }
     let area2 = geometry::area2(&pts);
     let extent = pts.iter().fold(0.0f64, |m, p| m.max(p.distance(pts[0])));
     if area2.abs() <= 1e-6 * extent.max(1.0) {
-        return Err(err(SpecErrorCode::Degenerate, path, "the outline has no area"));
+        return Err(err(ErrorCode::Degenerate, path, "the outline has no area"));
     }
     if area2 < 0.0 {
         pts.reverse();
@@ -504,7 +426,7 @@ fn normalise_outline(points: &[[f64; 2]], path: &str) -> Result<Vec<DVec2>, Spec
         total += libm::atan2(cross(u, v), u.dot(v));
     }
     if (total - std::f64::consts::TAU).abs() > 1e-6 || geometry::crosses_itself(&pts) {
-        return Err(err(SpecErrorCode::SelfCrossing, path, "the outline crosses itself"));
+        return Err(err(ErrorCode::SelfCrossing, path, "the outline crosses itself"));
     }
     Ok(pts)
 }
@@ -531,8 +453,8 @@ fn outline_edge(outline: &[DVec2], a: DVec2, b: DVec2) -> Option<(DVec2, DVec2)>
     })
 }
 
-fn validate(spec: CartonSpec) -> Result<Carton, SpecError> {
-    use SpecErrorCode as C;
+fn validate(spec: CartonSpec) -> Result<Carton, Error> {
+    use ErrorCode as C;
     if spec.format != CARTON_FORMAT {
         return Err(err(
             C::Format,
@@ -780,6 +702,6 @@ mod tests {
             })
             .collect();
         let e = normalise_outline(&star, "o").unwrap_err();
-        assert_eq!(e.code, SpecErrorCode::SelfCrossing);
+        assert_eq!(e.code, ErrorCode::SelfCrossing);
     }
 }

@@ -15,6 +15,7 @@
 use serde::Serialize;
 
 use crate::decimal::Num;
+use crate::error::{Error, ErrorCode};
 use crate::json::{At, Fields, Json, JsonError, Read};
 use crate::model::{CartonSpec, CreaseSpec, PanelSpec, CARTON_FORMAT};
 
@@ -58,23 +59,6 @@ pub struct PresetInfo {
     /// Default L, W, H, t (mm).
     pub defaults: [f64; 4],
 }
-
-/// A preset request that cannot be built.
-#[derive(Clone, Debug, PartialEq)]
-pub struct PresetError {
-    /// `name` or `params.L`, `params.W`, ...
-    pub path: String,
-    /// What is wrong.
-    pub message: String,
-}
-
-impl std::fmt::Display for PresetError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{}: {}", self.path, self.message)
-    }
-}
-
-impl std::error::Error for PresetError {}
 
 const PRESETS: [PresetInfo; 6] = [
     PresetInfo {
@@ -125,13 +109,16 @@ pub fn presets() -> Vec<PresetInfo> {
 ///
 /// # Errors
 /// Returns the unknown name or the parameter that cannot make a box.
-pub fn preset(name: &str, params: &PresetParams) -> Result<CartonSpec, PresetError> {
-    let info = PRESETS.iter().chain(&BENCH_CARTONS).find(|p| p.name == name).ok_or_else(|| PresetError {
-        path: "name".to_owned(),
-        message: format!(
-            "unknown preset \"{name}\" (expected {})",
-            PRESETS.iter().map(|p| p.name).collect::<Vec<_>>().join(", ")
-        ),
+pub fn preset(name: &str, params: &PresetParams) -> Result<CartonSpec, Error> {
+    let info = PRESETS.iter().chain(&BENCH_CARTONS).find(|p| p.name == name).ok_or_else(|| {
+        Error::new(
+            ErrorCode::UnknownId,
+            "name",
+            format!(
+                "unknown preset \"{name}\" (expected {})",
+                PRESETS.iter().map(|p| p.name).collect::<Vec<_>>().join(", ")
+            ),
+        )
     })?;
     let [dl, dw, dh, dt] = info.defaults;
     let size = Size {
@@ -168,10 +155,15 @@ struct Size {
 }
 
 impl Size {
-    fn validate(&self) -> Result<(), PresetError> {
-        let bad = |p: &str, message: String| PresetError { path: format!("params.{p}"), message };
+    fn validate(&self) -> Result<(), Error> {
+        let bad =
+            |p: &str, message: String| Error::new(ErrorCode::OutOfRange, format!("params.{p}"), message);
         for (p, v) in [("L", self.l), ("W", self.w), ("H", self.h), ("t", self.t)] {
-            if !v.is_finite() || v <= 0.0 {
+            if !v.is_finite() {
+                let message = format!("{} mm must be a positive number", Num(v));
+                return Err(Error::new(ErrorCode::NotFinite, format!("params.{p}"), message));
+            }
+            if v <= 0.0 {
                 return Err(bad(p, format!("{} mm must be a positive number", Num(v))));
             }
             if v > 5000.0 {

@@ -18,11 +18,10 @@ use std::collections::BinaryHeap;
 
 use serde::Serialize;
 
-use crate::collision::{
-    bit, has, CheckMode, CheckOptions, Checker, FoldCollision, View, DEFAULT_TOLERANCE_ANGLE,
-};
+use crate::collision::{bit, check_mode, has, CheckMode, CheckOptions, Checker, FoldCollision, View};
 use crate::count::Count;
-use crate::decimal::{Fixed, Num};
+use crate::decimal::Fixed;
+use crate::error::{Error, ErrorCode};
 use crate::json::{At, Fields, Json, JsonError, Read};
 use glam::DVec3;
 
@@ -37,25 +36,18 @@ use crate::work::{Halt, Hook, Meter, DEFAULT_BUDGET, UNITS_PER_SECOND};
 
 /// The plan format tag.
 pub const PLAN_FORMAT: &str = "cartonfold/plan@1";
-/// The finest sampling step accepted (degrees).
-pub const MIN_TOLERANCE_ANGLE: f64 = 0.001;
 /// The most sequences a plan may list.
 pub const MAX_LISTED: usize = 1_000_000;
 /// The most folded sets a memo search may hold.
 pub const MAX_STATES: usize = 1 << 22;
 /// The largest budget a plan's options may ask for: 2⁵³ units.
 pub const MAX_BUDGET: u64 = 1 << 53;
-/// The most states the sampled check tests in one fold's sweep.
-pub const MAX_SAMPLES: f64 = 20_000.0;
 /// The bounded best-first search holds at most this many waiting prefixes per folded set that
 /// `maxStates` allows (a prefix takes about the memory of a set in the counting search).
 pub const PREFIXES_PER_STATE: usize = 1;
 /// The open search's bound poses a crease's child both ways for at most this many of its other
 /// unfolded creases (2⁴ poses).
 pub const AERIAL_BOUND_CREASES: u32 = 4;
-/// The smallest contact tolerance accepted (mm): below it, rounding in the poses of a 1 m blank
-/// (about 10⁻¹³ mm) would read as penetration.
-pub const MIN_CONTACT_TOLERANCE: f64 = 1e-6;
 
 /// Which search runs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -220,14 +212,15 @@ impl PlanOptionsSpec {
     ///
     /// # Errors
     /// Names the first option that cannot be used.
-    pub fn to_options(&self) -> Result<PlanOptions, PlanError> {
+    pub fn to_options(&self) -> Result<PlanOptions, Error> {
         let mut o = PlanOptions::default();
         if let Some(rank) = &self.rank {
             let text = match rank {
                 RankSpec::List(names) => names.join(","),
                 RankSpec::Text(t) => t.clone(),
             };
-            o.rank = crate::rank::parse_criteria(&text).map_err(|m| PlanError::new("options.rank", m))?;
+            o.rank = crate::rank::parse_criteria(&text)
+                .map_err(|m| Error::new(ErrorCode::BadOption, "options.rank", m))?;
         }
         o.top = self.top.unwrap_or(o.top);
         o.max_sequences = self.max_sequences.unwrap_or(o.max_sequences);
@@ -240,71 +233,32 @@ impl PlanOptionsSpec {
         // Progress reports carry the budget to JavaScript, whose numbers are exact up to 2⁵³
         // (about a year of work).
         if o.budget > MAX_BUDGET {
-            return Err(PlanError::new("options.budget", format!("{} is beyond {MAX_BUDGET}", o.budget)));
+            return Err(Error::new(
+                ErrorCode::OutOfRange,
+                "options.budget",
+                format!("{} is beyond {MAX_BUDGET}", o.budget),
+            ));
         }
         o.mode = match self.mode.as_deref() {
             None | Some("memo") => SearchMode::Memo,
             Some("tree") => SearchMode::Tree,
-            Some(m) => return Err(PlanError::new("options.mode", format!("\"{m}\" is not memo or tree"))),
+            Some(m) => {
+                return Err(Error::new(
+                    ErrorCode::BadOption,
+                    "options.mode",
+                    format!("\"{m}\" is not memo or tree"),
+                ))
+            }
         };
-        o.check.mode = check_mode(self.check.as_deref(), self.tolerance_angle).map_err(|(field, m)| {
-            PlanError::new(
-                if field == CheckField::Mode { "options.check" } else { "options.toleranceAngle" },
-                m,
-            )
+        o.check.mode = check_mode(self.check.as_deref(), self.tolerance_angle).map_err(|e| {
+            // The plan's options are flat: `check` is the mode, `toleranceAngle` its step.
+            let path = if e.path == "mode" { "options.check" } else { "options.toleranceAngle" };
+            Error::new(e.code, path, e.message)
         })?;
         o.check.contact_tolerance = self.contact_tolerance.unwrap_or(o.check.contact_tolerance);
         Ok(o)
     }
 }
-
-/// Which of a check's two fields [`check_mode`] refuses.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum CheckField {
-    /// `continuous` or `sampled`.
-    Mode,
-    /// The sampled check's step.
-    ToleranceAngle,
-}
-
-/// The check mode a mode name (default `continuous`) and a sampling step (default
-/// [`DEFAULT_TOLERANCE_ANGLE`], for the sampled check only) ask for: plan and export options
-/// read it alike.
-pub(crate) fn check_mode(mode: Option<&str>, step: Option<f64>) -> Result<CheckMode, (CheckField, String)> {
-    match (mode, step) {
-        (None | Some("continuous"), None) => Ok(CheckMode::Continuous),
-        (None | Some("continuous"), Some(_)) => {
-            Err((CheckField::ToleranceAngle, "applies to the sampled check only".to_owned()))
-        }
-        (Some("sampled"), step) => {
-            Ok(CheckMode::Sampled { step_deg: step.unwrap_or(DEFAULT_TOLERANCE_ANGLE) })
-        }
-        (Some(m), _) => Err((CheckField::Mode, format!("\"{m}\" is not continuous or sampled"))),
-    }
-}
-
-/// A plan's input that cannot be used.
-#[derive(Clone, Debug, PartialEq)]
-pub struct PlanError {
-    /// The option's path, e.g. `options.contactTolerance`.
-    pub path: String,
-    /// What is wrong.
-    pub message: String,
-}
-
-impl PlanError {
-    pub(crate) fn new(path: &str, message: String) -> Self {
-        Self { path: path.to_owned(), message }
-    }
-}
-
-impl std::fmt::Display for PlanError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{}: {}", self.path, self.message)
-    }
-}
-
-impl std::error::Error for PlanError {}
 
 /// What a running search reports.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
@@ -524,8 +478,8 @@ impl Plan {
 /// Plans `carton`: every valid sequence counted, the best listed.
 ///
 /// # Errors
-/// Returns a [`PlanError`] for unusable options.
-pub fn plan(carton: &Carton, options: &PlanOptions) -> Result<Plan, PlanError> {
+/// Returns a [`Error`] for unusable options.
+pub fn plan(carton: &Carton, options: &PlanOptions) -> Result<Plan, Error> {
     plan_with_progress(carton, options, &mut |_| true)
 }
 
@@ -533,12 +487,12 @@ pub fn plan(carton: &Carton, options: &PlanOptions) -> Result<Plan, PlanError> {
 /// plan comes back with `cancelled: true`.
 ///
 /// # Errors
-/// Returns a [`PlanError`] for unusable options.
+/// Returns a [`Error`] for unusable options.
 pub fn plan_with_progress(
     carton: &Carton,
     options: &PlanOptions,
     progress: &mut dyn FnMut(Progress) -> bool,
-) -> Result<Plan, PlanError> {
+) -> Result<Plan, Error> {
     let checker = checker_for(carton, options, Some(Box::new(progress)))?;
     let mut search = Search::new(carton, options, checker);
     // The folded box first: an overlap there explains a count of 0, and is cheap to find.
@@ -561,13 +515,15 @@ pub fn plan_with_progress(
                 SearchMode::Memo => "folded sets",
                 SearchMode::Tree => "tree nodes",
             };
-            return Err(PlanError::new(
+            return Err(Error::new(
+                ErrorCode::TooMany,
                 "options.maxStates",
                 format!("the search needs more than {} {what}; raise maxStates", options.max_states),
             ));
         }
         Outcome::TooManyPrefixes => {
-            return Err(PlanError::new(
+            return Err(Error::new(
+                ErrorCode::TooMany,
                 "options.maxStates",
                 format!(
                     "the best-first search needs more than {} waiting sequence prefixes (maxStates bounds them \
@@ -582,8 +538,9 @@ pub fn plan_with_progress(
 }
 
 /// The error of a plan that needs more work than its budget.
-fn over_budget(budget: u64) -> PlanError {
-    PlanError::new(
+fn over_budget(budget: u64) -> Error {
+    Error::new(
+        ErrorCode::TooMany,
         "options.budget",
         format!(
             "the plan needs more than {budget} work units (about {} s of work); raise budget \
@@ -593,89 +550,40 @@ fn over_budget(budget: u64) -> PlanError {
     )
 }
 
-/// Checks that a collision check can run on `carton`: the contact tolerance and, for the sampled
-/// check, the step (with its sample count bounded before any is tested). The error is the
-/// option's name and what is wrong.
-pub(crate) fn validate_check(carton: &Carton, check: &CheckOptions) -> Result<(), (&'static str, String)> {
-    let tol = check.contact_tolerance;
-    if !tol.is_finite() || tol < MIN_CONTACT_TOLERANCE {
-        return Err((
-            "contactTolerance",
-            format!("{} mm must be a number ≥ {} mm", Num(tol), Num(MIN_CONTACT_TOLERANCE)),
-        ));
-    }
-    if let CheckMode::Sampled { step_deg } = check.mode {
-        if !step_deg.is_finite() || !(MIN_TOLERANCE_ANGLE..=360.0).contains(&step_deg) {
-            return Err((
-                "toleranceAngle",
-                format!("{}° must be in [{}, 360]", Num(step_deg), Num(MIN_TOLERANCE_ANGLE)),
-            ));
-        }
-        // The samples of the widest sweep, bounded before any is tested.
-        let widest = carton
-            .folded_creases()
-            .map(|c| &carton.creases[c.index()])
-            .max_by(|a, b| (a.final_angle - a.initial).abs().total_cmp(&(b.final_angle - b.initial).abs()));
-        if let Some(crease) = widest {
-            let span = (crease.final_angle - crease.initial).abs();
-            if span / step_deg > MAX_SAMPLES {
-                return Err((
-                    "toleranceAngle",
-                    format!(
-                        "{}° takes {} samples over crease \"{}\"'s {}° sweep; at most {} \
-                         (a step of at least {}°)",
-                        Num(step_deg),
-                        Fixed((span / step_deg).ceil(), 0),
-                        crease.id,
-                        Num(span),
-                        Num(MAX_SAMPLES),
-                        Fixed(span / MAX_SAMPLES, 4)
-                    ),
-                ));
-            }
-        }
-    }
-    Ok(())
-}
-
 /// Validates `options` and builds the collision checker.
 fn checker_for<'a>(
     carton: &'a Carton,
     options: &PlanOptions,
     hook: Option<Hook<'a>>,
-) -> Result<Checker<'a>, PlanError> {
-    let bad = |path: &str, message: String| PlanError { path: format!("options.{path}"), message };
-    validate_check(carton, &options.check).map_err(|(field, message)| bad(field, message))?;
+) -> Result<Checker<'a>, Error> {
+    let bad = |code, path: &str, message: String| Error::new(code, format!("options.{path}"), message);
     if options.budget == 0 {
-        return Err(bad("budget", "0 work units cannot plan anything".to_owned()));
+        return Err(bad(ErrorCode::OutOfRange, "budget", "0 work units cannot plan anything".to_owned()));
     }
     // Listing and state budgets bound memory: a wasm instance that runs out of it traps.
     if options.max_sequences > MAX_LISTED {
-        return Err(bad("maxSequences", format!("{} is beyond {MAX_LISTED}", options.max_sequences)));
+        let message = format!("{} is beyond {MAX_LISTED}", options.max_sequences);
+        return Err(bad(ErrorCode::OutOfRange, "maxSequences", message));
     }
     if options.max_states > MAX_STATES {
-        return Err(bad("maxStates", format!("{} is beyond {MAX_STATES}", options.max_states)));
+        return Err(bad(
+            ErrorCode::OutOfRange,
+            "maxStates",
+            format!("{} is beyond {MAX_STATES}", options.max_states),
+        ));
     }
     if options.rank.is_empty() {
-        return Err(bad("rank", "at least one criterion is needed".to_owned()));
+        return Err(bad(ErrorCode::BadOption, "rank", "at least one criterion is needed".to_owned()));
     }
     let has_robot = carton.cell.as_ref().is_some_and(|c| c.robot.is_some());
     if options.rank.contains(&Criterion::OutOfReach) && !has_robot {
         return Err(bad(
+            ErrorCode::BadCell,
             "rank",
             "outOfReach needs a robot: add cell.robot to the carton (or a cell)".to_owned(),
         ));
     }
-    let mut checker = Checker::new(carton, options.check).map_err(|e| {
-        bad(
-            "contactTolerance",
-            format!(
-                "{} mm is too large for \"{}\": it must be under half the smallest size",
-                Num(options.check.contact_tolerance),
-                e.body
-            ),
-        )
-    })?;
+    let mut checker = Checker::new(carton, options.check).map_err(|e| e.under("options"))?;
     checker.meter = Meter::new(options.budget, hook);
     if options.relevance {
         checker.cache = Some(Relevance::new(carton));
@@ -699,13 +607,14 @@ pub struct TreeWork {
 /// Counts the tree search's work and lists the memo search's transitions.
 ///
 /// # Errors
-/// Returns a [`PlanError`] for unusable options or too many folded sets.
-pub fn tree_work(carton: &Carton, options: &PlanOptions) -> Result<TreeWork, PlanError> {
+/// Returns a [`Error`] for unusable options or too many folded sets.
+pub fn tree_work(carton: &Carton, options: &PlanOptions) -> Result<TreeWork, Error> {
     let checker = checker_for(carton, options, None)?;
     let mut search = Search::new(carton, options, checker);
     let graph = search.explore(false, false).map_err(|stop| match stop {
         Stop::OverBudget => over_budget(options.budget),
-        _ => PlanError::new(
+        _ => Error::new(
+            ErrorCode::TooMany,
             "options.maxStates",
             format!("the search needs more than {} folded sets", options.max_states),
         ),

@@ -5,7 +5,7 @@ use std::collections::{HashMap, HashSet, VecDeque};
 
 use glam::DVec2;
 
-use super::{Dieline, ImportError, ImportErrorCode as E, ImportOptions, Role, MAX_NEAR_PAIRS, MAX_SPLITS};
+use super::{Dieline, Error, ErrorCode as E, ImportOptions, Role, MAX_NEAR_PAIRS, MAX_SPLITS};
 pub(crate) use crate::geometry::inside;
 use crate::model::{CartonSpec, CreaseSpec, PanelSpec, CARTON_FORMAT, MAX_CREASES};
 
@@ -106,8 +106,8 @@ fn near_pairs(segs: &[(DVec2, DVec2)], margin: f64) -> Result<Vec<(usize, usize)
 }
 
 /// The error for a dieline whose lines lie near each other in more than [`MAX_NEAR_PAIRS`] pairs.
-fn too_many_pairs(source: String) -> ImportError {
-    ImportError::new(
+fn too_many_pairs(source: String) -> Error {
+    Error::new(
         E::TooMany,
         source,
         format!(
@@ -145,9 +145,9 @@ pub struct Tolerances {
 /// Builds the arrangement of `dieline`'s segments with ends within `tol.snap` (mm) meeting.
 ///
 /// # Errors
-/// Returns an [`ImportError`] for an open cut contour, a dangling line, a second piece or hole,
+/// Returns an [`Error`] for an open cut contour, a dangling line, a second piece or hole,
 /// or a dieline with no closed region.
-pub fn arrange(dieline: &Dieline, tol: Tolerances) -> Result<Arrangement, ImportError> {
+pub fn arrange(dieline: &Dieline, tol: Tolerances) -> Result<Arrangement, Error> {
     arrange_without(dieline, tol, &HashSet::new())
 }
 
@@ -159,7 +159,7 @@ fn extend_creases(
     kept: &[usize],
     segs: &mut [(DVec2, DVec2)],
     tol: Tolerances,
-) -> Result<Vec<String>, ImportError> {
+) -> Result<Vec<String>, Error> {
     let mut warnings = Vec::new();
     if tol.crease_offset <= tol.snap {
         return Ok(warnings);
@@ -255,11 +255,7 @@ fn extend_creases(
 }
 
 /// [`arrange`] leaving out the segments in `skip` (the holes found on a first pass).
-fn arrange_without(
-    dieline: &Dieline,
-    tol: Tolerances,
-    skip: &HashSet<usize>,
-) -> Result<Arrangement, ImportError> {
+fn arrange_without(dieline: &Dieline, tol: Tolerances, skip: &HashSet<usize>) -> Result<Arrangement, Error> {
     let snap = tol.snap;
     let src = |i: usize| dieline.segments[i].source.clone();
     // Segments shorter than the snap distance are kept: their ends merge into one vertex below,
@@ -268,7 +264,7 @@ fn arrange_without(
         .filter(|&i| !skip.contains(&i) && dieline.segments[i].a.distance(dieline.segments[i].b) > 1e-9)
         .collect();
     if kept.is_empty() {
-        return Err(ImportError::new(E::Empty, "", "the file has no cut or crease lines"));
+        return Err(Error::new(E::Empty, "", "the file has no cut or crease lines"));
     }
     let repeats = drop_repeats(dieline, &mut kept);
     let mut segs: Vec<(DVec2, DVec2)> =
@@ -309,7 +305,7 @@ fn arrange_without(
     let mut splits = 0usize;
     for &(i, j) in &pairs {
         if splits > MAX_SPLITS {
-            return Err(ImportError::new(
+            return Err(Error::new(
                 E::TooMany,
                 src(kept[i]),
                 format!(
@@ -433,7 +429,7 @@ fn arrange_without(
     // Refused after pruning, so that a drawing with no closed cut contour at all says that.
     let cuts_left = edges.iter().enumerate().any(|(e, x)| !removed[e] && x.role == Role::Cut);
     if let Some(&(v, e)) = free.first().filter(|_| !cuts_left) {
-        return Err(ImportError::new(
+        return Err(Error::new(
             E::OpenOutline,
             src(edges[e].segment),
             format!(
@@ -444,8 +440,8 @@ fn arrange_without(
     }
     // A crease that ends inside a panel; reported after an open outline, the likelier cause.
     let dangling = dangling_crease.map(|(e, v)| {
-        ImportError::new(
-            E::Dangling,
+        Error::new(
+            E::DanglingCrease,
             src(edges[e].segment),
             format!(
                 "the crease ends inside a panel at {} without meeting another line (within {} mm); \
@@ -493,7 +489,7 @@ fn arrange_without(
             } else {
                 format!("; it is open at {} too", others.join(", "))
             };
-            return Err(ImportError::new(
+            return Err(Error::new(
                 E::OpenOutline,
                 src(edges[e].segment),
                 format!(
@@ -631,7 +627,7 @@ fn arrange_without(
             let first = &edges[piece[0]];
             let p = vertices[first.ends[0]];
             if let Some(&e) = piece.iter().find(|&&e| edges[e].role == Role::Crease) {
-                return Err(ImportError::new(
+                return Err(Error::new(
                     E::Disconnected,
                     src(edges[e].segment),
                     format!(
@@ -642,7 +638,7 @@ fn arrange_without(
                 ));
             }
             if outside.contains(&f) {
-                return Err(ImportError::new(
+                return Err(Error::new(
                     E::Disconnected,
                     src(first.segment),
                     format!(
@@ -694,7 +690,7 @@ fn arrange_without(
                 Role::Crease => "the crease has the same panel on both sides: it ends inside the panel",
                 _ => "the cut has the same region on both sides: it is a slit into a panel or a stray line",
             };
-            return Err(ImportError::new(E::Dangling, src(edge.segment), what));
+            return Err(Error::new(E::DanglingCrease, src(edge.segment), what));
         }
         if edge.role == Role::Crease && edge.faces.contains(&None) {
             // A loose cut taken for a slit may really be where the outline fails to close: the
@@ -704,8 +700,8 @@ fn arrange_without(
             let nearest = loose.iter().min_by(|a, b| gap(a.0).total_cmp(&gap(b.0)));
             let hint =
                 nearest.map_or(String::new(), |(_, what)| format!(" (or the outline is open: {what})"));
-            return Err(ImportError::new(
-                E::Dangling,
+            return Err(Error::new(
+                E::DanglingCrease,
                 src(edge.segment),
                 format!(
                     "the crease lies on the blank's outer contour: it has a panel on one side only{hint}"
@@ -714,7 +710,7 @@ fn arrange_without(
         }
     }
     if faces.is_empty() {
-        return Err(ImportError::new(E::Empty, "", "the lines enclose no region"));
+        return Err(Error::new(E::Empty, "", "the lines enclose no region"));
     }
     Ok(Arrangement { vertices, edges, faces, warnings })
 }
@@ -856,7 +852,7 @@ impl Arrangement {
         options: &ImportOptions,
         thickness: f64,
         warnings: &mut Vec<String>,
-    ) -> Result<CartonSpec, ImportError> {
+    ) -> Result<CartonSpec, Error> {
         let seg = |e: usize| &dieline.segments[self.edges[e].segment];
         // Crease pieces grouped by the pair of faces they join.
         let mut links: Vec<Link> = Vec::new();
@@ -894,7 +890,7 @@ impl Arrangement {
                 for w in self.edges[e].ends {
                     let p = self.vertices[w];
                     if cross(dir, p - p0).abs() > 0.01 {
-                        return Err(ImportError::new(
+                        return Err(Error::new(
                             E::BadShape,
                             s.source.clone(),
                             format!(
@@ -908,7 +904,7 @@ impl Arrangement {
                 // Readers give an angle only where the file sets one (0° only for a named flat crease).
                 if let Some(angle) = s.angle {
                     if link.angle.is_some_and(|b| b != angle) {
-                        return Err(ImportError::new(
+                        return Err(Error::new(
                             E::BadOption,
                             s.source.clone(),
                             format!("the pieces of one crease fold to different angles ({angle}° here)"),
@@ -944,7 +940,7 @@ impl Arrangement {
         let linked = self.reached();
         let mut panels: Vec<usize> = if links.is_empty() {
             if self.faces.len() > 1 {
-                return Err(ImportError::new(
+                return Err(Error::new(
                     E::Empty,
                     "",
                     format!("the lines make {} regions but no crease joins any two", self.faces.len()),
@@ -1035,7 +1031,7 @@ impl Arrangement {
         }
         panels.retain(|f| !dropped.contains(f));
         if panels.len() > MAX_CREASES + 1 {
-            return Err(ImportError::new(
+            return Err(Error::new(
                 E::TooMany,
                 "",
                 format!("{} panels; at most {} are supported", panels.len(), MAX_CREASES + 1),
@@ -1077,8 +1073,8 @@ impl Arrangement {
         let find = |id: &str| panels.iter().copied().find(|&f| name[f].as_deref() == Some(id));
         let base = match (&options.base, &dieline.base) {
             (Some(id), _) => find(id).ok_or_else(|| {
-                ImportError::new(
-                    E::BadOption,
+                Error::new(
+                    E::UnknownId,
                     "options.base",
                     format!("no panel \"{id}\" (import once without it to see the panel ids)"),
                 )
@@ -1111,7 +1107,7 @@ impl Arrangement {
         }
         let pname = |f: usize| name[f].clone().unwrap_or_default();
         if let Some(&f) = panels.iter().find(|&&f| !seen[f]) {
-            return Err(ImportError::new(
+            return Err(Error::new(
                 E::Disconnected,
                 format!("panel {}", pname(f)),
                 "the panel is joined to the base by no crease",
@@ -1136,7 +1132,7 @@ impl Arrangement {
             cycle.extend(pg.iter().take_while(|&&x| x != common).map(|&x| pname(x)));
             cycle.push(pname(common));
             let (a, b) = (links[k].a, links[k].b);
-            return Err(ImportError::new(
+            return Err(Error::new(
                 E::ClosedLoop,
                 links[k].source.clone(),
                 format!(
@@ -1194,8 +1190,8 @@ impl Arrangement {
         }
         if let Some(id) = options.angles.keys().find(|id| !known.contains(*id)) {
             let ids: Vec<&str> = creases.iter().map(|c| c.id.as_str()).collect();
-            return Err(ImportError::new(
-                E::BadOption,
+            return Err(Error::new(
+                E::UnknownId,
                 format!("options.angles.{id}"),
                 format!("no crease \"{id}\" (the creases are {})", ids.join(", ")),
             ));

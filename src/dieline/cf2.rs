@@ -16,8 +16,8 @@ use std::collections::{BTreeMap, HashMap};
 use glam::DVec2;
 
 use super::{
-    arc_points, num, of_carton, Affine, Dieline, FileUnit, ImportError, ImportErrorCode as E, ImportOptions,
-    Role, MAX_CALLS,
+    arc_points, num, of_carton, Affine, Dieline, Error, ErrorCode as E, FileUnit, ImportOptions, Role,
+    MAX_CALLS,
 };
 use crate::model::CartonSpec;
 
@@ -29,28 +29,20 @@ enum Item {
     Call { name: String, at: DVec2, angle: f64, scale: DVec2, line: usize },
 }
 
-fn field(fields: &[&str], k: usize, line: usize) -> Result<f64, ImportError> {
+fn field(fields: &[&str], k: usize, line: usize) -> Result<f64, Error> {
     let s = fields.get(k).map(|s| s.trim()).ok_or_else(|| {
-        ImportError::new(E::Syntax, format!("line {line}"), format!("the record has no field {}", k + 1))
+        Error::new(E::Syntax, format!("line {line}"), format!("the record has no field {}", k + 1))
     })?;
     let v: f64 = s.parse().map_err(|_| {
-        ImportError::new(
-            E::Syntax,
-            format!("line {line}"),
-            format!("field {} \"{s}\" is not a number", k + 1),
-        )
+        Error::new(E::Syntax, format!("line {line}"), format!("field {} \"{s}\" is not a number", k + 1))
     })?;
     if !v.is_finite() || v.abs() > 1e9 {
-        return Err(ImportError::new(
-            E::OutOfRange,
-            format!("line {line}"),
-            format!("field {} is {v}", k + 1),
-        ));
+        return Err(Error::new(E::OutOfRange, format!("line {line}"), format!("field {} is {v}", k + 1)));
     }
     Ok(v)
 }
 
-fn point(fields: &[&str], k: usize, line: usize) -> Result<DVec2, ImportError> {
+fn point(fields: &[&str], k: usize, line: usize) -> Result<DVec2, Error> {
     Ok(DVec2::new(field(fields, k, line)?, field(fields, k + 1, line)?))
 }
 
@@ -58,7 +50,7 @@ fn point(fields: &[&str], k: usize, line: usize) -> Result<DVec2, ImportError> {
 ///
 /// # Errors
 /// Names the line at fault.
-pub fn read(text: &str, options: &ImportOptions) -> Result<Dieline, ImportError> {
+pub fn read(text: &str, options: &ImportOptions) -> Result<Dieline, Error> {
     let mut blocks: HashMap<String, Vec<Item>> = HashMap::new();
     let mut main: Option<(String, usize)> = None;
     let mut current: Option<String> = None;
@@ -95,7 +87,7 @@ pub fn read(text: &str, options: &ImportOptions) -> Result<Dieline, ImportError>
         let here = || format!("line {line}");
         let inside = |current: &Option<String>| {
             current.clone().ok_or_else(|| {
-                ImportError::new(E::Syntax, here(), format!("\"{record}\" outside a MAIN or SUB block"))
+                Error::new(E::Syntax, here(), format!("\"{record}\" outside a MAIN or SUB block"))
             })
         };
         match record.as_str() {
@@ -105,21 +97,21 @@ pub fn read(text: &str, options: &ImportOptions) -> Result<Dieline, ImportError>
             "SCALE" => scale = point(&fields, 1, line)?,
             "MAIN" | "SUB" => {
                 if let Some(open) = &current {
-                    return Err(ImportError::new(E::Syntax, here(), format!("block \"{open}\" has no END")));
+                    return Err(Error::new(E::Syntax, here(), format!("block \"{open}\" has no END")));
                 }
                 let name = fields.get(1).map_or("", |s| s.trim()).to_owned();
                 let key = if record == "MAIN" {
                     if main.is_some() {
-                        return Err(ImportError::new(E::Syntax, here(), "a second MAIN block"));
+                        return Err(Error::new(E::Syntax, here(), "a second MAIN block"));
                     }
                     main = Some((name, line));
                     "\u{0}main".to_owned()
                 } else {
                     if name.is_empty() {
-                        return Err(ImportError::new(E::Syntax, here(), "SUB needs a name"));
+                        return Err(Error::new(E::Syntax, here(), "SUB needs a name"));
                     }
                     if blocks.contains_key(&name) {
-                        return Err(ImportError::new(
+                        return Err(Error::new(
                             E::Syntax,
                             here(),
                             format!("SUB \"{name}\" is defined twice"),
@@ -194,10 +186,10 @@ pub fn read(text: &str, options: &ImportOptions) -> Result<Dieline, ImportError>
     }
     if let Some(open) = current {
         let name = if open.starts_with('\u{0}') { "MAIN".to_owned() } else { format!("SUB \"{open}\"") };
-        return Err(ImportError::new(E::Syntax, "end of file", format!("{name} has no END")));
+        return Err(Error::new(E::Syntax, "end of file", format!("{name} has no END")));
     }
     let Some((name, _)) = main else {
-        return Err(ImportError::new(E::Empty, "", "the file has no MAIN block"));
+        return Err(Error::new(E::Empty, "", "the file has no MAIN block"));
     };
     let mut roles: BTreeMap<String, Role> =
         [("1".to_owned(), Role::Cut), ("2".to_owned(), Role::Crease)].into_iter().collect();
@@ -243,7 +235,7 @@ fn expand(
     ignored: &mut BTreeMap<String, usize>,
     stack: &mut Vec<String>,
     calls: &mut usize,
-) -> Result<(), ImportError> {
+) -> Result<(), Error> {
     let Some(items) = blocks.get(block) else { return Ok(()) };
     for item in items {
         match item {
@@ -260,7 +252,7 @@ fn expand(
                 let role = role_of(roles, line_type, ignored);
                 let source = format!("line {line}{context}");
                 if role == Role::Crease {
-                    return Err(ImportError::new(
+                    return Err(Error::new(
                         E::Unsupported,
                         source,
                         "a curved crease cannot fold a rigid panel",
@@ -278,14 +270,14 @@ fn expand(
             Item::Call { name, at, angle, scale, line } => {
                 d.walk(|| format!("line {line}{context}"))?;
                 if !blocks.contains_key(name) {
-                    return Err(ImportError::new(
+                    return Err(Error::new(
                         E::Syntax,
                         format!("line {line}{context}"),
                         format!("calls SUB \"{name}\", which is not defined"),
                     ));
                 }
                 if stack.iter().any(|s| s == name) || stack.len() >= MAX_DEPTH {
-                    return Err(ImportError::new(
+                    return Err(Error::new(
                         E::Syntax,
                         format!("line {line}{context}"),
                         format!("SUB \"{name}\" calls itself (or SUBs nest deeper than {MAX_DEPTH})"),
@@ -293,7 +285,7 @@ fn expand(
                 }
                 *calls += 1;
                 if *calls > MAX_CALLS {
-                    return Err(ImportError::new(
+                    return Err(Error::new(
                         E::TooMany,
                         format!("line {line}{context}"),
                         format!("more than {MAX_CALLS} SUB calls in all; this is not a single carton blank"),

@@ -18,8 +18,8 @@ use std::rc::Rc;
 use glam::DVec2;
 
 use super::{
-    arc_points, num, of_carton, Affine, Dieline, FileUnit, ImportError, ImportErrorCode as E, ImportOptions,
-    Role, MAX_CALLS,
+    arc_points, num, of_carton, Affine, Dieline, Error, ErrorCode as E, FileUnit, ImportOptions, Role,
+    MAX_CALLS,
 };
 use crate::model::CartonSpec;
 
@@ -44,28 +44,28 @@ impl Record {
         self.groups.iter().find(|p| p.code == code).map(|p| p.value.as_str())
     }
 
-    fn number(&self, code: i32, label: &str) -> Result<Option<f64>, ImportError> {
+    fn number(&self, code: i32, label: &str) -> Result<Option<f64>, Error> {
         let Some(p) = self.groups.iter().find(|p| p.code == code) else { return Ok(None) };
         number(p, label).map(Some)
     }
 
-    fn need(&self, code: i32, label: &str) -> Result<f64, ImportError> {
+    fn need(&self, code: i32, label: &str) -> Result<f64, Error> {
         self.number(code, label)?
-            .ok_or_else(|| ImportError::new(E::Syntax, label, format!("group code {code} is missing")))
+            .ok_or_else(|| Error::new(E::Syntax, label, format!("group code {code} is missing")))
     }
 }
 
-fn number(p: &Pair, label: &str) -> Result<f64, ImportError> {
+fn number(p: &Pair, label: &str) -> Result<f64, Error> {
     let v: f64 = p.value.trim().parse().map_err(|_| {
-        ImportError::new(E::Syntax, label, format!("line {}: \"{}\" is not a number", p.line, p.value.trim()))
+        Error::new(E::Syntax, label, format!("line {}: \"{}\" is not a number", p.line, p.value.trim()))
     })?;
     if !v.is_finite() || v.abs() > 1e9 {
-        return Err(ImportError::new(E::OutOfRange, label, format!("line {}: {v} is out of range", p.line)));
+        return Err(Error::new(E::OutOfRange, label, format!("line {}: {v} is out of range", p.line)));
     }
     Ok(v)
 }
 
-fn pairs(text: &str) -> Result<Vec<Pair>, ImportError> {
+fn pairs(text: &str) -> Result<Vec<Pair>, Error> {
     let lines: Vec<&str> = text.lines().collect();
     let mut out = Vec::with_capacity(lines.len() / 2);
     let mut k = 0;
@@ -75,18 +75,14 @@ fn pairs(text: &str) -> Result<Vec<Pair>, ImportError> {
             break;
         }
         let code: i32 = code_text.parse().map_err(|_| {
-            ImportError::new(
+            Error::new(
                 E::Syntax,
                 format!("line {}", k + 1),
                 format!("\"{code_text}\" is not a DXF group code"),
             )
         })?;
         let value = lines.get(k + 1).ok_or_else(|| {
-            ImportError::new(
-                E::Syntax,
-                format!("line {}", k + 1),
-                "group code without a value (truncated file?)",
-            )
+            Error::new(E::Syntax, format!("line {}", k + 1), "group code without a value (truncated file?)")
         })?;
         out.push(Pair { code, value: value.trim().to_owned(), line: k + 1 });
         k += 2;
@@ -142,7 +138,7 @@ struct Reader<'a> {
 ///
 /// # Errors
 /// Names the entity (`LINE #4 (line 120)`) at fault.
-pub fn read(text: &str, options: &ImportOptions) -> Result<Dieline, ImportError> {
+pub fn read(text: &str, options: &ImportOptions) -> Result<Dieline, Error> {
     let all = records(pairs(text)?);
     let mut unit = None;
     let mut section: Option<String> = None;
@@ -229,7 +225,7 @@ pub fn read(text: &str, options: &ImportOptions) -> Result<Dieline, ImportError>
                 f
             }
             None => {
-                return Err(ImportError::new(
+                return Err(Error::new(
                     E::Unit,
                     format!("line {line}"),
                     format!(
@@ -254,7 +250,7 @@ pub fn read(text: &str, options: &ImportOptions) -> Result<Dieline, ImportError>
     }
     if d.segments.is_empty() {
         let layers: Vec<&str> = ignored.keys().map(String::as_str).collect();
-        return Err(ImportError::new(
+        return Err(Error::new(
             E::Empty,
             "",
             if layers.is_empty() {
@@ -376,7 +372,7 @@ impl Reader<'_> {
         label: &str,
         inherit: Option<(&str, Option<i64>)>,
         depth: usize,
-    ) -> Result<(), ImportError> {
+    ) -> Result<(), Error> {
         self.dieline.walk(|| label.to_owned())?;
         let mut layer = r.text(8).unwrap_or("0").to_owned();
         let mut colour = match r.number(62, label)? {
@@ -406,7 +402,7 @@ impl Reader<'_> {
             return Ok(());
         }
         if matches!(kind, "SPLINE" | "ELLIPSE") {
-            return Err(ImportError::new(
+            return Err(Error::new(
                 E::Unsupported,
                 label,
                 format!("{kind} on layer {layer} is not read; explode it to lines and arcs"),
@@ -414,7 +410,7 @@ impl Reader<'_> {
         }
         let flags = r.number(70, label)?.unwrap_or(0.0) as i64;
         if kind == "POLYLINE" && flags & (16 | 64) != 0 {
-            return Err(ImportError::new(
+            return Err(Error::new(
                 E::Unsupported,
                 label,
                 format!("POLYLINE on layer {layer} is a 3D mesh, not a dieline line; explode it"),
@@ -433,7 +429,7 @@ impl Reader<'_> {
                 let c = DVec2::new(r.need(10, label)?, r.need(20, label)?);
                 let radius = r.need(40, label)?;
                 if radius <= 0.0 {
-                    return Err(ImportError::new(E::OutOfRange, label, format!("radius {radius}")));
+                    return Err(Error::new(E::OutOfRange, label, format!("radius {radius}")));
                 }
                 let (a0, a1) = if kind == "ARC" {
                     (r.need(50, label)?.to_radians(), r.need(51, label)?.to_radians())
@@ -442,7 +438,7 @@ impl Reader<'_> {
                 };
                 let p = |a: f64| c + DVec2::new(libm::cos(a), libm::sin(a)) * radius;
                 if role == Role::Crease {
-                    return Err(ImportError::new(
+                    return Err(Error::new(
                         E::Unsupported,
                         label,
                         "a curved crease cannot fold a rigid panel",
@@ -494,7 +490,7 @@ impl Reader<'_> {
         role: Role,
         t: &Affine,
         label: &str,
-    ) -> Result<(), ImportError> {
+    ) -> Result<(), Error> {
         let d = &mut self.dieline;
         let n = verts.len();
         let count = if closed { n } else { n.saturating_sub(1) };
@@ -505,11 +501,7 @@ impl Reader<'_> {
                 continue;
             }
             if role == Role::Crease {
-                return Err(ImportError::new(
-                    E::Unsupported,
-                    label,
-                    "a curved crease cannot fold a rigid panel",
-                ));
+                return Err(Error::new(E::Unsupported, label, "a curved crease cannot fold a rigid panel"));
             }
             // Bulge = tan(θ/4), θ the arc's signed angle; the centre sits off the chord's middle
             // by (chord/2)·cot(θ/2), to the left for a counter-clockwise arc.
@@ -535,11 +527,11 @@ impl Reader<'_> {
         label: &str,
         inherit: (&str, Option<i64>),
         depth: usize,
-    ) -> Result<(), ImportError> {
+    ) -> Result<(), Error> {
         let name = r.text(2).unwrap_or("").to_owned();
         // The block is shared, not copied, by each INSERT of it.
         let Some(items) = self.blocks.get(&name).map(Rc::clone) else {
-            return Err(ImportError::new(
+            return Err(Error::new(
                 E::Syntax,
                 label,
                 format!("inserts block \"{name}\", which is not defined"),
@@ -547,14 +539,14 @@ impl Reader<'_> {
         };
         self.inserts += 1;
         if self.inserts > MAX_CALLS {
-            return Err(ImportError::new(
+            return Err(Error::new(
                 E::TooMany,
                 label,
                 format!("more than {MAX_CALLS} block inserts in all; this is not a single carton blank"),
             ));
         }
         if depth >= MAX_DEPTH {
-            return Err(ImportError::new(
+            return Err(Error::new(
                 E::Syntax,
                 label,
                 format!("blocks nest deeper than {MAX_DEPTH} (does block \"{name}\" insert itself?)"),
@@ -563,7 +555,7 @@ impl Reader<'_> {
         let cols = r.number(70, label)?.unwrap_or(1.0);
         let rows = r.number(71, label)?.unwrap_or(1.0);
         if cols > 1.0 || rows > 1.0 {
-            return Err(ImportError::new(
+            return Err(Error::new(
                 E::Unsupported,
                 label,
                 "an INSERT array (rows × columns) is not read; explode it",
@@ -588,11 +580,11 @@ fn label_in(r: &Record, k: usize, block: &str, insert: &str) -> String {
 }
 
 /// The entity's object coordinate system in the plane: identity, or a mirror for extrusion −Z.
-fn ocs(r: &Record, label: &str) -> Result<Affine, ImportError> {
+fn ocs(r: &Record, label: &str) -> Result<Affine, Error> {
     let (x, y) = (r.number(210, label)?.unwrap_or(0.0), r.number(220, label)?.unwrap_or(0.0));
     let z = r.number(230, label)?.unwrap_or(1.0);
     if x.abs() > 1e-9 || y.abs() > 1e-9 {
-        return Err(ImportError::new(
+        return Err(Error::new(
             E::Unsupported,
             label,
             "the entity is not in the drawing plane (tilted extrusion)",

@@ -17,29 +17,29 @@
 use serde_json::{json, Map, Value};
 
 use super::{
-    arrange, of_carton, unit_factor, Dieline, FaceLabel, FileUnit, ImportError, ImportErrorCode as E, Role,
-    Segment, Tolerances,
+    arrange, of_carton, unit_factor, Dieline, Error, ErrorCode as E, FaceLabel, FileUnit, Role, Segment,
+    Tolerances,
 };
-use crate::export::parse_order;
 use crate::kinematics::poses;
 use crate::model::Carton;
+use crate::order::parse_order;
 
 /// The FOLD spec version written.
 pub const FOLD_SPEC: f64 = 1.2;
 
-fn syntax(at: impl Into<String>, message: impl Into<String>) -> ImportError {
-    ImportError::new(E::Syntax, at, message)
+fn syntax(at: impl Into<String>, message: impl Into<String>) -> Error {
+    Error::new(E::Syntax, at, message)
 }
 
-fn number(v: &Value, at: &str) -> Result<f64, ImportError> {
+fn number(v: &Value, at: &str) -> Result<f64, Error> {
     let x = v.as_f64().ok_or_else(|| syntax(at, format!("expected a number, found {v}")))?;
     if !x.is_finite() || x.abs() > 1e9 {
-        return Err(ImportError::new(E::OutOfRange, at, format!("{x} is out of range")));
+        return Err(Error::new(E::OutOfRange, at, format!("{x} is out of range")));
     }
     Ok(x)
 }
 
-fn array<'a>(frame: &'a Map<String, Value>, key: &str) -> Result<Option<&'a Vec<Value>>, ImportError> {
+fn array<'a>(frame: &'a Map<String, Value>, key: &str) -> Result<Option<&'a Vec<Value>>, Error> {
     match frame.get(key) {
         None | Some(Value::Null) => Ok(None),
         Some(Value::Array(a)) => Ok(Some(a)),
@@ -51,7 +51,7 @@ fn array<'a>(frame: &'a Map<String, Value>, key: &str) -> Result<Option<&'a Vec<
 ///
 /// # Errors
 /// Names the field (`edges_assignment[4]`) at fault.
-pub fn read(text: &str) -> Result<Dieline, ImportError> {
+pub fn read(text: &str) -> Result<Dieline, Error> {
     let root: Value = serde_json::from_str(text).map_err(|e| syntax("", format!("not FOLD JSON: {e}")))?;
     let Value::Object(root) = root else {
         return Err(syntax("", "a FOLD file is a JSON object"));
@@ -82,7 +82,7 @@ pub fn read(text: &str) -> Result<Dieline, ImportError> {
         }
         Some(Value::String(u)) => {
             let f = unit_factor(u).ok_or_else(|| {
-                ImportError::new(E::Unit, at("frame_unit"), format!("\"{u}\" is not a FOLD length unit"))
+                Error::new(E::Unit, at("frame_unit"), format!("\"{u}\" is not a FOLD length unit"))
             })?;
             d.unit = FileUnit::Named(f);
             f
@@ -121,7 +121,7 @@ pub fn read(text: &str) -> Result<Dieline, ImportError> {
         let x = number(&xy[0], &here)?;
         let y = number(&xy[1], &here)?;
         if xy.len() == 3 && number(&xy[2], &here)?.abs() > 1e-9 {
-            return Err(ImportError::new(
+            return Err(Error::new(
                 E::Unsupported,
                 here,
                 "the vertex is off the plane (z ≠ 0): import the flat crease pattern, not a folded form",
@@ -129,7 +129,7 @@ pub fn read(text: &str) -> Result<Dieline, ImportError> {
         }
         vertices.push(glam::DVec2::new(x, y) * scale);
     }
-    let vertex = |v: &Value, here: &str| -> Result<usize, ImportError> {
+    let vertex = |v: &Value, here: &str| -> Result<usize, Error> {
         let i = v.as_u64().ok_or_else(|| syntax(here, format!("expected a vertex index, found {v}")))?;
         usize::try_from(i)
             .ok()
@@ -168,8 +168,8 @@ pub fn read(text: &str) -> Result<Dieline, ImportError> {
             "F" | "f" if id.is_some() => (Role::Crease, Some(0.0)),
             "F" | "f" | "J" | "j" => (Role::Ignore, None),
             _ => {
-                return Err(ImportError::new(
-                    E::Unknown,
+                return Err(Error::new(
+                    E::UnknownRecord,
                     which,
                     format!("unknown assignment \"{letter}\" (FOLD 1.2 has B, M, V, F, U, C, J)"),
                 ))
@@ -183,14 +183,14 @@ pub fn read(text: &str) -> Result<Dieline, ImportError> {
             let here = at(&format!("edges_foldAngle[{k}]"));
             let a = number(a, &here)?;
             if a.abs() > 180.0 {
-                return Err(ImportError::new(E::OutOfRange, here, format!("{a}° is beyond ±180°")));
+                return Err(Error::new(E::OutOfRange, here, format!("{a}° is beyond ±180°")));
             }
             if a != 0.0 && role == Role::Crease {
                 angle = Some(a);
             }
         }
         if d.segments.len() >= super::MAX_SEGMENTS {
-            return Err(ImportError::new(E::TooMany, here, "too many edges"));
+            return Err(Error::new(E::TooMany, here, "too many edges"));
         }
         d.segments.push(Segment {
             a: vertices[u],
@@ -372,9 +372,8 @@ pub fn write(carton: &Carton) -> String {
 ///
 /// # Errors
 /// Names the entry of `order` that is not a valid folding order.
-pub fn frames(carton: &Carton, order: &[String]) -> Result<String, ImportError> {
-    let sequence = parse_order(carton, order)
-        .map_err(|e| ImportError::new(E::BadOption, e.path.clone(), e.message.clone()))?;
+pub fn frames(carton: &Carton, order: &[String]) -> Result<String, Error> {
+    let sequence = parse_order(carton, order)?;
     let mut p = pattern(carton);
     p.root.insert("file_classes".into(), json!(["animation"]));
     p.root.insert("cartonfold:order".into(), json!(order));

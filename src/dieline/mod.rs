@@ -17,13 +17,13 @@ pub mod dxf;
 pub mod fold;
 
 use std::collections::BTreeMap;
-use std::fmt;
 
 use glam::{DMat2, DVec2};
 use serde::Serialize;
 
+use crate::error::{Error, ErrorCode};
 use crate::json::{At, Fields, Json, JsonError, Read};
-use crate::model::{Carton, CartonSpec, SpecError};
+use crate::model::{Carton, CartonSpec};
 
 pub use arrangement::{arrange, Arrangement, Tolerances};
 
@@ -101,14 +101,14 @@ impl Format {
     /// Parses `fold`, `cf2` or `dxf`.
     ///
     /// # Errors
-    /// Returns an [`ImportError`] for any other name.
-    pub fn parse(name: &str) -> Result<Format, ImportError> {
+    /// Returns an [`Error`] for any other name.
+    pub fn parse(name: &str) -> Result<Format, Error> {
         match name.to_ascii_lowercase().as_str() {
             "fold" => Ok(Format::Fold),
             "cf2" => Ok(Format::Cf2),
             "dxf" => Ok(Format::Dxf),
-            _ => Err(ImportError::new(
-                ImportErrorCode::BadOption,
+            _ => Err(Error::new(
+                ErrorCode::BadOption,
                 "format",
                 format!("unknown format \"{name}\" (expected fold, cf2 or dxf)"),
             )),
@@ -219,99 +219,16 @@ impl Read for ImportOptions {
     }
 }
 
-/// What kind of problem an [`ImportError`] reports (the JS API's `.code`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-#[non_exhaustive]
-pub enum ImportErrorCode {
-    /// The file does not parse: bad JSON, a bad number, a truncated record.
-    Syntax,
-    /// A CF2 record or FOLD value this reader does not know.
-    Unknown,
-    /// A unit that is not a length.
-    Unit,
-    /// A number is NaN, infinite or out of range.
-    OutOfRange,
-    /// The cut contour does not close: a cut ends without meeting another line.
-    OpenOutline,
-    /// A crease ends inside a panel, or lies on the outer contour.
-    Dangling,
-    /// A crease closes a loop of panels.
-    ClosedLoop,
-    /// A crease bends between two panels, or an outline crosses itself.
-    BadShape,
-    /// The lines make more than one piece, or a hole.
-    Disconnected,
-    /// Nothing to build: no lines, or no panel.
-    Empty,
-    /// Too many lines or creases.
-    TooMany,
-    /// An option names something that does not exist, or has a bad value.
-    BadOption,
-    /// Something this version does not support (a curved crease, a 3D file).
-    Unsupported,
-}
-
-impl ImportErrorCode {
-    /// The code's stable kebab-case name.
-    #[must_use]
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Self::Syntax => "syntax",
-            Self::Unknown => "unknown-record",
-            Self::Unit => "unit",
-            Self::OutOfRange => "out-of-range",
-            Self::OpenOutline => "open-outline",
-            Self::Dangling => "dangling-crease",
-            Self::ClosedLoop => "closed-loop",
-            Self::BadShape => "bad-shape",
-            Self::Disconnected => "disconnected",
-            Self::Empty => "empty",
-            Self::TooMany => "too-many",
-            Self::BadOption => "bad-option",
-            Self::Unsupported => "unsupported",
-        }
-    }
-}
-
-/// A dieline that cannot become a carton, with where in the file (or which panel) is at fault.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ImportError {
-    /// What kind of problem it is.
-    pub code: ImportErrorCode,
-    /// Where: `line 12`, `LINE #5 (handle 2A)`, `panel p3`, `options.base`.
-    pub at: String,
-    /// What is wrong, in words.
-    pub message: String,
-}
-
-impl ImportError {
-    pub(crate) fn new(code: ImportErrorCode, at: impl Into<String>, message: impl Into<String>) -> Self {
-        Self { code, at: at.into(), message: message.into() }
-    }
-}
-
-impl fmt::Display for ImportError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        if self.at.is_empty() {
-            write!(f, "{}", self.message)
-        } else {
-            write!(f, "{}: {}", self.at, self.message)
-        }
-    }
-}
-
-impl std::error::Error for ImportError {}
-
-impl From<SpecError> for ImportError {
-    fn from(e: SpecError) -> Self {
-        let code = match e.code {
-            crate::model::SpecErrorCode::SelfCrossing => ImportErrorCode::BadShape,
-            crate::model::SpecErrorCode::TooMany => ImportErrorCode::TooMany,
-            crate::model::SpecErrorCode::NotATree => ImportErrorCode::ClosedLoop,
-            _ => ImportErrorCode::OutOfRange,
-        };
-        ImportError::new(code, e.path, e.message)
-    }
+/// A spec error as an import error: a dieline whose panels cross themselves has a bad shape, a
+/// loop of panels is a closed loop, and any other refusal is a value out of range.
+pub(crate) fn spec_as_import(e: Error) -> Error {
+    let code = match e.code {
+        ErrorCode::SelfCrossing => ErrorCode::BadShape,
+        ErrorCode::TooMany => ErrorCode::TooMany,
+        ErrorCode::NotATree => ErrorCode::ClosedLoop,
+        _ => ErrorCode::OutOfRange,
+    };
+    Error::new(code, e.path, e.message)
 }
 
 /// One straight piece of a dieline.
@@ -382,11 +299,11 @@ pub enum FileUnit {
 
 impl Dieline {
     /// Counts one item the reader expands (drawn or not); more than [`MAX_WALKED`] are refused.
-    pub(crate) fn walk(&mut self, source: impl FnOnce() -> String) -> Result<(), ImportError> {
+    pub(crate) fn walk(&mut self, source: impl FnOnce() -> String) -> Result<(), Error> {
         self.walked += 1;
         if self.walked > MAX_WALKED {
-            return Err(ImportError::new(
-                ImportErrorCode::TooMany,
+            return Err(Error::new(
+                ErrorCode::TooMany,
                 source(),
                 format!(
                     "the file expands to more than {MAX_WALKED} lines and entities (ignored ones \
@@ -398,13 +315,13 @@ impl Dieline {
     }
 
     /// Adds segment `a`–`b`; a dieline with more than [`MAX_SEGMENTS`] pieces is refused.
-    pub(crate) fn push(&mut self, a: DVec2, b: DVec2, role: Role, source: &str) -> Result<(), ImportError> {
+    pub(crate) fn push(&mut self, a: DVec2, b: DVec2, role: Role, source: &str) -> Result<(), Error> {
         if role == Role::Ignore {
             return Ok(());
         }
         if self.segments.len() >= MAX_SEGMENTS {
-            return Err(ImportError::new(
-                ImportErrorCode::TooMany,
+            return Err(Error::new(
+                ErrorCode::TooMany,
                 source,
                 format!("more than {MAX_SEGMENTS} line pieces; this is not a single carton blank"),
             ));
@@ -450,11 +367,11 @@ pub struct Imported {
 /// Reads a FOLD, CF2 or DXF text into a carton spec.
 ///
 /// # Errors
-/// Returns an [`ImportError`] naming the line, entity, panel or option at fault.
-pub fn import(text: &str, format: Format, options: &ImportOptions) -> Result<Imported, ImportError> {
+/// Returns an [`Error`] naming the line, entity, panel or option at fault.
+pub fn import(text: &str, format: Format, options: &ImportOptions) -> Result<Imported, Error> {
     if text.len() > MAX_FILE_BYTES {
-        return Err(ImportError::new(
-            ImportErrorCode::TooMany,
+        return Err(Error::new(
+            ErrorCode::TooMany,
             "",
             format!("the file is {} bytes; at most {MAX_FILE_BYTES} are read", text.len()),
         ));
@@ -468,21 +385,21 @@ pub fn import(text: &str, format: Format, options: &ImportOptions) -> Result<Imp
 }
 
 /// The factor (mm per drawing unit) the options ask for, if any.
-fn asked_scale(options: &ImportOptions) -> Result<Option<(f64, String)>, ImportError> {
+fn asked_scale(options: &ImportOptions) -> Result<Option<(f64, String)>, Error> {
     match (&options.unit, options.scale) {
         (Some(_), Some(_)) => {
-            Err(ImportError::new(ImportErrorCode::BadOption, "options.scale", "give unit or scale, not both"))
+            Err(Error::new(ErrorCode::BadOption, "options.scale", "give unit or scale, not both"))
         }
         (Some(u), None) => unit_factor(u).map(|f| Some((f, u.clone()))).ok_or_else(|| {
-            ImportError::new(
-                ImportErrorCode::BadOption,
+            Error::new(
+                ErrorCode::Unit,
                 "options.unit",
                 format!("\"{u}\" is not a length unit (mm, cm, m, in, ft, pt)"),
             )
         }),
         (None, Some(k)) if k.is_finite() && k > 0.0 && k <= 1e6 => Ok(Some((k, format!("{k} mm per unit")))),
-        (None, Some(k)) => Err(ImportError::new(
-            ImportErrorCode::BadOption,
+        (None, Some(k)) => Err(Error::new(
+            ErrorCode::of_value(k),
             "options.scale",
             format!("{k} mm per unit must be in (0, 1e6]"),
         )),
@@ -493,8 +410,8 @@ fn asked_scale(options: &ImportOptions) -> Result<Option<(f64, String)>, ImportE
 /// Builds the carton of a dieline (step 2 onwards of the module's recipe).
 ///
 /// # Errors
-/// Returns an [`ImportError`] naming the line, panel or option at fault.
-pub fn build(mut dieline: Dieline, options: &ImportOptions) -> Result<Imported, ImportError> {
+/// Returns an [`Error`] naming the line, panel or option at fault.
+pub fn build(mut dieline: Dieline, options: &ImportOptions) -> Result<Imported, Error> {
     let mut warnings = std::mem::take(&mut dieline.warnings);
     // Units first: everything after is in mm.
     let factor = match (asked_scale(options)?, &dieline.unit) {
@@ -504,8 +421,8 @@ pub fn build(mut dieline: Dieline, options: &ImportOptions) -> Result<Imported, 
         }
         (Some((k, _)), _) => k,
         (None, FileUnit::Missing) => {
-            return Err(ImportError::new(
-                ImportErrorCode::Unit,
+            return Err(Error::new(
+                ErrorCode::Unit,
                 "options.unit",
                 "the file gives no length unit (FOLD frame_unit): say what its coordinates are in \
                  (unit: mm, cm, in …, or scale: mm per drawing unit; CLI --unit / --scale)",
@@ -534,16 +451,16 @@ pub fn build(mut dieline: Dieline, options: &ImportOptions) -> Result<Imported, 
         None => DEFAULT_SNAP.min(size / 2000.0).max(1e-6),
     };
     if !snap.is_finite() || !(1e-6..=10.0).contains(&snap) {
-        return Err(ImportError::new(
-            ImportErrorCode::BadOption,
+        return Err(Error::new(
+            ErrorCode::of_value(snap),
             "options.snap",
             format!("{snap} mm must be in [1e-6, 10]"),
         ));
     }
     let crease_offset = options.crease_offset.unwrap_or(DEFAULT_CREASE_OFFSET);
     if !crease_offset.is_finite() || !(0.0..=20.0).contains(&crease_offset) {
-        return Err(ImportError::new(
-            ImportErrorCode::BadOption,
+        return Err(Error::new(
+            ErrorCode::of_value(crease_offset),
             "options.creaseOffset",
             format!("{crease_offset} mm must be in [0, 20]"),
         ));
@@ -558,16 +475,16 @@ pub fn build(mut dieline: Dieline, options: &ImportOptions) -> Result<Imported, 
         }
     };
     if !thickness.is_finite() || thickness <= 0.0 || thickness > 100.0 {
-        return Err(ImportError::new(
-            ImportErrorCode::BadOption,
+        return Err(Error::new(
+            ErrorCode::of_value(thickness),
             "options.thickness",
             format!("{thickness} mm must be in (0, 100]"),
         ));
     }
     for (id, a) in &options.angles {
         if !a.is_finite() || a.abs() > 180.0 {
-            return Err(ImportError::new(
-                ImportErrorCode::BadOption,
+            return Err(Error::new(
+                ErrorCode::of_value(*a),
                 format!("options.angles.{id}"),
                 format!("{a}° is not an angle in [-180, 180]"),
             ));
@@ -588,13 +505,13 @@ pub fn build(mut dieline: Dieline, options: &ImportOptions) -> Result<Imported, 
     let folded_form = dieline.folded_form.take();
     // A refusal also names what the reader left out, and a frame that calls itself a folded form
     // (it may still be a flat crease pattern: some files are labelled so) says so when it fails.
-    let explain = |mut e: ImportError| {
+    let explain = |mut e: Error| {
         if !left_out.is_empty() {
             e.message = format!("{} (also: {})", e.message, left_out.join("; "));
         }
         match &folded_form {
-            Some(at) => ImportError::new(
-                ImportErrorCode::Unsupported,
+            Some(at) => Error::new(
+                ErrorCode::Unsupported,
                 at.clone(),
                 format!(
                     "the frame is a folded form (frame_classes names foldedForm), and as a crease pattern: \
@@ -635,7 +552,7 @@ pub fn build(mut dieline: Dieline, options: &ImportOptions) -> Result<Imported, 
     warnings.extend(arrangement.warnings.iter().cloned());
     // Validation (at most 64 creases among the rest) is the model's, errors mapped by code.
     let spec = arrangement.carton(&dieline, options, thickness, &mut warnings).map_err(explain)?;
-    let carton = Carton::from_spec(spec).map_err(|e| explain(e.into()))?;
+    let carton = Carton::from_spec(spec).map_err(|e| explain(spec_as_import(e)))?;
     // A non-convex panel (an L-shaped flap, a locking tab) is one rigid body of the model's
     // convex pieces.
     for p in carton.panels.iter().filter(|p| p.pieces.len() > 1) {

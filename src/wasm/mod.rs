@@ -13,8 +13,9 @@ use js_sys::{Array, Reflect};
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
+use crate::error::{Error, ErrorCode};
 use crate::json::{At, Json, JsonError, Read};
-use crate::model::{self, CartonSpec, SpecError};
+use crate::model::{self, CartonSpec};
 
 #[cfg(not(feature = "tools"))]
 mod planner;
@@ -27,23 +28,24 @@ pub fn version() -> String {
     crate::VERSION.to_owned()
 }
 
-/// An `Error` with `.code` and `.path`.
-pub(crate) fn error(code: &str, path: &str, message: &str) -> JsValue {
-    let text = if path.is_empty() { message.to_owned() } else { format!("{path}: {message}") };
-    let e = js_sys::Error::new(&text);
-    let _ = Reflect::set(&e, &"code".into(), &code.into());
-    let _ = Reflect::set(&e, &"path".into(), &path.into());
-    e.into()
+/// The planner's [`Error`] as a JS `Error` with `.code` and `.path`: the code is the core's,
+/// never chosen here.
+pub(crate) fn js_error(e: &Error) -> JsValue {
+    let js = js_sys::Error::new(&e.to_string());
+    let _ = Reflect::set(&js, &"code".into(), &e.code.as_str().into());
+    let _ = Reflect::set(&js, &"path".into(), &e.path.as_str().into());
+    js.into()
 }
 
-pub(crate) fn spec_error(e: &SpecError) -> JsValue {
-    error(e.code.as_str(), &e.path, &e.message)
+/// A JS `Error` of `code` at `path`.
+pub(crate) fn error(code: ErrorCode, path: &str, message: &str) -> JsValue {
+    js_error(&Error::new(code, path, message))
 }
 
 pub(crate) fn to_js<T: Serialize + ?Sized>(value: &T) -> Result<JsValue, JsValue> {
     value
         .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
-        .map_err(|e| error("internal", "", &e.to_string()))
+        .map_err(|e| error(ErrorCode::Internal, "", &e.to_string()))
 }
 
 /// The marker the JSON replacer puts in place of a NaN or infinite number (JSON has neither).
@@ -92,9 +94,14 @@ fn tree_of(value: &JsValue, is_text: bool, at: &At) -> Result<Json, JsValue> {
     let read = read_json(value, MAX_ARGUMENT_CHARS as u32, is_text);
     let field = |name: &str| Reflect::get(&read, &name.into()).unwrap_or(JsValue::UNDEFINED);
     if let Some(code) = field("code").as_string() {
-        return Err(error(&code, &at.path(), &field("message").as_string().unwrap_or_default()));
+        let code = match code.as_str() {
+            "bad-argument" => ErrorCode::BadArgument,
+            "too-many" => ErrorCode::TooMany,
+            _ => ErrorCode::Syntax,
+        };
+        return Err(error(code, &at.path(), &field("message").as_string().unwrap_or_default()));
     }
-    tree(&field("value"), at, 0).map_err(|e| spec_error(&model::json_error(e)))
+    tree(&field("value"), at, 0).map_err(|e| js_error(&model::json_error(e)))
 }
 
 /// Walks a tree `JSON.parse` made: plain objects, arrays, strings, numbers, booleans and null.
@@ -154,7 +161,7 @@ pub(crate) fn from_js<T: Read>(value: &JsValue, prefix: &str) -> Result<T, JsVal
     let at = root(prefix);
     let at = &at;
     let tree = tree_of(value, false, at)?;
-    T::read(&tree, at).map_err(|e| spec_error(&model::json_error(e)))
+    T::read(&tree, at).map_err(|e| js_error(&model::json_error(e)))
 }
 
 /// An optional object argument: `None` for undefined or null.
@@ -170,22 +177,30 @@ pub(crate) fn optional<T: Read>(value: &JsValue, prefix: &str) -> Result<Option<
 pub(crate) fn carton_of(spec: &JsValue) -> Result<model::Carton, JsValue> {
     let spec: CartonSpec = if spec.is_string() {
         let tree = tree_of(spec, true, &At::ROOT)?;
-        CartonSpec::read(&tree, &At::ROOT).map_err(|e| spec_error(&model::json_error(e)))?
+        CartonSpec::read(&tree, &At::ROOT).map_err(|e| js_error(&model::json_error(e)))?
     } else {
         from_js(spec, "")?
     };
-    model::Carton::from_spec(spec).map_err(|e| spec_error(&e))
+    model::Carton::from_spec(spec).map_err(|e| js_error(&e))
 }
 
 /// A string argument, refused by type before its characters are copied (the generated glue
 /// would read any other value as a string and run off the end of the module's memory).
 pub(crate) fn text(value: &JsValue, name: &str, limit: usize) -> Result<String, JsValue> {
     if !value.is_string() {
-        return Err(error("bad-argument", name, &format!("expected a string, got {}", type_name(value))));
+        return Err(error(
+            ErrorCode::BadArgument,
+            name,
+            &format!("expected a string, got {}", type_name(value)),
+        ));
     }
     let chars = value.unchecked_ref::<js_sys::JsString>().length() as usize;
     if chars > limit {
-        return Err(error("too-many", name, &format!("{chars} characters; at most {limit} are read")));
+        return Err(error(
+            ErrorCode::TooMany,
+            name,
+            &format!("{chars} characters; at most {limit} are read"),
+        ));
     }
     Ok(value.as_string().unwrap_or_default())
 }

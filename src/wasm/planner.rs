@@ -4,10 +4,11 @@ use js_sys::{Float32Array, Function};
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
-use super::{carton_of, error, from_js, optional, spec_error, text, to_js, type_name};
+use super::{carton_of, error, from_js, js_error, optional, text, to_js, type_name};
 use crate::cell::{paper_cell, CellSpec};
 use crate::collision::{CheckOptions, Checker};
 use crate::decimal::Num;
+use crate::error::ErrorCode;
 use crate::json::Json;
 use crate::kinematics::{centres, connectivity, dimensions, poses};
 use crate::model;
@@ -63,7 +64,7 @@ export type ErrorCode =
   | "unknown-record" | "unit" | "open-outline" | "dangling-crease" | "closed-loop" | "bad-shape"
   | "disconnected" | "empty" | "unsupported"
   // arguments and options
-  | "bad-argument" | "bad-option" | "bad-order" | "bad-preset"
+  | "bad-argument" | "bad-option" | "bad-order"
   // a GoFa export: the order collides, the program is not verified safe (no draft), the cell
   | "collision" | "unsafe" | "bad-cell"
   // the package
@@ -376,7 +377,7 @@ impl JsCarton {
         } else {
             Some(contact_tolerance.as_f64().ok_or_else(|| {
                 error(
-                    "bad-argument",
+                    ErrorCode::BadArgument,
                     "contactTolerance",
                     &format!("expected a number, got {}", type_name(&contact_tolerance)),
                 )
@@ -386,17 +387,7 @@ impl JsCarton {
             contact_tolerance: contact_tolerance.unwrap_or(CheckOptions::default().contact_tolerance),
             ..CheckOptions::default()
         };
-        let tol = options.contact_tolerance;
-        if !tol.is_finite() || tol < search::MIN_CONTACT_TOLERANCE {
-            return Err(error(
-                "out-of-range",
-                "contactTolerance",
-                &format!("{} mm must be a number ≥ {} mm", Num(tol), Num(search::MIN_CONTACT_TOLERANCE)),
-            ));
-        }
-        let mut checker = Checker::new(&self.carton, options).map_err(|e| {
-            error("out-of-range", "contactTolerance", &format!("too large for \"{}\"", e.body))
-        })?;
+        let mut checker = Checker::new(&self.carton, options).map_err(|e| js_error(&e))?;
         let pairs: Vec<[String; 2]> = checker
             .collisions(&angles)
             .into_iter()
@@ -417,12 +408,12 @@ impl JsCarton {
             Some(on_progress.unchecked_into())
         } else {
             return Err(error(
-                "bad-argument",
+                ErrorCode::BadArgument,
                 "onProgress",
                 &format!("expected a function, got {}", type_name(&on_progress)),
             ));
         };
-        let options = spec.to_options().map_err(|e| error("bad-option", &e.path, &e.message))?;
+        let options = spec.to_options().map_err(|e| js_error(&e))?;
         let mut thrown: Option<JsValue> = None;
         let mut progress = |p: Progress| -> bool {
             let Some(f) = &on_progress else { return true };
@@ -435,8 +426,8 @@ impl JsCarton {
                 }
             }
         };
-        let plan = search::plan_with_progress(&self.carton, &options, &mut progress)
-            .map_err(|e| error("bad-option", &e.path, &e.message))?;
+        let plan =
+            search::plan_with_progress(&self.carton, &options, &mut progress).map_err(|e| js_error(&e))?;
         if let Some(e) = thrown {
             return Err(e);
         }
@@ -456,7 +447,7 @@ impl JsCarton {
         #[wasm_bindgen(unchecked_param_type = "CellSpec")] cell: JsValue,
     ) -> Result<JsCarton, JsValue> {
         let spec: CellSpec = from_js(&cell, "cell")?;
-        let carton = self.carton.with_cell(spec).map_err(|e| spec_error(&e))?;
+        let carton = self.carton.with_cell(spec).map_err(|e| js_error(&e))?;
         Ok(JsCarton { carton, warnings: self.warnings.clone() })
     }
 
@@ -475,14 +466,15 @@ impl JsCarton {
         let number = |v: &Json, at: &str| -> Result<f64, JsValue> {
             match v {
                 Json::Number(x) if !x.is_finite() => {
-                    Err(error("not-finite", at, &format!("{} is not a finite number", Num(*x))))
+                    Err(error(ErrorCode::NotFinite, at, &format!("{} is not a finite number", Num(*x))))
                 }
                 Json::Number(x) => Ok(*x),
-                _ => Err(error("out-of-range", at, "not an angle in [-180, 180]")),
+                _ => Err(error(ErrorCode::OutOfRange, at, "not an angle in [-180, 180]")),
             }
         };
-        let count_error =
-            |n: usize| error("out-of-range", "angles", &format!("{n} angles for {} creases", creases.len()));
+        let count_error = |n: usize| {
+            error(ErrorCode::OutOfRange, "angles", &format!("{n} angles for {} creases", creases.len()))
+        };
         let mut given = Vec::new();
         match &parsed {
             Json::Array(items) => {
@@ -506,14 +498,18 @@ impl JsCarton {
             Json::Object(entries) => {
                 for (id, v) in entries {
                     let i = self.carton.crease_by_id(id).ok_or_else(|| {
-                        error("unknown-id", &format!("angles.{id}"), &format!("unknown crease \"{id}\""))
+                        error(
+                            ErrorCode::UnknownId,
+                            &format!("angles.{id}"),
+                            &format!("unknown crease \"{id}\""),
+                        )
                     })?;
                     given.push((i.index(), number(v, &format!("angles.{id}"))?));
                 }
             }
             _ => {
                 return Err(error(
-                    "syntax",
+                    ErrorCode::Syntax,
                     "angles",
                     "expected an array of angles or an object keyed by crease id",
                 ))
@@ -523,7 +519,7 @@ impl JsCarton {
             if !a.is_finite() || a.abs() > 180.0 {
                 let path = format!("angles[{i}]");
                 return Err(error(
-                    "out-of-range",
+                    ErrorCode::OutOfRange,
                     &path,
                     &format!("{} is not an angle in [-180, 180]", Num(a)),
                 ));
@@ -555,7 +551,7 @@ pub fn preset(
 ) -> Result<JsValue, JsValue> {
     let name = text(&name, "name", 64)?;
     let params: PresetParams = optional(&params, "params")?.unwrap_or_default();
-    let spec = presets::preset(&name, &params).map_err(|e| error("bad-preset", &e.path, &e.message))?;
+    let spec = presets::preset(&name, &params).map_err(|e| js_error(&e))?;
     to_js(&spec)
 }
 

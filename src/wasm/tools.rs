@@ -5,14 +5,10 @@
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
-use super::{carton_of, error, from_js, optional, spec_error, text, to_js};
-use crate::dieline::{self, Format, ImportError, ImportOptions};
+use super::{carton_of, from_js, js_error, optional, text, to_js};
+use crate::dieline::{self, Format, ImportOptions};
 use crate::export::{self, ExportOptionsSpec};
 use crate::model::Carton;
-
-fn import_error(e: &ImportError) -> JsValue {
-    error(e.code.as_str(), &e.at, &e.message)
-}
 
 /// The carton from the planner's `specJson()` (or a spec object).
 fn carton(spec: &JsValue) -> Result<Carton, JsValue> {
@@ -20,7 +16,7 @@ fn carton(spec: &JsValue) -> Result<Carton, JsValue> {
 }
 
 fn format(value: &JsValue) -> Result<Format, JsValue> {
-    Format::parse(&text(value, "format", 16)?).map_err(|e| import_error(&e))
+    Format::parse(&text(value, "format", 16)?).map_err(|e| js_error(&e))
 }
 
 /// Reads a FOLD, CF2 or DXF text: `{ spec, warnings }`, the validated spec as JSON text (for
@@ -36,7 +32,7 @@ pub fn import_spec(file: JsValue, format_name: JsValue, options: JsValue) -> Res
     let file = text(&file, "text", dieline::MAX_FILE_BYTES)?;
     let format = format(&format_name)?;
     let options: ImportOptions = optional(&options, "options")?.unwrap_or_default();
-    let imported = dieline::import(&file, format, &options).map_err(|e| import_error(&e))?;
+    let imported = dieline::import(&file, format, &options).map_err(|e| js_error(&e))?;
     let spec = serde_json::to_string(&imported.carton.spec).unwrap_or_default();
     to_js(&Imported { spec, warnings: &imported.warnings })
 }
@@ -54,7 +50,7 @@ pub fn dieline(spec: JsValue, format_name: JsValue) -> Result<String, JsValue> {
 pub fn fold_frames(spec: JsValue, order: JsValue) -> Result<String, JsValue> {
     let carton = carton(&spec)?;
     let order: Vec<String> = from_js(&order, "order")?;
-    dieline::fold::frames(&carton, &order).map_err(|e| import_error(&e))
+    dieline::fold::frames(&carton, &order).map_err(|e| js_error(&e))
 }
 
 /// The GoFa program for `order` (crease ids), made as `options` say (`{ cell, check, rank,
@@ -115,22 +111,18 @@ pub fn export_verdicts(spec: JsValue, orders: JsValue, options: JsValue) -> Resu
     to_js(&verdicts)
 }
 
-fn export_error(e: &export::ExportError) -> JsValue {
-    error(e.code.as_str(), &e.path, &e.message)
-}
-
 /// `carton` with the options' cell in place of its own, when given, and the export options.
 fn exporting(mut carton: Carton, options: &JsValue) -> Result<(Carton, export::ExportOptions), JsValue> {
     let spec: ExportOptionsSpec = optional(options, "options")?.unwrap_or_default();
     if let Some(cell) = spec.cell.clone() {
-        carton = carton.with_cell(cell).map_err(|e| spec_error(&e))?;
+        carton = carton.with_cell(cell).map_err(|e| js_error(&e))?;
     }
-    Ok((carton, spec.to_options().map_err(|e| export_error(&e))?))
+    Ok((carton, spec.to_options().map_err(|e| js_error(&e))?))
 }
 
 fn program(spec: &JsValue, order: &JsValue, options: &JsValue) -> Result<export::Program, JsValue> {
     let carton = carton(spec)?;
     let order: Vec<String> = from_js(order, "order")?;
     let (carton, options) = exporting(carton, options)?;
-    export::gofa_program(&carton, &order, &options).map_err(|e| export_error(&e))
+    export::gofa_program(&carton, &order, &options).map_err(|e| js_error(&e))
 }

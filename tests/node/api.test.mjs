@@ -3,32 +3,8 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { execFileSync } from 'node:child_process';
-import { fileURLToPath } from 'node:url';
 import { Carton, CartonfoldError, isCartonfoldError, presets, preset, version, planner } from './pkg.mjs';
-
-const root = new URL('../../', import.meta.url);
-const cliPath = fileURLToPath(new URL('target/release/cartonfold', root));
-const cli = (...args) => execFileSync(cliPath, args, { encoding: 'utf8', maxBuffer: 1 << 28 });
-const canonical = (v) => JSON.stringify(JSON.parse(JSON.stringify(v)));
-
-const rect = (x0, y0, x1, y1) => [[x0, y0], [x1, y0], [x1, y1], [x0, y1]];
-const twoPanels = (final = 90) => ({
-  format: 'cartonfold/carton@1', name: 'two panels', thickness: 2, base: 'B',
-  panels: [{ id: 'B', outline: rect(0, 0, 300, 200) }, { id: 'F', outline: rect(0, -80, 300, 0) }],
-  creases: [{ id: '1', parent: 'B', child: 'F', line: [[300, 0], [0, 0]], final }],
-});
-
-function throwsWith(fn, path, code) {
-  assert.throws(fn, (e) => {
-    assert.ok(e instanceof Error, `a real Error, got ${e}`);
-    assert.ok(!(e instanceof WebAssembly.RuntimeError), `not a trap: ${e}`);
-    assert.equal(e.path, path, e.message);
-    if (code) assert.equal(e.code, code, e.message);
-    assert.ok(e.message.startsWith(path), `the message names the field: ${e.message}`);
-    return true;
-  });
-}
-
+import { canonical, cli, rect, root, throwsWith, twoPanels } from './helpers.mjs';
 test('a spec round-trips and matches the CLI presets', () => {
   assert.match(version(), /^\d+\.\d+\.\d+/);
   assert.deepEqual(presets().map((p) => p.name), ['paper-tray', 'tray', 'lidded-tray', 'fefco-0201', 'fefco-0427', 'telescope-tray']);
@@ -46,8 +22,8 @@ test('a spec round-trips and matches the CLI presets', () => {
   }
   const small = preset('tray', { L: 200, W: 150, H: 60, t: 1.5 });
   assert.equal(small.thickness, 1.5);
-  throwsWith(() => preset('tray', { L: -5 }), 'params.L', 'bad-preset');
-  throwsWith(() => preset('box'), 'name', 'bad-preset');
+  throwsWith(() => preset('tray', { L: -5 }), 'params.L', 'out-of-range');
+  throwsWith(() => preset('box'), 'name', 'unknown-id');
 });
 
 test('the paper matrices and outlines', () => {
@@ -110,7 +86,7 @@ test('each bad-input class throws an Error naming the field', () => {
   throwsWith(() => c.plan({ rank: ['speed'] }), 'options.rank', 'bad-option');
   throwsWith(() => c.plan({ top: -1 }), 'options.top', 'syntax');
   throwsWith(() => c.plan({ colour: 1 }), 'options.colour', 'syntax');
-  throwsWith(() => c.plan({ check: 'sampled', toleranceAngle: 0 }), 'options.toleranceAngle', 'bad-option');
+  throwsWith(() => c.plan({ check: 'sampled', toleranceAngle: 0 }), 'options.toleranceAngle', 'out-of-range');
   throwsWith(() => c.poses([1, 2]), 'angles', 'out-of-range');
   throwsWith(() => c.poses([NaN]), 'angles[0]', 'not-finite');
   throwsWith(() => c.poses({ lid: 3 }), 'angles.lid', 'unknown-id');

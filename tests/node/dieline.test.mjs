@@ -5,14 +5,10 @@ import assert from 'node:assert/strict';
 import { existsSync, readFileSync, writeFileSync, mkdtempSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { execFileSync } from 'node:child_process';
 import { fileURLToPath } from 'node:url';
 import { Carton, importCarton, preset, presets } from './pkg.mjs';
+import { cli, fixture, root } from './helpers.mjs';
 
-const root = new URL('../../', import.meta.url);
-const cliPath = fileURLToPath(new URL('target/release/cartonfold', root));
-const cli = (...args) => execFileSync(cliPath, args, { encoding: 'utf8', maxBuffer: 1 << 28, stdio: ['ignore', 'pipe', 'ignore'] });
-const fixture = (name) => fileURLToPath(new URL(`tests/fixtures/dieline/${name}`, root));
 const dir = mkdtempSync(join(tmpdir(), 'cartonfold-'));
 
 test('fixtures import to the same carton as the CLI, with warnings kept', async () => {
@@ -44,7 +40,7 @@ test('files other tools wrote import in wasm exactly as natively, warnings inclu
   for (const [file, options, args] of cases) {
     const path = fileURLToPath(new URL(file, corpus));
     const carton = await importCarton(readFileSync(path, 'utf8'), file.split('.').pop(), options);
-    const native = execFileSync(cliPath, ['import', path, ...args], { encoding: 'utf8', stdio: ['ignore', 'pipe', 'pipe'] });
+    const native = cli('import', path, ...args);
     assert.deepEqual(carton.spec(), JSON.parse(native), file);
     assert.ok(carton.importWarnings.length > 0, file);
     carton.free();
@@ -82,7 +78,7 @@ test('foldFrames equals the CLI plan --fold export, one frame per state', async 
   assert.deepEqual(fold.file_classes, ['animation']);
   assert.equal(fold.file_frames.length, order.length + 1);
   assert.deepEqual(fold['cartonfold:order'], order);
-  await assert.rejects(() => carton.foldFrames(['1']), (e) => e.path === 'order' && e.code === 'bad-option');
+  await assert.rejects(() => carton.foldFrames(['1']), (e) => e.path === 'order' && e.code === 'bad-order');
   carton.free();
 });
 

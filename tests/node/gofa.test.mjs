@@ -3,19 +3,14 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync, mkdtempSync, rmSync } from 'node:fs';
-import { execFileSync } from 'node:child_process';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { fileURLToPath } from 'node:url';
 import Ajv2020 from 'ajv/dist/2020.js';
 import { Carton, isCartonfoldError, preset } from './pkg.mjs';
+import { canonical, cli, root } from './helpers.mjs';
 
-const root = new URL('../../', import.meta.url);
-const cliPath = fileURLToPath(new URL('target/release/cartonfold', root));
-const cli = (...args) => execFileSync(cliPath, args, { encoding: 'utf8', maxBuffer: 1 << 28 });
 const schema = JSON.parse(readFileSync(new URL('schema/gofa-program.schema.json', root)));
 const validate = new Ajv2020({ allErrors: true, strict: true }).compile(schema);
-const canonical = (v) => JSON.stringify(JSON.parse(JSON.stringify(v)));
 const presets = ['paper-tray', 'tray', 'lidded-tray'];
 // The lidded tray ranked by reach spends about 3.5e8 work units, past the default budget.
 const BUDGET = 1.2e9;

@@ -161,7 +161,7 @@ fn suggest_ranks_base_placements_and_writes_the_best_cell() {
     let cell: cartonfold::cell::CellSpec =
         cartonfold::json::from_str(&std::fs::read_to_string(&cell).unwrap()).unwrap();
     let c = c.with_cell(cell).unwrap();
-    let order = cartonfold::export::parse_order(&c, &["1".to_owned()]).unwrap();
+    let order = cartonfold::parse_order(&c, &["1".to_owned()]).unwrap();
     let m = cartonfold::motion::sequence_motion(&c, &order).unwrap();
     assert_eq!((m.executable, m.folds), (1, 1), "{:?}", m.first_failure);
     std::fs::remove_dir_all(&dir).unwrap();

@@ -4,10 +4,11 @@
 
 use std::path::PathBuf;
 
-use cartonfold::dieline::{self, Format, ImportErrorCode as E, ImportOptions};
+use cartonfold::dieline::{self, Format, ImportOptions};
 use cartonfold::plan;
 use cartonfold::search::PlanOptions;
 use cartonfold::work::DEFAULT_BUDGET;
+use cartonfold::ErrorCode as E;
 use serde_json::json;
 
 /// What a file should give.
@@ -80,7 +81,11 @@ fn table() -> Vec<(&'static str, serde_json::Value, Expect)> {
             json!({"thickness": 2}),
             Refused(E::OpenOutline, "too long or crooked"),
         ),
-        ("dxf/opendieline_telescope-lid.dxf", json!({"thickness": 2}), Refused(E::Dangling, "outer contour")),
+        (
+            "dxf/opendieline_telescope-lid.dxf",
+            json!({"thickness": 2}),
+            Refused(E::DanglingCrease, "outer contour"),
+        ),
         (
             "dxf/opendieline_telescope-liner.dxf",
             json!({"thickness": 2}),
@@ -132,7 +137,7 @@ fn table() -> Vec<(&'static str, serde_json::Value, Expect)> {
             json!({"scale": 0.5, "thickness": 0.5}),
             Plans { panels: 31, creases: 30, count: None },
         ),
-        ("fold/rabbitear_panels-5.fold", unit_square.clone(), Refused(E::Dangling, "outer contour")),
+        ("fold/rabbitear_panels-5.fold", unit_square.clone(), Refused(E::DanglingCrease, "outer contour")),
         (
             "fold/rabbitear_panels-zig-zag.fold",
             unit_square.clone(),

@@ -4,9 +4,10 @@
 use std::collections::BTreeMap;
 
 use crate::gen::vertices;
-use cartonfold::dieline::{self, cf2, dxf, fold, Format, ImportErrorCode, ImportOptions};
+use cartonfold::dieline::{self, cf2, dxf, fold, Format, ImportOptions};
 use cartonfold::search::PlanOptions;
 use cartonfold::work::DEFAULT_BUDGET;
+use cartonfold::ErrorCode;
 use cartonfold::{plan, preset, presets, Carton, CartonSpec, PresetParams};
 use glam::DVec2;
 
@@ -180,7 +181,7 @@ fn cf2_units_and_line_type_maps_apply() {
     let options =
         ImportOptions { line_types: [("2".into(), dieline::Role::Cut)].into(), ..Default::default() };
     let e = dieline::import(&fixture("two-flaps.cf2"), Format::Cf2, &options).unwrap_err();
-    assert_eq!(e.code, ImportErrorCode::Empty, "{e}");
+    assert_eq!(e.code, ErrorCode::Empty, "{e}");
 }
 
 #[test]
@@ -251,7 +252,7 @@ fn fold_frames_export_one_valid_frame_per_state() {
     assert_eq!(plan(&back, &PlanOptions::default()).unwrap().count.as_deref(), Some("2352"));
     // A bad order is refused by name.
     let e = fold::frames(&carton, &["1".to_owned(), "9".to_owned()]).unwrap_err();
-    assert_eq!(e.at, "order[1]");
+    assert_eq!(e.path, "order[1]");
 }
 
 /// The FOLD 1.2 field rules this exporter must keep.
@@ -313,19 +314,19 @@ fn bad_files_are_refused_naming_the_line_entity_or_panel() {
     // Open outline: the base's left side is missing; the cut that stops is named by its line.
     let open = cf2("L,1,2,0,0,0,100,0\nL,1,1,0,100,0,100,60\nL,1,1,0,100,60,0,60\nL,1,1,0,0,0,0,-40\nL,1,1,0,0,-40,100,-40\nL,1,1,0,100,-40,100,0\n");
     let e = read(&open, Format::Cf2);
-    assert_eq!(e.code, ImportErrorCode::OpenOutline, "{e}");
-    assert_eq!(e.at, "line 8", "{e}");
+    assert_eq!(e.code, ErrorCode::OpenOutline, "{e}");
+    assert_eq!(e.path, "line 8", "{e}");
     // A dangling crease: a score line that stops inside the base.
     let dangling = cf2(&(cf2_rect(0.0, 0.0, 100.0, 60.0) + "L,1,2,0,50,0,50,30\n"));
     let e = read(&dangling, Format::Cf2);
-    assert_eq!(e.code, ImportErrorCode::Dangling, "{e}");
-    assert_eq!(e.at, "line 10", "{e}");
+    assert_eq!(e.code, ErrorCode::DanglingCrease, "{e}");
+    assert_eq!(e.path, "line 10", "{e}");
     // A closed loop: four panels round a point, each joined to both neighbours.
     let grid = cf2(&(cf2_rect(0.0, 0.0, 200.0, 200.0) + "L,1,2,0,100,0,100,200\nL,1,2,0,0,100,200,100\n"));
     let e = read(&grid, Format::Cf2);
-    assert_eq!(e.code, ImportErrorCode::ClosedLoop, "{e}");
+    assert_eq!(e.code, ErrorCode::ClosedLoop, "{e}");
     assert!(e.message.contains("closes the loop of panels p1 – "), "{e}");
-    assert!(e.at.starts_with("line "), "{e}");
+    assert!(e.path.starts_with("line "), "{e}");
     // A non-convex panel: an L-shaped base with one flap.
     let ell = cf2(
         "L,1,1,0,0,0,100,0\nL,1,1,0,100,0,100,50\nL,1,1,0,100,50,50,50\nL,1,1,0,50,50,50,100\n\
@@ -369,7 +370,7 @@ fn bad_files_are_refused_naming_the_line_entity_or_panel() {
     );
     let beside = cf2(&format!("{base}{flap}{}", cf2_rect(200.0, 0.0, 260.0, 60.0)));
     let e = read(&beside, Format::Cf2);
-    assert_eq!((e.code, e.at.as_str()), (ImportErrorCode::Disconnected, "line 13"), "{e}");
+    assert_eq!((e.code, e.path.as_str()), (ErrorCode::Disconnected, "line 13"), "{e}");
     // A SUB that calls itself, and one that is missing.
     let recursive = "$BOF\nMAIN,x\nUM\nC,s,0,0\nEND\nSUB,s\nC,s,1,1\nEND\n$EOF\n";
     let e = read(recursive, Format::Cf2);
@@ -383,12 +384,12 @@ fn bad_files_are_refused_naming_the_line_entity_or_panel() {
         calls("b", "c"),
         calls("c", "d")
     );
-    assert_eq!(read(&bomb, Format::Cf2).code, ImportErrorCode::TooMany);
+    assert_eq!(read(&bomb, Format::Cf2).code, ErrorCode::TooMany);
     // So are lines that cross each other everywhere: a 400 × 400 grid of cuts.
     let grid: String = (0..400)
         .flat_map(|k| [format!("L,1,1,0,{k},-1,{k},400\n"), format!("L,1,1,0,-1,{k},400,{k}\n")])
         .collect();
-    assert_eq!(read(&cf2(&grid), Format::Cf2).code, ImportErrorCode::TooMany);
+    assert_eq!(read(&cf2(&grid), Format::Cf2).code, ErrorCode::TooMany);
 
     // DXF: the dangling crease is named by entity, handle and line.
     let dxf_text = fixture("two-flaps.dxf").replace(
@@ -396,16 +397,16 @@ fn bad_files_are_refused_naming_the_line_entity_or_panel() {
         "10\n0.0\n20\n60.0\n30\n0.0\n11\n50.0\n21\n60.0",
     );
     let e = read(&dxf_text, Format::Dxf);
-    assert_eq!(e.code, ImportErrorCode::Dangling, "{e}");
-    assert!(e.at.starts_with("LINE #4 (handle 2D, line "), "{e}");
+    assert_eq!(e.code, ErrorCode::DanglingCrease, "{e}");
+    assert!(e.path.starts_with("LINE #4 (handle 2D, line "), "{e}");
     // An unreadable number in an INSERTed block is named inside the block.
     let e = read(&fixture("two-flaps.dxf").replacen("-40.0", "-4O", 1), Format::Dxf);
-    assert_eq!(e.code, ImportErrorCode::Syntax);
-    assert!(e.at.starts_with("LWPOLYLINE #1 of block FLAP (handle 1F"), "{e}");
-    assert!(e.at.ends_with("inserted by INSERT #5 (handle 2E, line 183)"), "{e}");
+    assert_eq!(e.code, ErrorCode::Syntax);
+    assert!(e.path.starts_with("LWPOLYLINE #1 of block FLAP (handle 1F"), "{e}");
+    assert!(e.path.ends_with("inserted by INSERT #5 (handle 2E, line 183)"), "{e}");
     // A DXF whose layers mean nothing to the reader says which layers it saw.
     let e = read(&fixture("two-flaps.dxf").replace("Knife", "L1").replace("Crease lines", "L2"), Format::Dxf);
-    assert_eq!(e.code, ImportErrorCode::Empty);
+    assert_eq!(e.code, ErrorCode::Empty);
     assert!(e.message.contains("L1, L2"), "{e}");
     let mapped = ImportOptions {
         layers: [("l1".into(), dieline::Role::Cut), ("L2".into(), dieline::Role::Crease)].into(),
@@ -417,17 +418,17 @@ fn bad_files_are_refused_naming_the_line_entity_or_panel() {
     // FOLD: unknown assignment, a folded form, a missing field, bad JSON.
     let f = fixture("square-tray.fold");
     let e = read(&f.replacen("\"M\"", "\"X\"", 1), Format::Fold);
-    assert_eq!((e.code, e.at.as_str()), (ImportErrorCode::Unknown, "edges_assignment[2]"), "{e}");
+    assert_eq!((e.code, e.path.as_str()), (ErrorCode::UnknownRecord, "edges_assignment[2]"), "{e}");
     let e = read(&f.replacen("[0,0],[10,0]", "[0,0,5],[10,0]", 1), Format::Fold);
-    assert_eq!((e.code, e.at.as_str()), (ImportErrorCode::Unsupported, "vertices_coords[0]"), "{e}");
+    assert_eq!((e.code, e.path.as_str()), (ErrorCode::Unsupported, "vertices_coords[0]"), "{e}");
     let e = read(&f.replacen("\"edges_assignment\"", "\"edges_nothing\"", 1), Format::Fold);
-    assert_eq!(e.at, "edges_assignment", "{e}");
-    assert_eq!(read("{\"vertices_coords\": [", Format::Fold).code, ImportErrorCode::Syntax);
+    assert_eq!(e.path, "edges_assignment", "{e}");
+    assert_eq!(read("{\"vertices_coords\": [", Format::Fold).code, ErrorCode::Syntax);
     // Options: an unknown base and an angle for no crease.
     let opts = ImportOptions { base: Some("nope".into()), ..Default::default() };
-    assert_eq!(dieline::import(&f, Format::Fold, &opts).unwrap_err().at, "options.base");
+    assert_eq!(dieline::import(&f, Format::Fold, &opts).unwrap_err().path, "options.base");
     let opts = ImportOptions { angles: [("nope".into(), 90.0)].into(), ..Default::default() };
-    assert_eq!(dieline::import(&f, Format::Fold, &opts).unwrap_err().at, "options.angles.nope");
+    assert_eq!(dieline::import(&f, Format::Fold, &opts).unwrap_err().path, "options.angles.nope");
 }
 
 /// A small deterministic generator (xorshift).
@@ -595,7 +596,7 @@ fn dxf_as_cad_tools_write_it_polylines_units_and_layer_words() {
         &ImportOptions::default(),
     )
     .unwrap_err();
-    assert_eq!(e.code, ImportErrorCode::Unit, "{e}");
+    assert_eq!(e.code, ErrorCode::Unit, "{e}");
     // Layer roles by whole words.
     use cartonfold::dieline::{dxf::layer_role, Role};
     for (layer, role) in [
@@ -633,7 +634,7 @@ fn slits_relief_cuts_and_short_creases_are_manufacturing_details_not_structure()
     // A long crooked loose chain is an open outline, not a slit.
     let open = cf2("L,1,2,0,0,0,100,0\nL,1,1,0,100,0,100,60\nL,1,1,0,100,60,0,60\nL,1,1,0,0,0,0,-40\nL,1,1,0,0,-40,100,-40\nL,1,1,0,100,-40,100,0\n");
     let e = dieline::import(&open, Format::Cf2, &ImportOptions::default()).unwrap_err();
-    assert_eq!(e.code, ImportErrorCode::OpenOutline, "{e}");
+    assert_eq!(e.code, ErrorCode::OpenOutline, "{e}");
     assert!(e.message.contains("too long or crooked for a slit"), "{e}");
 }
 
@@ -667,7 +668,7 @@ fn units_and_board_are_explicit() {
         "edges_vertices": [[0,1],[1,2],[2,3],[3,0],[2,5],[5,4],[4,3]],
         "edges_assignment": ["B","B","V","B","B","B","B"]}"#;
     let e = dieline::import(square, Format::Fold, &ImportOptions::default()).unwrap_err();
-    assert_eq!((e.code, e.at.as_str()), (ImportErrorCode::Unit, "options.unit"), "{e}");
+    assert_eq!((e.code, e.path.as_str()), (ErrorCode::Unit, "options.unit"), "{e}");
     let scaled =
         import_ok(square, Format::Fold, &ImportOptions { scale: Some(150.0), ..ImportOptions::default() });
     assert_eq!(scaled.carton.extents().1, DVec2::new(150.0, 300.0));
@@ -687,7 +688,7 @@ fn units_and_board_are_explicit() {
     assert_eq!(given.carton.thickness, 0.5);
     assert!(given.warnings.is_empty(), "{:?}", given.warnings);
     let both = ImportOptions { scale: Some(1.0), unit: Some("mm".into()), ..ImportOptions::default() };
-    assert_eq!(dieline::import(square, Format::Fold, &both).unwrap_err().at, "options.scale");
+    assert_eq!(dieline::import(square, Format::Fold, &both).unwrap_err().path, "options.scale");
 }
 
 #[test]
@@ -706,5 +707,5 @@ fn a_knife_bridge_drawn_as_a_gap_in_the_cut_is_closed() {
     let wide =
         BASE_AND_FLAP.replace("L,1,1,0,0,-40,100,-40\n", "L,1,1,0,0,-40,45,-40\nL,1,1,0,55,-40,100,-40\n");
     let e = dieline::import(&cf2(&wide), Format::Cf2, &ImportOptions::default()).unwrap_err();
-    assert_eq!(e.code, ImportErrorCode::OpenOutline, "{e}");
+    assert_eq!(e.code, ErrorCode::OpenOutline, "{e}");
 }

@@ -1,12 +1,13 @@
 //! The robot cell and the GoFa export.
 
 use cartonfold::cell::paper_cell;
-use cartonfold::export::{gofa_program, rapid, ExportErrorCode, ExportOptions, Primitive, Program};
+use cartonfold::export::{gofa_program, rapid, ExportOptions, Primitive, Program};
+
 use cartonfold::kinematics::poses;
 use cartonfold::reach::grasp_local;
 use cartonfold::search::PlanOptions;
 use cartonfold::work::DEFAULT_BUDGET;
-use cartonfold::{plan, preset, Carton, Criterion, PresetParams, SpecErrorCode};
+use cartonfold::{plan, preset, Carton, Criterion, ErrorCode, PresetParams};
 use serde_json::Value;
 
 fn with_paper_cell(name: &str) -> Carton {
@@ -55,7 +56,7 @@ fn the_papers_ranking_puts_unexecutable_sequences_first_and_out_of_reach_first_f
     // tool level and low on the walls, the arm's wrist goes below the bench (the link check), so
     // the export refuses it unless drafted.
     let e = gofa_program(&c, &ours.sequences[0].order, &ExportOptions::of_plan(&ours, 1)).unwrap_err();
-    assert_eq!(e.code, ExportErrorCode::Unsafe);
+    assert_eq!(e.code, ErrorCode::Unsafe);
     assert!(e.message.contains("the arm's link_"), "{e}");
     let draft = ExportOptions { allow_unsafe: true, ..ExportOptions::of_plan(&ours, 1) };
     let program = gofa_program(&c, &ours.sequences[0].order, &draft).unwrap();
@@ -199,9 +200,9 @@ fn a_180_fold_is_two_arcs() {
     // An order that collides is refused, naming the step.
     let bad: Vec<String> = ["2", "3", "5", "1", "4", "6", "7"].iter().map(|s| s.to_string()).collect();
     let e = gofa_program(&c, &bad, &draft()).unwrap_err();
-    assert_eq!((e.path.as_str(), e.code), ("order[2]", ExportErrorCode::Collision));
+    assert_eq!((e.path.as_str(), e.code), ("order[2]", ErrorCode::Collision));
     let e = gofa_program(&c, &order[..6], &draft()).unwrap_err();
-    assert_eq!((e.path.as_str(), e.code), ("order", ExportErrorCode::BadOrder));
+    assert_eq!((e.path.as_str(), e.code), ("order", ErrorCode::BadOrder));
 }
 
 #[test]
@@ -219,11 +220,11 @@ fn bad_cells_name_the_field() {
     let mut signal = cell();
     signal.motion.as_mut().unwrap().vacuum_signal = "do vacuum".to_owned();
     for (spec, path, code) in [
-        (inside, "cell.robot.position", SpecErrorCode::OutOfRange),
-        (nan, "cell.robot.position[0]", SpecErrorCode::NotFinite),
-        (variant, "cell.robot.variant", SpecErrorCode::UnknownId),
-        (zone, "cell.motion.travelZone", SpecErrorCode::OutOfRange),
-        (signal, "cell.motion.vacuumSignal", SpecErrorCode::BadId),
+        (inside, "cell.robot.position", ErrorCode::OutOfRange),
+        (nan, "cell.robot.position[0]", ErrorCode::NotFinite),
+        (variant, "cell.robot.variant", ErrorCode::UnknownId),
+        (zone, "cell.motion.travelZone", ErrorCode::OutOfRange),
+        (signal, "cell.motion.vacuumSignal", ErrorCode::BadId),
     ] {
         let e = c.with_cell(spec).unwrap_err();
         assert_eq!((e.path.as_str(), e.code), (path, code), "{e}");
@@ -280,7 +281,7 @@ fn a_repeated_stabilizer_id_is_refused_where_it_repeats() {
     let named = |id: &str| cartonfold::cell::StabilizerSpec { id: id.to_owned(), ..cup.clone() };
     cell.stabilizers = vec![named("z"), named("b"), named("a"), named("b"), named("z")];
     let e = c.clone().with_cell(cell.clone()).unwrap_err();
-    assert_eq!(e.code, SpecErrorCode::BadId);
+    assert_eq!(e.code, ErrorCode::BadId);
     assert!(e.path.ends_with("stabilizers[3].id"), "{}", e.path);
     cell.stabilizers.truncate(3);
     assert!(c.with_cell(cell).is_ok());
@@ -343,7 +344,7 @@ fn no_unsafe_primitive_of_any_style_leaves_unmarked() {
             let strict = gofa_program(&c, &p.sequences[0].order, &ExportOptions::of_plan(&p, 1));
             assert_eq!(strict.is_err(), !listed.is_empty(), "{}", info.name);
             if let Err(e) = strict {
-                assert_eq!(e.code, ExportErrorCode::Unsafe, "{}: {e}", info.name);
+                assert_eq!(e.code, ErrorCode::Unsafe, "{}: {e}", info.name);
             }
             println!("{} ({}): {} unsafe point(s)", info.name, program.header.provenance.cell, listed.len());
         }
@@ -361,7 +362,7 @@ fn an_unsafe_program_is_refused_naming_the_fold_unless_drafted() {
     let p = plan(&c, &PlanOptions { top: 1, ..PlanOptions::default() }).unwrap();
     let order = &p.sequences[0].order;
     let e = gofa_program(&c, order, &ExportOptions::of_plan(&p, 1)).unwrap_err();
-    assert_eq!(e.code, ExportErrorCode::Unsafe, "{e}");
+    assert_eq!(e.code, ErrorCode::Unsafe, "{e}");
     let program =
         gofa_program(&c, order, &ExportOptions { allow_unsafe: true, ..ExportOptions::of_plan(&p, 1) })
             .unwrap();
@@ -435,7 +436,7 @@ fn the_export_checks_the_folds_as_the_plan_did() {
         let p = plan(&c, &options).unwrap();
         for s in &p.sequences {
             let continuous = gofa_program(&c, &s.order, &draft());
-            if continuous.as_ref().is_err_and(|e| e.code == ExportErrorCode::Collision) {
+            if continuous.as_ref().is_err_and(|e| e.code == ErrorCode::Collision) {
                 found += 1;
                 let as_planned = ExportOptions { allow_unsafe: true, ..ExportOptions::of_plan(&p, s.rank) };
                 let program = gofa_program(&c, &s.order, &as_planned).unwrap();
@@ -483,7 +484,7 @@ fn rapid_is_ascii_and_names_only_predefined_zones() {
     let mut cell = paper_cell(&c);
     cell.motion.as_mut().unwrap().fold_zone = "z7".to_owned();
     let e = c.with_cell(cell).unwrap_err();
-    assert_eq!((e.path.as_str(), e.code), ("cell.motion.foldZone", SpecErrorCode::OutOfRange), "{e}");
+    assert_eq!((e.path.as_str(), e.code), ("cell.motion.foldZone", ErrorCode::OutOfRange), "{e}");
     assert!(e.message.contains("z5, z10"), "{e}");
 }
 
@@ -588,7 +589,7 @@ fn cups_that_hang_off_the_grasped_panel_are_named() {
     let mut cell = paper_cell(&c);
     cell.tool.as_mut().unwrap().cup_diameter = 0.0;
     let e = c.with_cell(cell).unwrap_err();
-    assert_eq!((e.path.as_str(), e.code), ("cell.tool.cupDiameter", SpecErrorCode::OutOfRange), "{e}");
+    assert_eq!((e.path.as_str(), e.code), ("cell.tool.cupDiameter", ErrorCode::OutOfRange), "{e}");
 }
 
 /// The 10/1.52 and 12/1.27 have no arm model here: their programs say so in the header, head the
@@ -602,7 +603,7 @@ fn a_variant_without_an_arm_model_is_marked_envelope_only() {
         cell.robot.as_mut().unwrap().variant = variant.to_owned();
         let big = c.with_cell(cell).unwrap();
         let e = gofa_program(&big, &p.sequences[0].order, &ExportOptions::default()).unwrap_err();
-        assert_eq!((e.code, e.path.as_str()), (ExportErrorCode::Unsafe, "cell.robot.variant"), "{e}");
+        assert_eq!((e.code, e.path.as_str()), (ErrorCode::Unsafe, "cell.robot.variant"), "{e}");
         let program = gofa_program(&big, &p.sequences[0].order, &draft()).unwrap();
         assert!(!program.header.robot.arm_model);
         let first = &program.header.unverified[0];

@@ -146,7 +146,7 @@ fn the_tree_reads_like_json_parse() {
     assert_eq!(json::parse("18446744073709551615").unwrap(), Json::Number(18_446_744_073_709_551_615.0));
     assert_eq!(json::parse("-0.0").unwrap(), Json::Number(-0.0));
     let e = json::parse(r#"{"panels": [{"outline": [[1e999, 0]]}]}"#).unwrap_err();
-    assert_eq!((e.code, e.path.as_str()), (cartonfold::SpecErrorCode::NotFinite, "panels[0].outline[0][0]"));
+    assert_eq!((e.code, e.path.as_str()), (cartonfold::ErrorCode::NotFinite, "panels[0].outline[0][0]"));
     let e = json::from_str::<PlanOptionsSpec>(r#"{"top": 1.5}"#).unwrap_err();
     assert_eq!(e.path, "top");
     let e = json::from_str::<PlanOptionsSpec>(r#"{"top": -1}"#).unwrap_err();

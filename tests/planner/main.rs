@@ -4,7 +4,7 @@ use cartonfold::collision::{CheckMode, CheckOptions, Checker};
 use cartonfold::kinematics::{centres, connectivity, dimensions, poses};
 use cartonfold::search::PlanOptions;
 use cartonfold::work::DEFAULT_BUDGET;
-use cartonfold::{plan, preset, Body, Carton, Criterion, PresetParams, SearchMode, SpecErrorCode};
+use cartonfold::{plan, preset, Body, Carton, Criterion, ErrorCode, PresetParams, SearchMode};
 use serde_json::{json, Value};
 
 fn carton(v: Value) -> Carton {
@@ -73,7 +73,7 @@ fn a_180_fold_lays_the_child_flat_on_its_parent_and_181_is_refused() {
     }
     let e = Carton::from_json(&two_panels(181.0).to_string()).unwrap_err();
     assert_eq!(e.path, "creases[0].final");
-    assert_eq!(e.code, SpecErrorCode::OutOfRange);
+    assert_eq!(e.code, ErrorCode::OutOfRange);
 }
 
 /// A base with a wall E on its east edge and a long flap W on its west edge that folds 180°
@@ -300,83 +300,79 @@ fn the_papers_matrices_describe_the_tree() {
 #[test]
 fn bad_input_names_the_field_and_never_panics() {
     let good = two_panels(90.0);
-    let cases: Vec<(Value, &str, SpecErrorCode)> = vec![
-        (json!({"format": "cartonfold/carton@2"}), "thickness", SpecErrorCode::Syntax),
-        (patch(&good, |v| v["format"] = json!("cartonfold/carton@2")), "format", SpecErrorCode::Format),
-        (patch(&good, |v| v["thickness"] = json!(-2)), "thickness", SpecErrorCode::OutOfRange),
-        (patch(&good, |v| v["thickness"] = json!("thick")), "thickness", SpecErrorCode::Syntax),
-        (patch(&good, |v| v["colour"] = json!("brown")), "colour", SpecErrorCode::Syntax),
+    let cases: Vec<(Value, &str, ErrorCode)> = vec![
+        (json!({"format": "cartonfold/carton@2"}), "thickness", ErrorCode::Syntax),
+        (patch(&good, |v| v["format"] = json!("cartonfold/carton@2")), "format", ErrorCode::Format),
+        (patch(&good, |v| v["thickness"] = json!(-2)), "thickness", ErrorCode::OutOfRange),
+        (patch(&good, |v| v["thickness"] = json!("thick")), "thickness", ErrorCode::Syntax),
+        (patch(&good, |v| v["colour"] = json!("brown")), "colour", ErrorCode::Syntax),
         (
             patch(&good, |v| v["panels"][1]["outline"][2][0] = json!(1e12)),
             "panels[1].outline[2][0]",
-            SpecErrorCode::OutOfRange,
+            ErrorCode::OutOfRange,
         ),
-        (patch(&good, |v| v["base"] = json!("lid")), "base", SpecErrorCode::UnknownId),
+        (patch(&good, |v| v["base"] = json!("lid")), "base", ErrorCode::UnknownId),
         (
             patch(&good, |v| v["creases"][0]["parent"] = json!("lid")),
             "creases[0].parent",
-            SpecErrorCode::UnknownId,
+            ErrorCode::UnknownId,
         ),
-        (
-            patch(&good, |v| v["creases"][0]["child"] = json!("B")),
-            "creases[0].child",
-            SpecErrorCode::NotATree,
-        ),
-        (patch(&good, |v| v["panels"][1]["id"] = json!("B")), "panels[1].id", SpecErrorCode::BadId),
+        (patch(&good, |v| v["creases"][0]["child"] = json!("B")), "creases[0].child", ErrorCode::NotATree),
+        (patch(&good, |v| v["panels"][1]["id"] = json!("B")), "panels[1].id", ErrorCode::BadId),
         (
             patch(&good, |v| v["creases"][0]["line"] = json!([[0, 50], [300, 50]])),
             "creases[0].line",
-            SpecErrorCode::NotOnOutline,
+            ErrorCode::NotOnOutline,
         ),
         (
             patch(&good, |v| v["creases"][0]["line"] = json!([[0, 0], [0, 0]])),
             "creases[0].line",
-            SpecErrorCode::Degenerate,
+            ErrorCode::Degenerate,
         ),
         (
             patch(&good, |v| v["creases"][0]["initial"] = json!(-200)),
             "creases[0].initial",
-            SpecErrorCode::OutOfRange,
+            ErrorCode::OutOfRange,
         ),
-        (patch(&good, |v| v["creases"][0]["final"] = json!(null)), "creases[0].final", SpecErrorCode::Syntax),
+        (patch(&good, |v| v["creases"][0]["final"] = json!(null)), "creases[0].final", ErrorCode::Syntax),
         (
             patch(&good, |v| v["panels"][1]["outline"] = json!([[0, -80], [300, -80], [0, 0], [300, 0]])),
             "panels[1].outline",
-            SpecErrorCode::Degenerate,
+            ErrorCode::Degenerate,
         ),
         (
             patch(&good, |v| v["panels"][1]["outline"] = json!([[0, -80], [300, -80], [0, 0], [200, 30]])),
             "panels[1].outline",
-            SpecErrorCode::SelfCrossing,
+            ErrorCode::SelfCrossing,
         ),
         (
             patch(&good, |v| v["panels"][1]["outline"] = json!([[0, -80], [150, -40], [300, 0]])),
             "panels[1].outline",
-            SpecErrorCode::Degenerate,
+            ErrorCode::Degenerate,
         ),
-        (patch(&good, |v| v["creases"] = json!([])), "panels[1].id", SpecErrorCode::NotATree),
+        (patch(&good, |v| v["creases"] = json!([])), "panels[1].id", ErrorCode::NotATree),
         (
             patch(&good, |v| {
                 v["cell"] = json!({"fixtures": [{"id": "F", "min": [0, 0, 0], "max": [1, 1, 1]}]})
             }),
             "cell.fixtures[0].id",
-            SpecErrorCode::BadId,
+            ErrorCode::BadId,
         ),
         (
             patch(&good, |v| {
                 v["cell"] = json!({"fixtures": [{"id": "x", "min": [0, 0, 0], "max": [1, 0, 1]}]})
             }),
             "cell.fixtures[0].max[1]",
-            SpecErrorCode::Degenerate,
+            ErrorCode::Degenerate,
         ),
-        (patch(&good, |v| v["cell"] = json!({"robot": "GoFa"})), "cell.robot", SpecErrorCode::Syntax),
+        (patch(&good, |v| v["cell"] = json!({"robot": "GoFa"})), "cell.robot", ErrorCode::Syntax),
     ];
     for (spec, path, code) in cases {
         let e = Carton::from_json(&spec.to_string()).expect_err(path);
         assert_eq!((e.path.as_str(), e.code), (path, code), "{e}");
         assert!(e.to_string().starts_with(path), "the message names the field: {e}");
     }
-    assert_eq!(Carton::from_json("{ not json").unwrap_err().code, SpecErrorCode::Syntax);
+    assert_eq!(Carton::from_json("{ not json").unwrap_err().code, ErrorCode::Syntax);
     // A number beyond f64 is a syntax error at its field.
     let huge = good.to_string().replace("\"thickness\":2", "\"thickness\":1e400");
     assert_eq!(Carton::from_json(&huge).unwrap_err().path, "thickness");
@@ -384,7 +380,7 @@ fn bad_input_names_the_field_and_never_panics() {
     let mut spec: cartonfold::CartonSpec = cartonfold::json::from_str(&good.to_string()).unwrap();
     spec.creases[0].final_angle = f64::NAN;
     let e = Carton::from_spec(spec).unwrap_err();
-    assert_eq!((e.path.as_str(), e.code), ("creases[0].final", SpecErrorCode::NotFinite));
+    assert_eq!((e.path.as_str(), e.code), ("creases[0].final", ErrorCode::NotFinite));
 }
 
 #[test]
@@ -403,7 +399,7 @@ fn creases_must_form_a_tree_rooted_at_the_base() {
         ]
     });
     let e = Carton::from_json(&cycle.to_string()).unwrap_err();
-    assert_eq!(e.code, SpecErrorCode::NotATree);
+    assert_eq!(e.code, ErrorCode::NotATree);
     assert!(e.message.contains("cycle"), "{e}");
     // Two parents for one panel.
     let twice = patch(&cycle, |v| {
@@ -413,7 +409,7 @@ fn creases_must_form_a_tree_rooted_at_the_base() {
         ])
     });
     let e = Carton::from_json(&twice.to_string()).unwrap_err();
-    assert_eq!((e.path.as_str(), e.code), ("creases[1].child", SpecErrorCode::NotATree));
+    assert_eq!((e.path.as_str(), e.code), ("creases[1].child", ErrorCode::NotATree));
     // Too many creases.
     let mut panels = vec![json!({ "id": "B", "outline": rect(0.0, 0.0, 10.0, 10.0) })];
     let mut creases = Vec::new();
@@ -425,7 +421,7 @@ fn creases_must_form_a_tree_rooted_at_the_base() {
     }
     let many = json!({ "format": "cartonfold/carton@1", "thickness": 1, "base": "B", "panels": panels, "creases": creases });
     let e = Carton::from_json(&many.to_string()).unwrap_err();
-    assert_eq!(e.code, SpecErrorCode::TooMany);
+    assert_eq!(e.code, ErrorCode::TooMany);
 }
 
 #[test]

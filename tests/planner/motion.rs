@@ -84,7 +84,7 @@ fn verify(c: &Carton, folded: u64, crease: usize, m: &Stage) {
 
 fn scene_fold(c: &Carton, order: &[&str], index: usize) -> Result<FoldMotion, String> {
     let order: Vec<String> = order.iter().map(|s| (*s).to_owned()).collect();
-    let order = cartonfold::export::parse_order(c, &order).unwrap();
+    let order = cartonfold::parse_order(c, &order).unwrap();
     let cell = c.cell.as_ref().unwrap();
     let robot = cell.robot.as_ref().unwrap();
     let scene = Scene::new(c, cell, robot);
@@ -131,7 +131,7 @@ fn a_fold_only_the_outside_face_can_make() {
     let robot = cell.robot.as_ref().unwrap();
     let scene = Scene::new(&c, cell, robot);
     let mut checker = Checker::new(&c, CheckOptions::default()).unwrap();
-    let crease = cartonfold::export::parse_order(&c, &["1".to_owned()]).unwrap()[0];
+    let crease = cartonfold::parse_order(&c, &["1".to_owned()]).unwrap()[0];
     let inside: Vec<_> = grasps().into_iter().filter(|g| g.face == Face::Inside).collect();
     let e = scene.fold_with(&mut checker, 0, crease, &inside).unwrap_err();
     println!("inside: {}", e.reason);

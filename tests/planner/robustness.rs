@@ -4,9 +4,10 @@
 
 use std::path::PathBuf;
 
-use cartonfold::dieline::{self, Format, ImportErrorCode, ImportOptions, MAX_NEAR_PAIRS};
+use cartonfold::dieline::{self, Format, ImportOptions, MAX_NEAR_PAIRS};
 use cartonfold::search::{PlanOptions, PlanOptionsSpec};
 use cartonfold::work::{DEFAULT_BUDGET, TICK};
+use cartonfold::ErrorCode;
 use cartonfold::{plan, plan_with_progress, preset, Carton, PresetParams, SearchMode};
 
 fn shared(name: &str) -> Option<String> {
@@ -35,7 +36,7 @@ fn d1_thousands_of_coincident_lines_are_read_once_and_refused_for_what_is_left()
         let Some(text) = shared(name) else { continue };
         let e = dieline::import(&text, format, &options()).unwrap_err();
         // One line is left once the repeats are read once: no closed outline.
-        assert_eq!(e.code, ImportErrorCode::OpenOutline, "{name}: {e}");
+        assert_eq!(e.code, ErrorCode::OpenOutline, "{name}: {e}");
     }
 }
 
@@ -49,7 +50,7 @@ fn lines_overlapping_in_millions_of_pairs_are_refused_before_they_are_collected(
     }
     text += "END\n$EOF\n";
     let e = dieline::import(&text, Format::Cf2, &options()).unwrap_err();
-    assert_eq!(e.code, ImportErrorCode::TooMany, "{e}");
+    assert_eq!(e.code, ErrorCode::TooMany, "{e}");
     assert!(e.message.contains(&MAX_NEAR_PAIRS.to_string()), "{e}");
 }
 
@@ -60,7 +61,7 @@ fn d2_ignored_items_count_against_the_expansion_bound() {
     {
         let Some(text) = shared(name) else { continue };
         let e = dieline::import(&text, format, &options()).unwrap_err();
-        assert_eq!(e.code, ImportErrorCode::TooMany, "{name}: {e}");
+        assert_eq!(e.code, ErrorCode::TooMany, "{name}: {e}");
         assert!(e.message.contains("ignored ones included"), "{name}: {e}");
     }
 }

@@ -29,8 +29,8 @@ fn after(text: &str, marker: &str, quote: char) -> BTreeSet<String> {
 fn the_error_code_union_lists_every_code_thrown() {
     let declared = union("ErrorCode");
     let mut thrown = BTreeSet::new();
-    // The spec, dieline and export error enums' wire names: `Self::X => "code",` in their as_str.
-    for path in ["src/model.rs", "src/dieline/mod.rs", "src/export.rs"] {
+    // The one error enum's wire names: `Self::X => "code",` in its as_str.
+    for path in ["src/error.rs"] {
         for line in read(path).lines() {
             if let Some((_, code)) = line.trim().strip_prefix("Self::").and_then(|l| l.split_once("=> \"")) {
                 thrown.insert(code.trim_end_matches("\",").to_owned());

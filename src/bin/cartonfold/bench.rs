@@ -45,8 +45,7 @@ fn blocked_by(
     transitions: &[(u64, CreaseId)],
     reps: usize,
 ) -> Result<(Duration, HashSet<usize>), String> {
-    let mut checker =
-        Checker::new(carton, check).map_err(|e| format!("\"{}\" is too thin for the check", e.body))?;
+    let mut checker = Checker::new(carton, check).map_err(|e| e.to_string())?;
     Ok(timed(reps, || {
         transitions
             .iter()
@@ -266,7 +265,7 @@ const SHORT_PLAN: Duration = Duration::from_millis(20);
 /// One timed plan of the scale table: the plan and its hand-over, as the JSON text the command
 /// line prints (the wasm side's time includes building the JS object), repeated while shorter
 /// than [`SHORT_PLAN`]; the time per plan.
-fn scale_plan(case: &ScaleCase) -> (Duration, Result<cartonfold::Plan, cartonfold::PlanError>) {
+fn scale_plan(case: &ScaleCase) -> (Duration, Result<cartonfold::Plan, cartonfold::Error>) {
     let start = Instant::now();
     let mut runs = 0u32;
     loop {

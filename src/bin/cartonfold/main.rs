@@ -5,8 +5,9 @@ use std::process::ExitCode;
 
 use cartonfold::cell::{paper_cell, CellSpec, CELL_FORMAT};
 use cartonfold::dieline::{self, Format, ImportOptions};
-use cartonfold::export::{ExportErrorCode, ExportOptions};
+use cartonfold::export::ExportOptions;
 use cartonfold::search::{PlanOptionsSpec, Progress, RankSpec};
+use cartonfold::ErrorCode;
 use cartonfold::{preset, presets, Carton, Plan, PlanOptions, PresetParams};
 use clap::{Args, Parser, Subcommand};
 
@@ -390,7 +391,7 @@ fn suggest(args: SuggestArgs) -> Result<String, Fail> {
     let orders = plan
         .sequences
         .iter()
-        .map(|s| cartonfold::export::parse_order(&carton, &s.order).map_err(|e| Fail::Other(e.to_string())))
+        .map(|s| cartonfold::parse_order(&carton, &s.order).map_err(|e| Fail::Other(e.to_string())))
         .collect::<Result<Vec<_>, _>>()?;
     let tried = placements(&carton);
     let judged = suggest(&carton, &template, &tried, &orders).map_err(Fail::Input)?;
@@ -566,7 +567,7 @@ fn export(
     let options = ExportOptions { allow_unsafe: draft, ..ExportOptions::of_plan(plan, pick) };
     // A refused unsafe program is not bad input: the sequence is valid, the cell cannot run it.
     let program = cartonfold::export::gofa_program(carton, &chosen.order, &options).map_err(|e| {
-        if e.code == ExportErrorCode::Unsafe {
+        if e.code == ErrorCode::Unsafe {
             Fail::Other(format!("--pick {pick}: {e}"))
         } else {
             Fail::Input(format!("--pick {pick}: {e}"))
