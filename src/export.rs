@@ -18,16 +18,15 @@ use serde::Serialize;
 use crate::cell::{paper_cell, Cell, CellSpec, Robot};
 use crate::collision::check_mode;
 use crate::collision::{CheckOptions, Checker};
+use crate::cost::{is_aerial_in, FoldFacts, Metrics, Terms};
 use crate::error::{Error, ErrorCode};
 use crate::json::{At, Fields, Json, JsonError, Read};
 use crate::kinematics::{crease_axis, poses, Frame};
-use crate::metrics::is_aerial_in;
 use crate::model::{Carton, CreaseId, FixtureSpec};
 use crate::order::parse_order;
-use crate::rank::Terms;
 use crate::reach::{backed_off, fold_reach, grasp_local, reaches, tcp_at, Face};
 use crate::robot;
-use crate::search::{state_terms, CheckUsed, Metrics, Plan};
+use crate::search::{CheckUsed, Plan};
 
 /// The program format tag.
 pub const PROGRAM_FORMAT: &str = "cartonfold/gofa-program@1";
@@ -137,7 +136,7 @@ impl ExportOptionsSpec {
         }
         if let Some(names) = &self.rank_by {
             // Provenance names what the plan ranked by: the same names a plan accepts.
-            crate::rank::parse_criteria(&names.join(",")).map_err(|m| bad("rankBy", m))?;
+            crate::cost::parse_criteria(&names.join(",")).map_err(|m| bad("rankBy", m))?;
             o.rank_by.clone_from(names);
         }
         Ok(o)
@@ -716,9 +715,8 @@ pub fn gofa_program(carton: &Carton, order: &[String], options: &ExportOptions) 
         }
         let frames = poses(carton, &carton.angles(folded));
         let verdict = fold_reach(&mut checker, carton, cell, robot, folded, c);
-        let mut terms = state_terms(carton, &frames);
-        terms.0[2] = i128::from(is_aerial_in(carton, &frames, c));
-        terms.0[3] = i128::from(!verdict.ok());
+        let terms = Terms::of_state(carton, &frames)
+            .with_fold(FoldFacts { aerial: is_aerial_in(carton, &frames, c), out_of_reach: !verdict.ok() });
         total = total.plus(terms);
         let grasp = grasp_local(carton, c, verdict.face);
         let (a0, a1) = (crease.initial, crease.final_angle);

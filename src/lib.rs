@@ -20,6 +20,7 @@
 
 pub mod cell;
 pub mod collision;
+pub mod cost;
 pub mod count;
 pub mod decimal;
 pub mod dieline;
@@ -29,12 +30,10 @@ mod geometry;
 pub mod groups;
 pub mod json;
 pub mod kinematics;
-pub mod metrics;
 pub mod model;
 pub mod motion;
 pub mod order;
 pub mod presets;
-pub mod rank;
 pub mod reach;
 pub mod relevance;
 pub mod robot;
@@ -45,11 +44,11 @@ mod wasm;
 pub mod work;
 
 pub use collision::{Body, CheckMode, CheckOptions, Checker, FoldCollision};
+pub use cost::Criterion;
 pub use error::{Error, ErrorCode};
 pub use model::{Carton, CartonSpec, CreaseId, PanelId};
 pub use order::parse_order;
 pub use presets::{preset, presets, PresetParams};
-pub use rank::Criterion;
 pub use search::{plan, plan_with_progress, Plan, PlanOptions, SearchMode};
 
 /// The planner's version.

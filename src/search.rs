@@ -25,10 +25,9 @@ use crate::error::{Error, ErrorCode};
 use crate::json::{At, Fields, Json, JsonError, Read};
 use glam::DVec3;
 
+use crate::cost::{is_aerial_at, is_aerial_in, Criterion, FoldFacts, Metrics, Terms};
 use crate::kinematics::Frame;
-use crate::metrics::{is_aerial_at, is_aerial_in, metrics_of, StateMetrics};
 use crate::model::{Carton, CreaseId, PanelId, MAX_CREASES};
-use crate::rank::{quantize, Criterion, Terms};
 use crate::reach::fold_reach;
 use crate::relevance::{Relevance, WordMap};
 use crate::subtrees::{relax, Relaxation};
@@ -219,7 +218,7 @@ impl PlanOptionsSpec {
                 RankSpec::List(names) => names.join(","),
                 RankSpec::Text(t) => t.clone(),
             };
-            o.rank = crate::rank::parse_criteria(&text)
+            o.rank = crate::cost::parse_criteria(&text)
                 .map_err(|m| Error::new(ErrorCode::BadOption, "options.rank", m))?;
         }
         o.top = self.top.unwrap_or(o.top);
@@ -279,46 +278,6 @@ pub struct Progress {
     pub work: u64,
     /// The plan's budget of work units.
     pub budget: u64,
-}
-
-/// A ranked sequence's costs.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-#[serde(rename_all = "camelCase")]
-pub struct Metrics {
-    /// C_vol (mm³).
-    pub volume: f64,
-    /// C_dim (mm).
-    pub max_dim: f64,
-    /// C_aerial.
-    pub aerial_folds: u32,
-    /// Folds the cell's robot cannot execute (only with a robot in the cell).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub out_of_reach: Option<u32>,
-}
-
-impl Metrics {
-    /// The reported figures of a sequence's summed terms.
-    #[must_use]
-    pub fn of(sum: Terms, with_reach: bool) -> Self {
-        Metrics {
-            volume: sum.0[0] as f64 / 1e6,
-            max_dim: sum.0[1] as f64 / 1e6,
-            aerial_folds: sum.0[2] as u32,
-            out_of_reach: with_reach.then_some(sum.0[3] as u32),
-        }
-    }
-}
-
-/// The bounding-box terms (V, MaxDim) of the state whose panel poses are `frames`; the fold's
-/// own terms (aerial, out of reach) are left at 0.
-#[must_use]
-pub fn state_terms(carton: &Carton, frames: &[crate::kinematics::Frame]) -> Terms {
-    metrics_terms(metrics_of(carton, frames))
-}
-
-/// [`state_terms`] of a state's box figures.
-fn metrics_terms(m: StateMetrics) -> Terms {
-    Terms([quantize(m.volume), quantize(m.max_dim), 0, 0])
 }
 
 /// One listed sequence.
@@ -667,10 +626,7 @@ impl Graph {
 
     /// The cost terms of fold `f` out of state `i`.
     fn fold_terms(&self, i: usize, f: Fold) -> Terms {
-        let mut t = self.terms[i];
-        t.0[2] = i128::from(f.aerial);
-        t.0[3] = i128::from(f.out_of_reach);
-        t
+        self.terms[i].with_fold(FoldFacts { aerial: f.aerial, out_of_reach: f.out_of_reach })
     }
 }
 
@@ -932,9 +888,9 @@ impl<'a> Search<'a> {
         let open = self.full & !mask;
         let aerial =
             Creases(open).filter(|&c| is_aerial_in(self.carton, frames, c)).fold(0, |m, c| m | c.bit());
-        // The state's box, from the view's panel boxes (the same corners metrics_of takes).
+        // The state's box, from the view's panel boxes (the same corners `bounding_box` takes).
         let (lo, hi) = view.hull(|_| true);
-        let terms = metrics_terms(StateMetrics::of_box(lo, hi));
+        let terms = Terms::of_box(lo, hi);
         (view, terms, aerial)
     }
 
@@ -1320,9 +1276,10 @@ impl<'a> Search<'a> {
                             states.len() - 1
                         }
                     };
-                    let mut t = states[e.state].terms;
-                    t.0[2] = i128::from(states[e.state].aerial & c.bit() != 0);
-                    t.0[3] = i128::from(self.out_of_reach(mask, c));
+                    let t = states[e.state].terms.with_fold(FoldFacts {
+                        aerial: states[e.state].aerial & c.bit() != 0,
+                        out_of_reach: self.out_of_reach(mask, c),
+                    });
                     folds.push((c, t, j));
                 }
                 self.checker.recycle(view);
@@ -1478,20 +1435,18 @@ impl<'a> Search<'a> {
         }
         let known_aerial = known.iter().map(|&k| i128::from(k)).sum();
         let tight = tight_in.iter().fold(0, |m, t| m | t);
-        let mut out = Terms([terms.0[0], terms.0[1], known_aerial, 0]);
+        let mut out = terms.state_part();
+        out.add(Criterion::AerialFolds, known_aerial);
         let rank = &self.options.rank;
         let aerial_at = rank.iter().position(|&c| c == Criterion::AerialFolds);
         // The settled panels' box.
         let hull = view.hull(|p| self.placing[p] & open == 0);
         let (mut unmoved, mut covers, mut under) = std::mem::take(&mut self.scratch);
-        for (slot, criterion) in [(0, Criterion::Volume), (1, Criterion::MaxDim)] {
+        for criterion in Criterion::ALL.into_iter().filter(|c| c.is_box_figure()) {
             let Some(at) = rank.iter().position(|&c| c == criterion) else { continue };
             let tight_here = if aerial_at.is_some_and(|a| a < at) { tight } else { 0 };
-            // The state figure `slot` of a box (as `metrics_terms` gives it).
-            let figure = |lo: DVec3, hi: DVec3| {
-                let m = StateMetrics::of_box(lo, hi);
-                quantize(if slot == 0 { m.volume } else { m.max_dim })
-            };
+            // The criterion's state term for a box.
+            let figure = |lo: DVec3, hi: DVec3| Terms::of_box(lo, hi).get(criterion);
             let base = figure(hull.0, hull.1);
             // The panels that may still move, each with the figure of the box holding it too.
             unmoved.clear();
@@ -1532,7 +1487,7 @@ impl<'a> Search<'a> {
                 while j < covers.len() && covers[j] <= m {
                     j += 1;
                 }
-                out.0[slot] += unmoved.get(j).map_or(base, |&(v, _)| v.max(base));
+                out.add(criterion, unmoved.get(j).map_or(base, |&(v, _)| v.max(base)));
             }
         }
         self.scratch = (unmoved, covers, under);
@@ -1658,9 +1613,10 @@ impl<'a> Search<'a> {
         self.at(n, n, *count);
         let (view, state_terms, aerial) = self.terms(mask);
         for c in self.valid_folds(&view)? {
-            let mut t = state_terms;
-            t.0[2] = i128::from(aerial & c.bit() != 0);
-            t.0[3] = i128::from(self.out_of_reach(mask, c));
+            let t = state_terms.with_fold(FoldFacts {
+                aerial: aerial & c.bit() != 0,
+                out_of_reach: self.out_of_reach(mask, c),
+            });
             order.push(c);
             self.dfs(mask | c.bit(), g.plus(t), order, top, count)?;
             order.pop();

@@ -18,7 +18,7 @@
 //! a larger one bounds nothing.
 
 use crate::collision::Checker;
-use crate::metrics::is_aerial_in;
+use crate::cost::is_aerial_in;
 use crate::model::{Carton, CreaseId};
 use crate::relevance::WordMap;
 

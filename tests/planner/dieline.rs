@@ -7,8 +7,8 @@ use crate::gen::vertices;
 use cartonfold::dieline::{self, cf2, dxf, fold, Format, ImportOptions};
 use cartonfold::search::PlanOptions;
 use cartonfold::work::DEFAULT_BUDGET;
-use cartonfold::ErrorCode;
 use cartonfold::{plan, preset, presets, Carton, CartonSpec, PresetParams};
+use cartonfold::{Criterion, ErrorCode};
 use glam::DVec2;
 
 const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/dieline");
@@ -92,12 +92,10 @@ fn every_style_round_trips_through_cf2_dxf_and_fold_to_the_same_carton_and_plan(
             // float sums may differ in the last bits.
             let near = |a: f64, b: f64| (a - b).abs() <= 1e-6 * a.abs().max(1.0);
             let rank_by = got.rank_by.clone();
-            let tie = |a: &cartonfold::search::Metrics, b: &cartonfold::search::Metrics| {
-                rank_by.iter().all(|c| match *c {
-                    "aerialFolds" => a.aerial_folds == b.aerial_folds,
-                    "maxDim" => near(a.max_dim, b.max_dim),
-                    "volume" => near(a.volume, b.volume),
-                    _ => a.out_of_reach == b.out_of_reach,
+            let tie = |a: &cartonfold::cost::Metrics, b: &cartonfold::cost::Metrics| {
+                rank_by.iter().all(|c| {
+                    let c = Criterion::parse(c).unwrap();
+                    near(a.get(c).unwrap_or(0.0), b.get(c).unwrap_or(0.0))
                 })
             };
             let same_cost =

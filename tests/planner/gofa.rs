@@ -37,9 +37,10 @@ fn best_program(c: &Carton, rank: Vec<Criterion>) -> Program {
 fn the_papers_ranking_puts_unexecutable_sequences_first_and_out_of_reach_first_fixes_it() {
     let c = with_paper_cell("paper-tray");
     let paper = plan(&c, &PlanOptions { top: 6, ..PlanOptions::default() }).unwrap();
-    let bad: Vec<u32> = paper.sequences.iter().map(|s| s.metrics.out_of_reach.unwrap()).collect();
+    let bad: Vec<f64> =
+        paper.sequences.iter().map(|s| s.metrics.get(Criterion::OutOfReach).unwrap()).collect();
     assert_eq!(bad.len(), 6);
-    assert!(bad.iter().all(|&n| n > 0), "the paper-ranked top six cannot all be executed: {bad:?}");
+    assert!(bad.iter().all(|&n| n > 0.0), "the paper-ranked top six cannot all be executed: {bad:?}");
     let ours = plan(
         &c,
         &PlanOptions {
@@ -49,8 +50,15 @@ fn the_papers_ranking_puts_unexecutable_sequences_first_and_out_of_reach_first_f
         },
     )
     .unwrap();
-    assert_eq!(ours.sequences[0].metrics.out_of_reach, Some(0), "an executable sequence comes first");
-    assert!(ours.sequences[0].metrics.aerial_folds >= paper.sequences[0].metrics.aerial_folds);
+    assert_eq!(
+        ours.sequences[0].metrics.get(Criterion::OutOfReach),
+        Some(0.0),
+        "an executable sequence comes first"
+    );
+    assert!(
+        ours.sequences[0].metrics.get(Criterion::AerialFolds).unwrap()
+            >= paper.sequences[0].metrics.get(Criterion::AerialFolds).unwrap()
+    );
     assert_eq!(ours.count, paper.count);
     // Every pose of the sequence the reach ranking puts first has a joint solution; but with the
     // tool level and low on the walls, the arm's wrist goes below the bench (the link check), so
@@ -239,7 +247,7 @@ fn bad_cells_name_the_field() {
 fn without_a_robot_the_export_uses_the_papers_cell_and_says_so() {
     let c = Carton::from_spec(preset("paper-tray", &PresetParams::default()).unwrap()).unwrap();
     let p = plan(&c, &PlanOptions { top: 1, ..PlanOptions::default() }).unwrap();
-    assert_eq!(p.sequences[0].metrics.out_of_reach, None, "no robot, no reach figure");
+    assert_eq!(p.sequences[0].metrics.get(Criterion::OutOfReach), None, "no robot, no reach figure");
     let program = gofa_program(&c, &p.sequences[0].order, &draft()).unwrap();
     assert_eq!(program.header.provenance.cell, "paper default");
     assert_eq!(program.header.robot.variant, "CRB 15000-5/0.95");

@@ -40,7 +40,7 @@ fn a_two_panel_blank_has_exactly_one_sequence() {
     assert_eq!(p.sequences[0].order, ["1"]);
     assert!(p.blocked.is_empty());
     // The wall started flat on the table: not an aerial fold.
-    assert_eq!(p.sequences[0].metrics.aerial_folds, 0);
+    assert_eq!(p.sequences[0].metrics.get(Criterion::AerialFolds), Some(0.0));
 }
 
 #[test]
@@ -165,16 +165,22 @@ fn the_paper_tray_has_more_than_100_sequences_ranked_by_aerial_then_maxdim() {
     assert_eq!(p.rank_by, ["aerialFolds", "maxDim"]);
     for pair in p.sequences.windows(2) {
         let (a, b) = (&pair[0].metrics, &pair[1].metrics);
-        assert!(a.aerial_folds <= b.aerial_folds);
-        if a.aerial_folds == b.aerial_folds {
-            assert!(a.max_dim <= b.max_dim, "equal-aerial blocks are ordered by maxDim");
-            if a.max_dim == b.max_dim {
+        assert!(a.get(Criterion::AerialFolds).unwrap() <= b.get(Criterion::AerialFolds).unwrap());
+        if a.get(Criterion::AerialFolds).unwrap() == b.get(Criterion::AerialFolds).unwrap() {
+            assert!(
+                a.get(Criterion::MaxDim).unwrap() <= b.get(Criterion::MaxDim).unwrap(),
+                "equal-aerial blocks are ordered by maxDim"
+            );
+            if a.get(Criterion::MaxDim).unwrap() == b.get(Criterion::MaxDim).unwrap() {
                 assert!(pair[0].order < pair[1].order, "ties are ordered by the crease ids");
             }
         }
     }
     // More than one aerial-fold class exists, so the ranking has something to do.
-    assert!(p.sequences.last().unwrap().metrics.aerial_folds > p.sequences[0].metrics.aerial_folds);
+    assert!(
+        p.sequences.last().unwrap().metrics.get(Criterion::AerialFolds).unwrap()
+            > p.sequences[0].metrics.get(Criterion::AerialFolds).unwrap()
+    );
 }
 
 #[test]

@@ -3,7 +3,7 @@
 //! are those over every set.
 
 use cartonfold::collision::{CheckOptions, Checker};
-use cartonfold::metrics::is_aerial_in;
+use cartonfold::cost::is_aerial_in;
 use cartonfold::search::PlanOptions;
 use cartonfold::subtrees::{relax, Relaxation};
 use cartonfold::{plan, preset, Carton, CreaseId, PresetParams};

@@ -7,8 +7,8 @@ use cartonfold::cell::{paper_cell, CellSpec, CELL_FORMAT};
 use cartonfold::dieline::{self, Format, ImportOptions};
 use cartonfold::export::ExportOptions;
 use cartonfold::search::{PlanOptionsSpec, Progress, RankSpec};
-use cartonfold::ErrorCode;
 use cartonfold::{preset, presets, Carton, Plan, PlanOptions, PresetParams};
+use cartonfold::{Criterion, ErrorCode};
 use clap::{Args, Parser, Subcommand};
 
 mod bench;
@@ -628,21 +628,22 @@ fn render_table(plan: &Plan) -> String {
         plan.sequences.len(),
         plan.rank_by.join(", ")
     );
-    out += &format!(
-        "{:>5}  {:<40} {:>8} {:>10} {:>16} {:>10}\n",
-        "rank", "order", "aerial", "maxDim", "volume", "outOfReach"
-    );
+    out += &format!("{:>5}  {:<40}", "rank", "order");
+    for c in Criterion::TABLE {
+        let (heading, width, _) = c.info().column;
+        out += &format!(" {heading:>width$}");
+    }
+    out += "\n";
     for s in &plan.sequences {
-        let reach = s.metrics.out_of_reach.map_or("-".to_owned(), |n| n.to_string());
-        out += &format!(
-            "{:>5}  {:<40} {:>8} {:>10.1} {:>16.0} {:>10}\n",
-            s.rank,
-            s.order.join(" "),
-            s.metrics.aerial_folds,
-            s.metrics.max_dim,
-            s.metrics.volume,
-            reach
-        );
+        out += &format!("{:>5}  {:<40}", s.rank, s.order.join(" "));
+        for c in Criterion::TABLE {
+            let (_, width, decimals) = c.info().column;
+            match s.metrics.get(c) {
+                Some(v) => out += &format!(" {v:>width$.decimals$}"),
+                None => out += &format!(" {:>width$}", "-"),
+            }
+        }
+        out += "\n";
     }
     if !plan.final_overlaps.is_empty() {
         out += "\nfolded, these bodies are inside each other (no order can avoid it):\n";
