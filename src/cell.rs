@@ -498,7 +498,8 @@ impl CellSpec {
         // Which ids an earlier stabilizer already has: by sorting (ids, then places), not a hash
         // set (the planner module holds no other string hash map).
         let ids = &self.stabilizers;
-        let order = crate::search::sort_order(ids.len(), &|a, b| ids[a].id.cmp(&ids[b].id).then(a.cmp(&b)));
+        let mut order: Vec<usize> = (0..ids.len()).collect();
+        order.sort_by(|&a, &b| ids[a].id.cmp(&ids[b].id).then(a.cmp(&b)));
         let mut repeated = vec![false; ids.len()];
         for w in order.windows(2) {
             if ids[w[0]].id == ids[w[1]].id {

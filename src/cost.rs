@@ -18,6 +18,7 @@ use std::fmt;
 use glam::DVec3;
 use serde::ser::{Serialize, SerializeMap, Serializer};
 
+use crate::collision::Checker;
 use crate::kinematics::Frame;
 use crate::model::{Carton, CreaseId, PanelId};
 
@@ -174,6 +175,14 @@ pub fn quantize(value: f64) -> i128 {
     } else {
         q as i128
     }
+}
+
+/// Whether a robot can execute a fold: what [`Criterion::OutOfReach`] counts. The search asks
+/// it; the cell (`crate::reach`) answers.
+pub trait Reach {
+    /// Whether folding `c` from the folded set `folded` can be executed (true where there is no
+    /// robot to ask).
+    fn executable(&self, checker: &mut Checker<'_>, folded: u64, c: CreaseId) -> bool;
 }
 
 /// What a fold's own terms are read from.

@@ -24,9 +24,9 @@ use crate::json::{At, Fields, Json, JsonError, Read};
 use crate::kinematics::{crease_axis, poses, Frame};
 use crate::model::{Carton, CreaseId, FixtureSpec};
 use crate::order::parse_order;
+use crate::plan::{CheckUsed, Plan};
 use crate::reach::{backed_off, fold_reach, grasp_local, reaches, tcp_at, Face};
 use crate::robot;
-use crate::search::{CheckUsed, Plan};
 
 /// The program format tag.
 pub const PROGRAM_FORMAT: &str = "cartonfold/gofa-program@1";

@@ -33,6 +33,7 @@ pub mod kinematics;
 pub mod model;
 pub mod motion;
 pub mod order;
+pub mod plan;
 pub mod presets;
 pub mod reach;
 pub mod relevance;
@@ -48,8 +49,34 @@ pub use cost::Criterion;
 pub use error::{Error, ErrorCode};
 pub use model::{Carton, CartonSpec, CreaseId, PanelId};
 pub use order::parse_order;
+pub use plan::{
+    BlockedFold, CheckUsed, FinalOverlap, Plan, PlanOptions, PlanOptionsSpec, RankSpec, RankedSequence,
+    SearchMode, Stats, MAX_BUDGET, MAX_LISTED, MAX_STATES, PLAN_FORMAT,
+};
 pub use presets::{preset, presets, PresetParams};
-pub use search::{plan, plan_with_progress, Plan, PlanOptions, SearchMode};
+pub use search::{tree_work, TreeWork};
+pub use work::{Progress, DEFAULT_BUDGET, TICK, UNITS_PER_SECOND};
+
+/// Plans `carton`: every valid sequence counted, the best listed.
+///
+/// # Errors
+/// Returns an [`Error`] for unusable options.
+pub fn plan(carton: &Carton, options: &PlanOptions) -> Result<Plan, Error> {
+    plan_with_progress(carton, options, &mut |_| true)
+}
+
+/// Like [`plan`], calling `progress` regularly; when it returns `false` the search stops and the
+/// plan comes back with `cancelled: true`.
+///
+/// # Errors
+/// Returns an [`Error`] for unusable options.
+pub fn plan_with_progress(
+    carton: &Carton,
+    options: &PlanOptions,
+    progress: &mut dyn FnMut(work::Progress) -> bool,
+) -> Result<Plan, Error> {
+    search::plan(carton, options, &reach::CellReach { carton }, progress)
+}
 
 /// The planner's version.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");

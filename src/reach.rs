@@ -14,6 +14,7 @@ use serde::Serialize;
 
 use crate::cell::{Cell, Robot};
 use crate::collision::{Body, Checker};
+use crate::cost::Reach;
 use crate::kinematics::{crease_frame, poses, Frame};
 use crate::model::{Carton, CreaseId};
 
@@ -179,5 +180,24 @@ mod tests {
         assert_eq!((a[0], a[45]), (0.0, 90.0));
         assert_eq!(arc_angles(10.0, 10.5).len(), 2);
         assert_eq!(arc_angles(0.0, -180.0).len(), 91);
+    }
+}
+
+/// The reach of a carton's own cell: every fold executable when the cell has no robot.
+#[derive(Clone, Copy, Debug)]
+pub struct CellReach<'a> {
+    /// The carton, whose cell is asked.
+    pub carton: &'a Carton,
+}
+
+impl Reach for CellReach<'_> {
+    fn executable(&self, checker: &mut Checker<'_>, folded: u64, c: CreaseId) -> bool {
+        let carton = self.carton;
+        let Some((cell, robot)) =
+            carton.cell.as_ref().and_then(|cell| cell.robot.as_ref().map(|r| (cell, r)))
+        else {
+            return true;
+        };
+        fold_reach(checker, carton, cell, robot, folded, c).ok()
     }
 }

@@ -13,7 +13,7 @@
 //! cancel is seen within a few milliseconds of work, and the search stops at the budget with an
 //! error naming it, before any more work is done.
 
-use crate::search::Progress;
+use serde::Serialize;
 
 /// Work units a plan may spend by default: about a second native on the reference machine (1.4 s
 /// in wasm) — the paper tray, the tray, the telescope tray and the lidded tray plan within it;
@@ -31,6 +31,27 @@ pub enum Halt {
     Cancelled,
     /// The budget is spent.
     OverBudget,
+}
+
+/// What a running search reports.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct Progress {
+    /// States (folded sets, or tree nodes) expanded so far.
+    pub states_done: u64,
+    /// States known so far (expanded or waiting).
+    pub states_total: u64,
+    /// The most folded sets the running search can visit: 2^n for the counting search over n
+    /// folded creases, the sum of the groups' 2^n when it counts independent groups (see
+    /// [`crate::groups`]); 0 where there is no such bound (the tree search, the best-first
+    /// search), whose share of the run is `work` of `budget`.
+    pub states_bound: u64,
+    /// Complete sequences found so far (memo: known once the search ends).
+    pub sequences_found: u64,
+    /// Work units spent so far (see [`crate::work`]).
+    pub work: u64,
+    /// The plan's budget of work units.
+    pub budget: u64,
 }
 
 /// The hook a meter calls every [`TICK`] units: `false` cancels.

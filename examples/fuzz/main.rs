@@ -25,7 +25,7 @@ use std::time::{Duration, Instant};
 use cartonfold::cell::{paper_cell, CellSpec};
 use cartonfold::dieline::{self, Format, ImportOptions};
 use cartonfold::export::{gofa_program, ExportOptions};
-use cartonfold::search::PlanOptionsSpec;
+use cartonfold::PlanOptionsSpec;
 use cartonfold::{plan, preset, presets, Carton, CartonSpec, PresetParams};
 use gen::{mutate_json, mutate_text, random_carton, round_trip, Rng};
 use serde_json::{json, Value};

@@ -13,7 +13,8 @@ use crate::json::Json;
 use crate::kinematics::{centres, connectivity, dimensions, poses};
 use crate::model;
 use crate::presets::{self, PresetParams};
-use crate::search::{self, PlanOptionsSpec, Progress};
+use crate::plan::PlanOptionsSpec;
+use crate::work::Progress;
 
 #[wasm_bindgen(typescript_custom_section)]
 const TYPES: &'static str = r#"
@@ -427,7 +428,7 @@ impl JsCarton {
             }
         };
         let plan =
-            search::plan_with_progress(&self.carton, &options, &mut progress).map_err(|e| js_error(&e))?;
+            crate::plan_with_progress(&self.carton, &options, &mut progress).map_err(|e| js_error(&e))?;
         if let Some(e) = thrown {
             return Err(e);
         }

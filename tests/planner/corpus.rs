@@ -6,9 +6,9 @@ use std::path::PathBuf;
 
 use cartonfold::dieline::{self, Format, ImportOptions};
 use cartonfold::plan;
-use cartonfold::search::PlanOptions;
-use cartonfold::work::DEFAULT_BUDGET;
 use cartonfold::ErrorCode as E;
+use cartonfold::PlanOptions;
+use cartonfold::DEFAULT_BUDGET;
 use serde_json::json;
 
 /// What a file should give.

@@ -5,8 +5,8 @@ use std::collections::BTreeMap;
 
 use crate::gen::vertices;
 use cartonfold::dieline::{self, cf2, dxf, fold, Format, ImportOptions};
-use cartonfold::search::PlanOptions;
-use cartonfold::work::DEFAULT_BUDGET;
+use cartonfold::PlanOptions;
+use cartonfold::DEFAULT_BUDGET;
 use cartonfold::{plan, preset, presets, Carton, CartonSpec, PresetParams};
 use cartonfold::{Criterion, ErrorCode};
 use glam::DVec2;

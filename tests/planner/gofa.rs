@@ -5,8 +5,8 @@ use cartonfold::export::{gofa_program, rapid, ExportOptions, Primitive, Program}
 
 use cartonfold::kinematics::poses;
 use cartonfold::reach::grasp_local;
-use cartonfold::search::PlanOptions;
-use cartonfold::work::DEFAULT_BUDGET;
+use cartonfold::PlanOptions;
+use cartonfold::DEFAULT_BUDGET;
 use cartonfold::{plan, preset, Carton, Criterion, ErrorCode, PresetParams};
 use serde_json::Value;
 

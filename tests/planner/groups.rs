@@ -4,7 +4,7 @@
 use cartonfold::collision::{CheckOptions, Checker};
 use cartonfold::groups::groups;
 use cartonfold::model::{CreaseSpec, PanelSpec, CARTON_FORMAT};
-use cartonfold::search::PlanOptions;
+use cartonfold::PlanOptions;
 use cartonfold::{plan, preset, Carton, CartonSpec, CreaseId, PresetParams};
 
 use crate::gen::{random_carton, Rng};

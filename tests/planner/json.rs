@@ -4,7 +4,7 @@
 
 use cartonfold::cell::{paper_cell, CellSpec};
 use cartonfold::json::{self, Json, Read};
-use cartonfold::search::PlanOptionsSpec;
+use cartonfold::PlanOptionsSpec;
 use cartonfold::{preset, Carton, CartonSpec, PresetParams};
 use serde_json::{json, Value};
 

@@ -2,8 +2,8 @@
 
 use cartonfold::collision::{CheckMode, CheckOptions, Checker};
 use cartonfold::kinematics::{centres, connectivity, dimensions, poses};
-use cartonfold::search::PlanOptions;
-use cartonfold::work::DEFAULT_BUDGET;
+use cartonfold::PlanOptions;
+use cartonfold::DEFAULT_BUDGET;
 use cartonfold::{plan, preset, Body, Carton, Criterion, ErrorCode, PresetParams, SearchMode};
 use serde_json::{json, Value};
 

@@ -7,7 +7,7 @@ use cartonfold::kinematics::{poses, Frame};
 use cartonfold::motion::{grasps, FoldMotion, Scene, Stage, CLEARANCE, MAX_JUMP, MIN_DEXTERITY};
 use cartonfold::reach::Face;
 use cartonfold::robot::{self, ARM, LIMITS};
-use cartonfold::search::PlanOptions;
+use cartonfold::PlanOptions;
 use cartonfold::{plan, preset, Carton, Criterion, PresetParams};
 use parry3d::shape::ConvexPolyhedron;
 use serde_json::json;

@@ -3,7 +3,7 @@
 
 use cartonfold::collision::{CheckMode, CheckOptions, Checker};
 use cartonfold::relevance::Relevance;
-use cartonfold::search::PlanOptions;
+use cartonfold::PlanOptions;
 use cartonfold::{plan, preset, Carton, CreaseId, PresetParams, SearchMode};
 
 use crate::gen::{random_carton, Rng};

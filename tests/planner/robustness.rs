@@ -5,10 +5,10 @@
 use std::path::PathBuf;
 
 use cartonfold::dieline::{self, Format, ImportOptions, MAX_NEAR_PAIRS};
-use cartonfold::search::{PlanOptions, PlanOptionsSpec};
-use cartonfold::work::{DEFAULT_BUDGET, TICK};
 use cartonfold::ErrorCode;
 use cartonfold::{plan, plan_with_progress, preset, Carton, PresetParams, SearchMode};
+use cartonfold::{PlanOptions, PlanOptionsSpec};
+use cartonfold::{DEFAULT_BUDGET, TICK};
 
 fn shared(name: &str) -> Option<String> {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/robustness").join(name);
@@ -109,7 +109,7 @@ fn d6_the_tree_search_honours_max_states_and_the_budget() {
         ..PlanOptions::default()
     };
     assert_eq!(plan(&carton, &tree).unwrap_err().path, "options.maxStates");
-    let tree = PlanOptions { max_states: cartonfold::search::MAX_STATES, ..tree };
+    let tree = PlanOptions { max_states: cartonfold::MAX_STATES, ..tree };
     assert_eq!(plan(&carton, &tree).unwrap_err().path, "options.budget");
     // 2⁶⁴ folded sets cannot be visited, but the bounded best-first search still answers; the
     // 64 independent flaps count 64! group by group (without the groups, the count is unknown).

@@ -2,7 +2,7 @@
 //! to the same panels, creases and plan (count and blocked folds).
 
 use cartonfold::dieline::Format;
-use cartonfold::search::PlanOptions;
+use cartonfold::PlanOptions;
 use cartonfold::{plan, Carton};
 
 use crate::gen;

@@ -4,8 +4,8 @@
 
 use cartonfold::collision::{CheckOptions, Checker};
 use cartonfold::cost::is_aerial_in;
-use cartonfold::search::PlanOptions;
 use cartonfold::subtrees::{relax, Relaxation};
+use cartonfold::PlanOptions;
 use cartonfold::{plan, preset, Carton, CreaseId, PresetParams};
 
 use crate::gen::{random_carton, Rng};

@@ -6,8 +6,8 @@ use std::collections::HashSet;
 use std::time::{Duration, Instant};
 
 use cartonfold::collision::{CheckMode, CheckOptions, Checker};
-use cartonfold::search::{tree_work, PlanOptions, SearchMode};
 use cartonfold::{plan, preset, Carton, CreaseId, PresetParams};
+use cartonfold::{tree_work, PlanOptions, SearchMode};
 
 /// The tree search is run (not only counted) when it makes at most this many fold checks.
 const TREE_RUN_LIMIT: u64 = 400_000;
@@ -297,7 +297,7 @@ struct ScaleCase {
 /// default options (maxStates 2^18: from 19 creases on, the lattice is counted over its live
 /// sets) but a budget of 40 s of work (the octagon box, which cannot be counted, 5 s).
 fn scale_cases() -> Result<Vec<ScaleCase>, String> {
-    let budget = 40 * cartonfold::work::UNITS_PER_SECOND;
+    let budget = 40 * cartonfold::UNITS_PER_SECOND;
     let counted = |top: usize| PlanOptions { top, budget, ..PlanOptions::default() };
     let short = |top: usize| PlanOptions { budget: budget / 8, ..counted(top) };
     let js = |o: &PlanOptions| serde_json::json!({ "top": o.top, "budget": o.budget, "maxStates": o.max_states, "count": o.count });

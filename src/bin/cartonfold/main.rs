@@ -6,9 +6,9 @@ use std::process::ExitCode;
 use cartonfold::cell::{paper_cell, CellSpec, CELL_FORMAT};
 use cartonfold::dieline::{self, Format, ImportOptions};
 use cartonfold::export::ExportOptions;
-use cartonfold::search::{PlanOptionsSpec, Progress, RankSpec};
 use cartonfold::{preset, presets, Carton, Plan, PlanOptions, PresetParams};
 use cartonfold::{Criterion, ErrorCode};
+use cartonfold::{PlanOptionsSpec, Progress, RankSpec};
 use clap::{Args, Parser, Subcommand};
 
 mod bench;
@@ -547,7 +547,7 @@ fn write_dielines(spec: &cartonfold::CartonSpec, files: &[(Option<String>, Forma
     Ok(())
 }
 
-fn picked(plan: &Plan, pick: usize) -> Result<&cartonfold::search::RankedSequence, String> {
+fn picked(plan: &Plan, pick: usize) -> Result<&cartonfold::RankedSequence, String> {
     plan.sequences.iter().find(|s| s.rank == pick).ok_or_else(|| {
         format!("--pick: rank {pick} is not among the {} listed sequences", plan.sequences.len())
     })
