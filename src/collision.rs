@@ -35,8 +35,10 @@ use parry3d::math::{Pose, Vector};
 use parry3d::query::gjk::{self, CsoPoint, GJKResult, VoronoiSimplex};
 use parry3d::shape::{Cuboid, SupportMap};
 
+pub use crate::bodies::{Body, FoldCollision};
 use crate::decimal::{Fixed, Num};
 use crate::error::{Error, ErrorCode};
+pub(crate) use crate::geometry::Aabb;
 use crate::kinematics::{crease_axis, end_frames, poses, prism_corners, Frame};
 use crate::model::{Carton, CreaseId, PanelId};
 use crate::relevance::{Contact, Relevance};
@@ -83,42 +85,6 @@ impl Default for CheckOptions {
     fn default() -> Self {
         Self { mode: CheckMode::Continuous, contact_tolerance: DEFAULT_CONTACT_TOLERANCE }
     }
-}
-
-/// A body the check knows.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Body {
-    /// A panel of the carton.
-    Panel(PanelId),
-    /// A fixture of the cell (index into `carton.fixtures`).
-    Fixture(u16),
-    /// The workbench surface z = 0.
-    Table,
-}
-
-impl Body {
-    /// The body's user-facing name: the panel or fixture id, or `table`.
-    #[must_use]
-    pub fn name(self, carton: &Carton) -> String {
-        match self {
-            Body::Panel(p) => carton.panels[p.index()].id.clone(),
-            Body::Fixture(f) => carton.fixtures[usize::from(f)].id.clone(),
-            Body::Table => "table".to_owned(),
-        }
-    }
-}
-
-/// Why a fold fails: the first contact along its sweep.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct FoldCollision {
-    /// The crease being folded.
-    pub crease: CreaseId,
-    /// The moving panel that collides.
-    pub moving: PanelId,
-    /// What it collides with.
-    pub other: Body,
-    /// The crease angle (degrees) at which the penetration first exceeds the tolerance.
-    pub angle: f64,
 }
 
 /// The check mode a mode name (default `continuous`) and a sampling step (default
@@ -403,29 +369,6 @@ struct Swept {
 struct Plane {
     normal: DVec3,
     level: f64,
-}
-
-/// An axis-aligned box (mm).
-#[derive(Clone, Copy, Debug)]
-pub struct Aabb {
-    pub(crate) min: DVec3,
-    pub(crate) max: DVec3,
-}
-
-impl Aabb {
-    /// The box of `points`.
-    pub(crate) fn of(points: impl Iterator<Item = DVec3>) -> Self {
-        let mut a = Aabb { min: DVec3::splat(f64::INFINITY), max: DVec3::splat(f64::NEG_INFINITY) };
-        for p in points {
-            a.min = DVec3::select(p.cmplt(a.min), p, a.min);
-            a.max = DVec3::select(p.cmpgt(a.max), p, a.max);
-        }
-        a
-    }
-    /// Whether the boxes come within `margin` of each other.
-    pub(crate) fn overlaps(&self, o: &Aabb, margin: f64) -> bool {
-        (self.min - margin).cmple(o.max).all() && (o.min - margin).cmple(self.max).all()
-    }
 }
 
 /// `f` as parry's (f32) pose.

@@ -15,6 +15,10 @@ use std::fmt::Write as _;
 use glam::{DMat3, DQuat, DVec3};
 use serde::Serialize;
 
+use crate::cell::ik as robot;
+use crate::cell::reach::cups_off_panel;
+use crate::cell::reach::{backed_off, fold_reach, grasp_local, reaches, tcp_at, Face};
+use crate::cell::FixtureSpec;
 use crate::cell::{paper_cell, Cell, CellSpec, Robot};
 use crate::collision::check_mode;
 use crate::collision::{CheckOptions, Checker};
@@ -22,11 +26,9 @@ use crate::cost::{is_aerial_in, FoldFacts, Metrics, Terms};
 use crate::error::{Error, ErrorCode};
 use crate::json::{At, Fields, Json, JsonError, Read};
 use crate::kinematics::{crease_axis, poses, Frame};
-use crate::model::{Carton, CreaseId, FixtureSpec};
+use crate::model::{Carton, CreaseId};
 use crate::order::parse_order;
 use crate::plan::{CheckUsed, Plan};
-use crate::reach::{backed_off, fold_reach, grasp_local, reaches, tcp_at, Face};
-use crate::robot;
 
 /// The program format tag.
 pub const PROGRAM_FORMAT: &str = "cartonfold/gofa-program@1";
@@ -839,7 +841,7 @@ pub fn gofa_program(carton: &Carton, order: &[String], options: &ExportOptions) 
             rank_by: options.rank_by.clone(),
             check: CheckUsed::of(&options.check),
             metrics: Metrics::of(total, true),
-            planner: format!("cartonfold {}", crate::VERSION),
+            planner: format!("cartonfold {}", env!("CARGO_PKG_VERSION")),
             cell: cell_name.to_owned(),
         },
         unverified: Vec::new(),
@@ -876,37 +878,6 @@ pub fn gofa_program(carton: &Carton, order: &[String], options: &ExportOptions) 
         }
     }
     Ok(program)
-}
-
-/// The cups of the grasp `grasp` (in the crease child's frame) whose disc is not wholly on the
-/// child panel, with how far it reaches past the outline (mm): the cup centre's distance outside
-/// the outline plus the radius, or the radius less its distance inside.
-pub(crate) fn cups_off_panel(
-    carton: &Carton,
-    cell: &Cell,
-    c: CreaseId,
-    grasp: &Frame,
-) -> Vec<([usize; 2], f64)> {
-    let outline = &carton.panels[carton.creases[c.index()].child.index()].outline;
-    let radius = cell.tool.cup_diameter * 0.5;
-    let mut out = Vec::new();
-    for (row, cups) in cell.tool.cup_rows.iter().enumerate() {
-        for (k, [x, y]) in cups.iter().enumerate() {
-            let at = grasp.point(DVec3::new(*x, *y, 0.0)).truncate();
-            let edge = (0..outline.len())
-                .map(|i| {
-                    let (a, b) = (outline[i], outline[(i + 1) % outline.len()]);
-                    let t = ((at - a).dot(b - a) / (b - a).length_squared()).clamp(0.0, 1.0);
-                    (at - (a + (b - a) * t)).length()
-                })
-                .fold(f64::INFINITY, f64::min);
-            let off = if crate::geometry::inside(at, outline) { radius - edge } else { radius + edge };
-            if off > 1e-6 {
-                out.push(([row, k], off));
-            }
-        }
-    }
-    out
 }
 
 /// An L-support into the inner corner of crease `c` (folded in `folded`).

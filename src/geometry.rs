@@ -1,7 +1,7 @@
-//! Plane polygon helpers shared by the model, the dieline builder and the robot reach: point in
-//! polygon, a point inside, simplicity, and the split of a non-convex outline into convex pieces.
+//! Geometry helpers shared by the model, the dieline builder, the check and the robot: point in
+//! polygon, a point inside, simplicity, the split of a non-convex outline into convex pieces, boxes.
 
-use glam::DVec2;
+use glam::{DQuat, DVec2, DVec3};
 
 /// Twice the signed area of a polygon (positive when counter-clockwise).
 #[must_use]
@@ -205,6 +205,83 @@ pub(crate) fn convex_pieces(outline: &[DVec2]) -> Vec<Vec<DVec2>> {
         }
     }
     done
+}
+
+/// An axis-aligned box (mm).
+#[derive(Clone, Copy, Debug)]
+pub struct Aabb {
+    pub(crate) min: DVec3,
+    pub(crate) max: DVec3,
+}
+
+impl Aabb {
+    /// The box of `points`.
+    pub(crate) fn of(points: impl Iterator<Item = DVec3>) -> Self {
+        let mut a = Aabb { min: DVec3::splat(f64::INFINITY), max: DVec3::splat(f64::NEG_INFINITY) };
+        for p in points {
+            a.min = DVec3::select(p.cmplt(a.min), p, a.min);
+            a.max = DVec3::select(p.cmpgt(a.max), p, a.max);
+        }
+        a
+    }
+    /// Whether the boxes come within `margin` of each other.
+    pub(crate) fn overlaps(&self, o: &Aabb, margin: f64) -> bool {
+        (self.min - margin).cmple(o.max).all() && (o.min - margin).cmple(self.max).all()
+    }
+}
+
+/// A rigid transform: rotate, then translate.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Frame {
+    /// The rotation.
+    pub rotation: DQuat,
+    /// The translation (mm).
+    pub translation: DVec3,
+}
+
+impl Frame {
+    /// The identity transform.
+    pub const IDENTITY: Self = Self { rotation: DQuat::IDENTITY, translation: DVec3::ZERO };
+
+    /// The rotation by `angle` radians about the line through `point` along unit `axis`.
+    #[must_use]
+    pub fn about_axis(point: DVec3, axis: DVec3, angle: f64) -> Self {
+        // libm's sin/cos keep native and wasm32 results bit-identical.
+        let (s, c) = (libm::sin(angle * 0.5), libm::cos(angle * 0.5));
+        let rotation = DQuat::from_xyzw(axis.x * s, axis.y * s, axis.z * s, c);
+        Self { rotation, translation: point - rotation * point }
+    }
+
+    /// Applies the transform to a point.
+    #[must_use]
+    pub fn point(&self, p: DVec3) -> DVec3 {
+        self.rotation * p + self.translation
+    }
+
+    /// Applies the rotation to a direction.
+    #[must_use]
+    pub fn vector(&self, v: DVec3) -> DVec3 {
+        self.rotation * v
+    }
+
+    /// `self ∘ other`: applies `other` first.
+    #[must_use]
+    pub fn then_local(&self, other: &Frame) -> Frame {
+        Frame { rotation: self.rotation * other.rotation, translation: self.point(other.translation) }
+    }
+
+    /// The inverse transform.
+    #[must_use]
+    pub fn inverse(&self) -> Frame {
+        let rotation = self.rotation.inverse();
+        Frame { rotation, translation: -(rotation * self.translation) }
+    }
+
+    /// The 4×4 matrix, column-major (three.js `Matrix4.fromArray` order).
+    #[must_use]
+    pub fn to_cols_array(&self) -> [f64; 16] {
+        glam::DMat4::from_rotation_translation(self.rotation, self.translation).to_cols_array()
+    }
 }
 
 #[cfg(test)]

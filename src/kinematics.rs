@@ -6,63 +6,11 @@
 //! valley (positive) angle, z = 0 for a mountain (negative) one. With that pivot a 180° fold lays
 //! the child flat on its parent, touching, and no angle makes the pair interpenetrate.
 
-use glam::{DQuat, DVec2, DVec3};
+use glam::{DVec2, DVec3};
 
 use crate::model::{centroid, Carton, CreaseId, PanelId};
 
-/// A rigid transform: rotate, then translate.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Frame {
-    /// The rotation.
-    pub rotation: DQuat,
-    /// The translation (mm).
-    pub translation: DVec3,
-}
-
-impl Frame {
-    /// The identity transform.
-    pub const IDENTITY: Self = Self { rotation: DQuat::IDENTITY, translation: DVec3::ZERO };
-
-    /// The rotation by `angle` radians about the line through `point` along unit `axis`.
-    #[must_use]
-    pub fn about_axis(point: DVec3, axis: DVec3, angle: f64) -> Self {
-        // libm's sin/cos keep native and wasm32 results bit-identical.
-        let (s, c) = (libm::sin(angle * 0.5), libm::cos(angle * 0.5));
-        let rotation = DQuat::from_xyzw(axis.x * s, axis.y * s, axis.z * s, c);
-        Self { rotation, translation: point - rotation * point }
-    }
-
-    /// Applies the transform to a point.
-    #[must_use]
-    pub fn point(&self, p: DVec3) -> DVec3 {
-        self.rotation * p + self.translation
-    }
-
-    /// Applies the rotation to a direction.
-    #[must_use]
-    pub fn vector(&self, v: DVec3) -> DVec3 {
-        self.rotation * v
-    }
-
-    /// `self ∘ other`: applies `other` first.
-    #[must_use]
-    pub fn then_local(&self, other: &Frame) -> Frame {
-        Frame { rotation: self.rotation * other.rotation, translation: self.point(other.translation) }
-    }
-
-    /// The inverse transform.
-    #[must_use]
-    pub fn inverse(&self) -> Frame {
-        let rotation = self.rotation.inverse();
-        Frame { rotation, translation: -(rotation * self.translation) }
-    }
-
-    /// The 4×4 matrix, column-major (three.js `Matrix4.fromArray` order).
-    #[must_use]
-    pub fn to_cols_array(&self) -> [f64; 16] {
-        glam::DMat4::from_rotation_translation(self.rotation, self.translation).to_cols_array()
-    }
-}
+pub use crate::geometry::Frame;
 
 /// A crease's rotation axis in its parent's local frame.
 #[derive(Clone, Copy, Debug, PartialEq)]

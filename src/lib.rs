@@ -1,12 +1,9 @@
 //! cartonfold plans how a robot folds a flat carton blank into a box.
 //!
-//! The pipeline follows *Automating Box Folding: Sequence Extraction and Ranking Methodologies*
-//! (Preziosa et al.): [`model`] (panels, creases, the tree) → [`kinematics`] (poses for any
-//! joint angle vector) → [`collision`] (the fold check CC(S, u), continuous by default) →
-//! [`search`] (every valid fold order, counted exactly, the best listed) → [`metrics`] and
-//! [`rank`] (the paper's costs, lexicographic ranking). Cartons come from JSON, the parametric
-//! [`presets`](mod@presets), or a dieline: [`dieline`] reads FOLD, CF2 and DXF files into the carton model and
-//! writes blanks and fold sequences back.
+//! A carton (from JSON, a preset or a dieline) is checked fold by fold for collisions, every
+//! valid fold order is counted and the best are ranked by the paper's costs; the chosen order is
+//! exported as a program for an ABB GoFa. The modules and the data flow between them are in
+//! `ARCHITECTURE.md`; everything a user needs is re-exported here.
 //!
 //! Units at every interface: millimetres and degrees; positive angles are valley folds.
 //!
@@ -18,44 +15,90 @@
 //! ```
 #![warn(missing_docs)]
 
-pub mod cell;
-pub mod collision;
-pub mod cost;
-pub mod count;
-pub mod decimal;
-pub mod dieline;
-pub mod error;
-pub mod export;
+mod bodies;
+mod cell;
+mod collision;
+mod cost;
+mod count;
+mod decimal;
+mod dieline;
+mod error;
+mod export;
 mod geometry;
-pub mod groups;
-pub mod json;
-pub mod kinematics;
-pub mod model;
-pub mod motion;
-pub mod order;
-pub mod plan;
-pub mod presets;
-pub mod reach;
-pub mod relevance;
-pub mod robot;
-pub mod search;
-pub mod subtrees;
+mod groups;
+mod json;
+mod kinematics;
+mod model;
+mod motion;
+mod order;
+mod plan;
+mod presets;
+mod relevance;
+mod search;
+mod subtrees;
 #[cfg(target_arch = "wasm32")]
 mod wasm;
-pub mod work;
+mod work;
 
-pub use collision::{Body, CheckMode, CheckOptions, Checker, FoldCollision};
-pub use cost::Criterion;
+pub use bodies::{Body, FoldCollision};
+pub use cell::arm::{Hull, ARM, FLANGE_TO_WRIST, LIMITS as JOINT_LIMITS};
+pub use cell::ik::{
+    confdata, dexterity as arm_dexterity, forward as arm_forward, inverse as arm_inverse,
+    link_frames as arm_link_frames, lowest_link,
+};
+pub use cell::reach::{
+    arc_angles, fold_reach, grasp_at, grasp_local, tcp_at, tool_body, CellReach, Face as GraspFace,
+    FoldReach, EDGE_MARGIN,
+};
+pub use cell::{
+    paper_cell, Cell, CellSpec, DispenserSpec, FixtureSpec, MotionSpec, Robot, RobotSpec, StabilizerSpec,
+    ToolSpec, Variant, WorkObjectSpec, CELL_FORMAT, VARIANTS, ZONES,
+};
+pub use collision::{
+    CheckMode, CheckOptions, Checker, View, DEFAULT_CONTACT_TOLERANCE, DEFAULT_TOLERANCE_ANGLE,
+    MIN_CONTACT_TOLERANCE,
+};
+pub use cost::{
+    is_aerial_in, parse_criteria, Criterion, FoldFacts, Info as CriterionInfo, Metrics, Reach, Terms,
+};
+pub use count::Count;
+pub use dieline::cf2::write as write_cf2;
+pub use dieline::dxf::{layer_role, write as write_dxf};
+pub use dieline::fold::{frames as fold_frames, write as write_fold};
+pub use dieline::{
+    import as import_dieline, write as write_dieline, Format, ImportOptions, Imported, Role, MAX_NEAR_PAIRS,
+};
 pub use error::{Error, ErrorCode};
-pub use model::{Carton, CartonSpec, CreaseId, PanelId};
+pub use export::{
+    export_cell, gofa_program, rapid, ExportOptions, ExportOptionsSpec, Header, Primitive, Program,
+    PROGRAM_FORMAT,
+};
+pub use geometry::Frame;
+pub use groups::groups;
+pub use json::{from_str as from_json, parse as parse_json, Json, JsonError, Read as FromJson};
+pub use kinematics::{centres, connectivity, dimensions, poses};
+pub use model::{
+    Carton, CartonSpec, Crease, CreaseId, CreaseSpec, Fixture, Panel, PanelId, PanelSpec, CARTON_FORMAT,
+    MAX_CREASES,
+};
+pub use motion::{
+    grasps, placements, sequence_motion, suggest, FoldMotion, Grasp, NotExecutable,
+    Placement as BasePlacement, Scene, SequenceMotion, Stage, CLEARANCE as MOTION_CLEARANCE, MAX_JUMP,
+    MIN_DEXTERITY,
+};
 pub use order::parse_order;
 pub use plan::{
     BlockedFold, CheckUsed, FinalOverlap, Plan, PlanOptions, PlanOptionsSpec, RankSpec, RankedSequence,
     SearchMode, Stats, MAX_BUDGET, MAX_LISTED, MAX_STATES, PLAN_FORMAT,
 };
-pub use presets::{preset, presets, PresetParams};
+pub use presets::{preset, presets, PresetInfo, PresetParams, BENCH_CARTONS};
+pub use relevance::Relevance;
 pub use search::{tree_work, TreeWork};
+pub use subtrees::{relax, Relaxation};
 pub use work::{Progress, DEFAULT_BUDGET, TICK, UNITS_PER_SECOND};
+
+/// The planner's version.
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");
 
 /// Plans `carton`: every valid sequence counted, the best listed.
 ///
@@ -73,10 +116,7 @@ pub fn plan(carton: &Carton, options: &PlanOptions) -> Result<Plan, Error> {
 pub fn plan_with_progress(
     carton: &Carton,
     options: &PlanOptions,
-    progress: &mut dyn FnMut(work::Progress) -> bool,
+    progress: &mut dyn FnMut(Progress) -> bool,
 ) -> Result<Plan, Error> {
-    search::plan(carton, options, &reach::CellReach { carton }, progress)
+    search::plan(carton, options, &CellReach { carton }, progress)
 }
-
-/// The planner's version.
-pub const VERSION: &str = env!("CARGO_PKG_VERSION");

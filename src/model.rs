@@ -7,7 +7,7 @@
 use glam::DVec2;
 use serde::Serialize;
 
-use crate::cell::{Cell, CellSpec};
+use crate::cell::spec::{Cell, CellSpec};
 use crate::decimal::Num;
 use crate::error::{Error, ErrorCode};
 use crate::geometry;
@@ -77,18 +77,6 @@ pub struct CreaseSpec {
     pub final_angle: f64,
 }
 
-/// A fixed obstacle: an axis-aligned box in the workbench frame (mm).
-#[derive(Clone, Debug, PartialEq, Serialize)]
-#[serde(rename_all = "camelCase")]
-pub struct FixtureSpec {
-    /// The fixture's id, unique among panels and fixtures.
-    pub id: String,
-    /// The box's lowest corner.
-    pub min: [f64; 3],
-    /// The box's highest corner.
-    pub max: [f64; 3],
-}
-
 impl Read for CartonSpec {
     fn read(v: &Json, at: &At) -> Result<Self, JsonError> {
         let names = ["format", "name", "thickness", "base", "panels", "creases", "cell"];
@@ -123,13 +111,6 @@ impl Read for CreaseSpec {
             initial: o.or_default("initial")?,
             final_angle: o.req("final")?,
         })
-    }
-}
-
-impl Read for FixtureSpec {
-    fn read(v: &Json, at: &At) -> Result<Self, JsonError> {
-        let o = Fields::new(v, at, &["id", "min", "max"])?;
-        Ok(FixtureSpec { id: o.req("id")?, min: o.req("min")?, max: o.req("max")? })
     }
 }
 
@@ -218,28 +199,89 @@ pub struct Fixture {
 #[derive(Clone, Debug)]
 pub struct Carton {
     /// The carton's name.
-    pub name: String,
+    pub(crate) name: String,
     /// Board thickness (mm).
-    pub thickness: f64,
+    pub(crate) thickness: f64,
     /// The base panel.
-    pub base: PanelId,
+    pub(crate) base: PanelId,
     /// Panels, in spec order.
-    pub panels: Vec<Panel>,
+    pub(crate) panels: Vec<Panel>,
     /// Creases, in spec order.
-    pub creases: Vec<Crease>,
+    pub(crate) creases: Vec<Crease>,
     /// Fixtures from the cell.
-    pub fixtures: Vec<Fixture>,
+    pub(crate) fixtures: Vec<Fixture>,
     /// The robot cell, when the spec has one.
-    pub cell: Option<Cell>,
+    pub(crate) cell: Option<Cell>,
     /// Panels parent-first (the base first).
-    pub order: Vec<PanelId>,
+    pub(crate) order: Vec<PanelId>,
     /// For each crease, the panels its fold moves (the child's subtree), as a bit mask over panels.
-    pub moved: Vec<u128>,
+    pub(crate) moved: Vec<u128>,
     /// The spec this carton was built from (outlines as given).
-    pub spec: CartonSpec,
+    pub(crate) spec: CartonSpec,
 }
 
 impl Carton {
+    // The validated carton is read through these; its fields are the crate's.
+    /// The carton's name.
+    #[must_use]
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Board thickness (mm).
+    #[must_use]
+    pub fn thickness(&self) -> f64 {
+        self.thickness
+    }
+
+    /// The base panel.
+    #[must_use]
+    pub fn base(&self) -> PanelId {
+        self.base
+    }
+
+    /// Panels, in spec order.
+    #[must_use]
+    pub fn panels(&self) -> &[Panel] {
+        &self.panels
+    }
+
+    /// Creases, in spec order.
+    #[must_use]
+    pub fn creases(&self) -> &[Crease] {
+        &self.creases
+    }
+
+    /// Fixtures from the cell.
+    #[must_use]
+    pub fn fixtures(&self) -> &[Fixture] {
+        &self.fixtures
+    }
+
+    /// The robot cell, when the spec has one.
+    #[must_use]
+    pub fn cell(&self) -> Option<&Cell> {
+        self.cell.as_ref()
+    }
+
+    /// Panels parent-first (the base first).
+    #[must_use]
+    pub fn order(&self) -> &[PanelId] {
+        &self.order
+    }
+
+    /// For each crease, the panels its fold moves (the child's subtree), as a bit mask over panels.
+    #[must_use]
+    pub fn moved(&self) -> &[u128] {
+        &self.moved
+    }
+
+    /// The spec this carton was built from (outlines as given).
+    #[must_use]
+    pub fn spec(&self) -> &CartonSpec {
+        &self.spec
+    }
+
     /// Parses and validates a `cartonfold/carton@1` JSON text.
     ///
     /// # Errors
@@ -281,6 +323,14 @@ impl Carton {
     /// The creases that take part in the sequence, in spec order.
     pub fn folded_creases(&self) -> impl Iterator<Item = CreaseId> + '_ {
         self.creases.iter().enumerate().filter(|(_, c)| c.is_folded()).map(|(i, _)| CreaseId(i as u8))
+    }
+
+    /// This carton under another name (its spec's too).
+    #[must_use]
+    pub fn renamed(mut self, name: &str) -> Carton {
+        name.clone_into(&mut self.name);
+        name.clone_into(&mut self.spec.name);
+        self
     }
 
     /// This carton with `cell` in place of its cell (fixtures included).

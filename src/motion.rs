@@ -35,13 +35,14 @@ use parry3d::math::Vector;
 use parry3d::query::details::distance_support_map_support_map;
 use parry3d::shape::SupportMap;
 
+use crate::cell::arm::ARM;
+use crate::cell::ik as robot;
+use crate::cell::reach::{backed_off, grasp_at, tcp_at, tool_body, Face};
 use crate::cell::{Cell, Robot};
 use crate::collision::{to_pose, Aabb, Checker};
 use crate::export::{round, MAX_SEGMENT};
 use crate::kinematics::{crease_axis, poses, Frame};
 use crate::model::{Carton, CreaseId};
-use crate::reach::{backed_off, grasp_at, tcp_at, tool_body, Face};
-use crate::robot::{self, ARM};
 
 /// The largest crease angle between two stations of an arc (degrees).
 pub const ARC_STEP: f64 = 1.0;
@@ -76,7 +77,7 @@ pub const GRASP_POINTS: [f64; 3] = [0.5, 0.3, 0.7];
 /// The grasp points' distances from the panel's far edge tried (mm): the planner's, then one
 /// nearer the edge (higher on a standing wall), which keeps the default tool's cup rows (±18 mm,
 /// 16 mm cups) on the board.
-pub const EDGES: [f64; 2] = [crate::reach::EDGE_MARGIN, 28.0];
+pub const EDGES: [f64; 2] = [crate::cell::reach::EDGE_MARGIN, 28.0];
 /// The tool turns about its axis tried (degrees).
 pub const ROLLS: [f64; 4] = [0.0, 180.0, 90.0, 270.0];
 
@@ -772,7 +773,7 @@ fn mm(v: f64) -> String {
 /// Says which cups of the grasp `grasp` (in the crease child's frame) are not wholly on the
 /// panel, or `None` when every cup seals.
 fn cups_off(carton: &Carton, cell: &Cell, c: CreaseId, grasp: &Frame) -> Option<String> {
-    let off = crate::export::cups_off_panel(carton, cell, c, grasp);
+    let off = crate::cell::reach::cups_off_panel(carton, cell, c, grasp);
     let most = off.iter().map(|(_, d)| *d).fold(0.0, f64::max);
     (!off.is_empty())
         .then(|| format!("{} suction cup(s) hang off the panel by up to {} mm", off.len(), mm(most)))

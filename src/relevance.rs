@@ -23,7 +23,8 @@
 use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
 
-use crate::collision::{Aabb, Body, FoldCollision};
+use crate::bodies::{Body, FoldCollision};
+use crate::geometry::Aabb;
 use crate::model::{Carton, CreaseId, PanelId};
 
 /// Where along a fold's sweep a contact happens: the turn (a sweep through 0° has two), then
@@ -81,8 +82,6 @@ impl Hasher for WordHasher {
 
 /// A `HashMap` with [`WordHasher`].
 pub type WordMap<K, V> = HashMap<K, V, BuildHasherDefault<WordHasher>>;
-/// A `HashSet` with [`WordHasher`].
-pub type WordSet<K> = std::collections::HashSet<K, BuildHasherDefault<WordHasher>>;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 struct FoldKey {

@@ -6,9 +6,9 @@
 
 use std::collections::BTreeMap;
 
-use cartonfold::dieline::{self, Format, ImportOptions};
-use cartonfold::model::{CartonSpec, CreaseSpec, PanelSpec, CARTON_FORMAT};
 use cartonfold::Carton;
+use cartonfold::{CartonSpec, CreaseSpec, PanelSpec, CARTON_FORMAT};
+use cartonfold::{Format, ImportOptions};
 use glam::DVec2;
 use serde_json::{json, Value};
 
@@ -315,18 +315,18 @@ pub type IdMap = BTreeMap<String, String>;
 /// vertex centroid, a crease by its line, either direction).
 pub fn match_ids(original: &Carton, imported: &Carton) -> Result<(IdMap, IdMap), String> {
     let centre = |c: &Carton, i: usize| {
-        let o = &c.panels[i].outline;
+        let o = &c.panels()[i].outline;
         o.iter().copied().sum::<DVec2>() / o.len() as f64
     };
     let mut panels = BTreeMap::new();
-    for (i, p) in original.panels.iter().enumerate() {
-        let j = (0..imported.panels.len())
+    for (i, p) in original.panels().iter().enumerate() {
+        let j = (0..imported.panels().len())
             .find(|&j| close(centre(original, i), centre(imported, j)))
             .ok_or_else(|| format!("no imported panel at panel {}'s place", p.id))?;
-        panels.insert(p.id.clone(), imported.panels[j].id.clone());
+        panels.insert(p.id.clone(), imported.panels()[j].id.clone());
     }
     let mut creases = BTreeMap::new();
-    for c in &original.creases {
+    for c in original.creases() {
         let d =
             crease_on(imported, c).ok_or_else(|| format!("no imported crease on crease {}'s line", c.id))?;
         creases.insert(c.id.clone(), d.id.clone());
@@ -337,7 +337,7 @@ pub fn match_ids(original: &Carton, imported: &Carton) -> Result<(IdMap, IdMap),
 /// A panel's outline vertices, rounded to 10⁻⁶ mm and sorted (equal for the same polygon
 /// whatever vertex it starts at).
 pub fn vertices(c: &Carton, panel: usize) -> Vec<[i64; 2]> {
-    let mut v: Vec<[i64; 2]> = c.panels[panel]
+    let mut v: Vec<[i64; 2]> = c.panels()[panel]
         .outline
         .iter()
         .map(|p| [(p.x * 1e6).round() as i64, (p.y * 1e6).round() as i64])
@@ -351,45 +351,45 @@ pub fn vertices(c: &Carton, panel: usize) -> Vec<[i64; 2]> {
 /// the panels' outlines, the creases' lines, panels and angles; `Ok` holds the carton read back.
 pub fn round_trip(spec: &CartonSpec, format: Format) -> Result<Carton, String> {
     let original = Carton::from_spec(spec.clone()).map_err(|e| format!("not valid: {e}"))?;
-    let text = dieline::write(&original, format);
-    let first = dieline::import(
+    let text = cartonfold::write_dieline(&original, format);
+    let first = cartonfold::import_dieline(
         &text,
         format,
         &ImportOptions { thickness: Some(spec.thickness), ..ImportOptions::default() },
     )
     .map_err(|e| format!("{format:?}: import: {e}"))?
     .carton;
-    if first.panels.len() != original.panels.len() || first.creases.len() != original.creases.len() {
+    if first.panels().len() != original.panels().len() || first.creases().len() != original.creases().len() {
         return Err(format!(
             "{format:?}: {} panels and {} creases came back as {} and {}",
-            original.panels.len(),
-            original.creases.len(),
-            first.panels.len(),
-            first.creases.len()
+            original.panels().len(),
+            original.creases().len(),
+            first.panels().len(),
+            first.creases().len()
         ));
     }
     let (panels, creases) = match_ids(&original, &first).map_err(|e| format!("{format:?}: {e}"))?;
-    for (i, p) in original.panels.iter().enumerate() {
+    for (i, p) in original.panels().iter().enumerate() {
         let j = first.panel_by_id(&panels[&p.id]).map_or(usize::MAX, |j| j.index());
         if vertices(&original, i) != vertices(&first, j) {
             return Err(format!("{format:?}: panel {} has other vertices", p.id));
         }
     }
-    let angles = original.creases.iter().map(|c| (creases[&c.id].clone(), c.final_angle)).collect();
+    let angles = original.creases().iter().map(|c| (creases[&c.id].clone(), c.final_angle)).collect();
     let options = ImportOptions {
         base: Some(panels[&spec.base].clone()),
         angles,
         thickness: Some(spec.thickness),
         ..ImportOptions::default()
     };
-    let back = dieline::import(&text, format, &options)
+    let back = cartonfold::import_dieline(&text, format, &options)
         .map_err(|e| format!("{format:?}: second import: {e}"))?
         .carton;
-    for c in &original.creases {
+    for c in original.creases() {
         let k =
             crease_on(&back, c).ok_or_else(|| format!("{format:?}: no crease on crease {}'s line", c.id))?;
-        let (p, q) = (&original.panels[c.parent.index()].id, &original.panels[c.child.index()].id);
-        if back.panels[k.parent.index()].id != panels[p] || back.panels[k.child.index()].id != panels[q] {
+        let (p, q) = (&original.panels()[c.parent.index()].id, &original.panels()[c.child.index()].id);
+        if back.panels()[k.parent.index()].id != panels[p] || back.panels()[k.child.index()].id != panels[q] {
             return Err(format!("{format:?}: crease {} joins other panels", c.id));
         }
         if k.final_angle != c.final_angle {
@@ -403,8 +403,8 @@ pub fn round_trip(spec: &CartonSpec, format: Format) -> Result<Carton, String> {
 }
 
 /// The crease of `carton` on the line of crease `c` (either direction, within 10⁻⁶ mm).
-fn crease_on<'c>(carton: &'c Carton, c: &cartonfold::model::Crease) -> Option<&'c cartonfold::model::Crease> {
-    carton.creases.iter().find(|d| {
+fn crease_on<'c>(carton: &'c Carton, c: &cartonfold::Crease) -> Option<&'c cartonfold::Crease> {
+    carton.creases().iter().find(|d| {
         (close(c.start, d.start) && close(c.end, d.end)) || (close(c.start, d.end) && close(c.end, d.start))
     })
 }

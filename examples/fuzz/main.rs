@@ -22,11 +22,11 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
-use cartonfold::cell::{paper_cell, CellSpec};
-use cartonfold::dieline::{self, Format, ImportOptions};
-use cartonfold::export::{gofa_program, ExportOptions};
 use cartonfold::PlanOptionsSpec;
+use cartonfold::{gofa_program, ExportOptions};
+use cartonfold::{paper_cell, CellSpec};
 use cartonfold::{plan, preset, presets, Carton, CartonSpec, PresetParams};
+use cartonfold::{Format, ImportOptions};
 use gen::{mutate_json, mutate_text, random_carton, round_trip, Rng};
 use serde_json::{json, Value};
 
@@ -130,7 +130,7 @@ fn random_options(rng: &mut Rng) -> Value {
 
 /// Plans `carton` with `options` (JSON), the budget capped; then exports the best sequence.
 fn plan_and_export(rng: &mut Rng, carton: &Carton, options: &Value) {
-    let Ok(spec) = cartonfold::json::from_str::<PlanOptionsSpec>(&options.to_string()) else { return };
+    let Ok(spec) = cartonfold::from_json::<PlanOptionsSpec>(&options.to_string()) else { return };
     let Ok(mut options) = spec.to_options() else { return };
     options.budget = options.budget.min(FUZZ_BUDGET);
     let Ok(p) = plan(carton, &options) else { return };
@@ -147,7 +147,7 @@ fn plan_and_export(rng: &mut Rng, carton: &Carton, options: &Value) {
             &order,
             &ExportOptions { rank: Some(1), allow_unsafe: draft, ..ExportOptions::default() },
         );
-        let _ = dieline::fold::frames(carton, &order);
+        let _ = cartonfold::fold_frames(carton, &order);
     }
 }
 
@@ -181,14 +181,14 @@ fn run_one(kind: &str, rng: &mut Rng, seeds: &Seeds, saved: &mut Input) -> Resul
                     plan_and_export(rng, &c, &json!({ "top": 3 }));
                 }
                 for format in [Format::Cf2, Format::Dxf, Format::Fold] {
-                    let _ = dieline::write(&c, format);
+                    let _ = cartonfold::write_dieline(&c, format);
                 }
             }
         }
         "options" => {
             let carton = carton_from(rng, seeds);
             let options = random_options(rng);
-            saved.set(format!("{}\n{options}", serde_json::to_string(&carton.spec).unwrap()));
+            saved.set(format!("{}\n{options}", serde_json::to_string(&carton.spec()).unwrap()));
             plan_and_export(rng, &carton, &options);
         }
         "cell" => {
@@ -197,8 +197,8 @@ fn run_one(kind: &str, rng: &mut Rng, seeds: &Seeds, saved: &mut Input) -> Resul
             for _ in 0..1 + rng.below(3) {
                 mutate_json(rng, &mut v);
             }
-            saved.set(format!("{}\n{v}", serde_json::to_string(&carton.spec).unwrap()));
-            if let Ok(cell) = cartonfold::json::from_str::<CellSpec>(&v.to_string()) {
+            saved.set(format!("{}\n{v}", serde_json::to_string(&carton.spec()).unwrap()));
+            if let Ok(cell) = cartonfold::from_json::<CellSpec>(&v.to_string()) {
                 if let Ok(with) = carton.with_cell(cell) {
                     let rank = if rng.chance(0.5) { "outOfReach,aerial" } else { "aerial,maxDim" };
                     plan_and_export(rng, &with, &json!({ "top": 2, "rank": rank }));
@@ -207,12 +207,12 @@ fn run_one(kind: &str, rng: &mut Rng, seeds: &Seeds, saved: &mut Input) -> Resul
         }
         "order" => {
             let carton = carton_from(rng, seeds);
-            let mut ids: Vec<String> = carton.creases.iter().map(|c| c.id.clone()).collect();
+            let mut ids: Vec<String> = carton.creases().iter().map(|c| c.id.clone()).collect();
             let mut v = json!(ids);
             if rng.chance(0.7) {
                 mutate_json(rng, &mut v);
             }
-            saved.set(format!("{}\n{v}", serde_json::to_string(&carton.spec).unwrap()));
+            saved.set(format!("{}\n{v}", serde_json::to_string(&carton.spec()).unwrap()));
             if let Ok(order) = serde_json::from_value::<Vec<String>>(v) {
                 ids = order;
             }
@@ -221,7 +221,7 @@ fn run_one(kind: &str, rng: &mut Rng, seeds: &Seeds, saved: &mut Input) -> Resul
                 &ids,
                 &ExportOptions { allow_unsafe: true, ..ExportOptions::default() },
             );
-            let _ = dieline::fold::frames(&carton, &ids);
+            let _ = cartonfold::fold_frames(&carton, &ids);
         }
         "dieline" | "corpus" => {
             let (format, text) = if kind == "corpus" && !seeds.files.is_empty() {
@@ -230,7 +230,7 @@ fn run_one(kind: &str, rng: &mut Rng, seeds: &Seeds, saved: &mut Input) -> Resul
             } else {
                 let carton = carton_from(rng, seeds);
                 let format = *rng.pick(&[Format::Cf2, Format::Dxf, Format::Fold]);
-                (format, dieline::write(&carton, format))
+                (format, cartonfold::write_dieline(&carton, format))
             };
             let text = if rng.chance(0.9) { mutate_text(rng, &text) } else { text };
             let mut options = json!({ "thickness": 1.0, "unit": "mm" });
@@ -238,10 +238,10 @@ fn run_one(kind: &str, rng: &mut Rng, seeds: &Seeds, saved: &mut Input) -> Resul
                 mutate_json(rng, &mut options);
             }
             saved.set(format!("{format:?}\n{options}\n{text}"));
-            let Ok(options) = cartonfold::json::from_str::<ImportOptions>(&options.to_string()) else {
+            let Ok(options) = cartonfold::from_json::<ImportOptions>(&options.to_string()) else {
                 return Ok(());
             };
-            if let Ok(imported) = dieline::import(&text, format, &options) {
+            if let Ok(imported) = cartonfold::import_dieline(&text, format, &options) {
                 if rng.chance(0.1) {
                     plan_and_export(rng, &imported.carton, &json!({ "top": 2 }));
                 }

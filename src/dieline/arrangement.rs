@@ -5,7 +5,8 @@ use std::collections::{HashMap, HashSet, VecDeque};
 
 use glam::DVec2;
 
-use super::{Dieline, Error, ErrorCode as E, ImportOptions, Role, MAX_NEAR_PAIRS, MAX_SPLITS};
+use super::lines::{Dieline, ImportOptions, Role, MAX_NEAR_PAIRS, MAX_SPLITS};
+use crate::error::{Error, ErrorCode as E};
 pub(crate) use crate::geometry::inside;
 use crate::model::{CartonSpec, CreaseSpec, PanelSpec, CARTON_FORMAT, MAX_CREASES};
 

@@ -13,12 +13,12 @@
 
 use std::collections::{BTreeMap, HashMap};
 
-use glam::DVec2;
+use glam::{DAffine2, DVec2};
 
-use super::{
-    arc_points, num, of_carton, Affine, Dieline, Error, ErrorCode as E, FileUnit, ImportOptions, Role,
-    MAX_CALLS,
+use super::lines::{
+    arc_points, num, of_carton, placement, Dieline, FileUnit, ImportOptions, Role, MAX_CALLS,
 };
+use crate::error::{Error, ErrorCode as E};
 use crate::model::CartonSpec;
 
 const MAX_DEPTH: usize = 16;
@@ -213,7 +213,7 @@ pub fn read(text: &str, options: &ImportOptions) -> Result<Dieline, Error> {
         None => d.warnings.push("the file gives no unit (UM or UI): read as mm".to_owned()),
     }
     let unit = unit.unwrap_or(1.0);
-    let top = Affine::scale(scale * unit);
+    let top = DAffine2::from_scale(scale * unit);
     let mut ignored: BTreeMap<String, usize> = BTreeMap::new();
     let mut stack = Vec::new();
     let mut calls = 0;
@@ -228,7 +228,7 @@ pub fn read(text: &str, options: &ImportOptions) -> Result<Dieline, Error> {
 fn expand(
     blocks: &HashMap<String, Vec<Item>>,
     block: &str,
-    transform: &Affine,
+    transform: &DAffine2,
     context: &str,
     roles: &BTreeMap<String, Role>,
     d: &mut Dieline,
@@ -245,7 +245,12 @@ fn expand(
                 if role == Role::Ignore {
                     continue;
                 }
-                d.push(transform.apply(*a), transform.apply(*b), role, &format!("line {line}{context}"))?;
+                d.push(
+                    transform.transform_point2(*a),
+                    transform.transform_point2(*b),
+                    role,
+                    &format!("line {line}{context}"),
+                )?;
             }
             Item::Arc { line_type, a, b, centre, ccw, line } => {
                 d.walk(|| format!("line {line}{context}"))?;
@@ -264,7 +269,12 @@ fn expand(
                 // Split in the block's own frame, then map: a scaled or mirrored SUB stays right.
                 let pts = arc_points(*centre, *a, *b, *ccw);
                 for w in pts.windows(2) {
-                    d.push(transform.apply(w[0]), transform.apply(w[1]), role, &source)?;
+                    d.push(
+                        transform.transform_point2(w[0]),
+                        transform.transform_point2(w[1]),
+                        role,
+                        &source,
+                    )?;
                 }
             }
             Item::Call { name, at, angle, scale, line } => {
@@ -291,10 +301,10 @@ fn expand(
                         format!("more than {MAX_CALLS} SUB calls in all; this is not a single carton blank"),
                     ));
                 }
-                let call = Affine::place(DVec2::ZERO, *scale, *angle, *at);
+                let call = placement(DVec2::ZERO, *scale, *angle, *at);
                 stack.push(name.clone());
                 let inner = format!(" in SUB {name} called at line {line}{context}");
-                expand(blocks, name, &transform.then(&call), &inner, roles, d, ignored, stack, calls)?;
+                expand(blocks, name, &(*transform * call), &inner, roles, d, ignored, stack, calls)?;
                 stack.pop();
             }
         }

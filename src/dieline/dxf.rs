@@ -15,12 +15,12 @@
 use std::collections::{BTreeMap, HashMap};
 use std::rc::Rc;
 
-use glam::DVec2;
+use glam::{DAffine2, DVec2};
 
-use super::{
-    arc_points, num, of_carton, Affine, Dieline, Error, ErrorCode as E, FileUnit, ImportOptions, Role,
-    MAX_CALLS,
+use super::lines::{
+    arc_points, num, of_carton, placement, Dieline, FileUnit, ImportOptions, Role, MAX_CALLS,
 };
+use crate::error::{Error, ErrorCode as E};
 use crate::model::CartonSpec;
 
 const MAX_DEPTH: usize = 16;
@@ -236,7 +236,7 @@ pub fn read(text: &str, options: &ImportOptions) -> Result<Dieline, Error> {
             }
         },
     };
-    let top = Affine::scale(DVec2::splat(scale));
+    let top = DAffine2::from_scale(DVec2::splat(scale));
     for (k, r) in entities.iter().enumerate() {
         let label = label(r, &format!("#{}", k + 1), "");
         reader.entity(r, &top, &label, None, 0)?;
@@ -368,7 +368,7 @@ impl Reader<'_> {
     fn entity(
         &mut self,
         r: &Record,
-        transform: &Affine,
+        transform: &DAffine2,
         label: &str,
         inherit: Option<(&str, Option<i64>)>,
         depth: usize,
@@ -416,14 +416,14 @@ impl Reader<'_> {
                 format!("POLYLINE on layer {layer} is a 3D mesh, not a dieline line; explode it"),
             ));
         }
-        let t = transform.then(&ocs(r, label)?);
+        let t = *transform * ocs(r, label)?;
         let d = &mut self.dieline;
         match kind {
             "LINE" => {
                 let a = DVec2::new(r.need(10, label)?, r.need(20, label)?);
                 let b = DVec2::new(r.need(11, label)?, r.need(21, label)?);
                 // LINE coordinates are world coordinates: no OCS.
-                d.push(transform.apply(a), transform.apply(b), role, label)?;
+                d.push(transform.transform_point2(a), transform.transform_point2(b), role, label)?;
             }
             "ARC" | "CIRCLE" => {
                 let c = DVec2::new(r.need(10, label)?, r.need(20, label)?);
@@ -446,7 +446,7 @@ impl Reader<'_> {
                 }
                 let pts = arc_points(c, p(a0), p(a1), true);
                 for w in pts.windows(2) {
-                    d.push(t.apply(w[0]), t.apply(w[1]), role, label)?;
+                    d.push(t.transform_point2(w[0]), t.transform_point2(w[1]), role, label)?;
                 }
             }
             "POLYLINE" => {
@@ -488,7 +488,7 @@ impl Reader<'_> {
         verts: &[(DVec2, f64)],
         closed: bool,
         role: Role,
-        t: &Affine,
+        t: &DAffine2,
         label: &str,
     ) -> Result<(), Error> {
         let d = &mut self.dieline;
@@ -497,7 +497,7 @@ impl Reader<'_> {
         for k in 0..count {
             let ((a, bulge), (b, _)) = (verts[k], verts[(k + 1) % n]);
             if bulge.abs() < 1e-12 {
-                d.push(t.apply(a), t.apply(b), role, label)?;
+                d.push(t.transform_point2(a), t.transform_point2(b), role, label)?;
                 continue;
             }
             if role == Role::Crease {
@@ -514,7 +514,7 @@ impl Reader<'_> {
             let centre = (a + b) * 0.5 + chord.perp().normalize() * (half / libm::tan(theta * 0.5));
             let pts = arc_points(centre, a, b, bulge > 0.0);
             for w in pts.windows(2) {
-                d.push(t.apply(w[0]), t.apply(w[1]), role, label)?;
+                d.push(t.transform_point2(w[0]), t.transform_point2(w[1]), role, label)?;
             }
         }
         Ok(())
@@ -523,7 +523,7 @@ impl Reader<'_> {
     fn insert(
         &mut self,
         r: &Record,
-        transform: &Affine,
+        transform: &DAffine2,
         label: &str,
         inherit: (&str, Option<i64>),
         depth: usize,
@@ -565,8 +565,8 @@ impl Reader<'_> {
         let scale = DVec2::new(r.number(41, label)?.unwrap_or(1.0), r.number(42, label)?.unwrap_or(1.0));
         let angle = r.number(50, label)?.unwrap_or(0.0);
         let base = self.block_bases.get(&name).copied().unwrap_or(DVec2::ZERO);
-        let local = Affine::place(base, scale, angle, at);
-        let t = transform.then(&ocs(r, label)?).then(&local);
+        let local = placement(base, scale, angle, at);
+        let t = *transform * ocs(r, label)? * local;
         for (k, item) in items.iter().enumerate() {
             let inner = label_in(item, k + 1, &name, label);
             self.entity(item, &t, &inner, Some(inherit), depth + 1)?;
@@ -580,7 +580,7 @@ fn label_in(r: &Record, k: usize, block: &str, insert: &str) -> String {
 }
 
 /// The entity's object coordinate system in the plane: identity, or a mirror for extrusion −Z.
-fn ocs(r: &Record, label: &str) -> Result<Affine, Error> {
+fn ocs(r: &Record, label: &str) -> Result<DAffine2, Error> {
     let (x, y) = (r.number(210, label)?.unwrap_or(0.0), r.number(220, label)?.unwrap_or(0.0));
     let z = r.number(230, label)?.unwrap_or(1.0);
     if x.abs() > 1e-9 || y.abs() > 1e-9 {
@@ -590,7 +590,7 @@ fn ocs(r: &Record, label: &str) -> Result<Affine, Error> {
             "the entity is not in the drawing plane (tilted extrusion)",
         ));
     }
-    Ok(if z < 0.0 { Affine::scale(DVec2::new(-1.0, 1.0)) } else { Affine::IDENTITY })
+    Ok(if z < 0.0 { DAffine2::from_scale(DVec2::new(-1.0, 1.0)) } else { DAffine2::IDENTITY })
 }
 
 /// The blank of `spec` as DXF (R12 LINEs, mm): cuts on layer CUT (white), creases on CREASE (blue).
@@ -601,7 +601,7 @@ pub fn write(spec: &CartonSpec) -> String {
     let mut put = |code: i32, value: &str| {
         out.push_str(&format!("{code:>3}\n{value}\n"));
     };
-    put(999, &format!("cartonfold {}: {}", crate::VERSION, spec.name.replace(['\n', '\r'], " ")));
+    put(999, &format!("cartonfold {}: {}", env!("CARGO_PKG_VERSION"), spec.name.replace(['\n', '\r'], " ")));
     for (c, v) in [(0, "SECTION"), (2, "HEADER"), (9, "$ACADVER"), (1, "AC1009"), (9, "$INSUNITS"), (70, "4")]
     {
         put(c, v);

@@ -16,10 +16,9 @@
 
 use serde_json::{json, Map, Value};
 
-use super::{
-    arrange, of_carton, unit_factor, Dieline, Error, ErrorCode as E, FaceLabel, FileUnit, Role, Segment,
-    Tolerances,
-};
+use super::arrangement::{arrange, Tolerances};
+use super::lines::{of_carton, unit_factor, Dieline, FaceLabel, FileUnit, Role, Segment, MAX_SEGMENTS};
+use crate::error::{Error, ErrorCode as E};
 use crate::kinematics::poses;
 use crate::model::Carton;
 use crate::order::parse_order;
@@ -189,7 +188,7 @@ pub fn read(text: &str) -> Result<Dieline, Error> {
                 angle = Some(a);
             }
         }
-        if d.segments.len() >= super::MAX_SEGMENTS {
+        if d.segments.len() >= MAX_SEGMENTS {
             return Err(Error::new(E::TooMany, here, "too many edges"));
         }
         d.segments.push(Segment {
@@ -241,7 +240,7 @@ fn pattern(carton: &Carton) -> Pattern {
     let dieline = of_carton(spec);
     let mut root = Map::new();
     root.insert("file_spec".into(), json!(FOLD_SPEC));
-    root.insert("file_creator".into(), json!(format!("cartonfold {}", crate::VERSION)));
+    root.insert("file_creator".into(), json!(format!("cartonfold {}", env!("CARGO_PKG_VERSION"))));
     root.insert("file_title".into(), json!(spec.name));
     root.insert("frame_title".into(), json!(format!("{}: crease pattern", spec.name)));
     root.insert("frame_classes".into(), json!(["creasePattern"]));
@@ -260,7 +259,7 @@ fn pattern(carton: &Carton) -> Pattern {
         .map(|f| {
             let pts: Vec<glam::DVec2> = f.vertices.iter().map(|&v| arr.vertices[v]).collect();
             let c = crate::geometry::interior_point(&pts);
-            carton.panels.iter().position(|p| super::arrangement::inside(c, &p.outline))
+            carton.panels.iter().position(|p| crate::geometry::inside(c, &p.outline))
         })
         .collect();
     let rank: Vec<usize> = {

@@ -4,7 +4,7 @@ use js_sys::{Float32Array, Function};
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
-use super::{carton_of, error, from_js, js_error, optional, text, to_js, type_name};
+use super::bridge::{carton_of, error, from_js, js_error, optional, text, to_js, type_name};
 use crate::cell::{paper_cell, CellSpec};
 use crate::collision::{CheckOptions, Checker};
 use crate::decimal::Num;
@@ -12,8 +12,8 @@ use crate::error::ErrorCode;
 use crate::json::Json;
 use crate::kinematics::{centres, connectivity, dimensions, poses};
 use crate::model;
-use crate::presets::{self, PresetParams};
 use crate::plan::PlanOptionsSpec;
+use crate::presets::{self, PresetParams};
 use crate::work::Progress;
 
 #[wasm_bindgen(typescript_custom_section)]
@@ -427,8 +427,13 @@ impl JsCarton {
                 }
             }
         };
-        let plan =
-            crate::plan_with_progress(&self.carton, &options, &mut progress).map_err(|e| js_error(&e))?;
+        let plan = crate::search::plan(
+            &self.carton,
+            &options,
+            &crate::cell::reach::CellReach { carton: &self.carton },
+            &mut progress,
+        )
+        .map_err(|e| js_error(&e))?;
         if let Some(e) = thrown {
             return Err(e);
         }

@@ -5,7 +5,7 @@
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
-use super::{carton_of, from_js, js_error, optional, text, to_js};
+use super::bridge::{carton_of, from_js, js_error, optional, text, to_js};
 use crate::dieline::{self, Format, ImportOptions};
 use crate::export::{self, ExportOptionsSpec};
 use crate::model::Carton;

@@ -158,11 +158,10 @@ fn suggest_ranks_base_placements_and_writes_the_best_cell() {
     let o = cartonfold(&["plan", carton.to_str().unwrap(), "--cell", cell.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
     let c = cartonfold::Carton::from_json(&spec.to_string()).unwrap();
-    let cell: cartonfold::cell::CellSpec =
-        cartonfold::json::from_str(&std::fs::read_to_string(&cell).unwrap()).unwrap();
+    let cell: cartonfold::CellSpec = cartonfold::from_json(&std::fs::read_to_string(&cell).unwrap()).unwrap();
     let c = c.with_cell(cell).unwrap();
     let order = cartonfold::parse_order(&c, &["1".to_owned()]).unwrap();
-    let m = cartonfold::motion::sequence_motion(&c, &order).unwrap();
+    let m = cartonfold::sequence_motion(&c, &order).unwrap();
     assert_eq!((m.executable, m.folds), (1, 1), "{:?}", m.first_failure);
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -4,11 +4,11 @@
 
 use std::path::PathBuf;
 
-use cartonfold::dieline::{self, Format, ImportOptions};
 use cartonfold::plan;
 use cartonfold::ErrorCode as E;
 use cartonfold::PlanOptions;
 use cartonfold::DEFAULT_BUDGET;
+use cartonfold::{Format, ImportOptions};
 use serde_json::json;
 
 /// What a file should give.
@@ -175,14 +175,14 @@ fn every_corpus_file_imports_and_plans_or_is_refused_for_its_reason() {
     for (file, options, expect) in rows {
         let text = std::fs::read_to_string(dir.join(file)).unwrap();
         let format = Format::from_path(file).unwrap();
-        let options: ImportOptions = cartonfold::json::from_str(&options.to_string()).unwrap();
-        let result = dieline::import(&text, format, &options);
+        let options: ImportOptions = cartonfold::from_json(&options.to_string()).unwrap();
+        let result = cartonfold::import_dieline(&text, format, &options);
         let line = match (&expect, result) {
             (Refused(code, text), Err(e)) if e.code == *code && e.to_string().contains(text) => {
                 format!("refused ({}): {e}", e.code.as_str())
             }
             (Plans { panels, creases, count }, Ok(imp))
-                if imp.carton.panels.len() == *panels && imp.carton.creases.len() == *creases =>
+                if imp.carton.panels().len() == *panels && imp.carton.creases().len() == *creases =>
             {
                 match count {
                     None => format!("{panels} panels, {creases} creases (not planned here)"),
@@ -200,7 +200,7 @@ fn every_corpus_file_imports_and_plans_or_is_refused_for_its_reason() {
                 }
             }
             (Overlaps { panels, creases, pairs }, Ok(imp))
-                if imp.carton.panels.len() == *panels && imp.carton.creases.len() == *creases =>
+                if imp.carton.panels().len() == *panels && imp.carton.creases().len() == *creases =>
             {
                 // The plan names the overlaps of the folded box; each is deeper than the
                 // tolerance, and while there are any no order is valid.
@@ -223,8 +223,8 @@ fn every_corpus_file_imports_and_plans_or_is_refused_for_its_reason() {
             (_, Ok(imp)) => {
                 failures.push(format!(
                     "{file}: imported ({} panels, {} creases), not as expected",
-                    imp.carton.panels.len(),
-                    imp.carton.creases.len()
+                    imp.carton.panels().len(),
+                    imp.carton.creases().len()
                 ));
                 continue;
             }

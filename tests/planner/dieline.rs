@@ -4,11 +4,11 @@
 use std::collections::BTreeMap;
 
 use crate::gen::vertices;
-use cartonfold::dieline::{self, cf2, dxf, fold, Format, ImportOptions};
 use cartonfold::PlanOptions;
 use cartonfold::DEFAULT_BUDGET;
 use cartonfold::{plan, preset, presets, Carton, CartonSpec, PresetParams};
 use cartonfold::{Criterion, ErrorCode};
+use cartonfold::{Format, ImportOptions};
 use glam::DVec2;
 
 const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/dieline");
@@ -22,7 +22,7 @@ fn validated(spec: &CartonSpec) -> Carton {
 }
 
 fn write(spec: &CartonSpec, format: Format) -> String {
-    dieline::write(&validated(spec), format)
+    cartonfold::write_dieline(&validated(spec), format)
 }
 
 /// The imported panel and crease ids of each original one, matched by geometry.
@@ -43,36 +43,37 @@ fn every_style_round_trips_through_cf2_dxf_and_fold_to_the_same_carton_and_plan(
             let what = format!("{} via {format:?}", info.name);
             // First read as a user would (CF2 and DXF carry no angles), then with the base and the
             // angles the generator meant, named by the imported ids.
-            let first = dieline::import(&text, format, &ImportOptions::default())
+            let first = cartonfold::import_dieline(&text, format, &ImportOptions::default())
                 .unwrap_or_else(|e| panic!("{what}: {e}"));
-            let (pmap, cmap) = match_ids(&original, &validated(&first.carton.spec));
+            let (pmap, cmap) = match_ids(&original, &validated(first.carton.spec()));
             let options = ImportOptions {
                 base: Some(pmap[&spec.base].clone()),
-                angles: original.creases.iter().map(|c| (cmap[&c.id].clone(), c.final_angle)).collect(),
+                angles: original.creases().iter().map(|c| (cmap[&c.id].clone(), c.final_angle)).collect(),
                 thickness: Some(spec.thickness),
                 ..ImportOptions::default()
             };
-            let imported = validated(&dieline::import(&text, format, &options).unwrap().carton.spec);
+            let imported =
+                validated(cartonfold::import_dieline(&text, format, &options).unwrap().carton.spec());
             assert!(first.warnings.iter().all(|w| !w.contains("waste")), "{what}: {:?}", first.warnings);
 
             // Same panels (outlines), creases (line, parent, child, angle) and so the same tree.
-            assert_eq!(imported.panels.len(), original.panels.len(), "{what}");
-            assert_eq!(imported.creases.len(), original.creases.len(), "{what}");
-            assert_eq!(imported.base, imported.panel_by_id(&pmap[&spec.base]).unwrap(), "{what}");
-            for (i, p) in original.panels.iter().enumerate() {
+            assert_eq!(imported.panels().len(), original.panels().len(), "{what}");
+            assert_eq!(imported.creases().len(), original.creases().len(), "{what}");
+            assert_eq!(imported.base(), imported.panel_by_id(&pmap[&spec.base]).unwrap(), "{what}");
+            for (i, p) in original.panels().iter().enumerate() {
                 let j = imported.panel_by_id(&pmap[&p.id]).unwrap();
                 assert_eq!(vertices(&original, i), vertices(&imported, j.index()), "{what}: panel {}", p.id);
             }
-            for c in &original.creases {
-                let d = &imported.creases[imported.crease_by_id(&cmap[&c.id]).unwrap().index()];
+            for c in original.creases() {
+                let d = &imported.creases()[imported.crease_by_id(&cmap[&c.id]).unwrap().index()];
                 assert_eq!(
-                    imported.panels[d.parent.index()].id,
-                    pmap[&original.panels[c.parent.index()].id],
+                    imported.panels()[d.parent.index()].id,
+                    pmap[&original.panels()[c.parent.index()].id],
                     "{what}"
                 );
                 assert_eq!(
-                    imported.panels[d.child.index()].id,
-                    pmap[&original.panels[c.child.index()].id],
+                    imported.panels()[d.child.index()].id,
+                    pmap[&original.panels()[c.child.index()].id],
                     "{what}"
                 );
                 assert_eq!(d.final_angle, c.final_angle, "{what}: crease {}", c.id);
@@ -80,7 +81,7 @@ fn every_style_round_trips_through_cf2_dxf_and_fold_to_the_same_carton_and_plan(
             if format == Format::Fold {
                 // FOLD keeps cartonfold's ids, thickness and base: nothing to map.
                 assert!(pmap.iter().all(|(a, b)| a == b) && cmap.iter().all(|(a, b)| a == b), "{what}");
-                assert_eq!(first.carton.spec.thickness, spec.thickness);
+                assert_eq!(first.carton.spec().thickness, spec.thickness);
             }
 
             // The same plan: count, and the top sequence once named back.
@@ -92,7 +93,7 @@ fn every_style_round_trips_through_cf2_dxf_and_fold_to_the_same_carton_and_plan(
             // float sums may differ in the last bits.
             let near = |a: f64, b: f64| (a - b).abs() <= 1e-6 * a.abs().max(1.0);
             let rank_by = got.rank_by.clone();
-            let tie = |a: &cartonfold::cost::Metrics, b: &cartonfold::cost::Metrics| {
+            let tie = |a: &cartonfold::Metrics, b: &cartonfold::Metrics| {
                 rank_by.iter().all(|c| {
                     let c = Criterion::parse(c).unwrap();
                     near(a.get(c).unwrap_or(0.0), b.get(c).unwrap_or(0.0))
@@ -118,16 +119,18 @@ fn every_style_round_trips_through_cf2_dxf_and_fold_to_the_same_carton_and_plan(
 
 #[test]
 fn the_cf2_fixture_with_a_sub_call_and_the_dxf_fixture_with_inserts_and_bulges_make_the_same_carton() {
-    let cf2 = dieline::import(&fixture("two-flaps.cf2"), Format::Cf2, &ImportOptions::default()).unwrap();
-    let dxf = dieline::import(&fixture("two-flaps.dxf"), Format::Dxf, &ImportOptions::default()).unwrap();
+    let cf2 = cartonfold::import_dieline(&fixture("two-flaps.cf2"), Format::Cf2, &ImportOptions::default())
+        .unwrap();
+    let dxf = cartonfold::import_dieline(&fixture("two-flaps.dxf"), Format::Dxf, &ImportOptions::default())
+        .unwrap();
     for imported in [&cf2, &dxf] {
-        let c = validated(&imported.carton.spec);
-        assert_eq!(c.panels.len(), 3);
-        assert_eq!(c.creases.len(), 2);
+        let c = validated(imported.carton.spec());
+        assert_eq!(c.panels().len(), 3);
+        assert_eq!(c.creases().len(), 2);
         // The base is the largest panel: the 100 × 60 rectangle with its rounded left side, a
         // 90° arc of radius 42.4 mm split into 17 pieces (each 0.05 mm off the arc at most):
         // 16 inner points plus 4 corners.
-        let base = &c.panels[c.base.index()];
+        let base = &c.panels()[c.base().index()];
         assert_eq!(base.outline.len(), 20, "{:?}", base.outline);
         let min_x = base.outline.iter().map(|p| p.x).fold(f64::INFINITY, f64::min);
         // The middle piece straddles the leftmost point, at 180° ± 45°/17.
@@ -140,21 +143,21 @@ fn the_cf2_fixture_with_a_sub_call_and_the_dxf_fixture_with_inserts_and_bulges_m
                 assert!(off > 0.0 && off <= 0.05, "{off}");
             }
         }
-        for crease in &c.creases {
-            assert_eq!(crease.parent, c.base);
+        for crease in c.creases() {
+            assert_eq!(crease.parent, c.base());
             assert_eq!(crease.final_angle, 90.0);
             let ys = [crease.start.y, crease.end.y];
             assert!(ys == [0.0, 0.0] || ys == [60.0, 60.0], "{ys:?}");
             assert_eq!((crease.start.x - crease.end.x).abs(), 100.0);
         }
-        let flap = &c.panels[c.creases[0].child.index()];
-        assert_eq!(vertices(&c, c.creases[0].child.index()).len(), 4, "{flap:?}");
+        let flap = &c.panels()[c.creases()[0].child.index()];
+        assert_eq!(vertices(&c, c.creases()[0].child.index()).len(), 4, "{flap:?}");
         assert_eq!(plan(&c, &PlanOptions::default()).unwrap().count.as_deref(), Some("2"));
     }
-    let (a, b) = (validated(&cf2.carton.spec), validated(&dxf.carton.spec));
+    let (a, b) = (validated(cf2.carton.spec()), validated(dxf.carton.spec()));
     for i in 0..3 {
         assert_eq!(vertices(&a, i).len(), vertices(&b, i).len());
-        for (p, q) in a.panels[i].outline.iter().zip(&b.panels[i].outline) {
+        for (p, q) in a.panels()[i].outline.iter().zip(&b.panels()[i].outline) {
             assert!(p.distance(*q) < 1e-6, "{p} {q}");
         }
     }
@@ -166,45 +169,48 @@ fn the_cf2_fixture_with_a_sub_call_and_the_dxf_fixture_with_inserts_and_bulges_m
 #[test]
 fn cf2_units_and_line_type_maps_apply() {
     let mm = validated(
-        &dieline::import(&fixture("two-flaps.cf2"), Format::Cf2, &ImportOptions::default())
+        cartonfold::import_dieline(&fixture("two-flaps.cf2"), Format::Cf2, &ImportOptions::default())
             .unwrap()
             .carton
-            .spec,
+            .spec(),
     );
     let inches = fixture("two-flaps.cf2").replace("\nUM\n", "\nUI\n");
-    let c = validated(&dieline::import(&inches, Format::Cf2, &ImportOptions::default()).unwrap().carton.spec);
+    let c = validated(
+        cartonfold::import_dieline(&inches, Format::Cf2, &ImportOptions::default()).unwrap().carton.spec(),
+    );
     let ((lo, hi), (mlo, mhi)) = (c.extents(), mm.extents());
     assert!((lo - mlo * 25.4).length() < 1e-9 && (hi - mhi * 25.4).length() < 1e-9, "{lo} {hi}");
     // With line type 2 read as a cut, the flaps fall off: three separate regions, no crease.
     let options =
-        ImportOptions { line_types: [("2".into(), dieline::Role::Cut)].into(), ..Default::default() };
-    let e = dieline::import(&fixture("two-flaps.cf2"), Format::Cf2, &options).unwrap_err();
+        ImportOptions { line_types: [("2".into(), cartonfold::Role::Cut)].into(), ..Default::default() };
+    let e = cartonfold::import_dieline(&fixture("two-flaps.cf2"), Format::Cf2, &options).unwrap_err();
     assert_eq!(e.code, ErrorCode::Empty, "{e}");
 }
 
 #[test]
 fn the_fold_fixture_reads_units_assignments_angles_flat_edges_and_face_names() {
     let imported =
-        dieline::import(&fixture("square-tray.fold"), Format::Fold, &ImportOptions::default()).unwrap();
-    let c = validated(&imported.carton.spec);
-    assert_eq!(c.thickness, 1.5);
+        cartonfold::import_dieline(&fixture("square-tray.fold"), Format::Fold, &ImportOptions::default())
+            .unwrap();
+    let c = validated(imported.carton.spec());
+    assert_eq!(c.thickness(), 1.5);
     // The F diagonal is no fold: the two base triangles are one panel, named by the first face.
-    let ids: Vec<&str> = c.panels.iter().map(|p| p.id.as_str()).collect();
+    let ids: Vec<&str> = c.panels().iter().map(|p| p.id.as_str()).collect();
     assert_eq!(ids, ["base", "front-wall", "right-wall", "back-wall"]);
-    assert_eq!(c.panels[0].outline.len(), 4);
+    assert_eq!(c.panels()[0].outline.len(), 4);
     let (lo, hi) = c.extents();
     assert_eq!((lo.x, lo.y, hi.x, hi.y), (0.0, -40.0, 140.0, 140.0), "cm → mm");
-    let angle = |id: &str| c.creases[c.crease_by_id(id).unwrap().index()].final_angle;
+    let angle = |id: &str| c.creases()[c.crease_by_id(id).unwrap().index()].final_angle;
     assert_eq!((angle("front"), angle("right"), angle("back")), (120.0, 90.0, -90.0));
     // Drawn outside up: turned over, the mountain fold becomes a valley and vice versa.
-    let flipped = dieline::import(
+    let flipped = cartonfold::import_dieline(
         &fixture("square-tray.fold"),
         Format::Fold,
         &ImportOptions { flip: true, ..Default::default() },
     )
     .unwrap();
-    let f = validated(&flipped.carton.spec);
-    let angle = |id: &str| f.creases[f.crease_by_id(id).unwrap().index()].final_angle;
+    let f = validated(flipped.carton.spec());
+    let angle = |id: &str| f.creases()[f.crease_by_id(id).unwrap().index()].final_angle;
     assert_eq!((angle("front"), angle("right"), angle("back")), (-120.0, -90.0, 90.0));
     assert_eq!(f.extents().1.x, 0.0);
 }
@@ -213,7 +219,7 @@ fn the_fold_fixture_reads_units_assignments_angles_flat_edges_and_face_names() {
 fn fold_frames_export_one_valid_frame_per_state() {
     let carton = validated(&preset("paper-tray", &PresetParams::default()).unwrap());
     let order: Vec<String> = ["1", "2", "5", "4", "6", "3", "7"].map(String::from).to_vec();
-    let text = fold::frames(&carton, &order).unwrap();
+    let text = cartonfold::fold_frames(&carton, &order).unwrap();
     let v: serde_json::Value = serde_json::from_str(&text).unwrap();
     assert_eq!(v["file_spec"], 1.2);
     assert_eq!(v["file_classes"], serde_json::json!(["animation"]));
@@ -244,12 +250,13 @@ fn fold_frames_export_one_valid_frame_per_state() {
         .fold(0.0, f64::max);
     assert!((top - 141.0).abs() < 1.5, "{top}");
     // The crease pattern re-imports to the carton itself.
-    let back =
-        validated(&dieline::import(&text, Format::Fold, &ImportOptions::default()).unwrap().carton.spec);
-    assert_eq!(back.creases.len(), 7);
+    let back = validated(
+        cartonfold::import_dieline(&text, Format::Fold, &ImportOptions::default()).unwrap().carton.spec(),
+    );
+    assert_eq!(back.creases().len(), 7);
     assert_eq!(plan(&back, &PlanOptions::default()).unwrap().count.as_deref(), Some("2352"));
     // A bad order is refused by name.
-    let e = fold::frames(&carton, &["1".to_owned(), "9".to_owned()]).unwrap_err();
+    let e = cartonfold::fold_frames(&carton, &["1".to_owned(), "9".to_owned()]).unwrap_err();
     assert_eq!(e.path, "order[1]");
 }
 
@@ -308,7 +315,8 @@ fn cf2(body: &str) -> String {
 
 #[test]
 fn bad_files_are_refused_naming_the_line_entity_or_panel() {
-    let read = |text: &str, format| dieline::import(text, format, &ImportOptions::default()).unwrap_err();
+    let read =
+        |text: &str, format| cartonfold::import_dieline(text, format, &ImportOptions::default()).unwrap_err();
     // Open outline: the base's left side is missing; the cut that stops is named by its line.
     let open = cf2("L,1,2,0,0,0,100,0\nL,1,1,0,100,0,100,60\nL,1,1,0,100,60,0,60\nL,1,1,0,0,0,0,-40\nL,1,1,0,0,-40,100,-40\nL,1,1,0,100,-40,100,0\n");
     let e = read(&open, Format::Cf2);
@@ -331,10 +339,10 @@ fn bad_files_are_refused_naming_the_line_entity_or_panel() {
          L,1,1,0,50,100,0,100\nL,1,2,0,0,100,0,0\nL,1,1,0,0,0,-30,0\nL,1,1,0,-30,0,-30,100\nL,1,1,0,-30,100,0,100\n",
     );
     // It is one rigid body of two convex pieces, with one real crease: no rigid joints.
-    let imported = dieline::import(&ell, Format::Cf2, &ImportOptions::default()).unwrap();
-    let c = validated(&imported.carton.spec);
-    assert_eq!((c.panels.len(), c.creases.len()), (2, 1));
-    let l = &c.panels[c.panel_by_id("p1").unwrap().index()];
+    let imported = cartonfold::import_dieline(&ell, Format::Cf2, &ImportOptions::default()).unwrap();
+    let c = validated(imported.carton.spec());
+    assert_eq!((c.panels().len(), c.creases().len()), (2, 1));
+    let l = &c.panels()[c.panel_by_id("p1").unwrap().index()];
     assert_eq!((l.outline.len(), l.pieces.len()), (6, 2));
     assert!(
         imported
@@ -350,17 +358,19 @@ fn bad_files_are_refused_naming_the_line_entity_or_panel() {
     let tab = cf2("L,1,2,0,0,0,100,0\nL,1,1,0,100,0,100,60\nL,1,1,0,100,60,0,60\nL,1,1,0,0,60,0,0\n\
          L,1,1,0,0,0,0,-40\nL,1,1,0,0,-40,40,-40\nL,1,1,0,40,-40,45,-50\nL,1,1,0,45,-50,55,-50\n\
          L,1,1,0,55,-50,60,-40\nL,1,1,0,60,-40,100,-40\nL,1,1,0,100,-40,100,0\n");
-    let c = validated(&dieline::import(&tab, Format::Cf2, &ImportOptions::default()).unwrap().carton.spec);
-    assert_eq!((c.panels.len(), c.creases.len()), (2, 1));
+    let c = validated(
+        cartonfold::import_dieline(&tab, Format::Cf2, &ImportOptions::default()).unwrap().carton.spec(),
+    );
+    assert_eq!((c.panels().len(), c.creases().len()), (2, 1));
     assert_eq!(plan(&c, &PlanOptions::default()).unwrap().count.as_deref(), Some("1"));
     // A hand hole inside a panel is left out with a warning, the panel planned as solid; a second
     // piece beside the blank is refused.
     let flap = "L,1,2,0,0,0,100,0\nL,1,1,0,0,0,0,-40\nL,1,1,0,0,-40,100,-40\nL,1,1,0,100,-40,100,0\n";
     let base = "L,1,1,0,100,0,100,60\nL,1,1,0,100,60,0,60\nL,1,1,0,0,60,0,0\n";
     let holed = cf2(&format!("{base}{flap}{}", cf2_rect(40.0, 20.0, 60.0, 40.0)));
-    let imported = dieline::import(&holed, Format::Cf2, &ImportOptions::default()).unwrap();
-    assert_eq!(imported.carton.spec.panels.len(), 2);
-    assert_eq!(imported.carton.spec.panels[0].outline.len(), 4, "the base is planned solid");
+    let imported = cartonfold::import_dieline(&holed, Format::Cf2, &ImportOptions::default()).unwrap();
+    assert_eq!(imported.carton.spec().panels.len(), 2);
+    assert_eq!(imported.carton.spec().panels[0].outline.len(), 4, "the base is planned solid");
     assert!(
         imported.warnings.iter().any(|w| w.contains("(40, 20) (line 13) is a hole inside the blank")),
         "{:?}",
@@ -407,11 +417,14 @@ fn bad_files_are_refused_naming_the_line_entity_or_panel() {
     assert_eq!(e.code, ErrorCode::Empty);
     assert!(e.message.contains("L1, L2"), "{e}");
     let mapped = ImportOptions {
-        layers: [("l1".into(), dieline::Role::Cut), ("L2".into(), dieline::Role::Crease)].into(),
+        layers: [("l1".into(), cartonfold::Role::Cut), ("L2".into(), cartonfold::Role::Crease)].into(),
         ..Default::default()
     };
     let renamed = fixture("two-flaps.dxf").replace("Knife", "L1").replace("Crease lines", "L2");
-    assert_eq!(dieline::import(&renamed, Format::Dxf, &mapped).unwrap().carton.spec.creases.len(), 2);
+    assert_eq!(
+        cartonfold::import_dieline(&renamed, Format::Dxf, &mapped).unwrap().carton.spec().creases.len(),
+        2
+    );
 
     // FOLD: unknown assignment, a folded form, a missing field, bad JSON.
     let f = fixture("square-tray.fold");
@@ -424,9 +437,9 @@ fn bad_files_are_refused_naming_the_line_entity_or_panel() {
     assert_eq!(read("{\"vertices_coords\": [", Format::Fold).code, ErrorCode::Syntax);
     // Options: an unknown base and an angle for no crease.
     let opts = ImportOptions { base: Some("nope".into()), ..Default::default() };
-    assert_eq!(dieline::import(&f, Format::Fold, &opts).unwrap_err().path, "options.base");
+    assert_eq!(cartonfold::import_dieline(&f, Format::Fold, &opts).unwrap_err().path, "options.base");
     let opts = ImportOptions { angles: [("nope".into(), 90.0)].into(), ..Default::default() };
-    assert_eq!(dieline::import(&f, Format::Fold, &opts).unwrap_err().path, "options.angles.nope");
+    assert_eq!(cartonfold::import_dieline(&f, Format::Fold, &opts).unwrap_err().path, "options.angles.nope");
 }
 
 /// A small deterministic generator (xorshift).
@@ -485,8 +498,8 @@ fn random_mutations_of_dielines_never_panic() {
         (fixture("two-flaps.cf2"), Format::Cf2),
         (fixture("two-flaps.dxf"), Format::Dxf),
         (fixture("square-tray.fold"), Format::Fold),
-        (cf2::write(&spec), Format::Cf2),
-        (dxf::write(&spec), Format::Dxf),
+        (cartonfold::write_cf2(&spec), Format::Cf2),
+        (cartonfold::write_dxf(&spec), Format::Dxf),
     ];
     let (mut ok, mut refused) = (0, 0);
     for round in 0..1500 {
@@ -496,9 +509,9 @@ fn random_mutations_of_dielines_never_panic() {
             t = mutate(&t, &mut rng);
         }
         let options = ImportOptions { flip: round % 2 == 1, ..ImportOptions::default() };
-        match dieline::import(&t, *format, &options) {
+        match cartonfold::import_dieline(&t, *format, &options) {
             Ok(imported) => {
-                validated(&imported.carton.spec);
+                validated(imported.carton.spec());
                 ok += 1;
             }
             Err(e) => {
@@ -514,8 +527,8 @@ fn random_mutations_of_dielines_never_panic() {
 const BASE_AND_FLAP: &str = "L,1,1,0,100,0,100,60\nL,1,1,0,100,60,0,60\nL,1,1,0,0,60,0,0\n\
     L,1,2,0,0,0,100,0\nL,1,1,0,0,0,0,-40\nL,1,1,0,0,-40,100,-40\nL,1,1,0,100,-40,100,0\n";
 
-fn import_ok(text: &str, format: Format, options: &ImportOptions) -> dieline::Imported {
-    dieline::import(text, format, options).unwrap_or_else(|e| panic!("{e}"))
+fn import_ok(text: &str, format: Format, options: &ImportOptions) -> cartonfold::Imported {
+    cartonfold::import_dieline(text, format, options).unwrap_or_else(|e| panic!("{e}"))
 }
 
 #[test]
@@ -529,8 +542,8 @@ fn cf2_as_cad_tools_write_it_order_blocks_text_trailing_commas_crlf() {
         )
         .replace('\n', "\r\n");
         let imported = import_ok(&text, Format::Cf2, &plain);
-        assert_eq!(imported.carton.spec.panels.len(), 2, "{order:?}");
-        assert_eq!(imported.carton.spec.name, "box");
+        assert_eq!(imported.carton.spec().panels.len(), 2, "{order:?}");
+        assert_eq!(imported.carton.spec().name, "box");
         let skipped =
             imported.warnings.iter().find(|w| w.contains("records that draw no board skipped")).unwrap();
         assert!(skipped.contains("(text)") && skipped.contains("(\"X\")"), "{skipped}");
@@ -539,7 +552,7 @@ fn cf2_as_cad_tools_write_it_order_blocks_text_trailing_commas_crlf() {
     let spec = preset("tray", &PresetParams::default()).unwrap();
     let text = write(&spec, Format::Cf2);
     assert!(text.starts_with("$BOF\nV2\nORDER\nEND\nMAIN,"), "{text}");
-    assert_eq!(import_ok(&text, Format::Cf2, &plain).carton.spec.creases.len(), spec.creases.len());
+    assert_eq!(import_ok(&text, Format::Cf2, &plain).carton.spec().creases.len(), spec.creases.len());
 }
 
 #[test]
@@ -572,7 +585,7 @@ fn dxf_as_cad_tools_write_it_polylines_units_and_layer_words() {
     let inch = format!("{}{entities}", header("9\n$INSUNITS\n70\n1\n"));
     let imported = import_ok(&inch, Format::Dxf, &ImportOptions::default());
     let c = &imported.carton;
-    assert_eq!((c.panels.len(), c.creases.len()), (2, 1), "{:?}", imported.warnings);
+    assert_eq!((c.panels().len(), c.creases().len()), (2, 1), "{:?}", imported.warnings);
     let (lo, hi) = c.extents();
     assert!((hi.x - lo.x - 101.6).abs() < 1e-9, "{lo} {hi}");
     assert!(
@@ -588,7 +601,7 @@ fn dxf_as_cad_tools_write_it_polylines_units_and_layer_words() {
         assert!(imported.warnings.iter().any(|w| w.contains("read as mm")), "{:?}", imported.warnings);
         assert!((imported.carton.extents().1.x - 4.0).abs() < 1e-9);
     }
-    let e = dieline::import(
+    let e = cartonfold::import_dieline(
         &format!("{}{entities}", header("9\n$INSUNITS\n70\n3\n")),
         Format::Dxf,
         &ImportOptions::default(),
@@ -596,7 +609,7 @@ fn dxf_as_cad_tools_write_it_polylines_units_and_layer_words() {
     .unwrap_err();
     assert_eq!(e.code, ErrorCode::Unit, "{e}");
     // Layer roles by whole words.
-    use cartonfold::dieline::{dxf::layer_role, Role};
+    use cartonfold::{layer_role, Role};
     for (layer, role) in [
         ("HALFCUT", Some(Role::Crease)),
         ("half-cut", Some(Role::Crease)),
@@ -623,7 +636,7 @@ fn slits_relief_cuts_and_short_creases_are_manufacturing_details_not_structure()
         .replace("L,1,2,0,0,0,100,0", "L,1,2,0,1,0,100,0");
     let imported = import_ok(&cf2(&body), Format::Cf2, &ImportOptions::default());
     let c = &imported.carton;
-    assert_eq!((c.panels.len(), c.creases.len()), (2, 1), "{:?}", imported.warnings);
+    assert_eq!((c.panels().len(), c.creases().len()), (2, 1), "{:?}", imported.warnings);
     let w = imported.warnings.join("\n");
     assert!(w.contains(", 20) (30.0 mm of cut): a slit, relief cut or notch"), "{w}");
     assert!(w.contains("ends free at (94, -20) (6.0 mm of cut)"), "{w}");
@@ -631,7 +644,7 @@ fn slits_relief_cuts_and_short_creases_are_manufacturing_details_not_structure()
     assert_eq!(plan(c, &PlanOptions::default()).unwrap().count.as_deref(), Some("1"));
     // A long crooked loose chain is an open outline, not a slit.
     let open = cf2("L,1,2,0,0,0,100,0\nL,1,1,0,100,0,100,60\nL,1,1,0,100,60,0,60\nL,1,1,0,0,0,0,-40\nL,1,1,0,0,-40,100,-40\nL,1,1,0,100,-40,100,0\n");
-    let e = dieline::import(&open, Format::Cf2, &ImportOptions::default()).unwrap_err();
+    let e = cartonfold::import_dieline(&open, Format::Cf2, &ImportOptions::default()).unwrap_err();
     assert_eq!(e.code, ErrorCode::OpenOutline, "{e}");
     assert!(e.message.contains("too long or crooked for a slit"), "{e}");
 }
@@ -644,14 +657,14 @@ fn an_offset_crease_keeps_its_place_unless_asked_to_move() {
         L,1,1,0,2,0,2,-40\nL,1,1,0,98,0,98,-40\nL,1,1,0,2,-40,98,-40\nL,1,2,0,2,-0.5,98,-0.5\n";
     let kept = import_ok(&cf2(body), Format::Cf2, &ImportOptions::default());
     let c = &kept.carton;
-    let base = &c.panels[c.base.index()];
+    let base = &c.panels()[c.base().index()];
     assert_eq!(base.pieces.len(), 2, "the body with its 0.5 mm step is one rigid body: {:?}", base.outline);
-    assert_eq!(c.creases[0].start.y, -0.5);
+    assert_eq!(c.creases()[0].start.y, -0.5);
     let moved = ImportOptions { snap_offset_creases: true, ..ImportOptions::default() };
     let snapped = import_ok(&cf2(body), Format::Cf2, &moved);
     let c = &snapped.carton;
-    assert_eq!(c.panels[c.base.index()].pieces.len(), 1);
-    assert_eq!(c.creases[0].start.y, 0.0);
+    assert_eq!(c.panels()[c.base().index()].pieces.len(), 1);
+    assert_eq!(c.creases()[0].start.y, 0.0);
     assert!(
         snapped.warnings.iter().any(|w| w.contains("sits 0.50 mm off the panel edge")),
         "{:?}",
@@ -665,7 +678,7 @@ fn units_and_board_are_explicit() {
     let square = r#"{"vertices_coords": [[0,0],[1,0],[1,1],[0,1],[0,2],[1,2]],
         "edges_vertices": [[0,1],[1,2],[2,3],[3,0],[2,5],[5,4],[4,3]],
         "edges_assignment": ["B","B","V","B","B","B","B"]}"#;
-    let e = dieline::import(square, Format::Fold, &ImportOptions::default()).unwrap_err();
+    let e = cartonfold::import_dieline(square, Format::Fold, &ImportOptions::default()).unwrap_err();
     assert_eq!((e.code, e.path.as_str()), (ErrorCode::Unit, "options.unit"), "{e}");
     let scaled =
         import_ok(square, Format::Fold, &ImportOptions { scale: Some(150.0), ..ImportOptions::default() });
@@ -683,10 +696,10 @@ fn units_and_board_are_explicit() {
         Format::Fold,
         &ImportOptions { scale: Some(150.0), thickness: Some(0.5), ..ImportOptions::default() },
     );
-    assert_eq!(given.carton.thickness, 0.5);
+    assert_eq!(given.carton.thickness(), 0.5);
     assert!(given.warnings.is_empty(), "{:?}", given.warnings);
     let both = ImportOptions { scale: Some(1.0), unit: Some("mm".into()), ..ImportOptions::default() };
-    assert_eq!(dieline::import(square, Format::Fold, &both).unwrap_err().path, "options.scale");
+    assert_eq!(cartonfold::import_dieline(square, Format::Fold, &both).unwrap_err().path, "options.scale");
 }
 
 #[test]
@@ -695,7 +708,7 @@ fn a_knife_bridge_drawn_as_a_gap_in_the_cut_is_closed() {
     let body = BASE_AND_FLAP
         .replace("L,1,1,0,0,-40,100,-40\n", "L,1,1,0,0,-40,49.6,-40\nL,1,1,0,50.4,-40,100,-40\n");
     let imported = import_ok(&cf2(&body), Format::Cf2, &ImportOptions::default());
-    assert_eq!(imported.carton.spec.panels.len(), 2);
+    assert_eq!(imported.carton.spec().panels.len(), 2);
     assert!(
         imported.warnings.iter().any(|w| w.contains("a 0.80 mm gap in the cut at")),
         "{:?}",
@@ -704,6 +717,6 @@ fn a_knife_bridge_drawn_as_a_gap_in_the_cut_is_closed() {
     // Wider than creaseOffset, it is an open outline.
     let wide =
         BASE_AND_FLAP.replace("L,1,1,0,0,-40,100,-40\n", "L,1,1,0,0,-40,45,-40\nL,1,1,0,55,-40,100,-40\n");
-    let e = dieline::import(&cf2(&wide), Format::Cf2, &ImportOptions::default()).unwrap_err();
+    let e = cartonfold::import_dieline(&cf2(&wide), Format::Cf2, &ImportOptions::default()).unwrap_err();
     assert_eq!(e.code, ErrorCode::OpenOutline, "{e}");
 }

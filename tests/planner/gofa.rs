@@ -1,10 +1,10 @@
 //! The robot cell and the GoFa export.
 
-use cartonfold::cell::paper_cell;
-use cartonfold::export::{gofa_program, rapid, ExportOptions, Primitive, Program};
+use cartonfold::paper_cell;
+use cartonfold::{gofa_program, rapid, ExportOptions, Primitive, Program};
 
-use cartonfold::kinematics::poses;
-use cartonfold::reach::grasp_local;
+use cartonfold::grasp_local;
+use cartonfold::poses;
 use cartonfold::PlanOptions;
 use cartonfold::DEFAULT_BUDGET;
 use cartonfold::{plan, preset, Carton, Criterion, ErrorCode, PresetParams};
@@ -99,7 +99,7 @@ fn arc_end_points_are_the_grasp_point_moved_by_the_kinematics() {
                     let k = c.crease_by_id(crease).unwrap();
                     let g = grasp_local(&c, k, *face);
                     let start =
-                        poses(&c, &c.angles(folded))[c.creases[k.index()].child.index()].then_local(&g);
+                        poses(&c, &c.angles(folded))[c.creases()[k.index()].child.index()].then_local(&g);
                     assert!(
                         (start.translation - glam::DVec3::from(pose.position)).length() < 0.01,
                         "{name} {crease}: grasp"
@@ -108,7 +108,7 @@ fn arc_end_points_are_the_grasp_point_moved_by_the_kinematics() {
                 }
                 Primitive::Fold { crease, segments, angle, .. } => {
                     let k = c.crease_by_id(crease).unwrap();
-                    let child = c.creases[k.index()].child.index();
+                    let child = c.creases()[k.index()].child.index();
                     folded |= k.bit();
                     let end = poses(&c, &c.angles(folded))[child].then_local(&grasp_at.unwrap());
                     let last = &segments.last().unwrap().end;
@@ -286,7 +286,7 @@ fn a_repeated_stabilizer_id_is_refused_where_it_repeats() {
     let c = Carton::from_spec(preset("paper-tray", &PresetParams::default()).unwrap()).unwrap();
     let mut cell = paper_cell(&c);
     let cup = cell.stabilizers.first().cloned().expect("the paper cell has stabilizers");
-    let named = |id: &str| cartonfold::cell::StabilizerSpec { id: id.to_owned(), ..cup.clone() };
+    let named = |id: &str| cartonfold::StabilizerSpec { id: id.to_owned(), ..cup.clone() };
     cell.stabilizers = vec![named("z"), named("b"), named("a"), named("b"), named("z")];
     let e = c.clone().with_cell(cell.clone()).unwrap_err();
     assert_eq!(e.code, ErrorCode::BadId);
@@ -320,7 +320,7 @@ fn no_unsafe_primitive_of_any_style_leaves_unmarked() {
             let base = &json["header"]["robot"]["base"];
             let [x, y, z] = [0, 1, 2].map(|k| base["position"][k].as_f64().unwrap());
             let [w, qx, qy, qz] = [0, 1, 2, 3].map(|k| base["orientation"][k].as_f64().unwrap());
-            let base = cartonfold::kinematics::Frame {
+            let base = cartonfold::Frame {
                 rotation: glam::DQuat::from_xyzw(qx, qy, qz, w),
                 translation: glam::DVec3::new(x, y, z),
             };
@@ -333,7 +333,7 @@ fn no_unsafe_primitive_of_any_style_leaves_unmarked() {
                         let j: [f64; 6] = std::array::from_fn(|k| j[k].as_f64().unwrap());
                         // The exported joints are rounded to 0.001°: a link within 0.1 mm of the
                         // bench may land either side.
-                        cartonfold::robot::lowest_link(&base, &j).1 < -0.1
+                        cartonfold::lowest_link(&base, &j).1 < -0.1
                     })
                 };
                 let bad = p["toolClear"] == false
@@ -404,13 +404,12 @@ fn an_unsafe_program_is_refused_naming_the_fold_unless_drafted() {
 #[test]
 fn a_no_robot_export_keeps_the_cartons_fixtures() {
     let mut spec = preset("paper-tray", &PresetParams::default()).unwrap();
-    let fence = cartonfold::model::FixtureSpec {
+    let fence = cartonfold::FixtureSpec {
         id: "fence".to_owned(),
         min: [-400.0, -400.0, 0.0],
         max: [-380.0, 400.0, 30.0],
     };
-    spec.cell =
-        Some(cartonfold::cell::CellSpec { fixtures: vec![fence], ..cartonfold::cell::CellSpec::default() });
+    spec.cell = Some(cartonfold::CellSpec { fixtures: vec![fence], ..cartonfold::CellSpec::default() });
     let c = Carton::from_spec(spec).unwrap();
     let p = plan(&c, &PlanOptions { top: 1, ..PlanOptions::default() }).unwrap();
     let program = gofa_program(&c, &p.sequences[0].order, &draft()).unwrap();
@@ -429,13 +428,13 @@ fn a_no_robot_export_keeps_the_cartons_fixtures() {
 /// fold as the plan did, so what a plan lists it exports (and says which check in provenance).
 #[test]
 fn the_export_checks_the_folds_as_the_plan_did() {
-    use cartonfold::collision::CheckMode;
+    use cartonfold::CheckMode;
     let mut found = 0;
     for name in ["paper-tray", "tray", "lidded-tray", "fefco-0201"] {
         let c = Carton::from_spec(preset(name, &PresetParams::default()).unwrap()).unwrap();
         let options = PlanOptions {
             top: 200,
-            check: cartonfold::collision::CheckOptions {
+            check: cartonfold::CheckOptions {
                 mode: CheckMode::Sampled { step_deg: 45.0 },
                 ..Default::default()
             },
@@ -486,7 +485,7 @@ fn rapid_is_ascii_and_names_only_predefined_zones() {
     assert!(text.contains("panel Einlage deg"));
     for line in text.lines().filter(|l| l.trim_start().starts_with("Move")) {
         let zone = line.split(", ").nth(if line.trim_start().starts_with("MoveC") { 3 } else { 2 }).unwrap();
-        assert!(cartonfold::cell::ZONES.contains(&zone), "{line}");
+        assert!(cartonfold::ZONES.contains(&zone), "{line}");
     }
     // A zone RAPID does not predefine is refused where the cell names it.
     let mut cell = paper_cell(&c);
@@ -507,7 +506,7 @@ fn each_link_shape_contains_its_collision_mesh() {
         println!("skipped: ../shared/gofa-crb15000 is absent");
         return;
     }
-    for hull in cartonfold::robot::ARM {
+    for hull in cartonfold::ARM {
         let bytes = std::fs::read(dir.join(format!("{}.stl", hull.name))).unwrap();
         let count = u32::from_le_bytes(bytes[80..84].try_into().unwrap()) as usize;
         assert_eq!(bytes.len(), 84 + 50 * count, "{}: a binary STL", hull.name);
@@ -543,8 +542,8 @@ fn each_link_shape_contains_its_collision_mesh() {
 /// bench; a pose that folds the arm down to a low horizontal wrist puts a link below it.
 #[test]
 fn the_lowest_link_is_found_in_the_bench_frame() {
-    use cartonfold::kinematics::Frame;
-    use cartonfold::robot::{link_frames, lowest_link, ARM};
+    use cartonfold::Frame;
+    use cartonfold::{arm_link_frames as link_frames, lowest_link, ARM};
     let base = Frame::IDENTITY;
     let frames = link_frames(&[0.0; 6]);
     let low = |k: usize, frames: &[Frame; 7]| {

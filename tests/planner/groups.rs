@@ -1,11 +1,11 @@
 //! Independent groups: a fold's verdict never depends on another group's state, and a carton
 //! counted group by group gets the plan the whole lattice gives.
 
-use cartonfold::collision::{CheckOptions, Checker};
-use cartonfold::groups::groups;
-use cartonfold::model::{CreaseSpec, PanelSpec, CARTON_FORMAT};
+use cartonfold::groups;
 use cartonfold::PlanOptions;
 use cartonfold::{plan, preset, Carton, CartonSpec, CreaseId, PresetParams};
+use cartonfold::{CheckOptions, Checker};
+use cartonfold::{CreaseSpec, PanelSpec, CARTON_FORMAT};
 
 use crate::gen::{random_carton, Rng};
 
@@ -96,10 +96,10 @@ fn the_groups_partition_the_folded_creases_and_the_presets_are_one_group() {
     // The corpus's hex box: every wall's region meets its neighbours', so it is one group.
     match std::fs::read_to_string("../shared/real-dielines/corpus/fold/rabbitear_hex-box-new.fold") {
         Ok(text) => {
-            use cartonfold::dieline::{self, Format, ImportOptions};
+            use cartonfold::{Format, ImportOptions};
             let options =
                 ImportOptions { scale: Some(0.5), thickness: Some(0.5), ..ImportOptions::default() };
-            let hex = dieline::import(&text, Format::Fold, &options).unwrap().carton;
+            let hex = cartonfold::import_dieline(&text, Format::Fold, &options).unwrap().carton;
             assert_eq!(groups(&hex, hex.full_mask()).len(), 1);
         }
         Err(_) => eprintln!("skipped: ../shared is not here (the corpus hex box)"),
@@ -135,7 +135,7 @@ fn a_folds_verdict_ignores_the_other_groups() {
                     checker.check_fold(mask, c),
                     alone,
                     "{}: {} from {mask:#x}",
-                    carton.name,
+                    carton.name(),
                     c.index()
                 );
                 compared += 1;
@@ -155,10 +155,10 @@ fn counting_group_by_group_gives_the_whole_lattices_plan() {
         for top in [1, 30] {
             let whole = plan(&carton, &PlanOptions { top, groups: false, ..PlanOptions::default() }).unwrap();
             let split = plan(&carton, &PlanOptions { top, ..PlanOptions::default() }).unwrap();
-            assert_eq!(split.count, whole.count, "{}", carton.name);
-            assert_eq!(split.sequences, whole.sequences, "{}", carton.name);
-            assert_eq!(split.blocked, whole.blocked, "{}", carton.name);
-            assert_eq!(split.complete, whole.complete, "{}", carton.name);
+            assert_eq!(split.count, whole.count, "{}", carton.name());
+            assert_eq!(split.sequences, whole.sequences, "{}", carton.name());
+            assert_eq!(split.blocked, whole.blocked, "{}", carton.name());
+            assert_eq!(split.complete, whole.complete, "{}", carton.name());
             grouped += usize::from(split.stats != whole.stats);
             with_blocked += usize::from(!whole.blocked.is_empty());
         }
@@ -177,7 +177,7 @@ fn the_comb_of_64_flaps_counts_64_factorial() {
     let carton = Carton::from_json(&text).unwrap();
     assert_eq!(groups(&carton, carton.full_mask()).len(), 64);
     let p = plan(&carton, &PlanOptions { top: 3, ..PlanOptions::default() }).unwrap();
-    let factorial = (2..=64u64).fold(cartonfold::count::Count::one(), |f, k| f.times(k));
+    let factorial = (2..=64u64).fold(cartonfold::Count::one(), |f, k| f.times(k));
     assert_eq!(p.count, Some(factorial.to_string()));
     assert_eq!(p.sequences.len(), 3);
     assert!(p.blocked.is_empty());
@@ -202,14 +202,14 @@ fn an_overlapping_folded_carton_counts_zero_without_a_search() {
             continue;
         }
         overlapping += 1;
-        assert_eq!(whole.count.as_deref(), Some("0"), "{}", carton.name);
+        assert_eq!(whole.count.as_deref(), Some("0"), "{}", carton.name());
         assert!(whole.sequences.is_empty());
         for options in [
             PlanOptions { top: 5, count: false, ..PlanOptions::default() },
             PlanOptions { top: 5, max_states: 2, groups: false, ..PlanOptions::default() },
         ] {
             let quick = plan(&carton, &options).unwrap();
-            assert_eq!(quick.count.as_deref(), Some("0"), "{}", carton.name);
+            assert_eq!(quick.count.as_deref(), Some("0"), "{}", carton.name());
             assert!(quick.sequences.is_empty() && quick.count_unknown.is_none());
             // Not counted: not a single fold checked.
             assert!(options.count || quick.stats.transitions_checked == 0);
@@ -230,9 +230,9 @@ fn the_corpus_hex_box_counts_zero_within_the_default_budget() {
         eprintln!("skipped: ../shared is not here (the corpus hex box)");
         return;
     };
-    use cartonfold::dieline::{self, Format, ImportOptions};
+    use cartonfold::{Format, ImportOptions};
     let options = ImportOptions { unit: Some("mm".into()), ..ImportOptions::default() };
-    let hex = dieline::import(&text, Format::Fold, &options).unwrap().carton;
+    let hex = cartonfold::import_dieline(&text, Format::Fold, &options).unwrap().carton;
     let p = plan(&hex, &PlanOptions::default()).unwrap();
     assert_eq!((p.count.as_deref(), p.sequences.len(), p.final_overlaps.len()), (Some("0"), 0, 24));
     assert_eq!((p.stats.states_expanded, p.stats.subtree_sets), (0, 0), "answered from the overlaps");

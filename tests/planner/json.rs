@@ -2,10 +2,10 @@
 //! of real documents: carton specs, a cell, plan options. The test knows where it put each
 //! mistake, so it checks the reported path against that place.
 
-use cartonfold::cell::{paper_cell, CellSpec};
-use cartonfold::json::{self, Json, Read};
 use cartonfold::PlanOptionsSpec;
+use cartonfold::{paper_cell, CellSpec};
 use cartonfold::{preset, Carton, CartonSpec, PresetParams};
+use cartonfold::{FromJson as Read, Json};
 use serde_json::{json, Value};
 
 /// Every JSON pointer to a value in `v`, the document first.
@@ -100,13 +100,13 @@ fn mistakes(doc: &Value) -> Vec<Mistake> {
 
 /// Every mistake's error names its place; returns how many were refused.
 fn agree<T: Read + PartialEq + std::fmt::Debug>(doc: &Value) -> usize {
-    let good: T = json::from_str(&doc.to_string()).unwrap();
+    let good: T = cartonfold::from_json(&doc.to_string()).unwrap();
     // A key written with an escape is the same key.
     let escaped = doc.to_string().replace("\"line\"", "\"li\\u006ee\"");
-    assert_eq!(json::from_str::<T>(&escaped).unwrap(), good);
+    assert_eq!(cartonfold::from_json::<T>(&escaped).unwrap(), good);
     let mut failures = 0;
     for Mistake { text, place, exact } in mistakes(doc) {
-        let Err(e) = json::from_str::<T>(&text) else { continue };
+        let Err(e) = cartonfold::from_json::<T>(&text) else { continue };
         failures += 1;
         if let Some(place) = place {
             let named = if exact { e.path == place } else { within(&e.path, &place) };
@@ -121,7 +121,7 @@ fn json_errors_name_the_value_the_mistake_is_in() {
     let tray = serde_json::to_value(preset("tray", &PresetParams::default()).unwrap()).unwrap();
     let mut with_cell =
         serde_json::to_value(preset("paper-tray", &PresetParams::default()).unwrap()).unwrap();
-    let carton = Carton::from_spec(json::from_str(&with_cell.to_string()).unwrap()).unwrap();
+    let carton = Carton::from_spec(cartonfold::from_json(&with_cell.to_string()).unwrap()).unwrap();
     let cell = serde_json::to_value(paper_cell(&carton)).unwrap();
     with_cell["cell"] = cell.clone();
     let options = json!({ "rank": ["aerial", "maxDim"], "top": 5, "check": "sampled", "toleranceAngle": 2, "budget": 1e9 });
@@ -137,18 +137,21 @@ fn json_errors_name_the_value_the_mistake_is_in() {
 /// finite (JavaScript reads it as Infinity) and is named.
 #[test]
 fn the_tree_reads_like_json_parse() {
-    let v = json::parse(r#"{"a": 1, "b": [true, null], "a": "x"}"#).unwrap();
+    let v = cartonfold::parse_json(r#"{"a": 1, "b": [true, null], "a": "x"}"#).unwrap();
     let expected = Json::Object(vec![
         ("a".into(), Json::String("x".into())),
         ("b".into(), Json::Array(vec![Json::Bool(true), Json::Null])),
     ]);
     assert_eq!(v, expected);
-    assert_eq!(json::parse("18446744073709551615").unwrap(), Json::Number(18_446_744_073_709_551_615.0));
-    assert_eq!(json::parse("-0.0").unwrap(), Json::Number(-0.0));
-    let e = json::parse(r#"{"panels": [{"outline": [[1e999, 0]]}]}"#).unwrap_err();
+    assert_eq!(
+        cartonfold::parse_json("18446744073709551615").unwrap(),
+        Json::Number(18_446_744_073_709_551_615.0)
+    );
+    assert_eq!(cartonfold::parse_json("-0.0").unwrap(), Json::Number(-0.0));
+    let e = cartonfold::parse_json(r#"{"panels": [{"outline": [[1e999, 0]]}]}"#).unwrap_err();
     assert_eq!((e.code, e.path.as_str()), (cartonfold::ErrorCode::NotFinite, "panels[0].outline[0][0]"));
-    let e = json::from_str::<PlanOptionsSpec>(r#"{"top": 1.5}"#).unwrap_err();
+    let e = cartonfold::from_json::<PlanOptionsSpec>(r#"{"top": 1.5}"#).unwrap_err();
     assert_eq!(e.path, "top");
-    let e = json::from_str::<PlanOptionsSpec>(r#"{"top": -1}"#).unwrap_err();
+    let e = cartonfold::from_json::<PlanOptionsSpec>(r#"{"top": -1}"#).unwrap_err();
     assert!(e.message.contains("non-negative"), "{e}");
 }

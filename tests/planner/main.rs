@@ -1,10 +1,10 @@
 //! Facts about the planner a user would recognise, on the public API.
 
-use cartonfold::collision::{CheckMode, CheckOptions, Checker};
-use cartonfold::kinematics::{centres, connectivity, dimensions, poses};
 use cartonfold::PlanOptions;
 use cartonfold::DEFAULT_BUDGET;
+use cartonfold::{centres, connectivity, dimensions, poses};
 use cartonfold::{plan, preset, Body, Carton, Criterion, ErrorCode, PresetParams, SearchMode};
+use cartonfold::{CheckMode, CheckOptions, Checker};
 use serde_json::{json, Value};
 
 fn carton(v: Value) -> Carton {
@@ -155,7 +155,7 @@ fn the_continuous_check_catches_a_thin_obstacle_the_5_degree_sampled_check_tunne
 #[test]
 fn the_paper_tray_has_more_than_100_sequences_ranked_by_aerial_then_maxdim() {
     let c = preset_carton("paper-tray");
-    assert_eq!(c.creases.len(), 7);
+    assert_eq!(c.creases().len(), 7);
     let options = PlanOptions { top: 10_000, ..PlanOptions::default() };
     let p = plan(&c, &options).unwrap();
     let count: u64 = p.count.as_deref().unwrap().parse().unwrap();
@@ -253,7 +253,7 @@ fn every_preset_folds_into_a_collision_free_box() {
     for name in ["paper-tray", "tray", "lidded-tray"] {
         let c = preset_carton(name);
         let mut checker = Checker::new(&c, CheckOptions::default()).unwrap();
-        let finals: Vec<f64> = c.creases.iter().map(|k| k.final_angle).collect();
+        let finals: Vec<f64> = c.creases().iter().map(|k| k.final_angle).collect();
         assert!(checker.collisions(&finals).is_empty(), "{name}: {:?}", checker.collisions(&finals));
         let p = plan(&c, &PlanOptions { top: 1, ..PlanOptions::default() }).unwrap();
         assert!(p.count.as_deref() != Some("0"), "{name} has a valid sequence");
@@ -286,7 +286,7 @@ fn plans_are_identical_run_after_run() {
 #[test]
 fn the_papers_matrices_describe_the_tree() {
     let c = preset_carton("paper-tray");
-    let ids: Vec<&str> = c.panels.iter().map(|p| p.id.as_str()).collect();
+    let ids: Vec<&str> = c.panels().iter().map(|p| p.id.as_str()).collect();
     let at = |id: &str| ids.iter().position(|p| *p == id).unwrap();
     let cm = connectivity(&c);
     assert_eq!(cm[at("back")][at("back-left")], 1, "the back wall carries its corner flap");
@@ -383,7 +383,7 @@ fn bad_input_names_the_field_and_never_panics() {
     let huge = good.to_string().replace("\"thickness\":2", "\"thickness\":1e400");
     assert_eq!(Carton::from_json(&huge).unwrap_err().path, "thickness");
     // NaN cannot be written in JSON but can be built in code (and arrives from JavaScript).
-    let mut spec: cartonfold::CartonSpec = cartonfold::json::from_str(&good.to_string()).unwrap();
+    let mut spec: cartonfold::CartonSpec = cartonfold::from_json(&good.to_string()).unwrap();
     spec.creases[0].final_angle = f64::NAN;
     let e = Carton::from_spec(spec).unwrap_err();
     assert_eq!((e.path.as_str(), e.code), ("creases[0].final", ErrorCode::NotFinite));
@@ -627,7 +627,7 @@ fn on_random_small_cartons_memo_tree_and_brute_force_counts_agree() {
         let brute = brute_force(&c);
         let n = c.folded_creases().count();
         let factorial: u64 = (1..=n as u64).product();
-        assert_eq!(memo.count, Some(brute.to_string()), "memo vs brute force on {:?}", c.spec);
+        assert_eq!(memo.count, Some(brute.to_string()), "memo vs brute force on {:?}", c.spec());
         assert_eq!(tree.count, memo.count);
         assert_eq!(tree.sequences, memo.sequences);
         assert_eq!(tree.blocked, memo.blocked);
@@ -661,7 +661,7 @@ fn a_non_convex_panel_collides_with_every_piece() {
         carton(v)
     };
     let c = spec(true);
-    assert_eq!(c.panels[1].pieces.len(), 2);
+    assert_eq!(c.panels()[1].pieces.len(), 2);
     let p = plan(&c, &PlanOptions::default()).unwrap();
     assert_eq!(p.count.as_deref(), Some("0"));
     assert_eq!(p.blocked.len(), 2, "{:?}", p.blocked);
@@ -688,6 +688,7 @@ mod gen;
 mod gofa;
 mod groups;
 mod json;
+mod modules;
 mod motion;
 mod relevance;
 mod robustness;

@@ -1,14 +1,14 @@
 //! The arm's motion check: one inverse-kinematics branch tracked along each fold, the whole arm
 //! clear of the bench, the carton and the fixtures.
 
-use cartonfold::cell::paper_cell;
-use cartonfold::collision::{CheckOptions, Checker};
-use cartonfold::kinematics::{poses, Frame};
-use cartonfold::motion::{grasps, FoldMotion, Scene, Stage, CLEARANCE, MAX_JUMP, MIN_DEXTERITY};
-use cartonfold::reach::Face;
-use cartonfold::robot::{self, ARM, LIMITS};
+use cartonfold::paper_cell;
+use cartonfold::GraspFace as Face;
 use cartonfold::PlanOptions;
+use cartonfold::{grasps, FoldMotion, Scene, Stage, MAX_JUMP, MIN_DEXTERITY, MOTION_CLEARANCE as CLEARANCE};
 use cartonfold::{plan, preset, Carton, Criterion, PresetParams};
+use cartonfold::{poses, Frame};
+use cartonfold::{CheckOptions, Checker};
+use cartonfold::{ARM, JOINT_LIMITS as LIMITS};
 use parry3d::shape::ConvexPolyhedron;
 use serde_json::json;
 
@@ -23,7 +23,7 @@ fn with_paper_cell(c: Carton) -> Carton {
 /// arm model, grown by their rounding) `CLEARANCE` clear of the bench and of every panel posed at
 /// the station's crease angle.
 fn verify(c: &Carton, folded: u64, crease: usize, m: &Stage) {
-    let cell = c.cell.as_ref().unwrap();
+    let cell = c.cell().unwrap();
     let robot = cell.robot.as_ref().unwrap();
     let tcp_length = cell.tool.tcp_length;
     let links: Vec<ConvexPolyhedron> = ARM
@@ -33,9 +33,9 @@ fn verify(c: &Carton, folded: u64, crease: usize, m: &Stage) {
             ConvexPolyhedron::from_convex_hull(&pts).unwrap()
         })
         .collect();
-    let t = c.thickness;
+    let t = c.thickness();
     let pieces: Vec<(usize, ConvexPolyhedron)> = c
-        .panels
+        .panels()
         .iter()
         .enumerate()
         .flat_map(|(p, panel)| {
@@ -50,7 +50,7 @@ fn verify(c: &Carton, folded: u64, crease: usize, m: &Stage) {
     assert_eq!(m.path.len(), m.tcps.len());
     let mut least = f64::INFINITY;
     for (k, q) in m.path.iter().enumerate() {
-        let tcp = robot.base.then_local(&robot::forward(q, tcp_length));
+        let tcp = robot.base.then_local(&cartonfold::arm_forward(q, tcp_length));
         assert!((tcp.translation - m.tcps[k].translation).length() < 0.1, "station {k}: TCP off");
         assert!(tcp.rotation.angle_between(m.tcps[k].rotation) < 0.1f64.to_radians(), "station {k}");
         for (j, l) in LIMITS.iter().enumerate() {
@@ -60,14 +60,14 @@ fn verify(c: &Carton, folded: u64, crease: usize, m: &Stage) {
             let step = q.iter().zip(&m.path[k - 1]).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
             assert!(step <= MAX_JUMP, "station {k}: a joint steps {step}°");
             assert!((m.angles[k] - m.angles[k - 1]).abs() <= 1.0 + 1e-9, "station {k}: the arc jumps");
-            assert!(robot::dexterity(q, tcp_length) >= MIN_DEXTERITY, "station {k}");
+            assert!(cartonfold::arm_dexterity(q, tcp_length) >= MIN_DEXTERITY, "station {k}");
         }
-        let (_, low) = robot::lowest_link(&robot.base, q);
+        let (_, low) = cartonfold::lowest_link(&robot.base, q);
         assert!(low >= CLEARANCE, "station {k}: a link {low} mm over the bench");
         let mut angles = c.angles(folded);
         angles[crease] = m.angles[k];
         let frames = poses(c, &angles);
-        let posed = robot::link_frames(q);
+        let posed = cartonfold::arm_link_frames(q);
         for ((hull, shape), f) in ARM.iter().zip(&links).zip(&posed) {
             let at = pose(&robot.base.then_local(f));
             for (p, piece) in &pieces {
@@ -85,7 +85,7 @@ fn verify(c: &Carton, folded: u64, crease: usize, m: &Stage) {
 fn scene_fold(c: &Carton, order: &[&str], index: usize) -> Result<FoldMotion, String> {
     let order: Vec<String> = order.iter().map(|s| (*s).to_owned()).collect();
     let order = cartonfold::parse_order(c, &order).unwrap();
-    let cell = c.cell.as_ref().unwrap();
+    let cell = c.cell().unwrap();
     let robot = cell.robot.as_ref().unwrap();
     let scene = Scene::new(c, cell, robot);
     let mut checker = Checker::new(c, CheckOptions::default()).unwrap();
@@ -127,7 +127,7 @@ fn a_fold_only_the_outside_face_can_make() {
         "creases": [{ "id": "1", "parent": "B", "child": "W", "line": [[300, 0], [0, 0]], "initial": 90, "final": 178 }]
     });
     let c = with_paper_cell(Carton::from_json(&spec.to_string()).unwrap());
-    let cell = c.cell.as_ref().unwrap();
+    let cell = c.cell().unwrap();
     let robot = cell.robot.as_ref().unwrap();
     let scene = Scene::new(&c, cell, robot);
     let mut checker = Checker::new(&c, CheckOptions::default()).unwrap();

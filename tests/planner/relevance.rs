@@ -1,10 +1,10 @@
 //! The relevance caches are exact: a cached verdict equals a direct check, and plans are the
 //! same with the caches on and off.
 
-use cartonfold::collision::{CheckMode, CheckOptions, Checker};
-use cartonfold::relevance::Relevance;
 use cartonfold::PlanOptions;
+use cartonfold::Relevance;
 use cartonfold::{plan, preset, Carton, CreaseId, PresetParams, SearchMode};
+use cartonfold::{CheckMode, CheckOptions, Checker};
 
 use crate::gen::{random_carton, Rng};
 
@@ -31,7 +31,7 @@ fn compare(carton: &Carton, check: CheckOptions, rng: &mut Rng, states: usize) -
                 continue;
             }
             let (a, b) = (cached.check_fold(mask, c), direct.check_fold(mask, c));
-            assert_eq!(a, b, "{}: folding {} from {mask:#x}", carton.name, carton.creases[c.index()].id);
+            assert_eq!(a, b, "{}: folding {} from {mask:#x}", carton.name(), carton.creases()[c.index()].id);
         }
     }
     let stats = cached.cache.as_ref().unwrap().stats;
@@ -75,10 +75,15 @@ fn a_view_from_kept_poses_equals_one_posed_afresh() {
             let mask = active.iter().filter(|_| rng.chance(p)).fold(0, |m, c| m | c.bit());
             let fresh = Checker::new(carton, check).unwrap().view(mask);
             let view = warm.view(mask);
-            assert_eq!(view.frames(), fresh.frames(), "{}: {mask:#x}", carton.name);
-            assert_eq!(view.frames(), &cartonfold::kinematics::poses(carton, &carton.angles(mask))[..]);
-            for k in 0..carton.panels.len() {
-                assert_eq!(view.panel_box(k), fresh.panel_box(k), "{}: panel {k} at {mask:#x}", carton.name);
+            assert_eq!(view.frames(), fresh.frames(), "{}: {mask:#x}", carton.name());
+            assert_eq!(view.frames(), &cartonfold::poses(carton, &carton.angles(mask))[..]);
+            for k in 0..carton.panels().len() {
+                assert_eq!(
+                    view.panel_box(k),
+                    fresh.panel_box(k),
+                    "{}: panel {k} at {mask:#x}",
+                    carton.name()
+                );
             }
             warm.recycle(view);
         }
@@ -88,19 +93,19 @@ fn a_view_from_kept_poses_equals_one_posed_afresh() {
 #[test]
 fn plans_are_the_same_with_relevance_on_and_off() {
     let mut rng = Rng::new(0x0e1e_7a4c_e000_0002);
-    let mut cartons: Vec<Carton> = presets().into_iter().filter(|c| c.creases.len() <= 12).collect();
+    let mut cartons: Vec<Carton> = presets().into_iter().filter(|c| c.creases().len() <= 12).collect();
     cartons.extend((0..30).map(|_| Carton::from_spec(random_carton(&mut rng, 8)).unwrap()));
     for carton in &cartons {
         for mode in [SearchMode::Memo, SearchMode::Tree] {
-            if mode == SearchMode::Tree && carton.creases.len() > 8 {
+            if mode == SearchMode::Tree && carton.creases().len() > 8 {
                 continue;
             }
             let on = PlanOptions { top: 200, mode, budget: u64::MAX >> 11, ..PlanOptions::default() };
             let off = PlanOptions { relevance: false, ..on.clone() };
             let (a, b) = (plan(carton, &on).unwrap(), plan(carton, &off).unwrap());
-            assert_eq!(a.count, b.count, "{}", carton.name);
-            assert_eq!(a.sequences, b.sequences, "{}", carton.name);
-            assert_eq!(a.blocked, b.blocked, "{}", carton.name);
+            assert_eq!(a.count, b.count, "{}", carton.name());
+            assert_eq!(a.sequences, b.sequences, "{}", carton.name());
+            assert_eq!(a.blocked, b.blocked, "{}", carton.name());
             assert_eq!(a.stats.transitions_checked, b.stats.transitions_checked);
             assert!(a.stats.collision_queries <= b.stats.collision_queries);
         }
@@ -111,7 +116,7 @@ fn plans_are_the_same_with_relevance_on_and_off() {
 fn the_bounded_best_first_search_lists_the_exact_top_k() {
     use cartonfold::Criterion::{AerialFolds, MaxDim, Volume};
     let mut rng = Rng::new(0x0e1e_7a4c_e000_0003);
-    let mut cartons: Vec<Carton> = presets().into_iter().filter(|c| c.creases.len() <= 12).collect();
+    let mut cartons: Vec<Carton> = presets().into_iter().filter(|c| c.creases().len() <= 12).collect();
     cartons.extend((0..40).map(|_| Carton::from_spec(random_carton(&mut rng, 9)).unwrap()));
     let (mut counted_sets, mut open_sets) = (0, 0);
     for carton in &cartons {
@@ -121,7 +126,7 @@ fn the_bounded_best_first_search_lists_the_exact_top_k() {
             let counted = PlanOptions { rank, top: 25, budget: u64::MAX >> 11, ..PlanOptions::default() };
             let open = PlanOptions { count: false, ..counted.clone() };
             let (a, b) = (plan(carton, &counted).unwrap(), plan(carton, &open).unwrap());
-            assert_eq!(a.sequences, b.sequences, "{} by {:?}", carton.name, counted.rank);
+            assert_eq!(a.sequences, b.sequences, "{} by {:?}", carton.name(), counted.rank);
             if !a.final_overlaps.is_empty() {
                 // Overlapping when folded: no sequence exists, and the plan says so without a search.
                 assert_eq!((b.count.as_deref(), a.count.as_deref()), (Some("0"), Some("0")));

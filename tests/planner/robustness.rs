@@ -4,9 +4,9 @@
 
 use std::path::PathBuf;
 
-use cartonfold::dieline::{self, Format, ImportOptions, MAX_NEAR_PAIRS};
 use cartonfold::ErrorCode;
 use cartonfold::{plan, plan_with_progress, preset, Carton, PresetParams, SearchMode};
+use cartonfold::{Format, ImportOptions, MAX_NEAR_PAIRS};
 use cartonfold::{PlanOptions, PlanOptionsSpec};
 use cartonfold::{DEFAULT_BUDGET, TICK};
 
@@ -34,7 +34,7 @@ fn d1_thousands_of_coincident_lines_are_read_once_and_refused_for_what_is_left()
         ("d1-coincident-edges-19990.fold", Format::Fold),
     ] {
         let Some(text) = shared(name) else { continue };
-        let e = dieline::import(&text, format, &options()).unwrap_err();
+        let e = cartonfold::import_dieline(&text, format, &options()).unwrap_err();
         // One line is left once the repeats are read once: no closed outline.
         assert_eq!(e.code, ErrorCode::OpenOutline, "{name}: {e}");
     }
@@ -49,7 +49,7 @@ fn lines_overlapping_in_millions_of_pairs_are_refused_before_they_are_collected(
         text += &format!("L,1,1,0,0,{d:.5},100,{:.5}\n", 100.0 + d);
     }
     text += "END\n$EOF\n";
-    let e = dieline::import(&text, Format::Cf2, &options()).unwrap_err();
+    let e = cartonfold::import_dieline(&text, Format::Cf2, &options()).unwrap_err();
     assert_eq!(e.code, ErrorCode::TooMany, "{e}");
     assert!(e.message.contains(&MAX_NEAR_PAIRS.to_string()), "{e}");
 }
@@ -60,7 +60,7 @@ fn d2_ignored_items_count_against_the_expansion_bound() {
         [("d2-ignored-lines-x1000.cf2", Format::Cf2), ("d2-ignored-entities-x1000.dxf", Format::Dxf)]
     {
         let Some(text) = shared(name) else { continue };
-        let e = dieline::import(&text, format, &options()).unwrap_err();
+        let e = cartonfold::import_dieline(&text, format, &options()).unwrap_err();
         assert_eq!(e.code, ErrorCode::TooMany, "{name}: {e}");
         assert!(e.message.contains("ignored ones included"), "{name}: {e}");
     }

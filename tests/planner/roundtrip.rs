@@ -1,7 +1,7 @@
 //! Round trips as a property: every valid random carton written as CF2, DXF and FOLD reads back
 //! to the same panels, creases and plan (count and blocked folds).
 
-use cartonfold::dieline::Format;
+use cartonfold::Format;
 use cartonfold::PlanOptions;
 use cartonfold::{plan, Carton};
 

@@ -2,11 +2,11 @@
 //! no completion, and its aerial figures never exceed the true ones; plans over the live sets
 //! are those over every set.
 
-use cartonfold::collision::{CheckOptions, Checker};
-use cartonfold::cost::is_aerial_in;
-use cartonfold::subtrees::{relax, Relaxation};
+use cartonfold::is_aerial_in;
 use cartonfold::PlanOptions;
 use cartonfold::{plan, preset, Carton, CreaseId, PresetParams};
+use cartonfold::{relax, Relaxation};
+use cartonfold::{CheckOptions, Checker};
 
 use crate::gen::{random_carton, Rng};
 
@@ -103,7 +103,7 @@ fn a_set_the_relaxation_calls_dead_has_no_completion_and_its_figures_are_lower_b
                 caught += usize::from(!alive);
                 continue;
             };
-            assert!(alive, "{}: {mask:#x} can be completed", carton.name);
+            assert!(alive, "{}: {mask:#x} can be completed", carton.name());
             let mut figures = Vec::new();
             for v in r.singles.iter().map(|t| t.to_go(mask).unwrap()) {
                 figures.push(v[0]);
@@ -115,7 +115,7 @@ fn a_set_the_relaxation_calls_dead_has_no_completion_and_its_figures_are_lower_b
                 assert!(
                     f <= t,
                     "{}: {mask:#x}, part {k:#x}: {f} aerial folds alone, {t} in the carton",
-                    carton.name
+                    carton.name()
                 );
             }
         }
@@ -146,24 +146,24 @@ fn a_carton_counted_over_its_live_sets_gets_the_plan_of_every_set() {
             Ok(b) => b,
             // Neither the live sets nor the best-first search's fit in maxStates.
             Err(e) => {
-                assert_eq!(e.path, "options.maxStates", "{}: {e}", carton.name);
+                assert_eq!(e.path, "options.maxStates", "{}: {e}", carton.name());
                 continue;
             }
         };
-        assert_eq!(a.blocked_sets, None, "{}", carton.name);
-        assert_eq!(a.sequences, b.sequences, "{}", carton.name);
+        assert_eq!(a.blocked_sets, None, "{}", carton.name());
+        assert_eq!(a.sequences, b.sequences, "{}", carton.name());
         if b.count_unknown.is_some() {
             // Live sets outnumber maxStates too: the best-first search.
             assert_eq!(b.blocked_sets, Some("visited"));
             continue;
         }
-        assert_eq!(a.count, b.count, "{}", carton.name);
-        assert!(b.blocked_sets == Some("live") || b.count.as_deref() == Some("0"), "{}", carton.name);
+        assert_eq!(a.count, b.count, "{}", carton.name());
+        assert!(b.blocked_sets == Some("live") || b.count.as_deref() == Some("0"), "{}", carton.name());
         assert!(b.stats.states_expanded <= a.stats.states_expanded);
         // A fold blocked in a live set is blocked there in the whole lattice too.
         for f in &b.blocked {
             let g = a.blocked.iter().find(|g| g.crease == f.crease).unwrap();
-            assert!(f.states <= g.states, "{}: {}", carton.name, f.crease);
+            assert!(f.states <= g.states, "{}: {}", carton.name(), f.crease);
         }
         live_plans += 1;
     }

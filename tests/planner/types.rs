@@ -57,10 +57,7 @@ fn the_error_code_union_lists_every_code_thrown() {
 
 #[test]
 fn the_preset_name_union_is_every_preset() {
-    let names: BTreeSet<String> = cartonfold::presets()
-        .iter()
-        .chain(&cartonfold::presets::BENCH_CARTONS)
-        .map(|p| p.name.to_owned())
-        .collect();
+    let names: BTreeSet<String> =
+        cartonfold::presets().iter().chain(&cartonfold::BENCH_CARTONS).map(|p| p.name.to_owned()).collect();
     assert_eq!(union("PresetName"), names);
 }

@@ -5,9 +5,9 @@
 use std::collections::HashSet;
 use std::time::{Duration, Instant};
 
-use cartonfold::collision::{CheckMode, CheckOptions, Checker};
 use cartonfold::{plan, preset, Carton, CreaseId, PresetParams};
 use cartonfold::{tree_work, PlanOptions, SearchMode};
+use cartonfold::{CheckMode, CheckOptions, Checker};
 
 /// The tree search is run (not only counted) when it makes at most this many fold checks.
 const TREE_RUN_LIMIT: u64 = 400_000;
@@ -103,7 +103,7 @@ pub fn run(quick: bool, only_scale: bool) -> Result<String, String> {
         };
         search += &format!(
             "{name:<13} {:>7} {:>5} {:>10}  {:>14}  {:<20} {:>11.0}×  {:>9}  {:>10}  {:>10}\n",
-            carton.creases.len(),
+            carton.creases().len(),
             memo.stats.states_expanded,
             memo.count.as_deref().unwrap_or("?"),
             memo.stats.transitions_checked,
@@ -162,7 +162,7 @@ fn compare_checks(name: &str, carton: &Carton, t: &[(u64, CreaseId)], reps: usiz
 /// Every style written as CF2, DXF and FOLD and read back: file size, import time beside the
 /// style's own plan time, and whether the import plans to the same count.
 fn dieline_table(reps: usize) -> Result<String, String> {
-    use cartonfold::dieline::{self, Format, ImportOptions};
+    use cartonfold::{Format, ImportOptions};
     let mut out = String::from(
         "\nevery style through its dielines: import (arrangement, panels, tree) vs planning it\n\
          style            creases  sequences      plan     format    bytes    import   import/plan  same count\n",
@@ -172,18 +172,18 @@ fn dieline_table(reps: usize) -> Result<String, String> {
         let (plan_time, reference) = timed(reps.min(3), || plan(&carton, &unbounded()));
         let reference = reference.map_err(|e| e.to_string())?;
         for format in [Format::Cf2, Format::Dxf, Format::Fold] {
-            let text = dieline::write(&carton, format);
+            let text = cartonfold::write_dieline(&carton, format);
             // The generator's angles and base, named by the imported ids (CF2 and DXF carry none).
-            let first =
-                dieline::import(&text, format, &ImportOptions::default()).map_err(|e| e.to_string())?;
-            let options = same_angles(&carton, &first.carton.spec);
-            let (t, imported) = timed(reps, || dieline::import(&text, format, &options));
+            let first = cartonfold::import_dieline(&text, format, &ImportOptions::default())
+                .map_err(|e| e.to_string())?;
+            let options = same_angles(&carton, first.carton.spec());
+            let (t, imported) = timed(reps, || cartonfold::import_dieline(&text, format, &options));
             let imported = imported.map_err(|e| e.to_string())?.carton;
             let count = plan(&imported, &unbounded()).map_err(|e| e.to_string())?.count;
             out += &format!(
                 "{:<16} {:>7} {:>10} {:>9}  {:<6} {:>9} {:>9} {:>12.4}  {}\n",
                 info.name,
-                carton.creases.len(),
+                carton.creases().len(),
                 reference.count.as_deref().unwrap_or("?"),
                 ms(plan_time),
                 format!("{format:?}").to_lowercase(),
@@ -198,20 +198,20 @@ fn dieline_table(reps: usize) -> Result<String, String> {
 }
 
 /// Import options giving `imported` the original's base and fold angles, matched by geometry.
-fn same_angles(original: &Carton, imported: &cartonfold::CartonSpec) -> cartonfold::dieline::ImportOptions {
+fn same_angles(original: &Carton, imported: &cartonfold::CartonSpec) -> cartonfold::ImportOptions {
     let near = |a: [f64; 2], b: glam::DVec2| (a[0] - b.x).abs() < 1e-6 && (a[1] - b.y).abs() < 1e-6;
     let angles = imported
         .creases
         .iter()
         .filter_map(|c| {
-            let o = original.creases.iter().find(|o| {
+            let o = original.creases().iter().find(|o| {
                 (near(c.line[0], o.start) && near(c.line[1], o.end))
                     || (near(c.line[0], o.end) && near(c.line[1], o.start))
             })?;
             Some((c.id.clone(), o.final_angle))
         })
         .collect();
-    let base = &original.panels[original.base.index()].outline;
+    let base = &original.panels()[original.base().index()].outline;
     let base = imported
         .panels
         .iter()
@@ -219,12 +219,7 @@ fn same_angles(original: &Carton, imported: &cartonfold::CartonSpec) -> cartonfo
             p.outline.len() == base.len() && base.iter().all(|v| p.outline.iter().any(|q| near(*q, *v)))
         })
         .map(|p| p.id.clone());
-    cartonfold::dieline::ImportOptions {
-        base,
-        angles,
-        thickness: Some(original.thickness),
-        ..Default::default()
-    }
+    cartonfold::ImportOptions { base, angles, thickness: Some(original.thickness()), ..Default::default() }
 }
 
 /// The same plans in WebAssembly under node (`scripts/bench-wasm.mjs`), beside the native times
@@ -319,10 +314,11 @@ fn scale_cases() -> Result<Vec<ScaleCase>, String> {
     let corpus = std::path::Path::new("../shared/real-dielines/corpus/fold/rabbitear_hex-box-new.fold");
     match std::fs::read_to_string(corpus) {
         Ok(text) => {
-            use cartonfold::dieline::{self, Format, ImportOptions};
+            use cartonfold::{Format, ImportOptions};
             let options =
                 ImportOptions { scale: Some(0.5), thickness: Some(0.5), ..ImportOptions::default() };
-            let carton = dieline::import(&text, Format::Fold, &options).map_err(|e| e.to_string())?.carton;
+            let carton =
+                cartonfold::import_dieline(&text, Format::Fold, &options).map_err(|e| e.to_string())?.carton;
             let options = counted(10);
             cases.push(ScaleCase {
                 name: "corpus hex box".to_owned(),
@@ -351,7 +347,7 @@ fn scale_table(reps: usize) -> Result<String, String> {
         // process after its warm-up plans), so that both meet the same load on a shared machine.
         // A plan over two seconds is timed once.
         let spec =
-            serde_json::json!({ "name": case.name, "spec": case.carton.spec, "options": case.js_options });
+            serde_json::json!({ "name": case.name, "spec": case.carton.spec(), "options": case.js_options });
         let (first, mut planned) = scale_plan(case);
         let long = first.as_secs_f64() > 2.0;
         let rounds = if long { 1 } else { reps.min(5) };

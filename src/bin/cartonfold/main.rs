@@ -3,11 +3,11 @@
 use std::collections::BTreeMap;
 use std::process::ExitCode;
 
-use cartonfold::cell::{paper_cell, CellSpec, CELL_FORMAT};
-use cartonfold::dieline::{self, Format, ImportOptions};
-use cartonfold::export::ExportOptions;
+use cartonfold::ExportOptions;
+use cartonfold::{paper_cell, CellSpec, CELL_FORMAT};
 use cartonfold::{preset, presets, Carton, Plan, PlanOptions, PresetParams};
 use cartonfold::{Criterion, ErrorCode};
+use cartonfold::{Format, ImportOptions};
 use cartonfold::{PlanOptionsSpec, Progress, RankSpec};
 use clap::{Args, Parser, Subcommand};
 
@@ -345,7 +345,7 @@ fn run(command: Command) -> Result<String, Fail> {
         }
         Command::Import { file, import } => {
             let carton = import_file(&file, &import.options()?)?;
-            Ok(json(&carton.spec)?)
+            Ok(json(&carton.spec())?)
         }
         Command::Plan(plan) => {
             let PlanArgs { carton, search, table, cell, gofa, rapid, fold, pick, draft } = *plan;
@@ -360,7 +360,7 @@ fn run(command: Command) -> Result<String, Fail> {
             }
             if let Some(path) = fold {
                 let chosen = picked(&plan, pick)?;
-                let text = dieline::fold::frames(&carton, &chosen.order).map_err(|e| e.to_string())?;
+                let text = cartonfold::fold_frames(&carton, &chosen.order).map_err(|e| e.to_string())?;
                 write(&path, &(text + "\n"))?;
             }
             Ok(if table { render_table(&plan) } else { plan.to_json() + "\n" })
@@ -374,15 +374,15 @@ fn run(command: Command) -> Result<String, Fail> {
 /// `cartonfold suggest`: the placements' table, best first (most sequences every fold of which
 /// runs, then most executable folds in one sequence, then in all; ties keep the order tried).
 fn suggest(args: SuggestArgs) -> Result<String, Fail> {
-    use cartonfold::motion::{placements, suggest};
+    use cartonfold::{placements, suggest};
     let SuggestArgs { carton, mut search, cell, write_cell } = args;
     let mut carton = carton.load()?;
     if let Some(cell) = cell {
         carton = with_cell(&carton, &cell)?;
     }
-    let template = match cartonfold::export::export_cell(&carton) {
+    let template = match cartonfold::export_cell(&carton) {
         Some((spec, _)) => spec,
-        None => carton.spec.cell.clone().ok_or("the carton has no cell")?,
+        None => carton.spec().cell.clone().ok_or("the carton has no cell")?,
     };
     search.top = Some(search.top.unwrap_or(3));
     let options = plan_options(&search)?;
@@ -395,7 +395,7 @@ fn suggest(args: SuggestArgs) -> Result<String, Fail> {
         .collect::<Result<Vec<_>, _>>()?;
     let tried = placements(&carton);
     let judged = suggest(&carton, &template, &tried, &orders).map_err(Fail::Input)?;
-    let score = |j: &[cartonfold::motion::SequenceMotion]| {
+    let score = |j: &[cartonfold::SequenceMotion]| {
         let whole = j.iter().filter(|s| s.executable == s.folds).count();
         let most = j.iter().map(|s| s.executable).max().unwrap_or(0);
         let all: usize = j.iter().map(|s| s.executable).sum();
@@ -429,7 +429,7 @@ fn suggest(args: SuggestArgs) -> Result<String, Fail> {
     let failure =
         judged[rows[0]].iter().max_by_key(|s| s.executable).and_then(|s| s.first_failure.clone()).map(
             |(c, why)| {
-                format!("; its best sequence first stops at crease {}: {why}", carton.creases[c.index()].id)
+                format!("; its best sequence first stops at crease {}: {why}", carton.creases()[c.index()].id)
             },
         );
     out += &format!("best: {}{}\n", best.label, failure.unwrap_or_default());
@@ -496,12 +496,11 @@ fn load(source: &str, size: &Size, import: &ImportArgs) -> Result<Carton, Fail> 
         return Err("--L, --W, --H and --t apply to preset:NAME sources only".into());
     }
     if Format::from_path(source).is_some() {
-        let mut carton = import_file(source, &import.options()?)?;
-        if carton.name.is_empty() {
+        let carton = import_file(source, &import.options()?)?;
+        if carton.name().is_empty() {
             // DXF has no title: the plan names the file.
             let file = std::path::Path::new(source).file_name().map(|n| n.to_string_lossy().into_owned());
-            carton.name = file.unwrap_or_default();
-            carton.spec.name.clone_from(&carton.name);
+            return Ok(carton.renamed(&file.unwrap_or_default()));
         }
         return Ok(carton);
     }
@@ -513,16 +512,16 @@ fn load(source: &str, size: &Size, import: &ImportArgs) -> Result<Carton, Fail> 
 }
 
 /// Reads a JSON file into `T`, naming the field at fault.
-fn read_json<T: cartonfold::json::Read>(path: &str) -> Result<T, Fail> {
+fn read_json<T: cartonfold::FromJson>(path: &str) -> Result<T, Fail> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
-    Ok(cartonfold::json::from_str(&text).map_err(|e| format!("{path}: {e}"))?)
+    Ok(cartonfold::from_json(&text).map_err(|e| format!("{path}: {e}"))?)
 }
 
 /// Imports a FOLD, CF2 or DXF file (by its extension), printing its warnings on stderr.
 fn import_file(path: &str, options: &ImportOptions) -> Result<Carton, String> {
     let format = Format::from_path(path).ok_or_else(|| format!("{path}: not a .fold, .cf2 or .dxf file"))?;
     let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
-    let imported = dieline::import(&text, format, options).map_err(|e| format!("{path}: {e}"))?;
+    let imported = cartonfold::import_dieline(&text, format, options).map_err(|e| format!("{path}: {e}"))?;
     for w in &imported.warnings {
         eprintln!("cartonfold: {path}: warning: {w}");
     }
@@ -537,7 +536,7 @@ fn write_dielines(spec: &cartonfold::CartonSpec, files: &[(Option<String>, Forma
     let carton = Carton::from_spec(spec.clone()).map_err(|e| e.to_string())?;
     for (path, format) in files {
         if let Some(path) = path {
-            let mut text = dieline::write(&carton, *format);
+            let mut text = cartonfold::write_dieline(&carton, *format);
             if !text.ends_with('\n') {
                 text.push('\n');
             }
@@ -566,7 +565,7 @@ fn export(
     let chosen = picked(plan, pick)?;
     let options = ExportOptions { allow_unsafe: draft, ..ExportOptions::of_plan(plan, pick) };
     // A refused unsafe program is not bad input: the sequence is valid, the cell cannot run it.
-    let program = cartonfold::export::gofa_program(carton, &chosen.order, &options).map_err(|e| {
+    let program = cartonfold::gofa_program(carton, &chosen.order, &options).map_err(|e| {
         if e.code == ErrorCode::Unsafe {
             Fail::Other(format!("--pick {pick}: {e}"))
         } else {
@@ -580,7 +579,7 @@ fn export(
         write(path, &json(&program)?)?;
     }
     if let Some(path) = rapid {
-        write(path, &cartonfold::export::rapid(&program))?;
+        write(path, &cartonfold::rapid(&program))?;
     }
     Ok(())
 }
@@ -591,7 +590,7 @@ fn with_cell(carton: &Carton, source: &str) -> Result<Carton, String> {
         paper_cell(carton)
     } else {
         let text = std::fs::read_to_string(source).map_err(|e| format!("{source}: {e}"))?;
-        let spec: CellSpec = cartonfold::json::from_str(&text).map_err(|e| format!("{source}: {e}"))?;
+        let spec: CellSpec = cartonfold::from_json(&text).map_err(|e| format!("{source}: {e}"))?;
         if spec.format.as_deref() != Some(CELL_FORMAT) {
             return Err(format!("{source}: format: expected \"{CELL_FORMAT}\""));
         }

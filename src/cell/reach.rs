@@ -12,15 +12,13 @@
 use glam::{DMat3, DQuat, DVec2, DVec3};
 use serde::Serialize;
 
-use crate::cell::{Cell, Robot};
+use super::arm::FLANGE_TO_WRIST;
+use super::spec::{Cell, Robot};
 use crate::collision::{Body, Checker};
 use crate::cost::Reach;
 use crate::kinematics::{crease_frame, poses, Frame};
 use crate::model::{Carton, CreaseId};
 
-/// J6's origin to the wrist centre (J5) along the flange axis (mm, ROS-Industrial's
-/// CRB 15000-5/0.95); the wrist's 80 mm side offset is not modelled by the envelope.
-pub const FLANGE_TO_WRIST: f64 = 101.0;
 /// The largest angle between two reach samples on an arc (degrees).
 pub const ARC_STEP: f64 = 2.0;
 /// How far the grasp point stays from the panel's far edge (mm).
@@ -200,4 +198,35 @@ impl Reach for CellReach<'_> {
         };
         fold_reach(checker, carton, cell, robot, folded, c).ok()
     }
+}
+
+/// The cups of the grasp `grasp` (in the crease child's frame) whose disc is not wholly on the
+/// child panel, with how far it reaches past the outline (mm): the cup centre's distance outside
+/// the outline plus the radius, or the radius less its distance inside.
+pub(crate) fn cups_off_panel(
+    carton: &Carton,
+    cell: &Cell,
+    c: CreaseId,
+    grasp: &Frame,
+) -> Vec<([usize; 2], f64)> {
+    let outline = &carton.panels[carton.creases[c.index()].child.index()].outline;
+    let radius = cell.tool.cup_diameter * 0.5;
+    let mut out = Vec::new();
+    for (row, cups) in cell.tool.cup_rows.iter().enumerate() {
+        for (k, [x, y]) in cups.iter().enumerate() {
+            let at = grasp.point(DVec3::new(*x, *y, 0.0)).truncate();
+            let edge = (0..outline.len())
+                .map(|i| {
+                    let (a, b) = (outline[i], outline[(i + 1) % outline.len()]);
+                    let t = ((at - a).dot(b - a) / (b - a).length_squared()).clamp(0.0, 1.0);
+                    (at - (a + (b - a) * t)).length()
+                })
+                .fold(f64::INFINITY, f64::min);
+            let off = if crate::geometry::inside(at, outline) { radius - edge } else { radius + edge };
+            if off > 1e-6 {
+                out.push(([row, k], off));
+            }
+        }
+    }
+    out
 }

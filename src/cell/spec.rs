@@ -10,70 +10,25 @@
 use glam::{DQuat, DVec2, DVec3};
 use serde::Serialize;
 
+use super::arm::{Variant, VARIANTS};
 use crate::decimal::Num;
 use crate::error::{Error, ErrorCode};
+use crate::geometry::Frame;
 use crate::json::{At, Fields, Json, JsonError, Read};
-use crate::kinematics::Frame;
-use crate::model::FixtureSpec;
 
 /// The format tag of a standalone cell file.
 pub const CELL_FORMAT: &str = "cartonfold/cell@1";
 
-/// The robot variants cartonfold knows.
-pub const VARIANTS: [Variant; 3] = [
-    Variant {
-        name: "CRB 15000-5/0.95",
-        payload_kg: 5.0,
-        wrist_reach: 950.0,
-        shoulder: 265.0,
-        dead_zone: 173.0,
-    },
-    Variant {
-        name: "CRB 15000-10/1.52",
-        payload_kg: 10.0,
-        wrist_reach: 1520.0,
-        shoulder: 399.0,
-        dead_zone: 277.0,
-    },
-    Variant {
-        name: "CRB 15000-12/1.27",
-        payload_kg: 12.0,
-        wrist_reach: 1270.0,
-        shoulder: 399.0,
-        dead_zone: 231.0,
-    },
-];
-
-/// A GoFa variant's wrist-centre envelope (mm): a sphere of `wrist_reach` about the shoulder
-/// (J2 at `shoulder` above the base), minus a cylinder of `dead_zone` about the J1 axis, over a
-/// height band from `-0.4 · wrist_reach` to `shoulder + wrist_reach` (base frame). The 5/0.95
-/// figures are ABB's published reach and ROS-Industrial's joint origins; the other two scale the
-/// dead zone with the reach and take J1–J2 from their larger frame.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+/// A fixed obstacle: an axis-aligned box in the workbench frame (mm).
+#[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(rename_all = "camelCase")]
-pub struct Variant {
-    /// ABB's name.
-    pub name: &'static str,
-    /// Rated payload (kg).
-    pub payload_kg: f64,
-    /// Wrist-centre reach from the shoulder (mm).
-    pub wrist_reach: f64,
-    /// Height of the shoulder (J2) above the base (mm).
-    pub shoulder: f64,
-    /// Radius of the unreachable cylinder about J1 (mm).
-    pub dead_zone: f64,
-}
-
-impl Variant {
-    /// Whether a wrist centre at `p` (robot base frame, mm) is inside the envelope.
-    #[must_use]
-    pub fn reaches(&self, p: DVec3) -> bool {
-        let from_shoulder = p - DVec3::new(0.0, 0.0, self.shoulder);
-        from_shoulder.length() <= self.wrist_reach
-            && p.truncate().length() >= self.dead_zone
-            && p.z >= -0.4 * self.wrist_reach
-            && p.z <= self.shoulder + self.wrist_reach
-    }
+pub struct FixtureSpec {
+    /// The fixture's id, unique among panels and fixtures.
+    pub id: String,
+    /// The box's lowest corner.
+    pub min: [f64; 3],
+    /// The box's highest corner.
+    pub max: [f64; 3],
 }
 
 /// The cell as written in JSON (all but the fixtures optional; defaults documented per field).
@@ -120,11 +75,11 @@ pub struct RobotSpec {
     pub home: [f64; 6],
 }
 
-fn default_variant() -> String {
+pub(crate) fn default_variant() -> String {
     VARIANTS[0].name.to_owned()
 }
 
-fn default_home() -> [f64; 6] {
+pub(crate) fn default_home() -> [f64; 6] {
     [0.0, -20.0, 20.0, 0.0, 90.0, 0.0]
 }
 
@@ -228,6 +183,13 @@ impl Default for MotionSpec {
             vacuum_ok_signal: "diToolVacuumOk".to_owned(),
             stabilizer_signal: "doStabilizers".to_owned(),
         }
+    }
+}
+
+impl Read for FixtureSpec {
+    fn read(v: &Json, at: &At) -> Result<Self, JsonError> {
+        let o = Fields::new(v, at, &["id", "min", "max"])?;
+        Ok(FixtureSpec { id: o.req("id")?, min: o.req("min")?, max: o.req("max")? })
     }
 }
 
@@ -533,50 +495,5 @@ impl CellSpec {
         signal(&motion.vacuum_ok_signal, &at("motion.vacuumOkSignal"))?;
         signal(&motion.stabilizer_signal, &at("motion.stabilizerSignal"))?;
         Ok(Cell { robot, tool, datum, stabilizers: self.stabilizers.clone(), dispenser, motion })
-    }
-}
-
-/// The paper's cell for a carton's blank (spanning `lo`–`hi`, mm): two 20 mm aluminium
-/// profiles along the blank's low-x and low-y edges meeting at the datum, a row of three
-/// stabilizer cups above the low-x profile, the L-support dispenser beside the blank's high-x
-/// edge, and a CRB 15000-5/0.95 on the bench behind the blank's high-y edge, 250 mm clear of
-/// it, centred on the base panel's x, facing the blank (−y).
-#[must_use]
-pub fn paper_cell(carton: &crate::model::Carton) -> CellSpec {
-    let (lo, hi) = carton.extents();
-    let base_centre = crate::model::centroid(&carton.panels[carton.base.index()].outline);
-    let profile = 20.0;
-    let fixtures = vec![
-        FixtureSpec {
-            id: "profile-x".to_owned(),
-            min: [lo.x - profile, lo.y - profile, 0.0],
-            max: [hi.x, lo.y - 0.5, profile],
-        },
-        FixtureSpec {
-            id: "profile-y".to_owned(),
-            min: [lo.x - profile, lo.y - profile, 0.0],
-            max: [lo.x - 0.5, hi.y, profile],
-        },
-    ];
-    let stabilizers = (0..3)
-        .map(|k| {
-            let x = lo.x + (hi.x - lo.x) * (0.25 + 0.25 * f64::from(k));
-            StabilizerSpec { id: format!("stab{}", k + 1), position: [x, lo.y - profile * 0.5, profile] }
-        })
-        .collect();
-    CellSpec {
-        format: None,
-        fixtures,
-        robot: Some(RobotSpec {
-            variant: default_variant(),
-            position: [base_centre.x, hi.y + 250.0, 0.0],
-            yaw: -90.0,
-            home: default_home(),
-        }),
-        tool: Some(ToolSpec::default()),
-        work_object: Some(WorkObjectSpec { datum: [lo.x, lo.y] }),
-        stabilizers,
-        dispenser: Some(DispenserSpec { position: [hi.x + 120.0, (lo.y + hi.y) * 0.5, 40.0] }),
-        motion: Some(MotionSpec::default()),
     }
 }
