@@ -105,6 +105,17 @@ pub(crate) fn check_mode(mode: Option<&str>, step: Option<f64>) -> Result<CheckM
     }
 }
 
+/// The error of a contact tolerance too large for `body`, which is shrunk by half of it.
+#[cold]
+#[inline(never)]
+fn too_thin(tolerance: f64, body: &str) -> Error {
+    Error::new(
+        ErrorCode::OutOfRange,
+        "contactTolerance",
+        format!("{} mm is too large for \"{body}\": it must be under half the smallest size", Num(tolerance)),
+    )
+}
+
 impl CheckOptions {
     /// Checks that the check can run on `carton`: the contact tolerance and, for the sampled
     /// check, the step (with its sample count bounded before any is tested). An error's path is
@@ -501,16 +512,7 @@ impl<'a> Checker<'a> {
     /// range, or a tolerance too large for the thinnest body, which is shrunk by half of it.
     pub fn new(carton: &'a Carton, options: CheckOptions) -> Result<Self, Error> {
         options.validate(carton)?;
-        let too_thin = |body: &str| {
-            Error::new(
-                ErrorCode::OutOfRange,
-                "contactTolerance",
-                format!(
-                    "{} mm is too large for \"{body}\": it must be under half the smallest size",
-                    Num(options.contact_tolerance)
-                ),
-            )
-        };
+        let too_thin = |body: &str| too_thin(options.contact_tolerance, body);
         let e = options.contact_tolerance * 0.5;
         let t = carton.thickness;
         if t <= 2.0 * e {

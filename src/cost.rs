@@ -16,7 +16,7 @@ use std::cmp::Ordering;
 use std::fmt;
 
 use glam::DVec3;
-use serde::ser::{Serialize, SerializeMap, Serializer};
+use serde::ser::{Serialize, SerializeStruct, Serializer};
 
 use crate::collision::Checker;
 use crate::kinematics::Frame;
@@ -303,17 +303,18 @@ impl Metrics {
 
 impl Serialize for Metrics {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        // A struct whose fields are the reported criteria (their names are static).
         let reported = Criterion::ALL.iter().filter(|&&c| self.has(c)).count();
-        let mut map = serializer.serialize_map(Some(reported))?;
+        let mut out = serializer.serialize_struct("Metrics", reported)?;
         for c in Criterion::ALL.into_iter().filter(|&c| self.has(c)) {
             let v = self.sum.get(c);
             if c.info().counts {
-                map.serialize_entry(c.name(), &(v as u32))?;
+                out.serialize_field(c.name(), &(v as u32))?;
             } else {
-                map.serialize_entry(c.name(), &(v as f64 / 1e6))?;
+                out.serialize_field(c.name(), &(v as f64 / 1e6))?;
             }
         }
-        map.end()
+        out.end()
     }
 }
 

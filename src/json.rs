@@ -293,15 +293,15 @@ impl<'a> Fields<'a> {
         }
     }
 
-    /// A field that may be missing: `default()` then (null is a wrong type, as for `req`).
+    /// A field that may be missing: `default` then (null is a wrong type, as for `req`).
     ///
     /// # Errors
     /// It does not read as `T`.
     #[inline(never)]
-    pub fn or_else<T: Read>(&self, key: &str, default: impl FnOnce() -> T) -> Result<T, JsonError> {
+    pub fn or<T: Read>(&self, key: &str, default: T) -> Result<T, JsonError> {
         match self.get(key) {
             Some(v) => T::read(v, &self.at.key(key)),
-            None => Ok(default()),
+            None => Ok(default),
         }
     }
 
@@ -311,7 +311,7 @@ impl<'a> Fields<'a> {
     /// It does not read as `T`.
     #[inline(never)]
     pub fn or_default<T: Read + Default>(&self, key: &str) -> Result<T, JsonError> {
-        self.or_else(key, T::default)
+        self.or(key, T::default())
     }
 }
 

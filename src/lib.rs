@@ -35,6 +35,7 @@ mod plan;
 mod presets;
 mod relevance;
 mod search;
+mod sort;
 mod subtrees;
 #[cfg(target_arch = "wasm32")]
 mod wasm;

@@ -30,6 +30,7 @@ use crate::plan::{
     MAX_STATES, PLAN_FORMAT,
 };
 use crate::relevance::{Relevance, WordMap};
+use crate::sort::{sort_order, sorted_by};
 use crate::subtrees::{relax, Relaxation};
 use crate::work::{Halt, Hook, Meter, Progress, UNITS_PER_SECOND};
 
@@ -57,10 +58,10 @@ pub const AERIAL_BOUND_CREASES: u32 = 4;
 ///
 /// # Errors
 /// Returns an [`Error`] for unusable options.
-pub fn plan(
+pub fn plan<R: Reach>(
     carton: &Carton,
     options: &PlanOptions,
-    reach: &dyn Reach,
+    reach: &R,
     progress: &mut dyn FnMut(Progress) -> bool,
 ) -> Result<Plan, Error> {
     let checker = checker_for(carton, options, Some(Box::new(progress)))?;
@@ -339,12 +340,12 @@ impl Iterator for Creases {
     }
 }
 
-struct Search<'a> {
+struct Search<'a, R: Reach + ?Sized> {
     carton: &'a Carton,
     options: &'a PlanOptions,
     checker: Checker<'a>,
     /// Asked whether a fold can be executed (the out-of-reach criterion).
-    reach: &'a dyn Reach,
+    reach: &'a R,
     active: Vec<CreaseId>,
     full: u64,
     /// Position of each crease id in string order, for tie-breaking keys.
@@ -386,8 +387,8 @@ fn example_key(mask: u64) -> (u32, u64) {
     (mask.count_ones(), mask)
 }
 
-impl<'a> Search<'a> {
-    fn new(carton: &'a Carton, options: &'a PlanOptions, checker: Checker<'a>, reach: &'a dyn Reach) -> Self {
+impl<'a, R: Reach + ?Sized> Search<'a, R> {
+    fn new(carton: &'a Carton, options: &'a PlanOptions, checker: Checker<'a>, reach: &'a R) -> Self {
         let active: Vec<CreaseId> = carton.folded_creases().collect();
         let by_id = sort_order(carton.creases.len(), &|a, b| carton.creases[a].id.cmp(&carton.creases[b].id));
         let mut id_rank = vec![0u8; carton.creases.len()];
@@ -1368,20 +1369,4 @@ impl Ord for TopKey<'_> {
     fn cmp(&self, o: &Self) -> Ordering {
         self.g.cmp_by(o.g, self.rank).then_with(|| self.key.cmp(&o.key))
     }
-}
-
-/// The indices `0..n` in the stable order `cmp` gives them. Every sort of the search goes through
-/// this one instance of the standard library's sort: each instance is 4 to 6 KB of the
-/// WebAssembly module.
-fn sort_order(n: usize, cmp: &dyn Fn(usize, usize) -> Ordering) -> Vec<usize> {
-    let mut order: Vec<usize> = (0..n).collect();
-    order.sort_by(|&a, &b| cmp(a, b));
-    order
-}
-
-/// `items` in the stable order `cmp` gives them (see [`sort_order`]).
-fn sorted_by<T>(items: Vec<T>, cmp: impl Fn(&T, &T) -> Ordering) -> Vec<T> {
-    let order = sort_order(items.len(), &|a, b| cmp(&items[a], &items[b]));
-    let mut slots: Vec<Option<T>> = items.into_iter().map(Some).collect();
-    order.iter().filter_map(|&i| slots[i].take()).collect()
 }

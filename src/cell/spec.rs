@@ -215,10 +215,10 @@ impl Read for RobotSpec {
     fn read(v: &Json, at: &At) -> Result<Self, JsonError> {
         let o = Fields::new(v, at, &["variant", "position", "yaw", "home"])?;
         Ok(RobotSpec {
-            variant: o.or_else("variant", default_variant)?,
+            variant: o.or("variant", default_variant())?,
             position: o.req("position")?,
             yaw: o.or_default("yaw")?,
-            home: o.or_else("home", default_home)?,
+            home: o.or("home", default_home())?,
         })
     }
 }
@@ -277,16 +277,16 @@ impl Read for MotionSpec {
         let o = Fields::new(v, at, &names)?;
         let d = MotionSpec::default();
         Ok(MotionSpec {
-            approach: o.or_else("approach", || d.approach)?,
-            travel_speed: o.or_else("travelSpeed", || d.travel_speed)?,
-            fold_speed: o.or_else("foldSpeed", || d.fold_speed)?,
-            orientation_speed: o.or_else("orientationSpeed", || d.orientation_speed)?,
-            travel_zone: o.or_else("travelZone", || d.travel_zone.clone())?,
-            fold_zone: o.or_else("foldZone", || d.fold_zone.clone())?,
-            dwell: o.or_else("dwell", || d.dwell)?,
-            vacuum_signal: o.or_else("vacuumSignal", || d.vacuum_signal.clone())?,
-            vacuum_ok_signal: o.or_else("vacuumOkSignal", || d.vacuum_ok_signal.clone())?,
-            stabilizer_signal: o.or_else("stabilizerSignal", || d.stabilizer_signal.clone())?,
+            approach: o.or("approach", d.approach)?,
+            travel_speed: o.or("travelSpeed", d.travel_speed)?,
+            fold_speed: o.or("foldSpeed", d.fold_speed)?,
+            orientation_speed: o.or("orientationSpeed", d.orientation_speed)?,
+            travel_zone: o.or("travelZone", d.travel_zone.clone())?,
+            fold_zone: o.or("foldZone", d.fold_zone.clone())?,
+            dwell: o.or("dwell", d.dwell)?,
+            vacuum_signal: o.or("vacuumSignal", d.vacuum_signal.clone())?,
+            vacuum_ok_signal: o.or("vacuumOkSignal", d.vacuum_ok_signal.clone())?,
+            stabilizer_signal: o.or("stabilizerSignal", d.stabilizer_signal.clone())?,
         })
     }
 }
@@ -460,8 +460,7 @@ impl CellSpec {
         // Which ids an earlier stabilizer already has: by sorting (ids, then places), not a hash
         // set (the planner module holds no other string hash map).
         let ids = &self.stabilizers;
-        let mut order: Vec<usize> = (0..ids.len()).collect();
-        order.sort_by(|&a, &b| ids[a].id.cmp(&ids[b].id).then(a.cmp(&b)));
+        let order = crate::sort::sort_order(ids.len(), &|a, b| ids[a].id.cmp(&ids[b].id).then(a.cmp(&b)));
         let mut repeated = vec![false; ids.len()];
         for w in order.windows(2) {
             if ids[w[0]].id == ids[w[1]].id {
