@@ -24,6 +24,7 @@ use crate::collision::check_mode;
 use crate::collision::{CheckOptions, Checker};
 use crate::cost::{is_aerial_in, FoldFacts, Metrics, Terms};
 use crate::error::{Error, ErrorCode};
+use crate::geometry::round;
 use crate::json::{At, Fields, Json, JsonError, Read};
 use crate::kinematics::{crease_axis, poses, Frame};
 use crate::model::{Carton, CreaseId};
@@ -577,17 +578,6 @@ impl Primitive {
             | Primitive::Wait { .. } => {}
         }
         self
-    }
-}
-
-/// `v` rounded to `digits` decimals, without a negative zero.
-pub(crate) fn round(v: f64, digits: i32) -> f64 {
-    let k = 10f64.powi(digits);
-    let r = libm::round(v * k) / k;
-    if r == 0.0 {
-        0.0
-    } else {
-        r
     }
 }
 

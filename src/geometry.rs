@@ -246,9 +246,7 @@ impl Frame {
     /// The rotation by `angle` radians about the line through `point` along unit `axis`.
     #[must_use]
     pub fn about_axis(point: DVec3, axis: DVec3, angle: f64) -> Self {
-        // libm's sin/cos keep native and wasm32 results bit-identical.
-        let (s, c) = (libm::sin(angle * 0.5), libm::cos(angle * 0.5));
-        let rotation = DQuat::from_xyzw(axis.x * s, axis.y * s, axis.z * s, c);
+        let rotation = turn(axis, angle);
         Self { rotation, translation: point - rotation * point }
     }
 
@@ -282,6 +280,27 @@ impl Frame {
     pub fn to_cols_array(&self) -> [f64; 16] {
         glam::DMat4::from_rotation_translation(self.rotation, self.translation).to_cols_array()
     }
+}
+
+/// `v` rounded to `digits` decimals (half away from zero), without a negative zero: what every
+/// written figure is rounded with.
+#[must_use]
+pub(crate) fn round(v: f64, digits: i32) -> f64 {
+    let k = 10f64.powi(digits);
+    let r = libm::round(v * k) / k;
+    if r == 0.0 {
+        0.0
+    } else {
+        r
+    }
+}
+
+/// The rotation by `angle` radians about the unit `axis` (libm's sine and cosine of the half
+/// angle, so native and wasm32 agree bit for bit).
+#[must_use]
+pub(crate) fn turn(axis: DVec3, angle: f64) -> DQuat {
+    let (s, c) = (libm::sin(angle * 0.5), libm::cos(angle * 0.5));
+    DQuat::from_xyzw(axis.x * s, axis.y * s, axis.z * s, c)
 }
 
 #[cfg(test)]

@@ -417,10 +417,6 @@ fn check_id(id: &str, path: &str, seen: &mut Vec<(String, String)>) -> Result<()
     Ok(())
 }
 
-fn cross(a: DVec2, b: DVec2) -> f64 {
-    a.x * b.y - a.y * b.x
-}
-
 /// Normalises an outline: finite, counter-clockwise, no repeated or collinear vertices, simple.
 fn normalise_outline(points: &[[f64; 2]], path: &str) -> Result<Vec<DVec2>, Error> {
     for (k, p) in points.iter().enumerate() {
@@ -461,7 +457,7 @@ fn normalise_outline(points: &[[f64; 2]], path: &str) -> Result<Vec<DVec2>, Erro
     while k < pts.len() && pts.len() > 3 {
         let n = pts.len();
         let (a, b, c) = (pts[(k + n - 1) % n], pts[k], pts[(k + 1) % n]);
-        let turn = cross(b - a, c - b) / ((b - a).length() * (c - b).length());
+        let turn = (b - a).perp_dot(c - b) / ((b - a).length() * (c - b).length());
         if turn.abs() < 1e-9 && (b - a).dot(c - b) > 0.0 {
             pts.remove(k);
         } else {
@@ -473,7 +469,7 @@ fn normalise_outline(points: &[[f64; 2]], path: &str) -> Result<Vec<DVec2>, Erro
     for k in 0..n {
         let (a, b, c) = (pts[(k + n - 1) % n], pts[k], pts[(k + 1) % n]);
         let (u, v) = (b - a, c - b);
-        total += libm::atan2(cross(u, v), u.dot(v));
+        total += libm::atan2(u.perp_dot(v), u.dot(v));
     }
     if (total - std::f64::consts::TAU).abs() > 1e-6 || geometry::crosses_itself(&pts) {
         return Err(err(ErrorCode::SelfCrossing, path, "the outline crosses itself"));
@@ -738,7 +734,7 @@ mod tests {
         let pts = normalise_outline(&[[0.0, 0.0], [0.0, 10.0], [10.0, 10.0], [10.0, 5.0], [10.0, 0.0]], "o")
             .unwrap();
         assert_eq!(pts.len(), 4);
-        let area2: f64 = (0..4).map(|i| cross(pts[i], pts[(i + 1) % 4])).sum();
+        let area2: f64 = (0..4).map(|i| pts[i].perp_dot(pts[(i + 1) % 4])).sum();
         assert!(area2 > 0.0);
     }
 

@@ -40,7 +40,8 @@ use crate::cell::ik as robot;
 use crate::cell::reach::{backed_off, grasp_at, tcp_at, tool_body, Face};
 use crate::cell::{Cell, Robot};
 use crate::collision::{to_pose, Aabb, Checker};
-use crate::export::{round, MAX_SEGMENT};
+use crate::export::MAX_SEGMENT;
+use crate::geometry::round;
 use crate::kinematics::{crease_axis, poses, Frame};
 use crate::model::{Carton, CreaseId};
 

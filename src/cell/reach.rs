@@ -64,12 +64,8 @@ pub fn grasp_at(carton: &Carton, c: CreaseId, face: Face, along: f64, edge: f64,
     let x = dir.extend(0.0);
     let rotation = DQuat::from_mat3(&DMat3::from_cols(x, axis.cross(x), axis));
     // (No turn leaves the rotation exactly as it was.)
-    let half = roll.to_radians() * 0.5;
-    let rotation = if roll == 0.0 {
-        rotation
-    } else {
-        rotation * DQuat::from_xyzw(0.0, 0.0, libm::sin(half), libm::cos(half))
-    };
+    let rotation =
+        if roll == 0.0 { rotation } else { rotation * crate::geometry::turn(DVec3::Z, roll.to_radians()) };
     Frame { rotation, translation: point.extend(z) }
 }
 

@@ -7,7 +7,7 @@
 //! `robot.yaw` (a turn about z). The tool frame follows RAPID: its z axis points out of the
 //! flange towards the work, the TCP is at the suction cups' lips.
 
-use glam::{DQuat, DVec2, DVec3};
+use glam::{DVec2, DVec3};
 use serde::Serialize;
 
 use super::arm::{Variant, VARIANTS};
@@ -423,8 +423,7 @@ impl CellSpec {
                         ));
                     }
                 }
-                let half = yaw.to_radians() * 0.5;
-                let rotation = DQuat::from_xyzw(0.0, 0.0, libm::sin(half), libm::cos(half));
+                let rotation = crate::geometry::turn(DVec3::Z, yaw.to_radians());
                 Some(Robot { variant, base: Frame { rotation, translation: position }, home: r.home })
             }
         };

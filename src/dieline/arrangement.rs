@@ -8,6 +8,7 @@ use glam::DVec2;
 use super::lines::{Dieline, ImportOptions, Role, MAX_NEAR_PAIRS, MAX_SPLITS};
 use crate::error::{Error, ErrorCode as E};
 pub(crate) use crate::geometry::inside;
+use crate::geometry::round;
 use crate::model::{CartonSpec, CreaseSpec, PanelSpec, CARTON_FORMAT, MAX_CREASES};
 
 /// A vertex loop closer than this (mm) to the chord of its neighbours is dropped from an outline.
@@ -53,10 +54,6 @@ pub struct Arrangement {
     pub warnings: Vec<String>,
 }
 
-fn cross(a: DVec2, b: DVec2) -> f64 {
-    a.perp_dot(b)
-}
-
 /// The parameter of `p`'s projection on `a`–`b`, and its distance from the segment.
 fn project(p: DVec2, a: DVec2, b: DVec2) -> (f64, f64) {
     let ab = b - a;
@@ -65,16 +62,7 @@ fn project(p: DVec2, a: DVec2, b: DVec2) -> (f64, f64) {
 }
 
 pub(crate) fn at(p: DVec2) -> String {
-    format!("({}, {})", round3(p.x), round3(p.y))
-}
-
-fn round3(v: f64) -> f64 {
-    let r = (v * 1000.0).round() / 1000.0;
-    if r == 0.0 {
-        0.0
-    } else {
-        r
-    }
+    format!("({}, {})", round(p.x, 3), round(p.y, 3))
 }
 
 /// Pairs of segment indices whose boxes, grown by `margin`, overlap (a sweep along x).
@@ -327,10 +315,10 @@ fn arrange_without(dieline: &Dieline, tol: Tolerances, skip: &HashSet<usize>) ->
                 }
             }
         }
-        let denom = cross(r, s);
+        let denom = r.perp_dot(s);
         if denom.abs() > 1e-12 * li * lj {
-            let t = cross(q - p, s) / denom;
-            let u = cross(q - p, r) / denom;
+            let t = (q - p).perp_dot(s) / denom;
+            let u = (q - p).perp_dot(r) / denom;
             if t * li > snap && (1.0 - t) * li > snap && u * lj > snap && (1.0 - u) * lj > snap {
                 cuts[i].push(t);
                 cuts[j].push(u);
@@ -581,7 +569,7 @@ fn arrange_without(dieline: &Dieline, tol: Tolerances, skip: &HashSet<usize>) ->
                 break;
             }
         }
-        let area = 0.5 * hs.iter().map(|&h| cross(vertices[tail(h)], vertices[head(h)])).sum::<f64>();
+        let area = 0.5 * hs.iter().map(|&h| vertices[tail(h)].perp_dot(vertices[head(h)])).sum::<f64>();
         loops.push((hs, area));
     }
 
@@ -735,7 +723,7 @@ impl Arrangement {
             let n = pts.len();
             let (a, b, c) = (pts[(k + n - 1) % n], pts[k], pts[(k + 1) % n]);
             let chord = c - a;
-            if chord.length() > 0.0 && cross(chord, b - a).abs() / chord.length() <= COLLINEAR {
+            if chord.length() > 0.0 && chord.perp_dot(b - a).abs() / chord.length() <= COLLINEAR {
                 pts.remove(k);
                 k = k.saturating_sub(1);
             } else {
@@ -890,7 +878,7 @@ impl Arrangement {
                 runs.push(if tu <= tv { (tu, pu, tv, pv) } else { (tv, pv, tu, pu) });
                 for w in self.edges[e].ends {
                     let p = self.vertices[w];
-                    if cross(dir, p - p0).abs() > 0.01 {
+                    if dir.perp_dot(p - p0).abs() > 0.01 {
                         return Err(Error::new(
                             E::BadShape,
                             s.source.clone(),

@@ -418,10 +418,5 @@ pub fn frames(carton: &Carton, order: &[String]) -> Result<String, Error> {
 
 /// Rounds away the last bits of trigonometry noise (1e-9 mm) so files compare across platforms.
 fn clean(v: f64) -> f64 {
-    let r = (v * 1e9).round() / 1e9;
-    if r == 0.0 {
-        0.0
-    } else {
-        r
-    }
+    crate::geometry::round(v, 9)
 }
