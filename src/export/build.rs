@@ -1,0 +1,454 @@
+//! The builder: a validated order becomes a program, checked fold by fold with the plan's own
+//! check options and reported with the plan's ranking.
+
+use glam::{DMat3, DQuat, DVec3};
+
+use super::program::*;
+use crate::cell::ik as robot;
+use crate::cell::reach::cups_off_panel;
+use crate::cell::reach::{backed_off, fold_reach, grasp_local, reaches, tcp_at};
+use crate::cell::FixtureSpec;
+use crate::cell::{paper_cell, Cell, CellSpec, Robot};
+use crate::collision::check_mode;
+use crate::collision::{CheckOptions, Checker};
+use crate::cost::{is_aerial_in, FoldFacts, Metrics, Terms};
+use crate::error::{Error, ErrorCode};
+use crate::geometry::round;
+use crate::json::{At, Fields, Json, JsonError, Read};
+use crate::kinematics::{crease_axis, poses, Frame};
+use crate::model::{Carton, CreaseId};
+use crate::order::parse_order;
+use crate::plan::{CheckUsed, Plan};
+
+/// The widest circular segment of a fold (degrees): RAPID's `MoveC` needs well-conditioned arcs.
+pub const MAX_SEGMENT: f64 = 90.0;
+
+fn fail(code: ErrorCode, path: impl Into<String>, message: impl Into<String>) -> Error {
+    Error::new(code, path, message)
+}
+
+/// How a program is made: the plan's own check and ranking, and whether an unsafe program may
+/// come out as a marked draft.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ExportOptions {
+    /// The collision check each fold is checked again with: the plan's ([`CheckUsed::options`]).
+    pub check: CheckOptions,
+    /// The sequence's rank in its plan, when known (provenance).
+    pub rank: Option<usize>,
+    /// The plan's criteria (provenance).
+    pub rank_by: Vec<String>,
+    /// Export a program that is not verified safe, each unsafe primitive marked, instead of
+    /// refusing it.
+    pub allow_unsafe: bool,
+}
+
+impl ExportOptions {
+    /// The options that export the sequence ranked `rank` of `plan` as the plan checked it.
+    #[must_use]
+    pub fn of_plan(plan: &Plan, rank: usize) -> Self {
+        ExportOptions {
+            check: plan.check.options(),
+            rank: Some(rank),
+            rank_by: plan.rank_by.iter().map(|s| (*s).to_owned()).collect(),
+            allow_unsafe: false,
+        }
+    }
+}
+
+/// The check a program is made with, as a plan reports it (`plan.check`).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct CheckSpec {
+    /// `continuous` (default) or `sampled`.
+    pub mode: Option<String>,
+    /// The sampled check's step (degrees).
+    pub tolerance_angle: Option<f64>,
+    /// Penetration that still counts as touching (mm).
+    pub contact_tolerance: Option<f64>,
+}
+
+impl Read for CheckSpec {
+    fn read(v: &Json, at: &At) -> Result<Self, JsonError> {
+        let o = Fields::new(v, at, &["mode", "toleranceAngle", "contactTolerance"])?;
+        Ok(CheckSpec {
+            mode: o.opt("mode")?,
+            tolerance_angle: o.opt("toleranceAngle")?,
+            contact_tolerance: o.opt("contactTolerance")?,
+        })
+    }
+}
+
+/// Export options as passed from JavaScript (every field optional): `{ cell, check, rank,
+/// rankBy, allowUnsafe }`, where `check` is a plan's `check` as the plan reports it.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ExportOptionsSpec {
+    /// A cell in place of the carton's.
+    pub cell: Option<CellSpec>,
+    /// The plan's check.
+    pub check: Option<CheckSpec>,
+    /// The sequence's rank in its plan.
+    pub rank: Option<usize>,
+    /// The plan's criteria.
+    pub rank_by: Option<Vec<String>>,
+    /// Export a marked draft instead of refusing an unsafe program.
+    pub allow_unsafe: Option<bool>,
+}
+
+impl Read for ExportOptionsSpec {
+    fn read(v: &Json, at: &At) -> Result<Self, JsonError> {
+        let o = Fields::new(v, at, &["cell", "check", "rank", "rankBy", "allowUnsafe"])?;
+        Ok(ExportOptionsSpec {
+            cell: o.opt("cell")?,
+            check: o.opt("check")?,
+            rank: o.opt("rank")?,
+            rank_by: o.opt("rankBy")?,
+            allow_unsafe: o.opt("allowUnsafe")?,
+        })
+    }
+}
+
+impl ExportOptionsSpec {
+    /// The options, defaults filled in (the cell stays with the spec).
+    ///
+    /// # Errors
+    /// Names the first option that cannot be used (`options.check.mode`, `options.rankBy`, ...).
+    pub fn to_options(&self) -> Result<ExportOptions, Error> {
+        let bad =
+            |path: &str, message: String| fail(ErrorCode::BadOption, format!("options.{path}"), message);
+        let mut o = ExportOptions {
+            rank: self.rank,
+            allow_unsafe: self.allow_unsafe.unwrap_or(false),
+            ..ExportOptions::default()
+        };
+        if let Some(check) = &self.check {
+            o.check.mode = check_mode(check.mode.as_deref(), check.tolerance_angle)
+                .map_err(|e| e.under("options.check"))?;
+            o.check.contact_tolerance = check.contact_tolerance.unwrap_or(o.check.contact_tolerance);
+        }
+        if let Some(names) = &self.rank_by {
+            // Provenance names what the plan ranked by: the same names a plan accepts.
+            crate::cost::parse_criteria(&names.join(",")).map_err(|m| bad("rankBy", m))?;
+            o.rank_by.clone_from(names);
+        }
+        Ok(o)
+    }
+}
+
+fn quat(q: DQuat) -> [f64; 4] {
+    let q = q.normalize();
+    let q = if q.w < 0.0 { -q } else { q };
+    [round(q.w, 6), round(q.x, 6), round(q.y, 6), round(q.z, 6)]
+}
+
+fn placement(f: &Frame) -> Placement {
+    Placement { position: f.translation.to_array().map(|v| round(v, 3)), orientation: quat(f.rotation) }
+}
+
+/// Makes poses with their reach verdicts, solving the arm's joints along the program so each
+/// solution starts from the one before (the path the robot actually takes).
+struct Poser<'c> {
+    cell: &'c Cell,
+    robot: &'c Robot,
+    seed: [f64; 6],
+}
+
+impl Poser<'_> {
+    fn pose(&mut self, f: &Frame) -> Pose {
+        let envelope = reaches(self.cell, self.robot, f);
+        let modelled = self.robot.variant.name == crate::cell::VARIANTS[0].name;
+        let joints = if modelled && envelope {
+            let target = self.robot.base.inverse().then_local(f);
+            let tcp = self.cell.tool.tcp_length;
+            robot::solve(&target, tcp, &self.seed, &self.robot.home)
+        } else {
+            None
+        };
+        if let Some(q) = joints {
+            self.seed = q;
+        }
+        // The arm's links against the bench (the carton and fixtures are not checked yet).
+        let link_below = joints
+            .map(|q| robot::lowest_link(&self.robot.base, &q))
+            .filter(|(_, z)| *z < 0.0)
+            .map(|(name, z)| (name, -z));
+        Pose {
+            position: f.translation.to_array().map(|v| round(v, 3)),
+            orientation: quat(f.rotation),
+            reachable: envelope && (joints.is_some() || !modelled),
+            joints: joints.map(|q| q.map(|a| round(a, 3))),
+            link_below,
+        }
+    }
+}
+
+/// A tool frame with its z axis along `axis` and x as close to `x_hint` as it allows.
+fn facing(at: DVec3, axis: DVec3, x_hint: DVec3) -> Frame {
+    let z = axis.normalize();
+    let x = (x_hint - z * x_hint.dot(z)).try_normalize().unwrap_or_else(|| z.any_orthonormal_vector());
+    Frame { rotation: DQuat::from_mat3(&DMat3::from_cols(x, z.cross(x), z)), translation: at }
+}
+
+/// The cell a program is made for, and what provenance calls it: the carton's own when it has
+/// a robot; otherwise the paper's cell placed for this blank ([`paper_cell`]) fills in what the
+/// carton's cell leaves out. The carton's fixtures, stabilizers, dispenser, tool, work object and
+/// motion are kept; the paper's two profiles are added only to a carton without fixtures of its
+/// own (they stand where the paper's blank lies, which may be where the carton's fixtures are).
+pub fn export_cell(carton: &Carton) -> Option<(CellSpec, &'static str)> {
+    let own = carton.spec.cell.as_ref();
+    if own.is_some_and(|c| c.robot.is_some()) {
+        return None;
+    }
+    let paper = paper_cell(carton);
+    let Some(own) = own else { return Some((paper, "paper default")) };
+    let cell = CellSpec {
+        format: None,
+        fixtures: if own.fixtures.is_empty() { paper.fixtures } else { own.fixtures.clone() },
+        robot: paper.robot,
+        tool: own.tool.clone().or(paper.tool),
+        work_object: own.work_object.clone().or(paper.work_object),
+        stabilizers: if own.stabilizers.is_empty() { paper.stabilizers } else { own.stabilizers.clone() },
+        dispenser: own.dispenser.clone().or(paper.dispenser),
+        motion: own.motion.clone().or(paper.motion),
+    };
+    Some((cell, "carton with the paper's robot"))
+}
+
+/// Builds the program for folding `order` (crease ids) with the carton's cell, or the paper's
+/// cell placed for this blank when the carton has no robot (see [`export_cell`]). Each fold is
+/// checked again with `options.check` (a plan's own check: [`ExportOptions::of_plan`]).
+///
+/// # Errors
+/// Names an invalid order or check option, the fold that collides, or — unless
+/// `options.allow_unsafe` — the first fold that is not verified safe ([`Program::unverified`]).
+pub fn gofa_program(carton: &Carton, order: &[String], options: &ExportOptions) -> Result<Program, Error> {
+    let with_paper;
+    let (carton, cell_name) = match export_cell(carton) {
+        None => (carton, "carton"),
+        Some((cell, name)) => {
+            with_paper = carton.with_cell(cell).map_err(|e| fail(ErrorCode::BadCell, e.path, e.message))?;
+            (&with_paper, name)
+        }
+    };
+    let sequence = parse_order(carton, order)?;
+    let Some((cell, robot)) = carton.cell.as_ref().and_then(|c| c.robot.as_ref().map(|r| (c, r))) else {
+        return Err(fail(ErrorCode::BadCell, "cell.robot", "the program needs a robot"));
+    };
+    let mut checker = Checker::new(carton, options.check).map_err(|e| e.under("options.check"))?;
+    let m = &cell.motion;
+    let mut poser = Poser { cell, robot, seed: robot.home };
+    let mut primitives = vec![Primitive::Home { joints: robot.home }];
+    let cups: Vec<String> = cell.stabilizers.iter().map(|s| s.id.clone()).collect();
+    if !cups.is_empty() {
+        primitives.push(Primitive::Stabilizer { on: true, cups: cups.clone() });
+    }
+    let mut total = Terms::default();
+    let mut folded = 0u64;
+    for (i, &c) in sequence.iter().enumerate() {
+        let crease = &carton.creases[c.index()];
+        if let Err(hit) = checker.check_fold(folded, c) {
+            return Err(fail(
+                ErrorCode::Collision,
+                format!("order[{i}]"),
+                format!(
+                    "folding \"{}\" collides: {} hits {} at {:.3}°",
+                    crease.id,
+                    carton.panels[hit.moving.index()].id,
+                    hit.other.name(carton),
+                    hit.angle
+                ),
+            ));
+        }
+        let frames = poses(carton, &carton.angles(folded));
+        let verdict = fold_reach(&mut checker, carton, cell, robot, folded, c);
+        let terms = Terms::of_state(carton, &frames)
+            .with_fold(FoldFacts { aerial: is_aerial_in(carton, &frames, c), out_of_reach: !verdict.ok() });
+        total = total.plus(terms);
+        let grasp = grasp_local(carton, c, verdict.face);
+        let (a0, a1) = (crease.initial, crease.final_angle);
+        let parent = frames[crease.parent.index()];
+        let start = tcp_at(carton, &parent, c, &grasp, a0);
+        let id = crease.id.clone();
+        let panel = carton.panels[crease.child.index()].id.clone();
+        primitives.push(Primitive::Approach {
+            crease: id.clone(),
+            pose: poser.pose(&backed_off(&start, m.approach)),
+            unsafe_because: Vec::new(),
+        });
+        primitives.push(Primitive::Grasp {
+            crease: id.clone(),
+            panel: panel.clone(),
+            face: verdict.face,
+            pose: poser.pose(&start),
+            cup_rows: vec![0, 1],
+            cups_off: cups_off_panel(carton, cell, c, &grasp),
+            dwell: m.dwell,
+            unsafe_because: Vec::new(),
+        });
+        let axis = crease_axis(carton, c, if a0 != 0.0 { a0 } else { a1 });
+        let pieces = ((a1 - a0).abs() / MAX_SEGMENT).ceil().max(1.0) as usize;
+        let segments = (0..pieces)
+            .map(|k| {
+                let (s0, s1) = (
+                    a0 + (a1 - a0) * k as f64 / pieces as f64,
+                    a0 + (a1 - a0) * (k + 1) as f64 / pieces as f64,
+                );
+                Segment {
+                    to_angle: round(s1, 6),
+                    sweep: round(s1 - s0, 6),
+                    circle_point: poser.pose(&tcp_at(carton, &parent, c, &grasp, 0.5 * (s0 + s1))),
+                    end: poser.pose(&tcp_at(carton, &parent, c, &grasp, s1)),
+                }
+            })
+            .collect();
+        primitives.push(Primitive::Fold {
+            crease: id.clone(),
+            panel,
+            axis: AxisOut {
+                origin: parent.point(axis.point).to_array().map(|v| round(v, 3)),
+                direction: parent.vector(axis.direction).to_array().map(|v| round(v, 6)),
+            },
+            angle: round(a1 - a0, 6),
+            from_angle: a0,
+            segments,
+            tool_clear: verdict.tool_hit.is_none(),
+            tool_hit: verdict.tool_hit.map(|(b, a)| format!("{} at {:.3}°", b.name(carton), a)),
+            unsafe_because: Vec::new(),
+        });
+        primitives.push(Primitive::Release { crease: id.clone(), dwell: m.dwell });
+        let end = tcp_at(carton, &parent, c, &grasp, a1);
+        primitives.push(Primitive::Retreat {
+            crease: id.clone(),
+            pose: poser.pose(&backed_off(&end, m.approach)),
+            unsafe_because: Vec::new(),
+        });
+        folded |= c.bit();
+        if let Some(dispenser) = cell.dispenser {
+            if (60.0..=120.0).contains(&a1.abs()) {
+                primitives.push(support(carton, cell, &mut poser, folded, c, dispenser));
+                primitives.push(Primitive::Wait { seconds: 0.5 });
+            }
+        }
+    }
+    if !cups.is_empty() {
+        primitives.push(Primitive::Stabilizer { on: false, cups });
+    }
+    primitives.push(Primitive::Home { joints: robot.home });
+    let header = Header {
+        units: Units { length: "mm", angle: "deg", time: "s" },
+        quaternion_order: "w,x,y,z",
+        robot: RobotOut {
+            variant: robot.variant.name.to_owned(),
+            arm_model: robot.variant.name == crate::cell::VARIANTS[0].name,
+            base: placement(&robot.base),
+            home: robot.home,
+        },
+        work_object: WorkObjectOut {
+            name: "wobjBench",
+            user_frame: placement(&robot.base.inverse()),
+            object_frame: placement(&Frame {
+                rotation: DQuat::IDENTITY,
+                translation: cell.datum.extend(0.0),
+            }),
+        },
+        tool: ToolOut {
+            name: "tSuction",
+            tcp: placement(&Frame {
+                rotation: DQuat::IDENTITY,
+                translation: DVec3::new(0.0, 0.0, cell.tool.tcp_length),
+            }),
+            mass: cell.tool.mass,
+            cup_rows: cell.tool.cup_rows.to_vec(),
+            cup_diameter: cell.tool.cup_diameter,
+            body_size: cell.tool.body_size,
+            body_standoff: cell.tool.body_standoff,
+        },
+        fixtures: carton
+            .fixtures
+            .iter()
+            .map(|f| FixtureSpec { id: f.id.clone(), min: f.min.to_array(), max: f.max.to_array() })
+            .collect(),
+        signals: Signals {
+            vacuum: m.vacuum_signal.clone(),
+            vacuum_ok: m.vacuum_ok_signal.clone(),
+            stabilizers: m.stabilizer_signal.clone(),
+        },
+        speeds: Speeds {
+            travel: Speed { tcp: m.travel_speed, orientation: m.orientation_speed },
+            fold: Speed { tcp: m.fold_speed, orientation: m.orientation_speed },
+        },
+        zones: Zones { travel: m.travel_zone.clone(), fold: m.fold_zone.clone() },
+        provenance: Provenance {
+            carton: carton.name.clone(),
+            sequence: order.to_vec(),
+            rank: options.rank,
+            rank_by: options.rank_by.clone(),
+            check: CheckUsed::of(&options.check),
+            metrics: Metrics::of(total, true),
+            planner: format!("cartonfold {}", env!("CARGO_PKG_VERSION")),
+            cell: cell_name.to_owned(),
+        },
+        unverified: Vec::new(),
+    };
+    let primitives: Vec<Primitive> = primitives.into_iter().map(Primitive::marked).collect();
+    let mut program = Program { format: PROGRAM_FORMAT, header, primitives };
+    program.header.unverified = program.unverified();
+    if !options.allow_unsafe {
+        if !program.header.robot.arm_model {
+            return Err(fail(
+                ErrorCode::Unsafe,
+                "cell.robot.variant",
+                format!(
+                    "the {} has no arm model here, so its program cannot be verified; a draft \
+                     (allowUnsafe, or --draft) exports it marked",
+                    program.header.robot.variant
+                ),
+            ));
+        }
+        let first =
+            program.primitives.iter().filter_map(Primitive::unsafe_because).find(|(_, r)| !r.is_empty());
+        if let Some((crease, reasons)) = first {
+            let at = order.iter().position(|id| id == crease).unwrap_or(0);
+            let all = program.header.unverified.len();
+            return Err(fail(
+                ErrorCode::Unsafe,
+                format!("order[{at}]"),
+                format!(
+                    "folding \"{crease}\" is not verified safe: {}; {all} unsafe point(s) in the \
+                     program; a draft (allowUnsafe, or --draft) exports it with each one marked",
+                    reasons.join("; ")
+                ),
+            ));
+        }
+    }
+    Ok(program)
+}
+
+/// An L-support into the inner corner of crease `c` (folded in `folded`).
+fn support(
+    carton: &Carton,
+    cell: &Cell,
+    poser: &mut Poser<'_>,
+    folded: u64,
+    c: CreaseId,
+    dispenser: DVec3,
+) -> Primitive {
+    let crease = &carton.creases[c.index()];
+    let frames = poses(carton, &carton.angles(folded));
+    let (parent, child) = (frames[crease.parent.index()], frames[crease.child.index()]);
+    let mid = ((crease.start + crease.end) * 0.5).extend(carton.thickness);
+    let corner = parent.point(mid);
+    // Into the corner: against both inner faces' normals (the bisector).
+    let into = -(parent.vector(DVec3::Z) + child.vector(DVec3::Z)).normalize_or(parent.vector(DVec3::Z));
+    let along = parent.vector((crease.end - crease.start).normalize().extend(0.0));
+    let place = facing(corner - into * 10.0, into, along);
+    let pick = facing(dispenser, -DVec3::Z, DVec3::X);
+    let approach = cell.motion.approach;
+    Primitive::PlaceSupport {
+        crease: crease.id.clone(),
+        pick_approach: poser.pose(&backed_off(&pick, approach)),
+        pick: poser.pose(&pick),
+        place_approach: poser.pose(&backed_off(&place, approach)),
+        place: poser.pose(&place),
+        cup: [0, 0],
+        unsafe_because: Vec::new(),
+    }
+}
