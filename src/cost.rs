@@ -318,6 +318,33 @@ impl Serialize for Metrics {
     }
 }
 
+/// The metrics' JSON Schema: an object of the criteria, counts as integers, the robot's optional.
+#[cfg(not(target_arch = "wasm32"))]
+impl schemars::JsonSchema for Metrics {
+    fn schema_name() -> std::borrow::Cow<'static, str> {
+        "Metrics".into()
+    }
+
+    fn json_schema(_: &mut schemars::SchemaGenerator) -> schemars::Schema {
+        let mut properties = serde_json::Map::new();
+        let mut required = Vec::new();
+        for c in Criterion::ALL {
+            let info = c.info();
+            let kind = if info.counts { "integer" } else { "number" };
+            properties.insert(info.name.to_owned(), serde_json::json!({ "type": kind, "minimum": 0 }));
+            if !info.needs_robot {
+                required.push(info.name);
+            }
+        }
+        schemars::json_schema!({
+            "type": "object",
+            "additionalProperties": false,
+            "properties": properties,
+            "required": required,
+        })
+    }
+}
+
 /// The workbench-axis-aligned box around the state whose panel poses are `frames`, board
 /// thickness included.
 #[must_use]

@@ -28,6 +28,7 @@ pub const MAX_JSON_BYTES: usize = 16 << 20;
 
 /// A carton as written in JSON (`cartonfold/carton@1`): lengths in mm, angles in degrees.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(not(target_arch = "wasm32"), derive(schemars::JsonSchema))]
 #[serde(rename_all = "camelCase")]
 pub struct CartonSpec {
     /// Always [`CARTON_FORMAT`].
@@ -50,6 +51,7 @@ pub struct CartonSpec {
 /// One panel: a simple outline in the flat layout's xy plane (mm); a non-convex one is one rigid
 /// body made of convex pieces.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(not(target_arch = "wasm32"), derive(schemars::JsonSchema))]
 #[serde(rename_all = "camelCase")]
 pub struct PanelSpec {
     /// The panel's id, unique among panels and fixtures.
@@ -60,6 +62,7 @@ pub struct PanelSpec {
 
 /// One crease: a segment on the common boundary of its parent and child panels.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(not(target_arch = "wasm32"), derive(schemars::JsonSchema))]
 #[serde(rename_all = "camelCase")]
 pub struct CreaseSpec {
     /// The crease's id, unique among creases.

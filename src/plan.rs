@@ -229,6 +229,7 @@ impl PlanOptionsSpec {
 
 /// One listed sequence.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(not(target_arch = "wasm32"), derive(schemars::JsonSchema))]
 #[serde(rename_all = "camelCase")]
 pub struct RankedSequence {
     /// 1 for the best.
@@ -241,6 +242,7 @@ pub struct RankedSequence {
 
 /// A fold that fails in some reachable state.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(not(target_arch = "wasm32"), derive(schemars::JsonSchema))]
 #[serde(rename_all = "camelCase")]
 pub struct BlockedFold {
     /// The crease.
@@ -261,6 +263,7 @@ pub struct BlockedFold {
 /// any pair is, no sequence can be valid, whatever the order — the design, not the order, is at
 /// fault.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(not(target_arch = "wasm32"), derive(schemars::JsonSchema))]
 pub struct FinalOverlap {
     /// A panel.
     pub a: String,
@@ -272,6 +275,7 @@ pub struct FinalOverlap {
 
 /// Search statistics.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+#[cfg_attr(not(target_arch = "wasm32"), derive(schemars::JsonSchema))]
 #[serde(rename_all = "camelCase")]
 pub struct Stats {
     /// Folded sets (memo) or tree nodes (tree) expanded.
@@ -295,6 +299,7 @@ pub struct Stats {
 
 /// The check a plan used.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(not(target_arch = "wasm32"), derive(schemars::JsonSchema))]
 #[serde(rename_all = "camelCase")]
 pub struct CheckUsed {
     /// `continuous` or `sampled`.
@@ -330,6 +335,7 @@ impl CheckUsed {
 
 /// The result of [`plan`] (`cartonfold/plan@1`).
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(not(target_arch = "wasm32"), derive(schemars::JsonSchema))]
 #[serde(rename_all = "camelCase")]
 pub struct Plan {
     /// [`PLAN_FORMAT`].

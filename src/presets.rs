@@ -24,6 +24,7 @@ pub const CLEARANCE: f64 = 1.0;
 
 /// A preset's size parameters (mm); `None` takes the preset's default.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+#[cfg_attr(not(target_arch = "wasm32"), derive(schemars::JsonSchema))]
 pub struct PresetParams {
     /// Inside length along x.
     #[serde(rename = "L", skip_serializing_if = "Option::is_none")]
@@ -48,6 +49,7 @@ impl Read for PresetParams {
 
 /// A preset's description and default sizes.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(not(target_arch = "wasm32"), derive(schemars::JsonSchema))]
 #[serde(rename_all = "camelCase")]
 pub struct PresetInfo {
     /// The preset's name.

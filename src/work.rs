@@ -35,6 +35,7 @@ pub enum Halt {
 
 /// What a running search reports.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+#[cfg_attr(not(target_arch = "wasm32"), derive(schemars::JsonSchema))]
 #[serde(rename_all = "camelCase")]
 pub struct Progress {
     /// States (folded sets, or tree nodes) expanded so far.

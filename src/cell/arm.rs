@@ -36,6 +36,7 @@ pub const VARIANTS: [Variant; 3] = [
 /// figures are ABB's published reach and ROS-Industrial's joint origins; the other two scale the
 /// dead zone with the reach and take J1–J2 from their larger frame.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[cfg_attr(not(target_arch = "wasm32"), derive(schemars::JsonSchema))]
 #[serde(rename_all = "camelCase")]
 pub struct Variant {
     /// ABB's name.

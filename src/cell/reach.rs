@@ -26,6 +26,7 @@ pub const EDGE_MARGIN: f64 = 40.0;
 
 /// The face the tool grasps.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[cfg_attr(not(target_arch = "wasm32"), derive(schemars::JsonSchema))]
 #[serde(rename_all = "camelCase")]
 pub enum Face {
     /// The inside face (z = t in the panel's frame; up on the flat blank).

@@ -21,6 +21,7 @@ pub const CELL_FORMAT: &str = "cartonfold/cell@1";
 
 /// A fixed obstacle: an axis-aligned box in the workbench frame (mm).
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(not(target_arch = "wasm32"), derive(schemars::JsonSchema))]
 #[serde(rename_all = "camelCase")]
 pub struct FixtureSpec {
     /// The fixture's id, unique among panels and fixtures.
@@ -33,6 +34,7 @@ pub struct FixtureSpec {
 
 /// The cell as written in JSON (all but the fixtures optional; defaults documented per field).
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
+#[cfg_attr(not(target_arch = "wasm32"), derive(schemars::JsonSchema))]
 #[serde(rename_all = "camelCase")]
 pub struct CellSpec {
     /// `cartonfold/cell@1` in a standalone file; absent inside a carton.
@@ -63,6 +65,7 @@ pub struct CellSpec {
 
 /// Where the robot stands.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(not(target_arch = "wasm32"), derive(schemars::JsonSchema))]
 #[serde(rename_all = "camelCase")]
 pub struct RobotSpec {
     /// One of [`VARIANTS`] (default `CRB 15000-5/0.95`).
@@ -85,6 +88,7 @@ pub(crate) fn default_home() -> [f64; 6] {
 
 /// The suction tool.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(not(target_arch = "wasm32"), derive(schemars::JsonSchema))]
 #[serde(rename_all = "camelCase")]
 pub struct ToolSpec {
     /// The TCP's distance from the flange along the tool axis (mm).
@@ -119,6 +123,7 @@ impl Default for ToolSpec {
 /// The work object: the bench frame and the blank datum (the corner of the two positioning
 /// profiles the blank is pushed against).
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
+#[cfg_attr(not(target_arch = "wasm32"), derive(schemars::JsonSchema))]
 #[serde(rename_all = "camelCase")]
 pub struct WorkObjectSpec {
     /// The datum in the workbench frame (mm).
@@ -127,6 +132,7 @@ pub struct WorkObjectSpec {
 
 /// A stabilizer suction cup on the bench.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(not(target_arch = "wasm32"), derive(schemars::JsonSchema))]
 #[serde(rename_all = "camelCase")]
 pub struct StabilizerSpec {
     /// Its id (also its output signal's suffix).
@@ -137,6 +143,7 @@ pub struct StabilizerSpec {
 
 /// The L-support dispenser.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(not(target_arch = "wasm32"), derive(schemars::JsonSchema))]
 #[serde(rename_all = "camelCase")]
 pub struct DispenserSpec {
     /// The top support's pick point in the workbench frame (mm).
@@ -145,6 +152,7 @@ pub struct DispenserSpec {
 
 /// Motion defaults.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(not(target_arch = "wasm32"), derive(schemars::JsonSchema))]
 #[serde(rename_all = "camelCase")]
 pub struct MotionSpec {
     /// Approach and retreat distance along the tool axis (mm).

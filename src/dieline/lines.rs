@@ -36,6 +36,7 @@ pub const MAX_FILE_BYTES: usize = 16 << 20;
 
 /// What a line of a dieline does.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[cfg_attr(not(target_arch = "wasm32"), derive(schemars::JsonSchema))]
 #[serde(rename_all = "kebab-case")]
 pub enum Role {
     /// The knife cuts the board here.
@@ -64,6 +65,7 @@ pub fn unit_factor(unit: &str) -> Option<f64> {
 
 /// The file formats [`import`] reads.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[cfg_attr(not(target_arch = "wasm32"), derive(schemars::JsonSchema))]
 #[serde(rename_all = "lowercase")]
 pub enum Format {
     /// FOLD v1.2 (JSON).
@@ -102,6 +104,7 @@ impl Format {
 
 /// How to read a dieline (every field optional; JSON camelCase).
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
+#[cfg_attr(not(target_arch = "wasm32"), derive(schemars::JsonSchema))]
 #[serde(rename_all = "camelCase")]
 pub struct ImportOptions {
     /// The id of the panel that stays on the bench; default the largest panel.

@@ -14,6 +14,7 @@ pub const PROGRAM_FORMAT: &str = "cartonfold/gofa-program@1";
 
 /// A TCP pose with its reach verdict.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(not(target_arch = "wasm32"), derive(schemars::JsonSchema))]
 #[serde(rename_all = "camelCase")]
 pub struct Pose {
     /// Position in the workbench frame (mm).
@@ -34,6 +35,7 @@ pub struct Pose {
 
 /// A rigid frame without a verdict (robot base, work object, tool).
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(not(target_arch = "wasm32"), derive(schemars::JsonSchema))]
 #[serde(rename_all = "camelCase")]
 pub struct Placement {
     /// Position (mm).
@@ -44,6 +46,7 @@ pub struct Placement {
 
 /// One circular segment of a fold.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(not(target_arch = "wasm32"), derive(schemars::JsonSchema))]
 #[serde(rename_all = "camelCase")]
 pub struct Segment {
     /// The crease angle the segment ends at (degrees).
@@ -58,6 +61,7 @@ pub struct Segment {
 
 /// The crease axis in the workbench frame at the fold's start.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(not(target_arch = "wasm32"), derive(schemars::JsonSchema))]
 #[serde(rename_all = "camelCase")]
 pub struct AxisOut {
     /// A point on the axis (mm).
@@ -70,6 +74,7 @@ pub struct AxisOut {
 // A program has a few hundred steps: boxing the pose-heavy variants would buy nothing.
 #[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(not(target_arch = "wasm32"), derive(schemars::JsonSchema))]
 #[serde(tag = "type", rename_all = "snake_case", rename_all_fields = "camelCase")]
 pub enum Primitive {
     /// Joint move to the home position (degrees).
@@ -188,6 +193,7 @@ pub enum Primitive {
 
 /// Where the program came from.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(not(target_arch = "wasm32"), derive(schemars::JsonSchema))]
 #[serde(rename_all = "camelCase")]
 pub struct Provenance {
     /// The carton's name.
@@ -210,6 +216,7 @@ pub struct Provenance {
 
 /// Program header.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(not(target_arch = "wasm32"), derive(schemars::JsonSchema))]
 #[serde(rename_all = "camelCase")]
 pub struct Header {
     /// mm, deg, s.
@@ -241,6 +248,7 @@ pub struct Header {
 
 #[allow(missing_docs)]
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(not(target_arch = "wasm32"), derive(schemars::JsonSchema))]
 pub struct Units {
     pub length: &'static str,
     pub angle: &'static str,
@@ -249,6 +257,7 @@ pub struct Units {
 
 #[allow(missing_docs)]
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(not(target_arch = "wasm32"), derive(schemars::JsonSchema))]
 #[serde(rename_all = "camelCase")]
 pub struct RobotOut {
     pub variant: String,
@@ -261,6 +270,7 @@ pub struct RobotOut {
 
 #[allow(missing_docs)]
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(not(target_arch = "wasm32"), derive(schemars::JsonSchema))]
 #[serde(rename_all = "camelCase")]
 pub struct WorkObjectOut {
     pub name: &'static str,
@@ -270,6 +280,7 @@ pub struct WorkObjectOut {
 
 #[allow(missing_docs)]
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(not(target_arch = "wasm32"), derive(schemars::JsonSchema))]
 #[serde(rename_all = "camelCase")]
 pub struct ToolOut {
     pub name: &'static str,
@@ -283,6 +294,7 @@ pub struct ToolOut {
 
 #[allow(missing_docs)]
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(not(target_arch = "wasm32"), derive(schemars::JsonSchema))]
 #[serde(rename_all = "camelCase")]
 pub struct Signals {
     pub vacuum: String,
@@ -292,6 +304,7 @@ pub struct Signals {
 
 #[allow(missing_docs)]
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(not(target_arch = "wasm32"), derive(schemars::JsonSchema))]
 #[serde(rename_all = "camelCase")]
 pub struct Speed {
     pub tcp: f64,
@@ -300,6 +313,7 @@ pub struct Speed {
 
 #[allow(missing_docs)]
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(not(target_arch = "wasm32"), derive(schemars::JsonSchema))]
 #[serde(rename_all = "camelCase")]
 pub struct Speeds {
     pub travel: Speed,
@@ -308,6 +322,7 @@ pub struct Speeds {
 
 #[allow(missing_docs)]
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(not(target_arch = "wasm32"), derive(schemars::JsonSchema))]
 #[serde(rename_all = "camelCase")]
 pub struct Zones {
     pub travel: String,
@@ -316,6 +331,7 @@ pub struct Zones {
 
 /// `cartonfold/gofa-program@1`.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(not(target_arch = "wasm32"), derive(schemars::JsonSchema))]
 #[serde(rename_all = "camelCase")]
 pub struct Program {
     /// [`PROGRAM_FORMAT`].

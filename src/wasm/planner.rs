@@ -104,7 +104,9 @@ export interface Progress { statesDone: number; statesTotal: number; statesBound
 /** Return `false` to cancel the search. */
 export type ProgressCallback = (progress: Progress) => boolean | void;
 
-export interface SequenceMetrics { volume: number; maxDim: number; aerialFolds: number; outOfReach?: number; }
+/** Each criterion's sum: mm³ and mm for the box figures, counts of folds for the others (`outOfReach` with a
+ *  robot only); open to the criteria a later planner adds. */
+export interface SequenceMetrics { volume: number; maxDim: number; aerialFolds: number; outOfReach?: number; [criterion: string]: number | undefined; }
 export interface RankedSequence { rank: number; order: string[]; metrics: SequenceMetrics; }
 export interface BlockedFold {
   crease: string; states: number; folded: string[];

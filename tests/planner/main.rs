@@ -688,6 +688,7 @@ mod gen;
 mod gofa;
 mod groups;
 mod json;
+mod mirrors;
 mod modules;
 mod motion;
 mod relevance;

@@ -61,3 +61,26 @@ fn the_preset_name_union_is_every_preset() {
         cartonfold::presets().iter().chain(&cartonfold::BENCH_CARTONS).map(|p| p.name.to_owned()).collect();
     assert_eq!(union("PresetName"), names);
 }
+
+#[test]
+fn the_robot_variants_are_listed_alike_in_the_declarations_and_the_schema() {
+    let names: BTreeSet<String> = cartonfold::VARIANTS.iter().map(|v| v.name.to_owned()).collect();
+    assert_eq!(names.len(), 3);
+    // The carton's cell, in the TypeScript declarations.
+    let text = read("src/wasm/planner.rs");
+    let at = text.find("robot?: { variant?: ").expect("CellSpec.robot.variant");
+    let rest = &text[at + "robot?: { variant?: ".len()..];
+    let union = &rest[..rest.find(';').unwrap()];
+    let declared: BTreeSet<String> = union.split('"').skip(1).step_by(2).map(str::to_owned).collect();
+    assert_eq!(declared, names, "CellSpec.robot.variant");
+    // The program's header, in the JSON Schema.
+    let schema: serde_json::Value = serde_json::from_str(&read("schema/gofa-program.schema.json")).unwrap();
+    let listed: BTreeSet<String> = schema
+        .pointer("/properties/header/properties/robot/properties/variant/enum")
+        .and_then(serde_json::Value::as_array)
+        .expect("header.robot.variant")
+        .iter()
+        .filter_map(|v| v.as_str().map(str::to_owned))
+        .collect();
+    assert_eq!(listed, names, "header.robot.variant");
+}
