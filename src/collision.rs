@@ -1,34 +1,5 @@
-//! The collision check CC(S, u) (paper Eq. 8): does folding one crease, from its current to its
-//! final angle with every other crease still, make a moving panel penetrate another panel, the
-//! table or a fixture by more than the contact tolerance?
-//!
-//! **Depth rule.** A collision is a penetration of the nominal bodies deeper than the contact
-//! tolerance τ (default 0.05 mm). Panels and fixtures are tested as their nominal shapes shrunk
-//! by τ/2 on every face: two shrunk bodies overlap exactly when the nominal ones overlap by more
-//! than τ across a face, so touching (a wall against a flap, a 180° fold lying on its parent) is
-//! never a collision. The table is tested analytically on the nominal corners: a corner lower
-//! than −τ is a collision.
-//!
-//! **Separation test.** parry's GJK (f32) proposes a separating direction; the plane is then
-//! verified exactly in f64 on the shrunk corners. GJK alone cannot decide contact at this
-//! scale: its f32 touching band is about 10⁻³ of the shapes' extent (0.3 mm for a 300 mm
-//! panel), wider than the tolerance, so it reports "closest points" for real penetrations. When
-//! GJK's plane does not verify, the separating-axis test over the prisms' face normals and edge
-//! cross products decides, exactly: two convex polyhedra are apart iff one of those axes
-//! separates them.
-//!
-//! **Continuous mode** (the default) is conservative advancement on separating planes: a moving
-//! corner's height above a fixed plane, as it turns about the crease axis, is
-//! K + A cos φ + B sin φ, so the first turn at which any corner reaches the plane is found in
-//! closed form; until then the plane keeps the pair apart, so the sweep jumps there and asks for
-//! a new plane. Nothing is skipped whatever the step. Pairs apart along the axis itself (a flap
-//! sliding past a neighbour's face) are never tested: turning about ω leaves extents along ω
-//! unchanged. A step never goes below the turn that moves a corner 0.001 mm, so a pair grazing
-//! at under that gap for a whole sweep may pass with up to τ + 0.001 mm of penetration; nothing
-//! deeper is missed. The first contact is then bisected to 10⁻⁷ rad.
-//!
-//! **Sampled mode** is the paper's "tolerance angle" check: the state is tested at
-//! `initial + k·step` and at the final angle only, so thin bodies can tunnel between samples.
+//! The collision check CC(S, u): does folding one crease make a moving panel penetrate another body
+//! by more than the contact tolerance?
 
 use glam::{DVec2, DVec3, Vec2, Vec3};
 use parry3d::math::{Pose, Vector};

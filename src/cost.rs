@@ -1,16 +1,4 @@
 //! The ranking criteria and their cost terms: the one place a metric is added.
-//!
-//! Every cost is a sum over the folds of a sequence of a per-fold term (paper Eq. 11, 13, 15). A
-//! term comes either from the state before the fold (its bounding box: volume, longest side) or
-//! from the fold itself (aerial, out of reach). Each term is rounded to 10⁻⁶ (mm, mm³) and kept
-//! as an integer, so sums are exact, identical on every platform and independent of summation
-//! order; sequences are ranked lexicographically over a user-ordered list of criteria, each
-//! ascending, and equal costs are then ordered by their lists of crease ids.
-//!
-//! To add a metric: a [`Criterion`] variant, its row in [`Criterion::info`], its term in
-//! [`Criterion::of_box`] or [`Criterion::of_fold`] (and its place in [`Criterion::ALL`] and
-//! [`Criterion::TABLE`]). The search, the plan document, the export and the CLI table read the
-//! criteria from here; the page lists its metrics in `www/main.js`.
 
 use std::cmp::Ordering;
 use std::fmt;

@@ -1,5 +1,4 @@
-//! An exact, unbounded sequence count: a carton of 64 independent flaps has 64! ≈ 1.3·10⁸⁹
-//! orders, beyond any machine integer, and JSON numbers lose precision past 2⁵³.
+//! Exact, unbounded sequence counts.
 
 use std::fmt;
 

@@ -1,10 +1,4 @@
-//! Numbers in messages and names without core's float formatting, whose Grisu and Dragon code
-//! and tables are 14 KB of the planner's WebAssembly module. [`Num`] writes what `{}` writes
-//! for an `f64` (the shortest digits that read back as the same double, never an exponent),
-//! from the digits serde_json's writer gives, which the planner has anyway. A test compares the
-//! two on a million typed sizes (the same text) and a million arbitrary doubles (the same
-//! length, reading back as the same double: where 17 digits are needed, the writers may choose a
-//! different last digit among those that do). [`Fixed`] writes a number with `n` decimals for messages.
+//! Numbers in messages and names, written without core's float formatting (14 KB of WebAssembly).
 
 use std::fmt;
 

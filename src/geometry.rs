@@ -1,5 +1,4 @@
-//! Geometry helpers shared by the model, the dieline builder, the check and the robot: point in
-//! polygon, a point inside, simplicity, the split of a non-convex outline into convex pieces, boxes.
+//! Geometry helpers used everywhere: polygons, boxes, rigid frames, rounding.
 
 use glam::{DQuat, DVec2, DVec3};
 

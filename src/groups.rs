@@ -1,18 +1,5 @@
-//! Independent groups of creases: parts of a carton that can never touch each other, whatever
-//! the state of either.
-//!
-//! Every panel but the base hangs in one subtree of a crease on the base. A subtree's panels,
-//! over every angle of every crease in it, stay inside a region built bottom-up in body frames:
-//! a panel's region is its own board (its outline, a board's thickness either side) and, for
-//! each crease on it, the cylinder that crease's child region sweeps about the crease axis
-//! (its extent along the axis, its farthest corner; the region's box holds the cylinder). The
-//! base never moves, so the regions of the base's subtrees are fixed boxes on the bench; two
-//! subtrees whose boxes are apart by more than the contact tolerance never collide, and folding
-//! a crease in one never depends on the state of the other (the base, the table and the
-//! fixtures do not move either). Subtrees whose boxes meet, directly or through others, form a
-//! group. The search counts each group's own lattice (the other groups flat) and combines the
-//! counts: the groups' sequences interleave freely, so the carton's count is the multinomial of
-//! the groups' sizes times the groups' counts.
+//! Independent groups of creases: parts of a carton that can never touch each other, whatever the
+//! state of either.
 
 use glam::{DVec2, DVec3};
 

@@ -1,15 +1,4 @@
 //! JSON documents read into typed specs, with the path of the first offending value.
-//!
-//! Every input goes through one reader: a document becomes a [`Json`] tree (the CLI's files
-//! through serde_json; in both WebAssembly modules, the JS API's arguments and spec texts
-//! through the engine's own `JSON.parse`, see `src/wasm/mod.rs`), and each spec type reads its
-//! fields from the tree ([`Read`]), naming the offending value on the way:
-//! `panels[2].outline[0]`, `cell.robot`, or `""` for the document. The readers are plain functions rather than serde's derived visitors:
-//! those cost a copy of the parser per field type, 116 KB of the planner's WebAssembly module.
-//!
-//! Semantics shared by both parsers: numbers are the nearest double (serde_json's
-//! `float_roundtrip`, like `JSON.parse`); an object's repeated key keeps its first position and
-//! its last value (as `JSON.parse` does); a number too large for a double is not finite.
 
 use std::collections::BTreeMap;
 

@@ -1,10 +1,4 @@
-//! Kinematics: the pose of every panel for a joint angle vector θ, and the paper's C, D and P.
-//!
-//! Every panel's local frame is the flat layout's frame (mm, z up, the blank in z ∈ [0, t]), so
-//! a panel's pose maps its flat-layout coordinates to the workbench. A crease rotates its child
-//! about the crease line lifted to the *inner* surface for the fold's direction: z = t for a
-//! valley (positive) angle, z = 0 for a mountain (negative) one. With that pivot a 180° fold lays
-//! the child flat on its parent, touching, and no angle makes the pair interpenetrate.
+//! The pose of every panel for a crease angle vector θ, and the paper's C, D and P.
 
 use glam::{DVec2, DVec3};
 

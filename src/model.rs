@@ -1,8 +1,4 @@
-//! The carton model: the `cartonfold/carton@1` spec, its validation, and the validated [`Carton`].
-//!
-//! A carton is a tree of rigid panels (prisms of the board thickness over simple outlines, each a
-//! union of convex pieces) joined by creases (revolute joints), rooted at the base panel that
-//! stays on the workbench (paper Section 3.1).
+//! The carton model: the `cartonfold/carton@1` spec, its validation, and the validated `Carton`.
 
 use glam::DVec2;
 use serde::Serialize;

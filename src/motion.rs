@@ -1,34 +1,5 @@
-//! Whether the robot can run a fold as a motion: one inverse-kinematics branch tracked along the
-//! whole primitive, the whole arm clear of the bench, the carton and the fixtures.
-//!
-//! A fold's primitive is a joint move (MoveJ) from where the arm is to the approach pose, a line
-//! onto the grasp, the arc about the crease, and a line back off the released panel. The check:
-//! - **One branch.** The approach pose's joint solutions are found from a spread of seeds; each is
-//!   tracked along the primitive, every station solved from the one before, at most
-//!   [`ARC_STEP`] of crease angle and [`LINE_STEP`] of TCP travel apart. A branch fails where no
-//!   solution is found, where a joint steps more than [`MAX_JUMP`] between stations (a branch
-//!   switch or a wrist flip: the controller would not follow it) or where the dexterity (the
-//!   weighted Jacobian's smallest singular value, [`robot::dexterity`]) drops under
-//!   [`MIN_DEXTERITY`] on a Cartesian leg. Solutions stay within the joint limits.
-//! - **Clear.** At every station and along the joint move (sampled every [`JOINT_STEP`] of the
-//!   joint that moves most) each link of [`robot::ARM`] and the tool body keep [`CLEARANCE`] plus
-//!   half the sampling bound from the bench surface, every panel (posed at that station's crease
-//!   angle) and every fixture. The sampling bound is how far any point of the arm can move
-//!   between two stations: the farthest a hull vertex moves, plus what a rounding turns through,
-//!   plus the bow of the turn off its chord, so the swept arm between two clear stations is clear
-//!   too. The bench is
-//!   z = 0; the base and the first link stand on it and are tested against the carton only. The
-//!   suction cups, which touch the grasped panel by design, are not bodies.
-//! - **Grasps.** The choices are tried in a fixed order, the first that passes is kept: the inside
-//!   face then the outside, the grasp point at the crease's middle then at 30 % and 70 % of it,
-//!   40 then 28 mm from the panel's far edge, the tool turned 0°, 180°, 90° and 270° about its
-//!   axis; each must also keep the tool body clear for the whole fold (the continuous check) and
-//!   every cup on the panel. When no single grasp makes the whole fold, two stages are tried: the
-//!   panel turned [`SWITCHES`] of the way with one grasp, then the rest with the other face.
-//! - **The joint move** goes from the arm's last joints straight to the branch's approach
-//!   solution, or, when that is not clear, through the home position. A fold's verdict does not
-//!   depend on where the arm comes from (branches are tried nearest home first), so it can be
-//!   kept per transition; the caller checks the joint move ([`Scene::joint_move_from`]).
+//! Whether the robot can run a fold as a motion: one joint branch tracked along the whole
+//! primitive, the whole arm clear.
 
 use glam::DVec3;
 use parry3d::math::Vector;

@@ -1,16 +1,4 @@
-//! Parametric carton blanks: `paper-tray` (the paper's case study), `tray`, `lidded-tray`, and the
-//! style library `fefco-0201`, `fefco-0427` and `telescope-tray`.
-//!
-//! All are drawn inside face up with the base at [0, L] × [0, W] (fefco-0201: see its function). Walls of height H hang
-//! off the base's edges; corner flaps hang off the front and back walls and fold inside the end
-//! walls. Every piece leaves a clearance `G` = 1 mm to its neighbours in the folded box (real
-//! blanks are drawn with such allowances), so the folded box is collision-free:
-//!
-//! - the front and back walls are `t + G` narrower than the base at each end, so their corner
-//!   flaps, hinged on those ends, stand at x ∈ [G, t + G] inside the end walls (x ∈ [−t, 0]);
-//! - corner flaps are `G` shorter than their wall at top and bottom;
-//! - the lid is narrower again, so its side flaps hang just inside the corner flaps, and its
-//!   depth stops the front tuck flap `G` short of the front wall.
+//! Parametric carton blanks: the paper's tray and a style library.
 
 use serde::Serialize;
 

@@ -1,24 +1,4 @@
-//! Relevance: which creases a fold check actually depends on, and the caches keyed on them.
-//!
-//! The memo search checks every distinct (folded set, crease) transition once, but most of
-//! those checks repeat an earlier one: a fold's sweep only meets the panels near it, and where a
-//! far panel stands cannot change the verdict. Two caches turn the repeats into lookups:
-//!
-//! - **Pairs.** The first contact of one moving panel with one other body over the fold's whole
-//!   sweep depends only on the poses of the two bodies and of the fold's axis: on the states of
-//!   the creases on the two bodies' paths from the base (the fold's axis lies on the moving
-//!   panel's path). A pair verdict is cached on exactly those bits of the folded set.
-//! - **Folds.** A fold's verdict is the first of its pairs' contacts. Pairs whose static panel is
-//!   outside every moving solid's swept cylinder (the broad phase) cannot touch, so the verdict
-//!   depends on the moving panels' poses, on the poses of the panels inside a cylinder, and on
-//!   *which* panels those are. The fold key is the crease, the folded set restricted to the
-//!   creases that place the moving panels and the panels inside a cylinder, and the set of those
-//!   panels itself. Two states with the same key pose every body that can be touched the same
-//!   way and leave every other body outside the cylinders: the sweep is the same computation.
-//!
-//! Both keys are exact, not bounds: a cached verdict is bit for bit the verdict a direct check
-//! would compute (the tests compare them on sampled states of every preset and random cartons).
-//! With the caches off (`relevance: false`) every fold is swept; the plan is the same.
+//! Which creases a fold check actually depends on, and the verdict caches keyed on them.
 
 use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};

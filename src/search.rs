@@ -1,17 +1,5 @@
-//! The sequence search (paper Section 3.2, Eq. 6–9) and the ranked plan.
-//!
-//! A state is the set of creases already folded (a 64-bit mask): the action model moves each
-//! crease once, in full, so the angle vector θ is a function of that set. Two searches:
-//!
-//! - **`tree`**, the paper's baseline: depth-first backtracking over the decision tree of
-//!   sequences; every node checks every remaining crease again.
-//! - **`memo`**, the default: a fold's validity depends only on the folded set, so each distinct
-//!   (folded set, crease) transition is checked once. The reachable sets form a DAG; the number
-//!   of valid sequences is counted over it exactly (dynamic programming, unbounded integers), and
-//!   the best sequences are listed in exact rank order by a best-first search whose heuristic is
-//!   the exact lexicographic cost-to-go, so the top K are exact however many sequences exist.
-//!
-//! Both give the same plan: the same count, the same ranked list, the same blocked folds.
+//! The sequence search (paper Section 3.2, Eq. 6–9): every valid fold order counted, the best
+//! listed.
 
 use std::cmp::{Ordering, Reverse};
 use std::collections::BinaryHeap;

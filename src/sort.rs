@@ -1,5 +1,4 @@
-//! Stable orderings by index, shared so that one sort is compiled for them all (a sort is a few
-//! kilobytes of WebAssembly per instantiation).
+//! Stable orderings by index, one sort compiled for them all.
 
 use std::cmp::Ordering;
 

@@ -1,21 +1,4 @@
-//! The relaxation: each subtree of a base crease, and each pair of subtrees that can meet,
-//! planned alone.
-//!
-//! Every panel but the base hangs below one crease of the base, and whether a fold is aerial
-//! depends only on the creases on its child's path: within that one subtree. A valid sequence
-//! of the whole carton, restricted to a subtree's (or a pair's) creases, is a valid sequence of
-//! that part with the rest of the carton removed (each fold met no body then, so it meets none
-//! of a subset). Two consequences for [`crate::search`]:
-//!
-//! - a folded set whose restriction to a part no sequence of the part completes is *dead*: no
-//!   sequence of the carton completes it. The memo search explores a lattice too large for
-//!   `maxStates` through its live sets only, and the best-first search never pushes a dead set;
-//! - each part's fewest aerial folds alone (a pair's: each subtree's own share, over every
-//!   completion of the pair) bound the aerial folds of that subtree in every completion, so
-//!   their sum bounds the aerial folds to go.
-//!
-//! A part is planned alone when its folded sets are few (at most 2^[`MAX_SUBTREE_CREASES`]);
-//! a larger one bounds nothing.
+//! The relaxation: each subtree of a base crease, and each pair that can meet, planned alone.
 
 use crate::collision::Checker;
 use crate::cost::is_aerial_in;

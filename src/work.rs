@@ -1,17 +1,4 @@
 //! Counted work: the budget that bounds a plan, and the clock of its progress reports.
-//!
-//! A plan's cost is measured in **work units**, not seconds, so the same input stops at the same
-//! point on every machine, native or wasm, loaded or idle. One unit is about one corner projected
-//! onto an axis (a dot product and a compare): the separation test spends one per corner per
-//! axis it tries, a sweep step one per corner it advances, a folded set or tree node one per
-//! panel it poses, the count and the ranked listing one per fold they walk. The collision check
-//! dominates every real plan, so the units follow its cost closely; on this project's reference
-//! machine a plan spends about [`UNITS_PER_SECOND`] native (wasm runs about 1.3× slower).
-//!
-//! The meter calls the progress hook every [`TICK`] units, wherever the work is — inside a
-//! single fold check, a separation test of two 1,000-vertex panels, or a sampled sweep — so a
-//! cancel is seen within a few milliseconds of work, and the search stops at the budget with an
-//! error naming it, before any more work is done.
 
 use serde::Serialize;
 

@@ -1,6 +1,5 @@
 //! The GoFa CRB 15000 as data: the variants' reach envelopes, and the 5/0.95's joint origins,
-//! limits, flange and link shapes (fitted to ROS-Industrial's collision meshes by
-//! `examples/fit-arm.rs`).
+//! limits, flange and link shapes.
 
 use glam::DVec3;
 use serde::Serialize;

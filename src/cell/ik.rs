@@ -1,10 +1,5 @@
-//! The GoFa CRB 15000-5/0.95's arm: forward kinematics from ROS-Industrial's joint origins, a
-//! numerical inverse (damped least squares on the geometric Jacobian) within the joint limits,
-//! and the links as convex shapes fitted to the model's collision meshes.
-//! The wrist is not spherical (J6 sits 80 mm off the J4 axis), so there is no closed form.
-//!
-//! Frames: the robot's base frame (mm); the tool frame is `tool0` (the flange, z out of it)
-//! followed by the TCP offset along z. Joint angles in degrees at the interface.
+//! The 5/0.95 arm's kinematics: forward, a damped-least-squares inverse within the joint limits,
+//! the Jacobian's dexterity, the links' frames.
 
 use glam::{DQuat, DVec3};
 

@@ -1,13 +1,5 @@
-//! Where the suction tool grasps each fold's panel, the TCP's arc about the crease, and whether
-//! the robot can follow it: the tool body must stay clear of panels, table and fixtures along
-//! the fold, and every wrist centre on the arc (sampled every 2° at most) and at the approach
-//! and retreat points must lie in the variant's wrist-centre envelope.
-//!
-//! The grasp point sits on the moved panel (the crease's child) at the crease's midpoint, 40 mm
-//! short of the panel's far edge (and at least halfway across it): far from the crease, where
-//! the lever is long. The tool grasps the inside face when its body stays clear there for the
-//! whole fold, else the outside face (the paper's choice between the two). Tool axes: z into
-//! the face, x along the crease, y = z × x.
+//! Where the tool grasps each fold's panel, the TCP's arc about the crease, and whether the cell's
+//! robot can follow it.
 
 use glam::{DMat3, DQuat, DVec2, DVec3};
 use serde::Serialize;

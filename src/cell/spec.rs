@@ -1,11 +1,4 @@
-//! The robot cell: an ABB GoFa CRB 15000 beside the workbench, its suction tool, the work
-//! object, stabilizer cups, the L-support dispenser, motion defaults (`cell` in the carton spec,
-//! or a `cartonfold/cell@1` file).
-//!
-//! Frames: everything is given in the workbench frame (mm, z up, table at z = 0, the blank in
-//! its flat-layout coordinates). The robot's base frame is placed by `robot.position` and
-//! `robot.yaw` (a turn about z). The tool frame follows RAPID: its z axis points out of the
-//! flange towards the work, the TCP is at the suction cups' lips.
+//! The robot cell as written (`cell` in a carton, or a `cartonfold/cell@1` file) and as validated.
 
 use glam::{DVec2, DVec3};
 use serde::Serialize;

@@ -1,15 +1,4 @@
 //! CF2, the die-makers' ASCII exchange format (ArtiosCAD, EngView): read and write.
-//!
-//! Read: `$BOF`/`$EOF`, `V2`, `ORDER`, `MAIN,name … END`, `SUB,name … END`, `UM` (mm) or `UI`
-//! (inches), `LL`/`UR` (the bounding box, not needed), `SCALE,sx,sy` (applied to MAIN), lines
-//! `L,pointage,linetype,aux,x1,y1,x2,y2[,nbridges,wbridges]`, arcs
-//! `A,pointage,linetype,aux,x1,y1,x2,y2,cx,cy,dir[,…]` (dir > 0 counter-clockwise) and calls
-//! `C,sub,x,y[,angle,sx,sy]` (the SUB scaled, then turned by angle°, then moved to x, y; SUBs may
-//! call SUBs and may be defined after MAIN). `ORDER` may be a block closed by `END` (as every
-//! writer seen makes it) or a single line; `T` text records (string on the next line) and any
-//! other record are skipped with a warning naming the line. Line
-//! types map to roles by [`ImportOptions::line_types`](super::ImportOptions::line_types) over
-//! the defaults 1 = cut, 2 = crease; other types are ignored, with a warning.
 
 use std::collections::{BTreeMap, HashMap};
 

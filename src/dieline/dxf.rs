@@ -1,16 +1,5 @@
-//! AutoCAD DXF (ASCII): read LINE, ARC, CIRCLE, LWPOLYLINE and old-style POLYLINE/VERTEX/SEQEND
-//! (closed flag, bulges), and INSERT of blocks; write a blank as LINEs on layers CUT and CREASE.
-//!
-//! DXF has no standard for dielines, so an entity's role comes from, in order:
-//! [`ImportOptions::layers`](super::ImportOptions::layers) (layer name, any case); the layer
-//! name's whole words ([`layer_role`]: DIM, TEXT, PERF … → ignored; HALFCUT, PARTIAL, BEND,
-//! FOLD, SCORE, CREASE … → crease; CUT, KNIFE … → cut);
-//! [`ImportOptions::colors`](super::ImportOptions::colors) by the entity's colour (BYLAYER
-//! resolved through the LAYER table). Anything else is ignored with a warning naming the layer.
-//! Entities on layer 0 inside a block take the INSERT's layer and colour, as in AutoCAD. Units:
-//! `$INSUNITS` (a header variable of the HEADER section); unset (R12) or 0 is read as mm with a
-//! warning. Text, dimensions, hatches and the like are skipped; a SPLINE, ELLIPSE or 3D mesh on a
-//! cut or crease layer is an error naming the entity.
+//! AutoCAD DXF (ASCII): read lines, arcs, polylines and block inserts; write a blank on layers CUT
+//! and CREASE.
 
 use std::collections::{BTreeMap, HashMap};
 use std::rc::Rc;

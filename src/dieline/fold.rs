@@ -1,18 +1,5 @@
-//! FOLD v1.2 (the origami community's JSON format): crease patterns in, a carton's blank and a
-//! fold sequence out.
-//!
-//! Reading takes the top-level frame (or, if it has no vertices, the first frame in
-//! `file_frames` that has): `frame_unit`, `vertices_coords` (flat: z must be 0),
-//! `edges_vertices`, `edges_assignment` (B and C are cuts; M, V and U creases; F and J are not
-//! folds, so the faces on both sides are one panel), `edges_foldAngle`, and `faces_vertices` for
-//! the panel names (`faces_cartonfold:id`, else `f<index>`). cartonfold's own fields are
-//! namespaced: `cartonfold:thickness`, `cartonfold:base`, `edges_cartonfold:id`,
-//! `faces_cartonfold:id`, `cartonfold:order`.
-//!
-//! Writing: the top-level frame is the crease pattern (2D, `edges_foldAngle` = the final angles,
-//! so reading it back gives the same carton); with a sequence, `file_frames` holds one 3D
-//! `foldedForm` frame per state S0 … Sk. FOLD is zero-thickness and its faces share vertices, so
-//! each vertex is placed on the mid-surface of the panel nearest the base among those it bounds.
+//! FOLD v1.2 (the origami community's JSON format): crease patterns in, a carton's blank and a fold
+//! sequence out.
 
 use serde_json::{json, Map, Value};
 

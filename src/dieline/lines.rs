@@ -1,6 +1,5 @@
-//! A dieline as lines: the straight segments every reader makes of its file (each a cut or a
-//! crease, labelled with where it came from), the import options, and the drawing helpers the
-//! readers and writers share.
+//! A dieline as lines: the segments every reader makes of its file, the import options, and the
+//! helpers the readers and writers share.
 
 use std::collections::BTreeMap;
 

@@ -1,15 +1,5 @@
 //! Dielines in and out: FOLD, CF2 and DXF files read into the carton model, and a carton's blank
-//! written back as each of them (FOLD also as one frame per state of a chosen fold sequence).
-//!
-//! Every reader turns its file into a [`Dieline`] (straight segments, each a cut or a crease,
-//! labelled with where it came from); [`build`] turns it into panels and creases the same way
-//! for all three formats. The README's "Dielines" section gives the steps and the choices.
-//!
-//! Fold angles: FOLD's `edges_foldAngle` where it is non-zero, else ±90° from the edge's M/V
-//! assignment; CF2 and DXF carry none, so every crease folds +90° (valley) unless
-//! [`ImportOptions::angles`] names it. `flip` is for drawings made outside up (the ECMA habit):
-//! the blank is turned over (x → −x) so its inside faces up on the bench, and angles read from the
-//! file change sign; angles given in `angles` are always in the carton's inside-up convention.
+//! written back as each.
 
 pub(crate) mod arrangement;
 pub mod cf2;

@@ -1,5 +1,5 @@
-//! The builder: a validated order becomes a program, checked fold by fold with the plan's own
-//! check options and reported with the plan's ranking.
+//! The builder: a validated order becomes a program, checked fold by fold with the plan's own check
+//! options and reported with its ranking.
 
 use glam::{DMat3, DQuat, DVec3};
 

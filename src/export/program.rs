@@ -1,5 +1,5 @@
-//! The program model: the `cartonfold/gofa-program@1` document a builder makes and a writer
-//! turns into RAPID.
+//! The program model: the `cartonfold/gofa-program@1` document a builder makes and a writer turns
+//! into RAPID.
 
 use serde::Serialize;
 

@@ -1,5 +1,5 @@
-//! What both modules' bindings share: errors as JS `Error`s, JS values read as JSON trees with
-//! field paths, results written as plain data.
+//! What both modules' bindings share: errors as JS `Error`s, JS values read as JSON trees, results
+//! as plain data.
 
 use js_sys::{Array, Reflect};
 use serde::Serialize;

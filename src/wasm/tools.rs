@@ -1,6 +1,4 @@
-//! The tools module's bindings: what a plan is read from and written to. Each function takes
-//! the carton as its spec (the planner's `carton.spec()`), validated again here; the package's
-//! JavaScript calls them from the `Carton` methods and `importCarton` of its one API.
+//! The tools module's bindings: dieline import and export, FOLD frames, the GoFa program.
 
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
