@@ -465,12 +465,12 @@ pub struct Checker<'a> {
     pub queries: u64,
     /// Pair sweeps made (pair verdicts not answered by the pair cache).
     pub pair_sweeps: u64,
-    /// The relevance caches (see [`crate::relevance`]); `None` sweeps every fold.
+    /// The relevance caches (see `crate::relevance`); `None` sweeps every fold.
     pub cache: Option<Relevance>,
-    /// The work spent, its budget and the progress hook ([`Meter::unlimited`] unless set): once
+    /// The work spent, its budget and the progress hook (`Meter::unlimited` unless set): once
     /// it halts, every check returns at once with a meaningless verdict the caller discards.
     pub meter: Meter<'a>,
-    /// Panels a fold check treats as absent (by bit, see [`has`]): none unless set. The
+    /// Panels a fold check treats as absent (by bit, see `has`): none unless set. The
     /// aerial bound's relaxation plans one subtree with the rest of the carton removed.
     pub ignored: u128,
 }

@@ -183,7 +183,7 @@ pub struct FoldFacts {
 }
 
 /// The cost terms of one fold, or a sum of them, by criterion: box figures quantized
-/// ([`quantize`]), fold terms counted.
+/// (`quantize`), fold terms counted.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Terms([i128; N]);
 

@@ -89,7 +89,7 @@ fn region(carton: &Carton, panel: PanelId, children: &[Vec<usize>]) -> Region {
 }
 
 /// The carton's folded creases (`active`, a mask) split into independent groups, each a mask in
-/// the order of the base's creases; one group when nothing splits (see [`meetings`]).
+/// the order of the base's creases; one group when nothing splits (see `meetings`).
 #[must_use]
 pub fn groups(carton: &Carton, active: u64) -> Vec<u64> {
     let (roots, meets) = meetings(carton);

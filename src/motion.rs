@@ -144,7 +144,7 @@ pub struct Stage {
     /// move is the caller's to check, from wherever the arm is: [`Scene::joint_move_from`]).
     pub via_home: bool,
     /// The stations the exporter writes as targets: the approach, the grasp, each arc segment's
-    /// middle and end (segments of at most [`MAX_SEGMENT`]) and the retreat.
+    /// middle and end (segments of at most `MAX_SEGMENT`) and the retreat.
     pub marks: Vec<usize>,
     /// The joints (degrees) at every station, in order: the approach, the approach line, the
     /// arc, the retreat line.
@@ -534,7 +534,7 @@ impl<'a> Scene<'a> {
     }
 
     /// [`fold`](Self::fold) trying only `choices`, in their order: each alone over the whole
-    /// fold, then as two stages, the panel turned [`SWITCHES`] of the way with one grasp and the
+    /// fold, then as two stages, the panel turned `SWITCHES` of the way with one grasp and the
     /// rest with a grasp of the other face.
     ///
     /// # Errors
@@ -716,7 +716,7 @@ impl<'a> Scene<'a> {
 }
 
 /// The grasps [`Scene::fold`] tries, in order: the inside face before the outside, the crease's
-/// middle before [`GRASP_POINTS`]' others, then [`ROLLS`] in order.
+/// middle before `GRASP_POINTS`' others, then `ROLLS` in order.
 #[must_use]
 pub fn grasps() -> Vec<Grasp> {
     let mut out = Vec::new();
@@ -763,7 +763,7 @@ pub struct Placement {
     pub yaw: f64,
 }
 
-/// The placements [`suggest`] tries: each side of the blank's bounding box, [`SUGGEST_GAPS`] off
+/// The placements [`suggest`] tries: each side of the blank's bounding box, `SUGGEST_GAPS` off
 /// its edge, centred on it or shifted a quarter of its length either way, facing the centre.
 #[must_use]
 pub fn placements(carton: &Carton) -> Vec<Placement> {

@@ -36,7 +36,7 @@ impl SearchMode {
     }
 }
 
-/// Options of [`plan`].
+/// Options of `plan`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PlanOptions {
     /// Ranking criteria, most important first.
@@ -51,10 +51,10 @@ pub struct PlanOptions {
     pub check: CheckOptions,
     /// The most folded sets the memo search may hold, or tree nodes the tree search expands.
     pub max_states: usize,
-    /// The most work units the plan may spend (see [`crate::work`]).
+    /// The most work units the plan may spend (see `crate::work`).
     pub budget: u64,
     /// Whether fold and pair verdicts are cached on the creases they depend on (see
-    /// [`crate::relevance`]); the plan is the same either way.
+    /// `crate::relevance`); the plan is the same either way.
     pub relevance: bool,
     /// Whether the memo search counts every valid sequence (visiting every reachable folded
     /// set); without, it finds the top K by a bounded best-first search and leaves the count
@@ -65,7 +65,7 @@ pub struct PlanOptions {
     /// counted exactly; the plan is the same as counting the whole lattice gives.
     pub groups: bool,
     /// Whether a carton with more than `max_states` possible folded sets (2^n) is counted over
-    /// its live sets only, those the relaxation of [`crate::subtrees`] cannot prove dead; the
+    /// its live sets only, those the relaxation of `crate::subtrees` cannot prove dead; the
     /// count and the ranked list are the same, the blocked report covers the live sets.
     pub live: bool,
 }
@@ -282,7 +282,7 @@ pub struct Stats {
     pub states_expanded: u64,
     /// Fold checks CC(S, u) made.
     pub transitions_checked: u64,
-    /// Fold checks answered from the fold cache (see [`crate::relevance`]).
+    /// Fold checks answered from the fold cache (see `crate::relevance`).
     pub fold_cache_hits: u64,
     /// Pair verdicts the fold checks needed after the broad phase.
     pub pair_verdicts: u64,
@@ -291,9 +291,9 @@ pub struct Stats {
     /// Narrow-phase collision queries made.
     pub collision_queries: u64,
     /// Folded sets of the base creases' subtrees, and pairs of them, planned alone for the live
-    /// sets and the best-first search's aerial bound (see [`crate::subtrees`]).
+    /// sets and the best-first search's aerial bound (see `crate::subtrees`).
     pub subtree_sets: u64,
-    /// Work units spent (see [`crate::work`]).
+    /// Work units spent (see `crate::work`).
     pub work: u64,
 }
 
@@ -333,7 +333,7 @@ impl CheckUsed {
     }
 }
 
-/// The result of [`plan`] (`cartonfold/plan@1`).
+/// The result of `plan` (`cartonfold/plan@1`).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 #[cfg_attr(not(target_arch = "wasm32"), derive(schemars::JsonSchema))]
 #[serde(rename_all = "camelCase")]
@@ -369,7 +369,7 @@ pub struct Plan {
     pub blocked: Vec<BlockedFold>,
     /// Which folded sets `blocked` covers when not every reachable one: `live` (a carton whose
     /// possible sets, 2^n, outnumber `maxStates` is counted over those that can still be
-    /// completed, see [`crate::subtrees`]) or `visited` (those the best-first search expanded,
+    /// completed, see `crate::subtrees`) or `visited` (those the best-first search expanded,
     /// when the count is unknown).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub blocked_sets: Option<&'static str>,

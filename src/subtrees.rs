@@ -107,7 +107,7 @@ impl Relaxation {
 }
 
 /// The subtrees of `carton`'s base creases among `active` that hold at most
-/// [`MAX_SUBTREE_CREASES`] folded creases, each planned alone, and the pairs of them whose
+/// `MAX_SUBTREE_CREASES` folded creases, each planned alone, and the pairs of them whose
 /// regions meet and that hold at most as many together, on `checker` (the plan's: its work and
 /// its caches, whose keys name the panels a verdict saw, so verdicts with panels removed are
 /// shared soundly). When its meter halts, the subtrees planned so far are kept.

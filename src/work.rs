@@ -36,7 +36,7 @@ pub struct Progress {
     pub states_bound: u64,
     /// Complete sequences found so far (memo: known once the search ends).
     pub sequences_found: u64,
-    /// Work units spent so far (see [`crate::work`]).
+    /// Work units spent so far (see `crate::work`).
     pub work: u64,
     /// The plan's budget of work units.
     pub budget: u64,

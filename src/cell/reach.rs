@@ -83,7 +83,7 @@ pub fn reaches(cell: &Cell, robot: &Robot, tcp: &Frame) -> bool {
 }
 
 /// The crease angles (degrees) at which a fold's arc is sampled: both ends and at most
-/// [`ARC_STEP`] apart.
+/// `ARC_STEP` apart.
 #[must_use]
 pub fn arc_angles(a0: f64, a1: f64) -> Vec<f64> {
     let pieces = ((a1 - a0).abs() / ARC_STEP).ceil().max(1.0) as usize;

@@ -62,7 +62,7 @@ pub fn unit_factor(unit: &str) -> Option<f64> {
     })
 }
 
-/// The file formats [`import`] reads.
+/// The file formats `import` reads.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[cfg_attr(not(target_arch = "wasm32"), derive(schemars::JsonSchema))]
 #[serde(rename_all = "lowercase")]
