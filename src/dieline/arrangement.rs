@@ -245,6 +245,22 @@ fn extend_creases(
 
 /// [`arrange`] leaving out the segments in `skip` (the holes found on a first pass).
 fn arrange_without(dieline: &Dieline, tol: Tolerances, skip: &HashSet<usize>) -> Result<Arrangement, Error> {
+    let (vertices, edges, mut warnings) = snap(dieline, tol, skip)?;
+    let (vertices, edges, loose) = prune_loose(dieline, tol, vertices, edges, &mut warnings)?;
+    let (loops, face_of) = face_loops(&vertices, &edges);
+    if let Some(without) = without_holes(dieline, tol, skip, &vertices, &edges, &loops)? {
+        return Ok(without);
+    }
+    faces(dieline, vertices, edges, &loops, &face_of, &loose, warnings)
+}
+
+/// Step 1, snap: the segments (but `skip`) with their ends moved onto lines they stop short of,
+/// split where they meet or cross, and merged into vertices on a grid of the snap size.
+fn snap(
+    dieline: &Dieline,
+    tol: Tolerances,
+    skip: &HashSet<usize>,
+) -> Result<(Vec<DVec2>, Vec<Edge>, Vec<String>), Error> {
     let snap = tol.snap;
     let src = |i: usize| dieline.segments[i].source.clone();
     // Segments shorter than the snap distance are kept: their ends merge into one vertex below,
@@ -375,7 +391,22 @@ fn arrange_without(dieline: &Dieline, tol: Tolerances, skip: &HashSet<usize>) ->
             }
         }
     }
+    Ok((vertices, edges, warnings))
+}
 
+/// Step 2, loose cuts: chains of cuts that end free are pruned (slits) or refused (an open
+/// outline); a crease that ends free is refused. Returns the vertices and edges left, and each
+/// pruned chain's free end with its description.
+#[allow(clippy::type_complexity)]
+fn prune_loose(
+    dieline: &Dieline,
+    tol: Tolerances,
+    mut vertices: Vec<DVec2>,
+    mut edges: Vec<Edge>,
+    warnings: &mut Vec<String>,
+) -> Result<(Vec<DVec2>, Vec<Edge>, Vec<(DVec2, String)>), Error> {
+    let snap = tol.snap;
+    let src = |i: usize| dieline.segments[i].source.clone();
     // A cut that stops without meeting another line is a slit, a lock slit or a relief cut: a
     // manufacturing detail, not structure. Such chains are pruned (the panel is planned solid,
     // conservatively), each named in a warning; a chain too long to be a slit is an open outline.
@@ -524,6 +555,21 @@ fn arrange_without(dieline: &Dieline, tol: Tolerances, skip: &HashSet<usize>) ->
     } else if let Some(e) = dangling {
         return Err(e);
     }
+    Ok((vertices, edges, loose))
+}
+
+/// The vertex half-edge `h` starts at: half-edge 2e runs along edge e, 2e + 1 back.
+fn tail(edges: &[Edge], h: usize) -> usize {
+    if h % 2 == 0 {
+        edges[h / 2].ends[0]
+    } else {
+        edges[h / 2].ends[1]
+    }
+}
+
+/// Step 3, face walk: every closed loop of half-edges with its signed area, and the loop each
+/// half-edge is on.
+fn face_loops(vertices: &[DVec2], edges: &[Edge]) -> (Vec<(Vec<usize>, f64)>, Vec<usize>) {
     let mut star: Vec<Vec<usize>> = vec![Vec::new(); vertices.len()];
     for (e, edge) in edges.iter().enumerate() {
         star[edge.ends[0]].push(2 * e);
@@ -572,7 +618,22 @@ fn arrange_without(dieline: &Dieline, tol: Tolerances, skip: &HashSet<usize>) ->
         let area = 0.5 * hs.iter().map(|&h| vertices[tail(h)].perp_dot(vertices[head(h)])).sum::<f64>();
         loops.push((hs, area));
     }
+    (loops, face_of)
+}
 
+/// Step 4, one piece: with several outer contours, the pieces inside the blank are holes and the
+/// arrangement is made again without them (`Some`); a piece outside it, or one holding a crease,
+/// is refused.
+fn without_holes(
+    dieline: &Dieline,
+    tol: Tolerances,
+    skip: &HashSet<usize>,
+    vertices: &[DVec2],
+    edges: &[Edge],
+    loops: &[(Vec<usize>, f64)],
+) -> Result<Option<Arrangement>, Error> {
+    let src = |i: usize| dieline.segments[i].source.clone();
+    let tail = |h: usize| tail(edges, h);
     // One piece: every other contour must be a hole (cuts only, inside the blank), which is left
     // out, the panel around it planned as solid (conservative: more board, never fewer contacts).
     let mut parent: Vec<usize> = (0..vertices.len()).collect();
@@ -583,7 +644,7 @@ fn arrange_without(dieline: &Dieline, tol: Tolerances, skip: &HashSet<usize>) ->
         }
         x
     }
-    for e in &edges {
+    for e in edges {
         let (a, b) = (find(&mut parent, e.ends[0]), find(&mut parent, e.ends[1]));
         parent[a] = b;
     }
@@ -653,9 +714,25 @@ fn arrange_without(dieline: &Dieline, tol: Tolerances, skip: &HashSet<usize>) ->
         let mut without = arrange_without(dieline, tol, &holes)?;
         hole_warnings.append(&mut without.warnings);
         without.warnings = hole_warnings;
-        return Ok(without);
+        return Ok(Some(without));
     }
-    let outer = outer.first().copied();
+    Ok(None)
+}
+
+/// Step 5, faces: every loop but the outer contour is a face; each edge learns the faces on its
+/// two sides, and a crease with the same face, or no face, on both is refused.
+fn faces(
+    dieline: &Dieline,
+    vertices: Vec<DVec2>,
+    mut edges: Vec<Edge>,
+    loops: &[(Vec<usize>, f64)],
+    face_of: &[usize],
+    loose: &[(DVec2, String)],
+    warnings: Vec<String>,
+) -> Result<Arrangement, Error> {
+    let src = |i: usize| dieline.segments[i].source.clone();
+    let outer = loops.iter().position(|l| l.1 <= 0.0);
+    let tail = |h: usize| tail(&edges, h);
 
     let mut faces = Vec::new();
     let mut index = vec![None; loops.len()];
