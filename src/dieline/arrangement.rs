@@ -245,8 +245,8 @@ fn extend_creases(
 
 /// [`arrange`] leaving out the segments in `skip` (the holes found on a first pass).
 fn arrange_without(dieline: &Dieline, tol: Tolerances, skip: &HashSet<usize>) -> Result<Arrangement, Error> {
-    let (vertices, edges, mut warnings) = snap(dieline, tol, skip)?;
-    let (vertices, edges, loose) = prune_loose(dieline, tol, vertices, edges, &mut warnings)?;
+    let ((vertices, edges), mut warnings) = snap(dieline, tol, skip)?;
+    let ((vertices, edges), loose) = prune_loose(dieline, tol, vertices, edges, &mut warnings)?;
     let (loops, face_of) = face_loops(&vertices, &edges);
     if let Some(without) = without_holes(dieline, tol, skip, &vertices, &edges, &loops)? {
         return Ok(without);
@@ -254,13 +254,12 @@ fn arrange_without(dieline: &Dieline, tol: Tolerances, skip: &HashSet<usize>) ->
     faces(dieline, vertices, edges, &loops, &face_of, &loose, warnings)
 }
 
+/// A planar graph: its vertices (mm) and its edges.
+type Graph = (Vec<DVec2>, Vec<Edge>);
+
 /// Step 1, snap: the segments (but `skip`) with their ends moved onto lines they stop short of,
 /// split where they meet or cross, and merged into vertices on a grid of the snap size.
-fn snap(
-    dieline: &Dieline,
-    tol: Tolerances,
-    skip: &HashSet<usize>,
-) -> Result<(Vec<DVec2>, Vec<Edge>, Vec<String>), Error> {
+fn snap(dieline: &Dieline, tol: Tolerances, skip: &HashSet<usize>) -> Result<(Graph, Vec<String>), Error> {
     let snap = tol.snap;
     let src = |i: usize| dieline.segments[i].source.clone();
     // Segments shorter than the snap distance are kept: their ends merge into one vertex below,
@@ -391,20 +390,19 @@ fn snap(
             }
         }
     }
-    Ok((vertices, edges, warnings))
+    Ok(((vertices, edges), warnings))
 }
 
 /// Step 2, loose cuts: chains of cuts that end free are pruned (slits) or refused (an open
 /// outline); a crease that ends free is refused. Returns the vertices and edges left, and each
 /// pruned chain's free end with its description.
-#[allow(clippy::type_complexity)]
 fn prune_loose(
     dieline: &Dieline,
     tol: Tolerances,
     mut vertices: Vec<DVec2>,
     mut edges: Vec<Edge>,
     warnings: &mut Vec<String>,
-) -> Result<(Vec<DVec2>, Vec<Edge>, Vec<(DVec2, String)>), Error> {
+) -> Result<(Graph, Vec<(DVec2, String)>), Error> {
     let snap = tol.snap;
     let src = |i: usize| dieline.segments[i].source.clone();
     // A cut that stops without meeting another line is a slit, a lock slit or a relief cut: a
@@ -555,7 +553,7 @@ fn prune_loose(
     } else if let Some(e) = dangling {
         return Err(e);
     }
-    Ok((vertices, edges, loose))
+    Ok(((vertices, edges), loose))
 }
 
 /// The vertex half-edge `h` starts at: half-edge 2e runs along edge e, 2e + 1 back.
