@@ -909,14 +909,9 @@ impl Arrangement {
         })
     }
 
-    /// The carton these faces and creases make (the module's steps 3 to 5).
-    pub(crate) fn carton(
-        &self,
-        dieline: &Dieline,
-        options: &ImportOptions,
-        thickness: f64,
-        warnings: &mut Vec<String>,
-    ) -> Result<CartonSpec, Error> {
+    /// The creases: the crease pieces grouped by the pair of faces they join, each group's line
+    /// (its longest unbroken run), angle and id.
+    fn links(&self, dieline: &Dieline) -> Result<Vec<Link>, Error> {
         let seg = |e: usize| &dieline.segments[self.edges[e].segment];
         // Crease pieces grouped by the pair of faces they join.
         let mut links: Vec<Link> = Vec::new();
@@ -999,10 +994,19 @@ impl Arrangement {
                 link.b = b;
             }
         }
+        Ok(links)
+    }
 
+    /// The panels: the faces a crease reaches (all of them, left out faces named as waste).
+    fn linked_panels(
+        &self,
+        dieline: &Dieline,
+        links: &[Link],
+        warnings: &mut Vec<String>,
+    ) -> Result<Vec<usize>, Error> {
         // Faces no crease reaches are waste (when there is anything else).
         let linked = self.reached();
-        let mut panels: Vec<usize> = if links.is_empty() {
+        Ok(if links.is_empty() {
             if self.faces.len() > 1 {
                 return Err(Error::new(
                     E::Empty,
@@ -1024,7 +1028,17 @@ impl Arrangement {
                 }
             }
             (0..self.faces.len()).filter(|&f| linked[f]).collect()
-        };
+        })
+    }
+
+    /// The strips of a double score interrupted by cut-outs, left out but the longest; each
+    /// face's links, and which links are left out with them.
+    fn drop_twin_strips(
+        &self,
+        links: &[Link],
+        panels: &mut Vec<usize>,
+        warnings: &mut Vec<String>,
+    ) -> Result<(Vec<Vec<usize>>, Vec<bool>), Error> {
         // A double score interrupted by cut-outs (lock-tab slots) leaves several narrow strips, each
         // hinged to both the same two panels along the same two lines: parallel copies of one
         // hinge, which close loops a tree cannot take. The longest strip stays as the hinge; the
@@ -1044,7 +1058,7 @@ impl Arrangement {
         let length = |f: usize| face_links[f].iter().map(|&k| links[k].a.distance(links[k].b)).sum::<f64>();
         let mut skipped_link = vec![false; links.len()];
         let mut dropped: HashSet<usize> = HashSet::new();
-        for &s in &panels {
+        for &s in panels.iter() {
             let [k1, k2] = face_links[s][..] else { continue };
             let (x, y) = (other(k1, s), other(k2, s));
             if x == y || dropped.contains(&s) {
@@ -1101,6 +1115,22 @@ impl Arrangement {
                 format!("{} panels; at most {} are supported", panels.len(), MAX_CREASES + 1),
             ));
         }
+        Ok((face_links, skipped_link))
+    }
+
+    /// The carton these faces and creases make (the module's steps 3 to 5).
+    pub(crate) fn carton(
+        &self,
+        dieline: &Dieline,
+        options: &ImportOptions,
+        thickness: f64,
+        warnings: &mut Vec<String>,
+    ) -> Result<CartonSpec, Error> {
+        let links = self.links(dieline)?;
+        let mut panels = self.linked_panels(dieline, &links, warnings)?;
+        let (face_links, skipped_link) = self.drop_twin_strips(&links, &mut panels, warnings)?;
+        let other =
+            |k: usize, f: usize| if links[k].faces[0] == f { links[k].faces[1] } else { links[k].faces[0] };
 
         // Names from the file's labels, then generated ones.
         let mut name: Vec<Option<String>> = vec![None; self.faces.len()];
