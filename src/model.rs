@@ -500,48 +500,6 @@ fn outline_edge(outline: &[DVec2], a: DVec2, b: DVec2) -> Option<(DVec2, DVec2)>
 
 fn validate(spec: CartonSpec) -> Result<Carton, Error> {
     use ErrorCode as C;
-    check_limits(&spec)?;
-    let mut ids = Vec::new();
-    let mut panels = Vec::with_capacity(spec.panels.len());
-    for (i, p) in spec.panels.iter().enumerate() {
-        check_id(&p.id, &format!("panels[{i}].id"), &mut ids)?;
-        let outline = normalise_outline(&p.outline, &format!("panels[{i}].outline"))?;
-        let pieces = geometry::convex_pieces(&outline);
-        panels.push(Panel { id: p.id.clone(), outline, pieces, parent_crease: None });
-    }
-    let base = panel_index(&spec, &spec.base)
-        .ok_or_else(|| err(C::UnknownId, "base", format!("unknown panel \"{}\"", spec.base)))?;
-    let mut crease_ids = Vec::new();
-    let mut creases = Vec::with_capacity(spec.creases.len());
-    for i in 0..spec.creases.len() {
-        creases.push(crease(&spec, i, &mut panels, base, &mut crease_ids)?);
-    }
-    check_tree(&panels, &creases, base)?;
-    let fixtures = fixtures(&spec, &mut ids)?;
-    let order = parent_first(&creases, base);
-    let moved = moved_panels(&panels, &creases);
-    let cell = match &spec.cell {
-        Some(c) => Some(c.validate("cell", Some(outline_extents(&panels)))?),
-        None => None,
-    };
-
-    Ok(Carton {
-        name: spec.name.clone(),
-        thickness: spec.thickness,
-        base,
-        panels,
-        creases,
-        fixtures,
-        cell,
-        order,
-        moved,
-        spec,
-    })
-}
-
-/// The spec's format, thickness and sizes.
-fn check_limits(spec: &CartonSpec) -> Result<(), Error> {
-    use ErrorCode as C;
     if spec.format != CARTON_FORMAT {
         return Err(err(
             C::Format,
@@ -574,81 +532,97 @@ fn check_limits(spec: &CartonSpec) -> Result<(), Error> {
             format!("{} creases; at most {MAX_CREASES} are supported", spec.creases.len()),
         ));
     }
-    Ok(())
-}
 
-/// The panel of id `id` (at most 65 panels: a search, not a map).
-fn panel_index(spec: &CartonSpec, id: &str) -> Option<PanelId> {
-    spec.panels.iter().position(|p| p.id == id).map(|i| PanelId(i as u16))
-}
+    let mut ids = Vec::new();
+    let mut panels = Vec::with_capacity(spec.panels.len());
+    for (i, p) in spec.panels.iter().enumerate() {
+        check_id(&p.id, &format!("panels[{i}].id"), &mut ids)?;
+        let outline = normalise_outline(&p.outline, &format!("panels[{i}].outline"))?;
+        let pieces = geometry::convex_pieces(&outline);
+        panels.push(Panel { id: p.id.clone(), outline, pieces, parent_crease: None });
+    }
+    // At most 65 panels: a search, not a map.
+    let panel_index = |id: &str| spec.panels.iter().position(|p| p.id == id).map(|i| PanelId(i as u16));
+    let base = panel_index(&spec.base)
+        .ok_or_else(|| err(C::UnknownId, "base", format!("unknown panel \"{}\"", spec.base)))?;
 
-/// Crease `i` of the spec, validated and oriented, hung as its child's parent crease.
-fn crease(
-    spec: &CartonSpec,
-    i: usize,
-    panels: &mut [Panel],
-    base: PanelId,
-    crease_ids: &mut Vec<(String, String)>,
-) -> Result<Crease, Error> {
-    use ErrorCode as C;
-    let c = &spec.creases[i];
-    let panel_index = |id: &str| panel_index(spec, id);
-    let at = |field: &str| format!("creases[{i}].{field}");
-    check_id(&c.id, &at("id"), crease_ids)?;
-    let parent = panel_index(&c.parent)
-        .ok_or_else(|| err(C::UnknownId, at("parent"), format!("unknown panel \"{}\"", c.parent)))?;
-    let child = panel_index(&c.child)
-        .ok_or_else(|| err(C::UnknownId, at("child"), format!("unknown panel \"{}\"", c.child)))?;
-    if parent == child {
-        return Err(err(C::NotATree, at("child"), format!("panel \"{}\" cannot be its own parent", c.child)));
-    }
-    for (k, p) in c.line.iter().enumerate() {
-        check_length(p[0], &format!("{}[{k}][0]", at("line")))?;
-        check_length(p[1], &format!("{}[{k}][1]", at("line")))?;
-    }
-    let (a, b) = (DVec2::from(c.line[0]), DVec2::from(c.line[1]));
-    if a.distance(b) <= ON_OUTLINE_TOLERANCE {
-        return Err(err(C::Degenerate, at("line"), "the crease has no length"));
-    }
-    for (who, panel) in [("parent", parent), ("child", child)] {
-        let pp = &panels[panel.index()];
-        if !on_outline(&pp.outline, a, b) {
+    let mut crease_ids = Vec::new();
+    let mut creases = Vec::with_capacity(spec.creases.len());
+    for (i, c) in spec.creases.iter().enumerate() {
+        let at = |field: &str| format!("creases[{i}].{field}");
+        check_id(&c.id, &at("id"), &mut crease_ids)?;
+        let parent = panel_index(&c.parent)
+            .ok_or_else(|| err(C::UnknownId, at("parent"), format!("unknown panel \"{}\"", c.parent)))?;
+        let child = panel_index(&c.child)
+            .ok_or_else(|| err(C::UnknownId, at("child"), format!("unknown panel \"{}\"", c.child)))?;
+        if parent == child {
             return Err(err(
-                C::NotOnOutline,
-                at("line"),
-                format!("the crease is not on the outline of its {who} \"{}\"", pp.id),
+                C::NotATree,
+                at("child"),
+                format!("panel \"{}\" cannot be its own parent", c.child),
             ));
         }
-    }
-    for (field, value) in [("initial", c.initial), ("final", c.final_angle)] {
-        check_finite(value, &at(field))?;
-        if value.abs() > 180.0 {
-            return Err(err(C::OutOfRange, at(field), format!("{}° is beyond ±180°", Num(value))));
+        for (k, p) in c.line.iter().enumerate() {
+            check_length(p[0], &format!("{}[{k}][0]", at("line")))?;
+            check_length(p[1], &format!("{}[{k}][1]", at("line")))?;
         }
+        let (a, b) = (DVec2::from(c.line[0]), DVec2::from(c.line[1]));
+        if a.distance(b) <= ON_OUTLINE_TOLERANCE {
+            return Err(err(C::Degenerate, at("line"), "the crease has no length"));
+        }
+        for (who, panel) in [("parent", parent), ("child", child)] {
+            let pp = &panels[panel.index()];
+            if !on_outline(&pp.outline, a, b) {
+                return Err(err(
+                    C::NotOnOutline,
+                    at("line"),
+                    format!("the crease is not on the outline of its {who} \"{}\"", pp.id),
+                ));
+            }
+        }
+        for (field, value) in [("initial", c.initial), ("final", c.final_angle)] {
+            check_finite(value, &at(field))?;
+            if value.abs() > 180.0 {
+                return Err(err(C::OutOfRange, at(field), format!("{}° is beyond ±180°", Num(value))));
+            }
+        }
+        // Orient the axis so that a positive angle lifts the child: direction = n × z, with n the
+        // in-plane normal pointing from the crease into the child. The child's outline runs
+        // counter-clockwise, so the child lies left of the outline edge the crease is on.
+        let dir = b - a;
+        let (p, q) = outline_edge(&panels[child.index()].outline, a, b).unwrap_or((a, b));
+        let (start, end) = if dir.dot(q - p) > 0.0 { (a, b) } else { (b, a) };
+        if child == base {
+            return Err(err(
+                C::NotATree,
+                at("child"),
+                format!("the base \"{}\" cannot be a child", spec.base),
+            ));
+        }
+        if let Some(other) = panels[child.index()].parent_crease {
+            return Err(err(
+                C::NotATree,
+                at("child"),
+                format!(
+                    "panel \"{}\" already hangs from crease \"{}\"",
+                    c.child,
+                    spec.creases[other.index()].id
+                ),
+            ));
+        }
+        panels[child.index()].parent_crease = Some(CreaseId(i as u8));
+        creases.push(Crease {
+            id: c.id.clone(),
+            parent,
+            child,
+            start,
+            end,
+            initial: c.initial,
+            final_angle: c.final_angle,
+        });
     }
-    // Orient the axis so that a positive angle lifts the child: direction = n × z, with n the
-    // in-plane normal pointing from the crease into the child. The child's outline runs
-    // counter-clockwise, so the child lies left of the outline edge the crease is on.
-    let dir = b - a;
-    let (p, q) = outline_edge(&panels[child.index()].outline, a, b).unwrap_or((a, b));
-    let (start, end) = if dir.dot(q - p) > 0.0 { (a, b) } else { (b, a) };
-    if child == base {
-        return Err(err(C::NotATree, at("child"), format!("the base \"{}\" cannot be a child", spec.base)));
-    }
-    if let Some(other) = panels[child.index()].parent_crease {
-        return Err(err(
-            C::NotATree,
-            at("child"),
-            format!("panel \"{}\" already hangs from crease \"{}\"", c.child, spec.creases[other.index()].id),
-        ));
-    }
-    panels[child.index()].parent_crease = Some(CreaseId(i as u8));
-    Ok(Crease { id: c.id.clone(), parent, child, start, end, initial: c.initial, final_angle: c.final_angle })
-}
 
-/// Every panel but the base has one parent crease, and walking up from it reaches the base.
-fn check_tree(panels: &[Panel], creases: &[Crease], base: PanelId) -> Result<(), Error> {
-    use ErrorCode as C;
+    // Every panel but the base has one parent crease; walking up must reach the base.
     for (i, p) in panels.iter().enumerate() {
         if PanelId(i as u16) == base {
             continue;
@@ -681,17 +655,12 @@ fn check_tree(panels: &[Panel], creases: &[Crease], base: PanelId) -> Result<(),
             }
         }
     }
-    Ok(())
-}
 
-/// The cell's fixtures, validated (their ids unique among the panels' too).
-fn fixtures(spec: &CartonSpec, ids: &mut Vec<(String, String)>) -> Result<Vec<Fixture>, Error> {
-    use ErrorCode as C;
     let mut fixtures = Vec::new();
     if let Some(cell) = &spec.cell {
         for (i, f) in cell.fixtures.iter().enumerate() {
             let at = |field: &str| format!("cell.fixtures[{i}].{field}");
-            check_id(&f.id, &at("id"), ids)?;
+            check_id(&f.id, &at("id"), &mut ids)?;
             for k in 0..3 {
                 check_length(f.min[k], &format!("{}[{k}]", at("min")))?;
                 check_length(f.max[k], &format!("{}[{k}]", at("max")))?;
@@ -706,27 +675,19 @@ fn fixtures(spec: &CartonSpec, ids: &mut Vec<(String, String)>) -> Result<Vec<Fi
             fixtures.push(Fixture { id: f.id.clone(), min: f.min.into(), max: f.max.into() });
         }
     }
-    Ok(fixtures)
-}
 
-/// The panels parent-first (the base first).
-fn parent_first(creases: &[Crease], base: PanelId) -> Vec<PanelId> {
+    // Parent-first order and the subtree each crease moves.
     let mut order = vec![base];
     let mut k = 0;
     while k < order.len() {
         let p = order[k];
-        for c in creases {
+        for c in &creases {
             if c.parent == p {
                 order.push(c.child);
             }
         }
         k += 1;
     }
-    order
-}
-
-/// For each crease, the panels its fold moves (the child's subtree), as a bit mask.
-fn moved_panels(panels: &[Panel], creases: &[Crease]) -> Vec<u128> {
     let mut moved = vec![0u128; creases.len()];
     for (ci, c) in creases.iter().enumerate() {
         for (pi, _) in panels.iter().enumerate() {
@@ -743,7 +704,24 @@ fn moved_panels(panels: &[Panel], creases: &[Crease]) -> Vec<u128> {
             }
         }
     }
-    moved
+
+    let cell = match &spec.cell {
+        Some(c) => Some(c.validate("cell", Some(outline_extents(&panels)))?),
+        None => None,
+    };
+
+    Ok(Carton {
+        name: spec.name.clone(),
+        thickness: spec.thickness,
+        base,
+        panels,
+        creases,
+        fixtures,
+        cell,
+        order,
+        moved,
+        spec,
+    })
 }
 
 #[cfg(test)]
