@@ -91,6 +91,13 @@ impl Criterion {
         }
     }
 
+    /// The state term of the box from `lo` to `hi`, quantized, or `None` for a criterion the
+    /// fold decides.
+    #[must_use]
+    pub fn box_term(self, lo: DVec3, hi: DVec3) -> Option<i128> {
+        self.of_box(lo, hi).map(quantize)
+    }
+
     /// Whether the criterion is a figure of the state's bounding box (whose lower bound the
     /// search derives from the panels that cannot have moved yet).
     #[must_use]
@@ -194,8 +201,8 @@ impl Terms {
     pub fn of_box(lo: DVec3, hi: DVec3) -> Terms {
         let mut t = Terms::default();
         for c in Criterion::ALL {
-            if let Some(v) = c.of_box(lo, hi) {
-                t.0[c.index()] = quantize(v);
+            if let Some(v) = c.box_term(lo, hi) {
+                t.0[c.index()] = v;
             }
         }
         t

@@ -289,7 +289,7 @@ impl Carton {
         // 65 panels of 1,024 vertices are about 2 MB of JSON: more is not a carton, and is
         // refused before it is parsed.
         if text.len() > MAX_JSON_BYTES {
-            return Err(err(
+            return Err(Error::new(
                 ErrorCode::TooMany,
                 "",
                 format!("{} bytes of JSON; a carton spec has at most {MAX_JSON_BYTES}", text.len()),
@@ -379,22 +379,18 @@ fn outline_extents(panels: &[Panel]) -> (DVec2, DVec2) {
         })
 }
 
-fn err(code: ErrorCode, path: impl Into<String>, message: impl Into<String>) -> Error {
-    Error::new(code, path, message)
-}
-
 fn check_finite(value: f64, path: &str) -> Result<(), Error> {
     if value.is_finite() {
         Ok(())
     } else {
-        Err(err(ErrorCode::NotFinite, path, format!("{} is not a finite number", Num(value))))
+        Err(Error::new(ErrorCode::NotFinite, path, format!("{} is not a finite number", Num(value))))
     }
 }
 
 fn check_length(value: f64, path: &str) -> Result<(), Error> {
     check_finite(value, path)?;
     if value.abs() > MAX_LENGTH {
-        return Err(err(
+        return Err(Error::new(
             ErrorCode::OutOfRange,
             path,
             format!("{} mm is beyond ±{} mm", Num(value), Num(MAX_LENGTH)),
@@ -407,10 +403,10 @@ fn check_length(value: f64, path: &str) -> Result<(), Error> {
 /// most 65 of them, so a list, not a map), then adds it.
 fn check_id(id: &str, path: &str, seen: &mut Vec<(String, String)>) -> Result<(), Error> {
     if id.is_empty() {
-        return Err(err(ErrorCode::BadId, path, "an id must not be empty"));
+        return Err(Error::new(ErrorCode::BadId, path, "an id must not be empty"));
     }
     if let Some((_, first)) = seen.iter().find(|(s, _)| s == id) {
-        return Err(err(ErrorCode::BadId, path, format!("id \"{id}\" is already used by {first}")));
+        return Err(Error::new(ErrorCode::BadId, path, format!("id \"{id}\" is already used by {first}")));
     }
     seen.push((id.to_owned(), path.to_owned()));
     Ok(())
@@ -423,7 +419,7 @@ fn normalise_outline(points: &[[f64; 2]], path: &str) -> Result<Vec<DVec2>, Erro
         check_length(p[1], &format!("{path}[{k}][1]"))?;
     }
     if points.len() > MAX_OUTLINE_VERTICES {
-        return Err(err(
+        return Err(Error::new(
             ErrorCode::TooMany,
             path,
             format!("{} vertices; an outline has at most {MAX_OUTLINE_VERTICES}", points.len()),
@@ -440,12 +436,12 @@ fn normalise_outline(points: &[[f64; 2]], path: &str) -> Result<Vec<DVec2>, Erro
         pts.pop();
     }
     if pts.len() < 3 {
-        return Err(err(ErrorCode::Degenerate, path, "an outline needs at least 3 distinct vertices"));
+        return Err(Error::new(ErrorCode::Degenerate, path, "an outline needs at least 3 distinct vertices"));
     }
     let area2 = geometry::area2(&pts);
     let extent = pts.iter().fold(0.0f64, |m, p| m.max(p.distance(pts[0])));
     if area2.abs() <= 1e-6 * extent.max(1.0) {
-        return Err(err(ErrorCode::Degenerate, path, "the outline has no area"));
+        return Err(Error::new(ErrorCode::Degenerate, path, "the outline has no area"));
     }
     if area2 < 0.0 {
         pts.reverse();
@@ -471,7 +467,7 @@ fn normalise_outline(points: &[[f64; 2]], path: &str) -> Result<Vec<DVec2>, Erro
         total += libm::atan2(u.perp_dot(v), u.dot(v));
     }
     if (total - std::f64::consts::TAU).abs() > 1e-6 || geometry::crosses_itself(&pts) {
-        return Err(err(ErrorCode::SelfCrossing, path, "the outline crosses itself"));
+        return Err(Error::new(ErrorCode::SelfCrossing, path, "the outline crosses itself"));
     }
     Ok(pts)
 }
@@ -501,7 +497,7 @@ fn outline_edge(outline: &[DVec2], a: DVec2, b: DVec2) -> Option<(DVec2, DVec2)>
 fn validate(spec: CartonSpec) -> Result<Carton, Error> {
     use ErrorCode as C;
     if spec.format != CARTON_FORMAT {
-        return Err(err(
+        return Err(Error::new(
             C::Format,
             "format",
             format!("expected \"{CARTON_FORMAT}\", found \"{}\"", spec.format),
@@ -509,24 +505,24 @@ fn validate(spec: CartonSpec) -> Result<Carton, Error> {
     }
     check_finite(spec.thickness, "thickness")?;
     if spec.thickness <= 0.0 || spec.thickness > 1000.0 {
-        return Err(err(
+        return Err(Error::new(
             C::OutOfRange,
             "thickness",
             format!("{} mm must be in (0, 1000]", Num(spec.thickness)),
         ));
     }
     if spec.panels.is_empty() {
-        return Err(err(C::Degenerate, "panels", "a carton needs at least one panel"));
+        return Err(Error::new(C::Degenerate, "panels", "a carton needs at least one panel"));
     }
     if spec.panels.len() > MAX_CREASES + 1 {
-        return Err(err(
+        return Err(Error::new(
             C::TooMany,
             "panels",
             format!("{} panels; at most {} are supported", spec.panels.len(), MAX_CREASES + 1),
         ));
     }
     if spec.creases.len() > MAX_CREASES {
-        return Err(err(
+        return Err(Error::new(
             C::TooMany,
             "creases",
             format!("{} creases; at most {MAX_CREASES} are supported", spec.creases.len()),
@@ -544,19 +540,20 @@ fn validate(spec: CartonSpec) -> Result<Carton, Error> {
     // At most 65 panels: a search, not a map.
     let panel_index = |id: &str| spec.panels.iter().position(|p| p.id == id).map(|i| PanelId(i as u16));
     let base = panel_index(&spec.base)
-        .ok_or_else(|| err(C::UnknownId, "base", format!("unknown panel \"{}\"", spec.base)))?;
+        .ok_or_else(|| Error::new(C::UnknownId, "base", format!("unknown panel \"{}\"", spec.base)))?;
 
     let mut crease_ids = Vec::new();
     let mut creases = Vec::with_capacity(spec.creases.len());
     for (i, c) in spec.creases.iter().enumerate() {
         let at = |field: &str| format!("creases[{i}].{field}");
         check_id(&c.id, &at("id"), &mut crease_ids)?;
-        let parent = panel_index(&c.parent)
-            .ok_or_else(|| err(C::UnknownId, at("parent"), format!("unknown panel \"{}\"", c.parent)))?;
+        let parent = panel_index(&c.parent).ok_or_else(|| {
+            Error::new(C::UnknownId, at("parent"), format!("unknown panel \"{}\"", c.parent))
+        })?;
         let child = panel_index(&c.child)
-            .ok_or_else(|| err(C::UnknownId, at("child"), format!("unknown panel \"{}\"", c.child)))?;
+            .ok_or_else(|| Error::new(C::UnknownId, at("child"), format!("unknown panel \"{}\"", c.child)))?;
         if parent == child {
-            return Err(err(
+            return Err(Error::new(
                 C::NotATree,
                 at("child"),
                 format!("panel \"{}\" cannot be its own parent", c.child),
@@ -568,12 +565,12 @@ fn validate(spec: CartonSpec) -> Result<Carton, Error> {
         }
         let (a, b) = (DVec2::from(c.line[0]), DVec2::from(c.line[1]));
         if a.distance(b) <= ON_OUTLINE_TOLERANCE {
-            return Err(err(C::Degenerate, at("line"), "the crease has no length"));
+            return Err(Error::new(C::Degenerate, at("line"), "the crease has no length"));
         }
         for (who, panel) in [("parent", parent), ("child", child)] {
             let pp = &panels[panel.index()];
             if !on_outline(&pp.outline, a, b) {
-                return Err(err(
+                return Err(Error::new(
                     C::NotOnOutline,
                     at("line"),
                     format!("the crease is not on the outline of its {who} \"{}\"", pp.id),
@@ -583,7 +580,7 @@ fn validate(spec: CartonSpec) -> Result<Carton, Error> {
         for (field, value) in [("initial", c.initial), ("final", c.final_angle)] {
             check_finite(value, &at(field))?;
             if value.abs() > 180.0 {
-                return Err(err(C::OutOfRange, at(field), format!("{}° is beyond ±180°", Num(value))));
+                return Err(Error::new(C::OutOfRange, at(field), format!("{}° is beyond ±180°", Num(value))));
             }
         }
         // Orient the axis so that a positive angle lifts the child: direction = n × z, with n the
@@ -593,14 +590,14 @@ fn validate(spec: CartonSpec) -> Result<Carton, Error> {
         let (p, q) = outline_edge(&panels[child.index()].outline, a, b).unwrap_or((a, b));
         let (start, end) = if dir.dot(q - p) > 0.0 { (a, b) } else { (b, a) };
         if child == base {
-            return Err(err(
+            return Err(Error::new(
                 C::NotATree,
                 at("child"),
                 format!("the base \"{}\" cannot be a child", spec.base),
             ));
         }
         if let Some(other) = panels[child.index()].parent_crease {
-            return Err(err(
+            return Err(Error::new(
                 C::NotATree,
                 at("child"),
                 format!(
@@ -628,7 +625,7 @@ fn validate(spec: CartonSpec) -> Result<Carton, Error> {
             continue;
         }
         let Some(first) = p.parent_crease else {
-            return Err(err(
+            return Err(Error::new(
                 C::NotATree,
                 format!("panels[{i}].id"),
                 format!("panel \"{}\" is not joined to the base by any crease", p.id),
@@ -638,7 +635,7 @@ fn validate(spec: CartonSpec) -> Result<Carton, Error> {
         let mut steps = 0;
         while at != base {
             let Some(c) = panels[at.index()].parent_crease else {
-                return Err(err(
+                return Err(Error::new(
                     C::NotATree,
                     format!("panels[{i}].id"),
                     format!("panel \"{}\" is not joined to the base by creases", p.id),
@@ -647,7 +644,7 @@ fn validate(spec: CartonSpec) -> Result<Carton, Error> {
             at = creases[c.index()].parent;
             steps += 1;
             if steps > panels.len() {
-                return Err(err(
+                return Err(Error::new(
                     C::NotATree,
                     format!("creases[{}]", first.index()),
                     format!("creases form a cycle through panel \"{}\"", p.id),
@@ -665,7 +662,7 @@ fn validate(spec: CartonSpec) -> Result<Carton, Error> {
                 check_length(f.min[k], &format!("{}[{k}]", at("min")))?;
                 check_length(f.max[k], &format!("{}[{k}]", at("max")))?;
                 if f.max[k] - f.min[k] <= 0.0 {
-                    return Err(err(
+                    return Err(Error::new(
                         C::Degenerate,
                         format!("{}[{k}]", at("max")),
                         "max must exceed min on every axis",

@@ -1044,7 +1044,7 @@ impl<'a, R: Reach + ?Sized> Search<'a, R> {
             let Some(at) = rank.iter().position(|&c| c == criterion) else { continue };
             let tight_here = if aerial_at.is_some_and(|a| a < at) { tight } else { 0 };
             // The criterion's state term for a box.
-            let figure = |lo: DVec3, hi: DVec3| Terms::of_box(lo, hi).get(criterion);
+            let figure = |lo: DVec3, hi: DVec3| criterion.box_term(lo, hi).unwrap_or(0);
             let base = figure(hull.0, hull.1);
             // The panels that may still move, each with the figure of the box holding it too.
             unmoved.clear();

@@ -320,22 +320,18 @@ pub struct Cell {
     pub motion: MotionSpec,
 }
 
-fn bad(code: ErrorCode, path: String, message: String) -> Error {
-    Error::new(code, path, message)
-}
-
 fn finite(v: f64, path: &str) -> Result<f64, Error> {
     if v.is_finite() {
         Ok(v)
     } else {
-        Err(bad(ErrorCode::NotFinite, path.to_owned(), format!("{} is not a finite number", Num(v))))
+        Err(Error::new(ErrorCode::NotFinite, path.to_owned(), format!("{} is not a finite number", Num(v))))
     }
 }
 
 fn within(v: f64, lo: f64, hi: f64, path: &str, unit: &str) -> Result<f64, Error> {
     finite(v, path)?;
     if v < lo || v > hi {
-        return Err(bad(
+        return Err(Error::new(
             ErrorCode::OutOfRange,
             path.to_owned(),
             format!("{} {unit} must be in [{}, {}]", Num(v), Num(lo), Num(hi)),
@@ -360,7 +356,7 @@ fn zone(z: &str, path: &str) -> Result<(), Error> {
     if ZONES.contains(&z) {
         Ok(())
     } else {
-        Err(bad(
+        Err(Error::new(
             ErrorCode::OutOfRange,
             path.to_owned(),
             format!("\"{z}\" is not one of RAPID's predefined zones ({})", ZONES.join(", ")),
@@ -376,7 +372,7 @@ fn signal(s: &str, path: &str) -> Result<(), Error> {
     if ok {
         Ok(())
     } else {
-        Err(bad(ErrorCode::BadId, path.to_owned(), format!("\"{s}\" is not a RAPID signal name")))
+        Err(Error::new(ErrorCode::BadId, path.to_owned(), format!("\"{s}\" is not a RAPID signal name")))
     }
 }
 
@@ -390,7 +386,7 @@ impl CellSpec {
         let at = |f: &str| format!("{prefix}.{f}");
         if let Some(f) = &self.format {
             if f != CELL_FORMAT {
-                return Err(bad(
+                return Err(Error::new(
                     ErrorCode::Format,
                     at("format"),
                     format!("expected \"{CELL_FORMAT}\", found \"{f}\""),
@@ -402,7 +398,7 @@ impl CellSpec {
             Some(r) => {
                 let variant = *VARIANTS.iter().find(|v| v.name == r.variant).ok_or_else(|| {
                     let names: Vec<&str> = VARIANTS.iter().map(|v| v.name).collect();
-                    bad(
+                    Error::new(
                         ErrorCode::UnknownId,
                         at("robot.variant"),
                         format!("unknown variant \"{}\" (expected one of {})", r.variant, names.join(", ")),
@@ -417,7 +413,7 @@ impl CellSpec {
                     let inside =
                         position.x > lo.x && position.x < hi.x && position.y > lo.y && position.y < hi.y;
                     if inside && position.z < 50.0 {
-                        return Err(bad(
+                        return Err(Error::new(
                             ErrorCode::OutOfRange,
                             at("robot.position"),
                             "the robot's base stands inside the blank on the table".to_owned(),
@@ -438,7 +434,7 @@ impl CellSpec {
         }
         for (r, row) in tool.cup_rows.iter().enumerate() {
             if row.is_empty() {
-                return Err(bad(
+                return Err(Error::new(
                     ErrorCode::Degenerate,
                     at(&format!("tool.cupRows[{r}]")),
                     "a row needs a cup".to_owned(),
@@ -470,7 +466,7 @@ impl CellSpec {
         for (i, s) in self.stabilizers.iter().enumerate() {
             signal(&s.id, &at(&format!("stabilizers[{i}].id")))?;
             if repeated[i] {
-                return Err(bad(
+                return Err(Error::new(
                     ErrorCode::BadId,
                     at(&format!("stabilizers[{i}].id")),
                     format!("id \"{}\" is used twice", s.id),

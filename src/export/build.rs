@@ -23,10 +23,6 @@ use crate::plan::{CheckUsed, Plan};
 /// The widest circular segment of a fold (degrees): RAPID's `MoveC` needs well-conditioned arcs.
 pub const MAX_SEGMENT: f64 = 90.0;
 
-fn fail(code: ErrorCode, path: impl Into<String>, message: impl Into<String>) -> Error {
-    Error::new(code, path, message)
-}
-
 /// How a program is made: the plan's own check and ranking, and whether an unsafe program may
 /// come out as a marked draft.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -112,8 +108,9 @@ impl ExportOptionsSpec {
     /// # Errors
     /// Names the first option that cannot be used (`options.check.mode`, `options.rankBy`, ...).
     pub fn to_options(&self) -> Result<ExportOptions, Error> {
-        let bad =
-            |path: &str, message: String| fail(ErrorCode::BadOption, format!("options.{path}"), message);
+        let bad = |path: &str, message: String| {
+            Error::new(ErrorCode::BadOption, format!("options.{path}"), message)
+        };
         let mut o = ExportOptions {
             rank: self.rank,
             allow_unsafe: self.allow_unsafe.unwrap_or(false),
@@ -224,13 +221,14 @@ pub fn gofa_program(carton: &Carton, order: &[String], options: &ExportOptions) 
     let (carton, cell_name) = match export_cell(carton) {
         None => (carton, "carton"),
         Some((cell, name)) => {
-            with_paper = carton.with_cell(cell).map_err(|e| fail(ErrorCode::BadCell, e.path, e.message))?;
+            with_paper =
+                carton.with_cell(cell).map_err(|e| Error::new(ErrorCode::BadCell, e.path, e.message))?;
             (&with_paper, name)
         }
     };
     let sequence = parse_order(carton, order)?;
     let Some((cell, robot)) = carton.cell.as_ref().and_then(|c| c.robot.as_ref().map(|r| (c, r))) else {
-        return Err(fail(ErrorCode::BadCell, "cell.robot", "the program needs a robot"));
+        return Err(Error::new(ErrorCode::BadCell, "cell.robot", "the program needs a robot"));
     };
     let mut checker = Checker::new(carton, options.check).map_err(|e| e.under("options.check"))?;
     let m = &cell.motion;
@@ -245,7 +243,7 @@ pub fn gofa_program(carton: &Carton, order: &[String], options: &ExportOptions) 
     for (i, &c) in sequence.iter().enumerate() {
         let crease = &carton.creases[c.index()];
         if let Err(hit) = checker.check_fold(folded, c) {
-            return Err(fail(
+            return Err(Error::new(
                 ErrorCode::Collision,
                 format!("order[{i}]"),
                 format!(
@@ -393,7 +391,7 @@ pub fn gofa_program(carton: &Carton, order: &[String], options: &ExportOptions) 
     program.header.unverified = program.unverified();
     if !options.allow_unsafe {
         if !program.header.robot.arm_model {
-            return Err(fail(
+            return Err(Error::new(
                 ErrorCode::Unsafe,
                 "cell.robot.variant",
                 format!(
@@ -408,7 +406,7 @@ pub fn gofa_program(carton: &Carton, order: &[String], options: &ExportOptions) 
         if let Some((crease, reasons)) = first {
             let at = order.iter().position(|id| id == crease).unwrap_or(0);
             let all = program.header.unverified.len();
-            return Err(fail(
+            return Err(Error::new(
                 ErrorCode::Unsafe,
                 format!("order[{at}]"),
                 format!(
