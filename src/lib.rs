@@ -85,7 +85,7 @@ pub use model::{
 pub use motion::{
     grasps, placements, sequence_motion, suggest, FoldMotion, Grasp, NotExecutable,
     Placement as BasePlacement, Scene, SequenceMotion, Stage, CLEARANCE as MOTION_CLEARANCE, MAX_JUMP,
-    MIN_DEXTERITY,
+    MIN_DEXTERITY, REFINE_DEPTH,
 };
 pub use order::parse_order;
 pub use plan::{

@@ -22,8 +22,12 @@ pub const ARC_STEP: f64 = 1.0;
 pub const LINE_STEP: f64 = 2.0;
 /// The largest step of any joint between two samples of a joint move (degrees).
 pub const JOINT_STEP: f64 = 1.0;
-/// The largest step of any joint between two stations of a Cartesian leg (degrees).
+/// The largest step of any joint between two samples of a Cartesian leg (degrees): its
+/// stations, and the frames halfway between two of them that [`REFINE_DEPTH`] adds.
 pub const MAX_JUMP: f64 = 5.0;
+/// How many times a step whose joints move more than `MAX_JUMP` is halved to show that one branch
+/// carries it (so a joint may move up to 4 × `MAX_JUMP` per station, smoothly).
+pub const REFINE_DEPTH: u32 = 2;
 /// The least dexterity on a Cartesian leg (mm/rad): under it a 2 mm step asks more than 0.1 rad
 /// (5.7°) of some joint combination. Measured on this arm: a bent wrist (J5 = 90°) 198, J5 = 5°
 /// 49.5, J5 = 0 (the offset wrist's singularity, which a continuous path may cross: the
@@ -38,6 +42,8 @@ pub const CLEARANCE: f64 = 2.0;
 pub const SPAN: f64 = 1300.0;
 /// The tool body's name in messages.
 const TOOL: &str = "tool body";
+/// The radius of the adapter between the flange and the tool body (mm).
+const ADAPTER_RADIUS: f64 = 25.0;
 /// Where a two-stage fold changes grasp, as shares of the turn.
 pub const SWITCHES: [f64; 3] = [0.85, 0.7, 0.5];
 /// How many first stages that pass a two-stage fold tries, per switch.
@@ -199,9 +205,8 @@ pub struct Scene<'a> {
     cell: &'a Cell,
     robot: &'a Robot,
     obstacles: Vec<Obstacle>,
+    /// The arm's links, then the tool (in tool0).
     parts: Vec<Part>,
-    /// The tool body's centre in the flange (tool0) frame.
-    tool_at: Frame,
 }
 
 fn cloud(points: &[DVec3]) -> Cloud {
@@ -247,27 +252,22 @@ impl<'a> Scene<'a> {
                 Part { name: h.name, cloud: cloud(&points), points, rounding: h.rounding, on_bench: k >= 2 }
             })
             .collect();
+        // The tool in tool0: its body box where the cup plate puts it, and the adapter from the
+        // flange to it (a disc of ADAPTER_RADIUS on the flange), as one convex hull.
+        let body = cell.tool.tcp_in_flange().then_local(&tool_body(cell, &Frame::IDENTITY));
         let half = DVec3::from(cell.tool.body_size) * 0.5;
-        let box_corners: Vec<DVec3> = (0..8)
+        let mut points: Vec<DVec3> = (0..8)
             .map(|k| {
                 let s = |bit: u32| if k & bit == 0 { -1.0 } else { 1.0 };
-                half * DVec3::new(s(1), s(2), s(4))
+                body.point(half * DVec3::new(s(1), s(2), s(4)))
             })
             .collect();
-        parts.push(Part {
-            name: TOOL,
-            cloud: cloud(&box_corners),
-            points: box_corners,
-            rounding: 0.0,
-            on_bench: true,
-        });
-        // The tool body's centre in tool0: the TCP is tcp_length out along z.
-        let tcp = Frame {
-            rotation: glam::DQuat::IDENTITY,
-            translation: DVec3::new(0.0, 0.0, cell.tool.tcp_length),
-        };
-        let tool_at = tcp.then_local(&tool_body(cell, &Frame::IDENTITY));
-        Scene { carton, cell, robot, obstacles, parts, tool_at }
+        points.extend((0..8).map(|k| {
+            let a = f64::from(k) * std::f64::consts::FRAC_PI_4;
+            DVec3::new(libm::cos(a), libm::sin(a), 0.0) * ADAPTER_RADIUS
+        }));
+        parts.push(Part { name: TOOL, cloud: cloud(&points), points, rounding: 0.0, on_bench: true });
+        Scene { carton, cell, robot, obstacles, parts }
     }
 
     /// Each part's frame in the bench frame for joints `q`.
@@ -278,7 +278,7 @@ impl<'a> Scene<'a> {
         for (o, l) in out.iter_mut().zip(&links) {
             *o = base.then_local(l);
         }
-        out[7] = base.then_local(&robot::forward(q, 0.0)).then_local(&self.tool_at);
+        out[7] = base.then_local(&robot::forward(q, 0.0));
         out
     }
 
@@ -362,7 +362,7 @@ impl<'a> Scene<'a> {
 
     /// The distinct joint solutions of a TCP frame (bench), from a spread of seeds.
     fn solutions(&self, tcp: &Frame, near: &[f64; 6]) -> Vec<[f64; 6]> {
-        let target = self.robot.base.inverse().then_local(tcp);
+        let target = self.robot.base.inverse().then_local(&self.cell.tool.straight(tcp));
         let len = self.cell.tool.tcp_length;
         let p = target.translation;
         let towards = libm::atan2(p.y, p.x).to_degrees();
@@ -474,11 +474,16 @@ impl<'a> Scene<'a> {
                     let s = &path.stations[k];
                     let prev = joints[k - 1];
                     let stop = |why: String| Stop { reached: k, why: format!("at {} {why}", s.at) };
-                    let target = self.robot.base.inverse().then_local(&s.tcp);
+                    let target = self.robot.base.inverse().then_local(&self.cell.tool.straight(&s.tcp));
                     let q = robot::inverse(&target, len, &prev)
                         .ok_or_else(|| stop("no joint solution follows on".to_owned()))?;
                     let jump = max_step(&prev, &q);
-                    if jump > MAX_JUMP {
+                    let from = self
+                        .robot
+                        .base
+                        .inverse()
+                        .then_local(&self.cell.tool.straight(&path.stations[k - 1].tcp));
+                    if jump > MAX_JUMP && !bridged(&prev, &q, &from, &target, len, REFINE_DEPTH) {
                         return Err(stop(format!(
                             "a joint jumps {}° (the branch does not continue)",
                             mm(jump)
@@ -733,6 +738,30 @@ pub fn grasps() -> Vec<Grasp> {
 }
 
 /// The largest joint difference (degrees).
+/// Whether one branch runs from `a` (joints at the frame `fa`) to `b` (at `fb`) with no joint
+/// stepping more than `MAX_JUMP`: the step halved, by the frame halfway (position and turn
+/// interpolated: off a 1° arc by under 0.01 mm at 200 mm), up to `depth` times. A branch that
+/// only moves fast halves its steps; a switch to another branch keeps its jump however fine
+/// the step.
+fn bridged(a: &[f64; 6], b: &[f64; 6], fa: &Frame, fb: &Frame, len: f64, depth: u32) -> bool {
+    if max_step(a, b) <= MAX_JUMP {
+        return true;
+    }
+    if depth == 0 {
+        return false;
+    }
+    let mid = Frame {
+        rotation: fa.rotation.slerp(fb.rotation, 0.5),
+        translation: fa.translation.lerp(fb.translation, 0.5),
+    };
+    let Some(m) = robot::inverse(&mid, len, a) else { return false };
+    // From the middle the branch must arrive at `b` itself.
+    let Some(end) = robot::inverse(fb, len, &m) else { return false };
+    max_step(&end, b) < 0.5
+        && bridged(a, &m, fa, &mid, len, depth - 1)
+        && bridged(&m, b, &mid, fb, len, depth - 1)
+}
+
 fn max_step(a: &[f64; 6], b: &[f64; 6]) -> f64 {
     a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
 }

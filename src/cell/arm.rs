@@ -73,9 +73,10 @@ pub const ORIGINS: [[f64; 3]; 6] = [
 ];
 /// The joint axes, J1..J6, in each joint's frame.
 pub const AXES: [DVec3; 6] = [DVec3::Z, DVec3::Y, DVec3::Y, DVec3::X, DVec3::Y, DVec3::X];
-/// Joint limits (degrees), ROS-Industrial's CRB 15000-5/0.95.
+/// Joint limits (degrees): ROS-Industrial's CRB 15000-5/0.95, but J6 ±270° as ABB's product
+/// specification gives it (the model's ±180° stops a wrist that turns a panel through 90°).
 pub const LIMITS: [[f64; 2]; 6] =
-    [[-180.0, 180.0], [-180.0, 180.0], [-225.0, 85.0], [-180.0, 180.0], [-180.0, 180.0], [-180.0, 180.0]];
+    [[-180.0, 180.0], [-180.0, 180.0], [-225.0, 85.0], [-180.0, 180.0], [-180.0, 180.0], [-270.0, 270.0]];
 
 /// J6's origin to the wrist centre (J5) along the flange axis (mm, ROS-Industrial's
 /// CRB 15000-5/0.95); the wrist's 80 mm side offset is not modelled by the envelope.

@@ -78,7 +78,8 @@ pub fn backed_off(frame: &Frame, distance: f64) -> Frame {
 /// Whether the robot's wrist centre reaches a TCP frame.
 #[must_use]
 pub fn reaches(cell: &Cell, robot: &Robot, tcp: &Frame) -> bool {
-    let wrist = tcp.point(DVec3::new(0.0, 0.0, -(cell.tool.tcp_length + FLANGE_TO_WRIST)));
+    let wrist =
+        cell.tool.straight(tcp).point(DVec3::new(0.0, 0.0, -(cell.tool.tcp_length + FLANGE_TO_WRIST)));
     robot.variant.reaches(robot.base.inverse().point(wrist))
 }
 

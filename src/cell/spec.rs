@@ -1,6 +1,6 @@
 //! The robot cell as written (`cell` in a carton, or a `cartonfold/cell@1` file) and as validated.
 
-use glam::{DVec2, DVec3};
+use glam::{DQuat, DVec2, DVec3};
 use serde::Serialize;
 
 use super::arm::{Variant, VARIANTS};
@@ -96,6 +96,40 @@ pub struct ToolSpec {
     pub body_size: [f64; 3],
     /// ... whose face nearest the work is this far behind the TCP (the cups' length, mm).
     pub body_standoff: f64,
+    /// The cup plate's turn about the tool's x axis from square to the flange (degrees, 0–90;
+    /// 0: a straight tool). An angled plate lets the wrist stay above a panel the cups hold
+    /// upright. The TCP keeps `tcp_length` out along the flange axis; its z axis is the plate's
+    /// normal.
+    #[serde(default)]
+    pub plate_tilt: f64,
+}
+
+impl ToolSpec {
+    /// The TCP in the flange frame (tool0): `tcp_length` out along z, turned `plate_tilt` about x.
+    #[must_use]
+    pub fn tcp_in_flange(&self) -> Frame {
+        Frame { rotation: self.tilt(), translation: DVec3::new(0.0, 0.0, self.tcp_length) }
+    }
+
+    /// The frame at a TCP `tcp` whose z axis is the flange axis: the straight tool's TCP, which
+    /// the arm's kinematics solve for.
+    #[must_use]
+    pub fn straight(&self, tcp: &Frame) -> Frame {
+        if self.plate_tilt == 0.0 {
+            *tcp
+        } else {
+            Frame { rotation: tcp.rotation * self.tilt().inverse(), translation: tcp.translation }
+        }
+    }
+
+    /// The plate's turn from the flange axis.
+    fn tilt(&self) -> DQuat {
+        if self.plate_tilt == 0.0 {
+            DQuat::IDENTITY
+        } else {
+            crate::geometry::turn(DVec3::X, self.plate_tilt.to_radians())
+        }
+    }
 }
 
 impl Default for ToolSpec {
@@ -109,6 +143,7 @@ impl Default for ToolSpec {
             cup_diameter: 16.0,
             body_size: [120.0, 60.0, 100.0],
             body_standoff: 15.0,
+            plate_tilt: 0.0,
         }
     }
 }
@@ -226,8 +261,11 @@ impl Read for RobotSpec {
 
 impl Read for ToolSpec {
     fn read(v: &Json, at: &At) -> Result<Self, JsonError> {
-        let o =
-            Fields::new(v, at, &["tcpLength", "mass", "cupRows", "cupDiameter", "bodySize", "bodyStandoff"])?;
+        let o = Fields::new(
+            v,
+            at,
+            &["tcpLength", "mass", "cupRows", "cupDiameter", "bodySize", "bodyStandoff", "plateTilt"],
+        )?;
         Ok(ToolSpec {
             tcp_length: o.req("tcpLength")?,
             mass: o.req("mass")?,
@@ -235,6 +273,7 @@ impl Read for ToolSpec {
             cup_diameter: o.opt("cupDiameter")?.unwrap_or(16.0),
             body_size: o.req("bodySize")?,
             body_standoff: o.req("bodyStandoff")?,
+            plate_tilt: o.opt("plateTilt")?.unwrap_or(0.0),
         })
     }
 }
@@ -429,6 +468,7 @@ impl CellSpec {
         within(tool.mass, 0.0, 12.0, &at("tool.mass"), "kg")?;
         within(tool.body_standoff, 0.0, 500.0, &at("tool.bodyStandoff"), "mm")?;
         within(tool.cup_diameter, 1.0, 200.0, &at("tool.cupDiameter"), "mm")?;
+        within(tool.plate_tilt, 0.0, 90.0, &at("tool.plateTilt"), "°")?;
         for (k, v) in tool.body_size.iter().enumerate() {
             within(*v, 1.0, 1000.0, &at(&format!("tool.bodySize[{k}]")), "mm")?;
         }

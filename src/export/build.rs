@@ -153,7 +153,7 @@ impl Poser<'_> {
         let envelope = reaches(self.cell, self.robot, f);
         let modelled = self.robot.variant.name == crate::cell::VARIANTS[0].name;
         let joints = if modelled && envelope {
-            let target = self.robot.base.inverse().then_local(f);
+            let target = self.robot.base.inverse().then_local(&self.cell.tool.straight(f));
             let tcp = self.cell.tool.tcp_length;
             robot::solve(&target, tcp, &self.seed, &self.robot.home)
         } else {
@@ -349,10 +349,7 @@ pub fn gofa_program(carton: &Carton, order: &[String], options: &ExportOptions) 
         },
         tool: ToolOut {
             name: "tSuction",
-            tcp: placement(&Frame {
-                rotation: DQuat::IDENTITY,
-                translation: DVec3::new(0.0, 0.0, cell.tool.tcp_length),
-            }),
+            tcp: placement(&cell.tool.tcp_in_flange()),
             mass: cell.tool.mass,
             cup_rows: cell.tool.cup_rows.to_vec(),
             cup_diameter: cell.tool.cup_diameter,

@@ -39,7 +39,7 @@ export interface CellSpec {
   format?: "cartonfold/cell@1";
   fixtures?: FixtureSpec[];
   robot?: { variant?: "CRB 15000-5/0.95" | "CRB 15000-10/1.52" | "CRB 15000-12/1.27"; position: [number, number, number]; yaw?: number; home?: [number, number, number, number, number, number] };
-  tool?: { tcpLength: number; mass: number; cupRows: [[number, number][], [number, number][]]; cupDiameter?: number; bodySize: [number, number, number]; bodyStandoff: number };
+  tool?: { tcpLength: number; mass: number; cupRows: [[number, number][], [number, number][]]; cupDiameter?: number; bodySize: [number, number, number]; bodyStandoff: number; plateTilt?: number };
   workObject?: { datum: [number, number] };
   stabilizers?: { id: string; position: [number, number, number] }[];
   dispenser?: { position: [number, number, number] };

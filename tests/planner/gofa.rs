@@ -227,12 +227,15 @@ fn bad_cells_name_the_field() {
     zone.motion.as_mut().unwrap().travel_zone = "z999".to_owned();
     let mut signal = cell();
     signal.motion.as_mut().unwrap().vacuum_signal = "do vacuum".to_owned();
+    let mut tilt = cell();
+    tilt.tool.as_mut().unwrap().plate_tilt = 120.0;
     for (spec, path, code) in [
         (inside, "cell.robot.position", ErrorCode::OutOfRange),
         (nan, "cell.robot.position[0]", ErrorCode::NotFinite),
         (variant, "cell.robot.variant", ErrorCode::UnknownId),
         (zone, "cell.motion.travelZone", ErrorCode::OutOfRange),
         (signal, "cell.motion.vacuumSignal", ErrorCode::BadId),
+        (tilt, "cell.tool.plateTilt", ErrorCode::OutOfRange),
     ] {
         let e = c.with_cell(spec).unwrap_err();
         assert_eq!((e.path.as_str(), e.code), (path, code), "{e}");
@@ -619,4 +622,57 @@ fn a_variant_without_an_arm_model_is_marked_envelope_only() {
     }
     let modelled = gofa_program(&with_paper_cell("paper-tray"), &p.sequences[0].order, &draft()).unwrap();
     assert!(modelled.header.robot.arm_model);
+}
+
+/// Every pose with joints in `v`: its frame (workbench) and the joints.
+fn posed_joints(v: &Value, out: &mut Vec<(cartonfold::Frame, [f64; 6])>) {
+    match v {
+        Value::Object(m) => {
+            if let (Some(p), Some(o), Some(j)) = (m.get("position"), m.get("orientation"), m.get("joints")) {
+                let f = |x: &Value| -> Vec<f64> {
+                    x.as_array().unwrap().iter().map(|a| a.as_f64().unwrap()).collect()
+                };
+                let (p, o, j) = (f(p), f(o), f(j));
+                let frame = cartonfold::Frame {
+                    rotation: glam::DQuat::from_xyzw(o[1], o[2], o[3], o[0]),
+                    translation: glam::DVec3::new(p[0], p[1], p[2]),
+                };
+                out.push((frame, [j[0], j[1], j[2], j[3], j[4], j[5]]));
+            }
+            m.values().for_each(|x| posed_joints(x, out));
+        }
+        Value::Array(a) => a.iter().for_each(|x| posed_joints(x, out)),
+        _ => {}
+    }
+}
+
+/// A cup plate turned 45° from square to the flange: RAPID's tooldata carries the turn, and the
+/// exported joints put the plate (not the flange axis) at every target.
+#[test]
+fn an_angled_cup_plate_is_in_the_tooldata_and_the_joints() {
+    let c = Carton::from_spec(preset("paper-tray", &PresetParams::default()).unwrap()).unwrap();
+    let mut cell = paper_cell(&c);
+    cell.tool.as_mut().unwrap().plate_tilt = 45.0;
+    let c = c.with_cell(cell).unwrap();
+    let program = best_program(&c, vec![Criterion::AerialFolds, Criterion::MaxDim]);
+    let text = rapid(&program);
+    let tool = text.lines().find(|l| l.contains("tooldata tSuction")).unwrap();
+    assert!(tool.contains("[[0,0,130],[0.923880,0.382683,0.000000,0.000000]]"), "{tool}");
+    let robot = c.cell().unwrap().robot.as_ref().unwrap();
+    let plate = cartonfold::Frame {
+        rotation: glam::DQuat::from_axis_angle(glam::DVec3::X, 45f64.to_radians()),
+        translation: glam::DVec3::ZERO,
+    };
+    let mut poses = Vec::new();
+    posed_joints(&serde_json::to_value(&program).unwrap(), &mut poses);
+    assert!(poses.len() > 20, "{}", poses.len());
+    for (target, q) in &poses {
+        let tcp = robot.base.then_local(&cartonfold::arm_forward(q, 130.0)).then_local(&plate);
+        assert!((tcp.translation - target.translation).length() < 0.1, "{target:?} vs {tcp:?}");
+        // (q and -q are one turn.) The arcs' circle points are 0.131° off their joints with a
+        // straight tool too (RAPID's MoveC takes only their position); a plate turn left out
+        // of the joints would be 45°.
+        let turn = 2.0 * tcp.rotation.dot(target.rotation).abs().min(1.0).acos();
+        assert!(turn < 0.2f64.to_radians(), "{}°: {target:?} vs {tcp:?}", turn.to_degrees());
+    }
 }
