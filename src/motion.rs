@@ -737,7 +737,6 @@ pub fn grasps() -> Vec<Grasp> {
     out
 }
 
-/// The largest joint difference (degrees).
 /// Whether one branch runs from `a` (joints at the frame `fa`) to `b` (at `fb`) with no joint
 /// stepping more than `MAX_JUMP`: the step halved, by the frame halfway (position and turn
 /// interpolated: off a 1° arc by under 0.01 mm at 200 mm), up to `depth` times. A branch that
@@ -762,6 +761,7 @@ fn bridged(a: &[f64; 6], b: &[f64; 6], fa: &Frame, fb: &Frame, len: f64, depth: 
         && bridged(&m, b, &mid, fb, len, depth - 1)
 }
 
+/// The largest joint difference (degrees).
 fn max_step(a: &[f64; 6], b: &[f64; 6]) -> f64 {
     a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
 }
