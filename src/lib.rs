@@ -84,8 +84,8 @@ pub use model::{
 };
 pub use motion::{
     grasps, placements, sequence_motion, suggest, FoldMotion, Grasp, NotExecutable,
-    Placement as BasePlacement, Scene, SequenceMotion, Stage, CLEARANCE as MOTION_CLEARANCE, MAX_JUMP,
-    MIN_DEXTERITY, REFINE_DEPTH,
+    Placement as BasePlacement, Scene, SequenceMotion, Stage, Transfer, CLEARANCE as MOTION_CLEARANCE, LIFTS,
+    MAX_JUMP, MIN_DEXTERITY, REFINE_DEPTH,
 };
 pub use order::parse_order;
 pub use plan::{

@@ -146,9 +146,9 @@ pub struct Stage {
     pub from: f64,
     /// The crease angle it ends at (degrees).
     pub to: f64,
-    /// The joint move to its approach goes through home (the second of two stages; the first's
-    /// move is the caller's to check, from wherever the arm is: [`Scene::joint_move_from`]).
-    pub via_home: bool,
+    /// How the arm gets to its approach (the second of two stages; the first's move is the
+    /// caller's to check, from wherever the arm is: [`Scene::joint_move_from`]).
+    pub transfer: Transfer,
     /// The stations the exporter writes as targets: the approach, the grasp, each arc segment's
     /// middle and end (segments of at most `MAX_SEGMENT`) and the retreat.
     pub marks: Vec<usize>,
@@ -164,6 +164,21 @@ pub struct Stage {
     /// The least dexterity met on the Cartesian legs (mm/rad).
     pub dexterity: f64,
 }
+
+/// How the arm moves between two joint positions, each leg a straight joint move checked clear.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Transfer {
+    /// Straight there.
+    Direct,
+    /// Up from where it is (the TCP raised, its turn kept), across, and down: the two raised
+    /// positions' joints.
+    Lifted([[f64; 6]; 2]),
+    /// Through home.
+    ViaHome,
+}
+
+/// How high a lifted transfer raises the TCP (mm), tried in order.
+pub const LIFTS: [f64; 3] = [100.0, 200.0, 300.0];
 
 /// A fold the robot can run: one stage, or two when one grasp cannot turn the panel all the way
 /// (the tool lets go and grasps the other face).
@@ -189,9 +204,9 @@ pub struct NotExecutable {
     pub reason: String,
 }
 
-/// A passed track: the joints at every station, whether the joint move goes through home, the
-/// least clearance and the least dexterity.
-type Tracked = (Vec<[f64; 6]>, bool, f64, f64);
+/// A passed track: the joints at every station, how the arm gets to the first, the least
+/// clearance and the least dexterity.
+type Tracked = (Vec<[f64; 6]>, Transfer, f64, f64);
 
 /// A failed track: how far it got, and why it stopped.
 struct Stop {
@@ -410,27 +425,45 @@ impl<'a> Scene<'a> {
         Ok(())
     }
 
-    /// Checks the joint move from `from` to `to` with the panels at `frames`: straight, else
-    /// through home; whether it goes through home.
+    /// Checks the move from `from` to `to` with the panels at `frames`: straight, else lifted
+    /// (each of [`LIFTS`]), else through home; the first that is clear.
     ///
     /// # Errors
-    /// What the straight move meets, when neither is clear.
-    pub fn joint_move_from(&self, from: &[f64; 6], to: &[f64; 6], frames: &[Frame]) -> Result<bool, String> {
+    /// What the straight move meets, when none is clear.
+    pub fn joint_move_from(
+        &self,
+        from: &[f64; 6],
+        to: &[f64; 6],
+        frames: &[Frame],
+    ) -> Result<Transfer, String> {
         self.joint_move_among(from, to, &self.place(frames))
     }
 
     /// [`joint_move_from`](Self::joint_move_from) among obstacles already placed.
-    fn joint_move_among(&self, from: &[f64; 6], to: &[f64; 6], placed: &Placed) -> Result<bool, String> {
-        match self.joint_move(from, to, placed) {
-            Ok(()) => Ok(false),
-            Err(why) => {
-                let home = &self.robot.home;
-                if self.joint_move(from, home, placed).is_ok() && self.joint_move(home, to, placed).is_ok() {
-                    Ok(true)
-                } else {
-                    Err(why)
-                }
+    fn joint_move_among(&self, from: &[f64; 6], to: &[f64; 6], placed: &Placed) -> Result<Transfer, String> {
+        let why = match self.joint_move(from, to, placed) {
+            Ok(()) => return Ok(Transfer::Direct),
+            Err(why) => why,
+        };
+        let len = self.cell.tool.tcp_length;
+        let raised = |q: &[f64; 6], h: f64| {
+            let mut f = self.robot.base.then_local(&robot::forward(q, len));
+            f.translation.z += h;
+            robot::inverse(&self.robot.base.inverse().then_local(&f), len, q)
+        };
+        for h in LIFTS {
+            let (Some(a), Some(b)) = (raised(from, h), raised(to, h)) else { continue };
+            let clear =
+                [(from, &a), (&a, &b), (&b, to)].iter().all(|(x, y)| self.joint_move(x, y, placed).is_ok());
+            if clear {
+                return Ok(Transfer::Lifted([a, b]));
             }
+        }
+        let home = &self.robot.home;
+        if self.joint_move(from, home, placed).is_ok() && self.joint_move(home, to, placed).is_ok() {
+            Ok(Transfer::ViaHome)
+        } else {
+            Err(why)
         }
     }
 
@@ -507,8 +540,8 @@ impl<'a> Scene<'a> {
             })();
             let stop = match failed {
                 Ok(()) => match from.map(|f| self.joint_move_among(f, &q0, &path.states[0])) {
-                    None => return Ok((joints, false, least, dexterity)),
-                    Some(Ok(via_home)) => return Ok((joints, via_home, least, dexterity)),
+                    None => return Ok((joints, Transfer::Direct, least, dexterity)),
+                    Some(Ok(transfer)) => return Ok((joints, transfer, least, dexterity)),
                     Some(Err(why)) => Stop {
                         reached: 0,
                         why: format!("on the joint move to {} {why}", path.stations[0].at),
@@ -633,11 +666,11 @@ impl<'a> Scene<'a> {
         }
         let (path, marks) = self.fold_path(folded, c, &local, a, b);
         match self.track(&path, from.unwrap_or(&self.robot.home), from) {
-            Ok((joints, via_home, clearance, dexterity)) => Ok(Stage {
+            Ok((joints, transfer, clearance, dexterity)) => Ok(Stage {
                 grasp,
                 from: a,
                 to: b,
-                via_home,
+                transfer,
                 marks,
                 tcps: path.stations.iter().map(|s| s.tcp).collect(),
                 angles: path.stations.iter().map(|s| s.angle).collect(),

@@ -33,8 +33,11 @@ fn best_program(c: &Carton, rank: Vec<Criterion>) -> Program {
     .unwrap()
 }
 
+/// By the one-grasp envelope test `outOfReach`, the paper's ranking puts folds the robot cannot
+/// reach first and ranking by it avoids them. (The motion check disagrees on paper-tray: it runs
+/// the paper's rank 1 whole; see tests/planner/motion.rs.)
 #[test]
-fn the_papers_ranking_puts_unexecutable_sequences_first_and_out_of_reach_first_fixes_it() {
+fn the_papers_ranking_puts_out_of_reach_folds_first_and_ranking_by_reach_avoids_them() {
     let c = with_paper_cell("paper-tray");
     let paper = plan(&c, &PlanOptions { top: 6, ..PlanOptions::default() }).unwrap();
     let bad: Vec<f64> =

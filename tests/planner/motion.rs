@@ -7,7 +7,7 @@ use cartonfold::PlanOptions;
 use cartonfold::{
     grasps, FoldMotion, Scene, Stage, MAX_JUMP, MIN_DEXTERITY, MOTION_CLEARANCE as CLEARANCE, REFINE_DEPTH,
 };
-use cartonfold::{plan, preset, Carton, Criterion, PresetParams};
+use cartonfold::{plan, preset, sequence_motion, Carton, PresetParams, Transfer};
 use cartonfold::{poses, Frame};
 use cartonfold::{CheckOptions, Checker};
 use cartonfold::{ARM, JOINT_LIMITS as LIMITS};
@@ -19,18 +19,85 @@ fn with_paper_cell(c: Carton) -> Carton {
     c.with_cell(cell).unwrap()
 }
 
-/// The paper's cell with its cup plate turned 45° from square to the flange.
+/// The paper's cell with its cup plate turned 45° (not 30°) from square to the flange.
 fn with_angled_tool(c: Carton) -> Carton {
     let mut cell = paper_cell(&c);
     cell.tool.as_mut().unwrap().plate_tilt = 45.0;
     c.with_cell(cell).unwrap()
 }
 
+/// The arm model and the carton's pieces as parry's own convex polyhedra, for checks
+/// independent of the module.
+struct Shapes {
+    links: Vec<ConvexPolyhedron>,
+    pieces: Vec<(usize, ConvexPolyhedron)>,
+}
+
+impl Shapes {
+    fn new(c: &Carton) -> Self {
+        let links = ARM
+            .iter()
+            .map(|h| {
+                let pts: Vec<glam::Vec3> = h.points.iter().map(|p| glam::DVec3::from(*p).as_vec3()).collect();
+                ConvexPolyhedron::from_convex_hull(&pts).unwrap()
+            })
+            .collect();
+        let t = c.thickness();
+        let pieces = c
+            .panels()
+            .iter()
+            .enumerate()
+            .flat_map(|(p, panel)| {
+                panel.pieces.iter().map(move |piece| {
+                    let pts: Vec<glam::Vec3> =
+                        piece.iter().flat_map(|v| [v.extend(0.0).as_vec3(), v.extend(t).as_vec3()]).collect();
+                    (p, ConvexPolyhedron::from_convex_hull(&pts).unwrap())
+                })
+            })
+            .collect();
+        Shapes { links, pieces }
+    }
+
+    /// Asserts that at joints `q` every link (grown by its rounding) keeps `CLEARANCE` from the
+    /// bench and from every panel posed at `angles`; the least clearance to the carton.
+    fn assert_clear(&self, c: &Carton, angles: &[f64], q: &[f64; 6], at: &str) -> f64 {
+        let robot = c.cell().unwrap().robot.as_ref().unwrap();
+        let pose = |f: &Frame| parry3d::math::Pose::from_parts(f.translation.as_vec3(), f.rotation.as_quat());
+        let (_, low) = cartonfold::lowest_link(&robot.base, q);
+        assert!(low >= CLEARANCE, "{at}: a link {low} mm over the bench");
+        let frames = poses(c, angles);
+        let mut least = f64::INFINITY;
+        for ((hull, shape), f) in ARM.iter().zip(&self.links).zip(&cartonfold::arm_link_frames(q)) {
+            let link = pose(&robot.base.then_local(f));
+            for (p, piece) in &self.pieces {
+                let d = f64::from(
+                    parry3d::query::distance(&link, shape, &pose(&frames[*p]), piece).unwrap().distance,
+                );
+                least = least.min(d - hull.rounding);
+                assert!(d - hull.rounding >= CLEARANCE, "{at}: {} {d} mm from panel {p}", hull.name);
+            }
+        }
+        least
+    }
+
+    /// Asserts a straight joint move from `a` to `b`, sampled every 1° of the joint that moves
+    /// most, clear with the panels at `angles`.
+    fn assert_move_clear(&self, c: &Carton, angles: &[f64], a: &[f64; 6], b: &[f64; 6], what: &str) {
+        let most = a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+        let n = most.ceil().max(1.0) as usize;
+        for k in 0..=n {
+            let s = k as f64 / n as f64;
+            let q: [f64; 6] = std::array::from_fn(|j| a[j] + (b[j] - a[j]) * s);
+            self.assert_clear(c, angles, &q, &format!("{what}, {:.0} % of the way", s * 100.0));
+        }
+    }
+}
+
 /// Checks a tracked fold independently of the module: every station's joints give its TCP by
-/// forward kinematics, within the limits, no joint stepping more than `MAX_JUMP`, the arc sampled
-/// every degree at most, the dexterity kept, and every link (parry's own convex polyhedra of the
-/// arm model, grown by their rounding) `CLEARANCE` clear of the bench and of every panel posed at
-/// the station's crease angle.
+/// forward kinematics, within the limits, no joint stepping more than `MAX_JUMP` (or a step the
+/// module halved), the arc sampled every degree at most, the dexterity kept, and every link
+/// (parry's own convex polyhedra of the arm model, grown by their rounding) `CLEARANCE` clear of
+/// the bench and of every panel posed at the station's crease angle.
 fn verify(c: &Carton, folded: u64, crease: usize, m: &Stage) {
     let cell = c.cell().unwrap();
     let robot = cell.robot.as_ref().unwrap();
@@ -40,33 +107,15 @@ fn verify(c: &Carton, folded: u64, crease: usize, m: &Stage) {
         rotation: glam::DQuat::from_axis_angle(glam::DVec3::X, cell.tool.plate_tilt.to_radians()),
         translation: glam::DVec3::ZERO,
     };
-    let links: Vec<ConvexPolyhedron> = ARM
-        .iter()
-        .map(|h| {
-            let pts: Vec<glam::Vec3> = h.points.iter().map(|p| glam::DVec3::from(*p).as_vec3()).collect();
-            ConvexPolyhedron::from_convex_hull(&pts).unwrap()
-        })
-        .collect();
-    let t = c.thickness();
-    let pieces: Vec<(usize, ConvexPolyhedron)> = c
-        .panels()
-        .iter()
-        .enumerate()
-        .flat_map(|(p, panel)| {
-            panel.pieces.iter().map(move |piece| {
-                let pts: Vec<glam::Vec3> =
-                    piece.iter().flat_map(|v| [v.extend(0.0).as_vec3(), v.extend(t).as_vec3()]).collect();
-                (p, ConvexPolyhedron::from_convex_hull(&pts).unwrap())
-            })
-        })
-        .collect();
-    let pose = |f: &Frame| parry3d::math::Pose::from_parts(f.translation.as_vec3(), f.rotation.as_quat());
+    let shapes = Shapes::new(c);
     assert_eq!(m.path.len(), m.tcps.len());
     let mut least = f64::INFINITY;
     for (k, q) in m.path.iter().enumerate() {
         let tcp = robot.base.then_local(&cartonfold::arm_forward(q, tcp_length)).then_local(&plate);
         assert!((tcp.translation - m.tcps[k].translation).length() < 0.1, "station {k}: TCP off");
-        assert!(tcp.rotation.angle_between(m.tcps[k].rotation) < 0.1f64.to_radians(), "station {k}");
+        // (q and -q are one turn.)
+        let turn = 2.0 * tcp.rotation.dot(m.tcps[k].rotation).abs().min(1.0).acos();
+        assert!(turn < 0.1f64.to_radians(), "station {k}: TCP turned {turn} rad off");
         for (j, l) in LIMITS.iter().enumerate() {
             assert!(q[j] >= l[0] - 1e-9 && q[j] <= l[1] + 1e-9, "station {k}: J{} {}", j + 1, q[j]);
         }
@@ -78,64 +127,80 @@ fn verify(c: &Carton, folded: u64, crease: usize, m: &Stage) {
             assert!((m.angles[k] - m.angles[k - 1]).abs() <= 1.0 + 1e-9, "station {k}: the arc jumps");
             assert!(cartonfold::arm_dexterity(q, tcp_length) >= MIN_DEXTERITY, "station {k}");
         }
-        let (_, low) = cartonfold::lowest_link(&robot.base, q);
-        assert!(low >= CLEARANCE, "station {k}: a link {low} mm over the bench");
         let mut angles = c.angles(folded);
         angles[crease] = m.angles[k];
-        let frames = poses(c, &angles);
-        let posed = cartonfold::arm_link_frames(q);
-        for ((hull, shape), f) in ARM.iter().zip(&links).zip(&posed) {
-            let at = pose(&robot.base.then_local(f));
-            for (p, piece) in &pieces {
-                let d = f64::from(
-                    parry3d::query::distance(&at, shape, &pose(&frames[*p]), piece).unwrap().distance,
-                );
-                least = least.min(d - hull.rounding);
-                assert!(d - hull.rounding >= CLEARANCE, "station {k}: {} {d} mm from panel {p}", hull.name);
-            }
-        }
+        least = least.min(shapes.assert_clear(c, &angles, q, &format!("station {k}")));
     }
     println!("{} stations; least link clearance to the carton {least:.1} mm", m.path.len());
 }
 
-fn scene_fold(c: &Carton, order: &[&str], index: usize) -> Result<FoldMotion, String> {
-    let order: Vec<String> = order.iter().map(|s| (*s).to_owned()).collect();
-    let order = cartonfold::parse_order(c, &order).unwrap();
-    let cell = c.cell().unwrap();
-    let robot = cell.robot.as_ref().unwrap();
-    let scene = Scene::new(c, cell, robot);
-    let mut checker = Checker::new(c, CheckOptions::default()).unwrap();
-    let folded = order[..index].iter().fold(0u64, |m, k| m | k.bit());
-    scene.fold(&mut checker, folded, order[index]).map_err(|e| e.reason)
+/// Asserts each leg of `transfer` from `a` to `b` clear (panels at `angles`).
+fn assert_transfer(s: &Shapes, c: &Carton, angles: &[f64], a: &[f64; 6], b: &[f64; 6], transfer: Transfer) {
+    let home = c.cell().unwrap().robot.as_ref().unwrap().home;
+    let legs: Vec<([f64; 6], [f64; 6])> = match transfer {
+        Transfer::Direct => vec![(*a, *b)],
+        Transfer::Lifted([u, v]) => vec![(*a, u), (u, v), (v, *b)],
+        Transfer::ViaHome => vec![(*a, home), (home, *b)],
+    };
+    for (k, (x, y)) in legs.iter().enumerate() {
+        s.assert_move_clear(c, angles, x, y, &format!("{transfer:?} leg {k}"));
+    }
 }
 
-/// Paper-tray's reach-first rank 1 with the paper's cell: the folds executable one by one with
-/// its straight tool and with a 45° cup plate (which lets the wrist stay above a wall the cups
-/// hold upright). With the angled plate the front wall's fold tracks one branch and stays clear;
-/// the liner's 180° fold is executable with neither (the first link that meets the carton is named).
+/// Paper-tray's first-ranked sequence (the paper's ranking, `7 2 5 1 4 6 3`) with the paper's
+/// cell (a 30° cup plate, the robot beside the blank's high-x edge): every fold tracks one branch
+/// and stays clear, and so does every move between folds, each re-checked independently. With the
+/// paper's straight tool at the same place, or the plate with the robot behind the high-y edge
+/// (the paper cell's placement before `suggest` found this one), fewer folds run.
 #[test]
-fn paper_tray_folds_track_one_branch_clear_of_the_carton() {
+fn paper_tray_rank_1_runs_as_a_motion() {
     let tray = || Carton::from_spec(preset("paper-tray", &PresetParams::default()).unwrap()).unwrap();
     let c = with_paper_cell(tray());
-    let rank = vec![Criterion::OutOfReach, Criterion::AerialFolds, Criterion::MaxDim];
-    let p = plan(&c, &PlanOptions { rank, top: 1, ..PlanOptions::default() }).unwrap();
-    let order: Vec<&str> = p.sequences[0].order.iter().map(String::as_str).collect();
-    assert_eq!(order, ["1", "2", "5", "4", "6", "3", "7"]);
-    let executable = |c: &Carton| -> Vec<&str> {
-        (0..order.len()).filter(|&i| scene_fold(c, &order, i).is_ok()).map(|i| order[i]).collect()
-    };
-    let straight = executable(&c);
-    let angled_cell = with_angled_tool(tray());
-    let angled = executable(&angled_cell);
-    println!("executable alone: straight tool {straight:?}, 45° plate {angled:?}");
-    assert_eq!(straight, ["1", "2"]);
-    assert_eq!(angled, ["1", "5", "4", "6"]);
-    let m = scene_fold(&angled_cell, &order, 0).unwrap();
-    assert_eq!(m.stages.len(), 1);
-    assert_eq!(m.stages[0].grasp.face, Face::Inside);
-    verify(&angled_cell, 0, 0, &m.stages[0]);
-    let liner = scene_fold(&angled_cell, &order, 6).unwrap_err();
-    println!("liner: {liner}");
+    let p = plan(&c, &PlanOptions { top: 1, ..PlanOptions::default() }).unwrap();
+    let order = cartonfold::parse_order(&c, &p.sequences[0].order).unwrap();
+    assert_eq!(p.sequences[0].order, ["7", "2", "5", "1", "4", "6", "3"]);
+    let m = sequence_motion(&c, &order).unwrap();
+    assert_eq!((m.executable, m.folds), (7, 7), "{:?}", m.first_failure);
+    let cell = c.cell().unwrap();
+    let robot = cell.robot.as_ref().unwrap();
+    let scene = Scene::new(&c, cell, robot);
+    let mut checker = Checker::new(&c, CheckOptions::default()).unwrap();
+    let shapes = Shapes::new(&c);
+    let (mut folded, mut at) = (0u64, robot.home);
+    for &k in &order {
+        let mut angles = c.angles(folded);
+        let fold = scene.fold(&mut checker, folded, k).unwrap();
+        let first = fold.stages[0].path[0];
+        let transfer = scene.joint_move_from(&at, &first, &poses(&c, &angles)).unwrap();
+        assert_transfer(&shapes, &c, &angles, &at, &first, transfer);
+        for (i, stage) in fold.stages.iter().enumerate() {
+            if i > 0 {
+                angles[k.index()] = stage.from;
+                let end = *fold.stages[i - 1].path.last().unwrap();
+                assert_transfer(&shapes, &c, &angles, &end, &stage.path[0], stage.transfer);
+            }
+            verify(&c, folded, k.index(), stage);
+        }
+        println!(
+            "fold {}: {} stage(s), moved there {transfer:?}",
+            c.creases()[k.index()].id,
+            fold.stages.len()
+        );
+        at = fold.end().unwrap();
+        folded |= k.bit();
+    }
+    let mut straight = paper_cell(&c);
+    straight.tool.as_mut().unwrap().plate_tilt = 0.0;
+    let mut behind = paper_cell(&c);
+    let (lo, hi) = c.extents();
+    behind.robot.as_mut().unwrap().position = [(lo.x + hi.x) * 0.5, hi.y + 250.0, 0.0];
+    behind.robot.as_mut().unwrap().yaw = -90.0;
+    for (name, cell) in [("straight tool", straight), ("robot behind the high-y edge", behind)] {
+        let other = tray().with_cell(cell).unwrap();
+        let m = sequence_motion(&other, &order).unwrap();
+        println!("{name}: {} of 7 folds; first stop {:?}", m.executable, m.first_failure);
+        assert!(m.executable < 7, "{name}");
+    }
 }
 
 /// The front wall of paper-tray grasped 30 % along its crease with a 45° cup plate: with the tool turned 180° about its
