@@ -72,7 +72,7 @@ pub use dieline::{
 pub use error::{Error, ErrorCode};
 pub use export::{
     export_cell, gofa_program, rapid, ExportOptions, ExportOptionsSpec, Header, Primitive, Program,
-    PROGRAM_FORMAT,
+    ARM_UNVERIFIED, PROGRAM_FORMAT,
 };
 pub use geometry::Frame;
 pub use groups::groups;

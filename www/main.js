@@ -528,7 +528,7 @@ function fillVerdict(td, row) {
     td.title = 'every check the export makes passes';
   } else {
     td.textContent = `no (${row.unsafe.length})`;
-    td.title = row.unsafe.slice(0, 8).join('\n') + (row.unsafe.length > 8 ? `\n… ${row.unsafe.length - 8} more` : '');
+    td.title = row.unsafe.slice(0, 12).join('\n') + (row.unsafe.length > 12 ? `\n… ${row.unsafe.length - 12} more` : '');
   }
 }
 
@@ -547,7 +547,7 @@ function showVerdict() {
   }
   const unsafe = p.header.unverified ?? [];
   if (!unsafe.length) {
-    $('export-verdict').textContent = `#${row.rank}: executable as far as the export checks (tool clear, every target in reach and above the bench, the arm's links above it at every target; not yet the arm against the carton, nor joint continuity), ${p.header.robot.variant}, ${p.header.provenance.cell} cell`;
+    $('export-verdict').textContent = `#${row.rank}: executable as far as the export checks (tool clear, every target in reach and above the bench, the arm's links above it at every target), ${p.header.robot.variant}, ${p.header.provenance.cell} cell`;
     $('export-verdict').className = 'small ok';
   } else {
     $('export-verdict').textContent = `#${row.rank}: NOT verified safe, ${unsafe.length} point(s)${draft ? ' — a draft: each is marked in the JSON and heads the RAPID module' : ' — the robot program cannot be downloaded unless Draft is ticked'}`;

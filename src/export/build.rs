@@ -413,6 +413,14 @@ pub fn gofa_program(carton: &Carton, order: &[String], options: &ExportOptions) 
                 ),
             ));
         }
+        return Err(Error::new(
+            ErrorCode::Unsafe,
+            "order",
+            format!(
+                "the program is not verified safe: {ARM_UNVERIFIED}; a draft (allowUnsafe, or \
+                 --draft) exports it marked"
+            ),
+        ));
     }
     Ok(program)
 }

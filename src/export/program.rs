@@ -342,15 +342,23 @@ pub struct Program {
     pub primitives: Vec<Primitive>,
 }
 
+/// What a program for the modelled arm leaves unverified, whatever its primitives: its joints
+/// are solved target by target, each from the one before.
+pub const ARM_UNVERIFIED: &str = "the arm's joints are solved at each target, and its links checked \
+     against the bench there only: not against the carton or the fixtures, and not between targets \
+     (no joint path is verified); `cartonfold suggest` runs the folds as motions";
+
 impl Program {
-    /// What the planner could not verify as safe, one line per point, in program order: a
-    /// fold whose tool body hits something, a target outside the envelope, a target below the
-    /// bench surface (each primitive's `unsafe` list, with its crease). Empty when every primitive
-    /// checked out.
+    /// What the planner could not verify as safe, one line per point, in program order: first
+    /// what the arm model leaves unverified ([`ARM_UNVERIFIED`], or that the variant has none),
+    /// then a fold whose tool body hits something, a target outside the envelope, a target below
+    /// the bench surface (each primitive's `unsafe` list, with its crease).
     #[must_use]
     pub fn unverified(&self) -> Vec<String> {
         let mut out = Vec::new();
-        if !self.header.robot.arm_model {
+        if self.header.robot.arm_model {
+            out.push(ARM_UNVERIFIED.to_owned());
+        } else {
             out.push(format!(
                 "the {} has no arm model here: only its wrist-centre envelope was checked, not its \
                  joint solutions nor its links",

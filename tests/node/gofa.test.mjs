@@ -176,7 +176,9 @@ test('an unsafe program is refused naming the fold, and a draft marks every unsa
   // The refusal names the first marked step's fold.
   const at = Number((await c.gofaProgram(order, asPlanned).catch((e) => e)).path.match(/\d+/)[0]);
   assert.equal(order[at], marked[0].crease);
-  assert.deepEqual([...new Set(marked.flatMap((p) => p.unsafe.map((r) => `crease ${p.crease}: ${r}`)))], [...new Set(draft.header.unverified)]);
+  // The header: first what the arm model leaves unverified, then each marked step's lines.
+  assert.match(draft.header.unverified[0], /^the arm's joints are solved at each target/);
+  assert.deepEqual([...new Set(marked.flatMap((p) => p.unsafe.map((r) => `crease ${p.crease}: ${r}`)))], [...new Set(draft.header.unverified.slice(1))]);
   assert.deepEqual(draft.header.provenance.check, plan.check);
   const text = await c.rapid(order, { ...asPlanned, allowUnsafe: true });
   assert.match(text.split('\n')[1], /WARNING: NOT VERIFIED SAFE/);

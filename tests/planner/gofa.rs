@@ -399,7 +399,9 @@ fn an_unsafe_program_is_refused_naming_the_fold_unless_drafted() {
             }
         }
     }
-    assert_eq!(lines, program.header.unverified);
+    // First what the arm model leaves unverified, then the steps' lines.
+    assert_eq!(program.header.unverified[0], cartonfold::ARM_UNVERIFIED);
+    assert_eq!(lines, program.header.unverified[1..]);
     assert_eq!(json["header"]["provenance"]["rank"], 1);
     assert_eq!(json["header"]["provenance"]["rankBy"], serde_json::json!(["aerialFolds", "maxDim"]));
     assert!(rapid(&program).lines().nth(1).unwrap().contains("WARNING: NOT VERIFIED SAFE"));
