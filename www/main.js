@@ -13,6 +13,8 @@ const state = {
   spec: null, carton: null, planCarton: null, cell: null, variant: null,
   plan: null, rows: [], sort: { key: 'rank', dir: 1 }, selected: null, program: null,
   t: 0, playing: false, search: null, runStarted: 0, firstRowMs: null,
+  // The robot base [x, y, yaw] as the page's fields set it (null: the paper cell's placement).
+  base: null,
 };
 
 function setState(s) {
@@ -78,6 +80,8 @@ function loadSpec(spec, source, keepView = false) {
   const creases = state.cartonSpec.creases.map((c) => ({ id: c.id, child: ids.indexOf(c.child), line: c.line, final: c.final }));
   viewer.setCarton(carton.outlines(), creases, carton.thickness, keepView);
   fillCreaseEditor();
+  // Another carton: the paper cell places its robot afresh (an edit of this one keeps the base).
+  if (!keepView) state.base = null;
   applyCell(keepView);
   clearResults();
   showState(0);
@@ -184,7 +188,27 @@ function applyCell(keepView = false) {
   document.body.classList.toggle('with-cell', on);
   if (on) {
     state.cell = state.carton.paperCell();
-    state.planCarton = state.carton.withCell(state.cell);
+    // The base the fields were set to, if they were; else the paper cell's, shown in them.
+    const robot = state.cell.robot;
+    if (state.base) {
+      robot.position = [state.base[0], state.base[1], robot.position[2]];
+      robot.yaw = state.base[2];
+    } else {
+      const shown = [robot.position[0], robot.position[1], robot.yaw].map((v) => Math.round(v * 10) / 10);
+      ['base-x', 'base-y', 'base-yaw'].forEach((id, k) => { $(id).value = String(shown[k]); });
+    }
+    try {
+      state.planCarton = state.carton.withCell(state.cell);
+    } catch (e) {
+      // A base the cell refuses (inside the blank, say): said, and the cell stays off.
+      say(`robot base: ${e.path}: ${e.message}`, true);
+      state.cell = null;
+      state.base = null;
+      $('cell').checked = false;
+      document.body.classList.remove('with-cell');
+      viewer.setCell(null, null);
+      return;
+    }
     state.variant = variants.find((v) => v.name === state.cell.robot.variant);
   } else if (state.spec.cell) {
     state.cell = state.spec.cell;
@@ -210,6 +234,15 @@ function loadPreset() {
 }
 $('load-preset').addEventListener('click', loadPreset);
 $('cell').addEventListener('change', () => { applyCell(); clearResults(); });
+for (const id of ['base-x', 'base-y', 'base-yaw']) {
+  $(id).addEventListener('change', () => {
+    const v = ['base-x', 'base-y', 'base-yaw'].map((f) => Number($(f).value));
+    if (v.some((x) => !Number.isFinite(x)) || ['base-x', 'base-y', 'base-yaw'].some((f) => $(f).value === '')) return;
+    state.base = v;
+    applyCell(true);
+    clearResults();
+  });
+}
 
 const DIELINE = /\.(fold|cf2|dxf)$/i;
 

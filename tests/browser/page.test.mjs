@@ -156,6 +156,35 @@ test('with the robot cell the table ranks by reach and shows the envelope', asyn
   await context.close();
 });
 
+test('the robot base can be moved: its fields show the paper placement, an edit reaches the program, a bad one is refused', async () => {
+  const { page, errors, context } = await open();
+  await page.check('#cell');
+  // paper-tray's paper cell: 100 mm off the blank's high-x edge (470), a quarter of its y extent
+  // (-279 to 380) below its middle, facing -x.
+  assert.deepEqual(await Promise.all(['#base-x', '#base-y', '#base-yaw'].map((s) => page.inputValue(s))), ['570', '-114.2', '-180']);
+  await page.fill('#base-y', '50');
+  await page.dispatchEvent('#base-y', 'change');
+  await run(page);
+  await page.check('#draft');
+  await page.waitForFunction(() => !document.getElementById('dl-gofa').disabled);
+  const [gofa] = await Promise.all([page.waitForEvent('download'), page.click('#dl-gofa')]);
+  const program = JSON.parse(readFileSync(await gofa.path(), 'utf8'));
+  assert.deepEqual(program.header.robot.base.position, [570, 50, 0]);
+  // Inside the blank: refused, said, and the cell goes off.
+  await page.evaluate(() => {
+    document.getElementById('base-x').value = '100';
+    document.getElementById('base-y').value = '100';
+    document.getElementById('base-y').dispatchEvent(new Event('change'));
+  });
+  await page.waitForFunction(() => !document.getElementById('cell').checked);
+  assert.match(await page.textContent('#message'), /^robot base: cell\.robot\.position: /);
+  // Back on, the paper placement again.
+  await page.check('#cell');
+  assert.equal(await page.inputValue('#base-x'), '570');
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
 test('a carton with fixtures of its own and no robot exports with its fixtures', async () => {
   const { page, errors, context } = await open();
   const spec = preset('paper-tray');
