@@ -511,12 +511,14 @@ impl<'a> Scene<'a> {
                     let q = robot::inverse(&target, len, &prev)
                         .ok_or_else(|| stop("no joint solution follows on".to_owned()))?;
                     let jump = max_step(&prev, &q);
-                    let from = self
-                        .robot
-                        .base
-                        .inverse()
-                        .then_local(&self.cell.tool.straight(&path.stations[k - 1].tcp));
-                    if jump > MAX_JUMP && !bridged(&prev, &q, &from, &target, len, REFINE_DEPTH) {
+                    // The previous station's target, only for a step that needs halving.
+                    let last_target = || {
+                        self.robot
+                            .base
+                            .inverse()
+                            .then_local(&self.cell.tool.straight(&path.stations[k - 1].tcp))
+                    };
+                    if jump > MAX_JUMP && !bridged(&prev, &q, &last_target(), &target, len, REFINE_DEPTH) {
                         return Err(stop(format!(
                             "a joint jumps {}° (the branch does not continue)",
                             mm(jump)

@@ -16,6 +16,8 @@ const state = {
   // The robot base [x, y, yaw] as the page's fields set it (null: the paper cell's placement).
   base: null,
 };
+/** The fields of the robot base: x, y (mm) and yaw (degrees). */
+const BASE_FIELDS = ['base-x', 'base-y', 'base-yaw'];
 
 function setState(s) {
   document.body.dataset.state = s;
@@ -195,7 +197,7 @@ function applyCell(keepView = false) {
       robot.yaw = state.base[2];
     } else {
       const shown = [robot.position[0], robot.position[1], robot.yaw].map((v) => Math.round(v * 10) / 10);
-      ['base-x', 'base-y', 'base-yaw'].forEach((id, k) => { $(id).value = String(shown[k]); });
+      BASE_FIELDS.forEach((id, k) => { $(id).value = String(shown[k]); });
     }
     try {
       state.planCarton = state.carton.withCell(state.cell);
@@ -234,10 +236,11 @@ function loadPreset() {
 }
 $('load-preset').addEventListener('click', loadPreset);
 $('cell').addEventListener('change', () => { applyCell(); clearResults(); });
-for (const id of ['base-x', 'base-y', 'base-yaw']) {
+for (const id of BASE_FIELDS) {
   $(id).addEventListener('change', () => {
-    const v = ['base-x', 'base-y', 'base-yaw'].map((f) => Number($(f).value));
-    if (v.some((x) => !Number.isFinite(x)) || ['base-x', 'base-y', 'base-yaw'].some((f) => $(f).value === '')) return;
+    if (BASE_FIELDS.some((f) => $(f).value === '')) return;
+    const v = BASE_FIELDS.map((f) => Number($(f).value));
+    if (!v.every(Number.isFinite)) return;
     state.base = v;
     applyCell(true);
     clearResults();

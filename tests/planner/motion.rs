@@ -98,7 +98,7 @@ impl Shapes {
 /// module halved), the arc sampled every degree at most, the dexterity kept, and every link
 /// (parry's own convex polyhedra of the arm model, grown by their rounding) `CLEARANCE` clear of
 /// the bench and of every panel posed at the station's crease angle.
-fn verify(c: &Carton, folded: u64, crease: usize, m: &Stage) {
+fn verify(c: &Carton, shapes: &Shapes, folded: u64, crease: usize, m: &Stage) {
     let cell = c.cell().unwrap();
     let robot = cell.robot.as_ref().unwrap();
     let tcp_length = cell.tool.tcp_length;
@@ -107,7 +107,6 @@ fn verify(c: &Carton, folded: u64, crease: usize, m: &Stage) {
         rotation: glam::DQuat::from_axis_angle(glam::DVec3::X, cell.tool.plate_tilt.to_radians()),
         translation: glam::DVec3::ZERO,
     };
-    let shapes = Shapes::new(c);
     assert_eq!(m.path.len(), m.tcps.len());
     let mut least = f64::INFINITY;
     for (k, q) in m.path.iter().enumerate() {
@@ -179,7 +178,7 @@ fn paper_tray_rank_1_runs_as_a_motion() {
                 let end = *fold.stages[i - 1].path.last().unwrap();
                 assert_transfer(&shapes, &c, &angles, &end, &stage.path[0], stage.transfer);
             }
-            verify(&c, folded, k.index(), stage);
+            verify(&c, &shapes, folded, k.index(), stage);
         }
         println!(
             "fold {}: {} stage(s), moved there {transfer:?}",
@@ -227,7 +226,7 @@ fn a_fold_only_another_tool_roll_clears() {
     let m = scene.fold_with(&mut checker, 0, front, &[grasp(0.0).unwrap()]).unwrap();
     assert_eq!(m.stages.len(), 1);
     assert_eq!(m.stages[0].grasp.roll, 0.0);
-    verify(&c, 0, 0, &m.stages[0]);
+    verify(&c, &Shapes::new(&c), 0, 0, &m.stages[0]);
 }
 
 /// A wall standing at 90° folded down onto the base: grasped on its inside face, the tool would be
@@ -255,5 +254,5 @@ fn a_fold_only_the_outside_face_can_make() {
     let m: FoldMotion = scene.fold(&mut checker, 0, crease).unwrap();
     assert_eq!(m.stages.len(), 1);
     assert_eq!(m.stages[0].grasp.face, Face::Outside);
-    verify(&c, 0, 0, &m.stages[0]);
+    verify(&c, &Shapes::new(&c), 0, 0, &m.stages[0]);
 }
