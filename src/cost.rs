@@ -14,7 +14,7 @@ use crate::model::{Carton, CreaseId, PanelId};
 pub const ON_TABLE: f64 = 0.01;
 
 /// How many criteria there are.
-const N: usize = 4;
+const N: usize = 5;
 
 /// One ranking criterion.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -29,6 +29,10 @@ pub enum Criterion {
     /// Ours: the number of folds the cell's robot cannot execute (a tool body collision, or a
     /// TCP outside the wrist-centre envelope on the arc or at its approach and retreat).
     OutOfReach,
+    /// Ours: the number of folds the cell's robot cannot run as a motion (`crate::motion`: one
+    /// joint branch along the whole primitive, every link and the tool clear), each distinct
+    /// fold judged once. Only the native build and the tools module have the motion check.
+    Executable,
 }
 
 /// How a criterion is named, reported and shown.
@@ -42,29 +46,50 @@ pub struct Info {
     pub counts: bool,
     /// Reported only when the carton's cell has a robot (and ranking by it needs one).
     pub needs_robot: bool,
+    /// Judged (and reported) only when ranked by: it runs the arm's motion check.
+    pub needs_motion: bool,
     /// The CLI table's column: heading, width and decimals.
     pub column: (&'static str, usize, usize),
 }
 
 impl Criterion {
     /// Every criterion, in the order metrics are reported.
-    pub const ALL: [Criterion; N] =
-        [Criterion::Volume, Criterion::MaxDim, Criterion::AerialFolds, Criterion::OutOfReach];
+    pub const ALL: [Criterion; N] = [
+        Criterion::Volume,
+        Criterion::MaxDim,
+        Criterion::AerialFolds,
+        Criterion::OutOfReach,
+        Criterion::Executable,
+    ];
 
     /// The CLI table's columns, left to right.
-    pub const TABLE: [Criterion; N] =
-        [Criterion::AerialFolds, Criterion::MaxDim, Criterion::Volume, Criterion::OutOfReach];
+    pub const TABLE: [Criterion; N] = [
+        Criterion::AerialFolds,
+        Criterion::MaxDim,
+        Criterion::Volume,
+        Criterion::OutOfReach,
+        Criterion::Executable,
+    ];
 
     /// How the criterion is named, reported and shown.
     #[must_use]
     pub fn info(self) -> Info {
-        let info =
-            |name, aliases, counts, needs_robot, column| Info { name, aliases, counts, needs_robot, column };
+        let info = |name, aliases, counts, needs_robot, column| Info {
+            name,
+            aliases,
+            counts,
+            needs_robot,
+            needs_motion: false,
+            column,
+        };
         match self {
             Self::Volume => info("volume", &[], false, false, ("volume", 16, 0)),
             Self::MaxDim => info("maxDim", &[], false, false, ("maxDim", 10, 1)),
             Self::AerialFolds => info("aerialFolds", &["aerial"], true, false, ("aerial", 8, 0)),
             Self::OutOfReach => info("outOfReach", &[], true, true, ("outOfReach", 10, 0)),
+            Self::Executable => {
+                Info { needs_motion: true, ..info("executable", &[], true, true, ("notExecutable", 13, 0)) }
+            }
         }
     }
 
@@ -78,7 +103,7 @@ impl Criterion {
             Self::Volume => Some(size.x * size.y * size.z),
             // MaxDim(S_t): the box's longest side (mm, Eq. 12).
             Self::MaxDim => Some(size.max_element()),
-            Self::AerialFolds | Self::OutOfReach => None,
+            Self::AerialFolds | Self::OutOfReach | Self::Executable => None,
         }
     }
 
@@ -87,6 +112,7 @@ impl Criterion {
         match self {
             Self::AerialFolds => Some(fold.aerial),
             Self::OutOfReach => Some(fold.out_of_reach),
+            Self::Executable => Some(fold.unexecutable),
             Self::Volume | Self::MaxDim => None,
         }
     }
@@ -105,7 +131,8 @@ impl Criterion {
         self.of_box(DVec3::ZERO, DVec3::ONE).is_some()
     }
 
-    /// The criterion's name on the wire (`volume`, `maxDim`, `aerialFolds`, `outOfReach`).
+    /// The criterion's name on the wire (`volume`, `maxDim`, `aerialFolds`, `outOfReach`,
+    /// `executable`).
     #[must_use]
     pub fn name(self) -> &'static str {
         self.info().name
@@ -178,6 +205,17 @@ pub trait Reach {
     /// Whether folding `c` from the folded set `folded` can be executed (true where there is no
     /// robot to ask).
     fn executable(&self, checker: &mut Checker<'_>, folded: u64, c: CreaseId) -> bool;
+
+    /// Whether this reach runs the arm's motion check ([`Criterion::Executable`]).
+    fn has_motion(&self) -> bool {
+        false
+    }
+
+    /// Whether the cell's robot can run folding `c` from `folded` as a motion (true where
+    /// there is no motion check: [`has_motion`](Self::has_motion) says which).
+    fn runs(&self, _checker: &mut Checker<'_>, _folded: u64, _c: CreaseId) -> bool {
+        true
+    }
 }
 
 /// What a fold's own terms are read from.
@@ -187,6 +225,8 @@ pub struct FoldFacts {
     pub aerial: bool,
     /// The cell's robot cannot execute the fold.
     pub out_of_reach: bool,
+    /// The cell's robot cannot run the fold as a motion.
+    pub unexecutable: bool,
 }
 
 /// The cost terms of one fold, or a sum of them, by criterion: box figures quantized
@@ -267,19 +307,22 @@ impl Terms {
 pub struct Metrics {
     sum: Terms,
     with_robot: bool,
+    with_motion: bool,
 }
 
 impl Metrics {
-    /// The reported figures of a sequence's summed terms.
+    /// The reported figures of a sequence's summed terms: the robot's with a robot, the motion
+    /// check's when it was run.
     #[must_use]
-    pub fn of(sum: Terms, with_robot: bool) -> Self {
-        Metrics { sum, with_robot }
+    pub fn of(sum: Terms, with_robot: bool, with_motion: bool) -> Self {
+        Metrics { sum, with_robot, with_motion }
     }
 
     /// Whether `c` is reported.
     #[must_use]
     pub fn has(&self, c: Criterion) -> bool {
-        self.with_robot || !c.info().needs_robot
+        let info = c.info();
+        (self.with_robot || !info.needs_robot) && (self.with_motion || !info.needs_motion)
     }
 
     /// The reported figure of `c` (mm, mm³ or a count of folds), `None` when not reported.

@@ -36,6 +36,8 @@ mod presets;
 mod relevance;
 mod search;
 mod sort;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod study;
 mod subtrees;
 #[cfg(target_arch = "wasm32")]
 mod wasm;
@@ -72,7 +74,7 @@ pub use dieline::{
 pub use error::{Error, ErrorCode};
 pub use export::{
     export_cell, gofa_program, rapid, ExportOptions, ExportOptionsSpec, Header, Primitive, Program,
-    ARM_UNVERIFIED, PROGRAM_FORMAT,
+    PROGRAM_FORMAT,
 };
 pub use geometry::Frame;
 pub use groups::groups;
@@ -83,9 +85,9 @@ pub use model::{
     MAX_CREASES,
 };
 pub use motion::{
-    grasps, placements, sequence_motion, suggest, FoldMotion, Grasp, NotExecutable,
-    Placement as BasePlacement, Scene, SequenceMotion, Stage, Transfer, CLEARANCE as MOTION_CLEARANCE, LIFTS,
-    MAX_JUMP, MIN_DEXTERITY, REFINE_DEPTH,
+    grasps, placements, sequence_motion, suggest, Ends, FoldCache, FoldMotion, Grasp, Leg, MotionReach,
+    NotExecutable, Placement as BasePlacement, Scene, SequenceMotion, Stage, SupportMotion, Transfer,
+    CLEARANCE as MOTION_CLEARANCE, LIFTS, MAX_JUMP, MIN_DEXTERITY, REFINE_DEPTH,
 };
 pub use order::parse_order;
 pub use plan::{
@@ -119,5 +121,27 @@ pub fn plan_with_progress(
     options: &PlanOptions,
     progress: &mut dyn FnMut(Progress) -> bool,
 ) -> Result<Plan, Error> {
+    // Ranking by `executable` runs the arm's motion check: the native build and the tools module
+    // have it; the planner's module leaves it out (the search says so) to stay small.
+    #[cfg(any(not(target_arch = "wasm32"), feature = "tools"))]
+    if options.rank.contains(&Criterion::Executable) {
+        return search::plan(carton, options, &MotionReach::new(carton), progress);
+    }
     search::plan(carton, options, &CellReach { carton }, progress)
+}
+
+/// Like [`plan_with_progress`], asking `reach` whether a fold can be executed (and, ranked by
+/// `executable`, whether it runs as a motion: [`MotionReach`] keeps each verdict for a caller to
+/// read).
+///
+/// # Errors
+/// Returns an [`Error`] for unusable options, or `rank` naming `executable` for a reach without
+/// the motion check.
+pub fn plan_with_reach<R: Reach>(
+    carton: &Carton,
+    options: &PlanOptions,
+    reach: &R,
+    progress: &mut dyn FnMut(Progress) -> bool,
+) -> Result<Plan, Error> {
+    search::plan(carton, options, reach, progress)
 }

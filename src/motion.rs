@@ -1,6 +1,9 @@
 //! Whether the robot can run a fold as a motion: one joint branch tracked along the whole
 //! primitive, the whole arm clear.
 
+use std::cell::RefCell;
+use std::collections::HashMap;
+
 use glam::DVec3;
 use parry3d::math::Vector;
 use parry3d::query::details::distance_support_map_support_map;
@@ -8,14 +11,17 @@ use parry3d::shape::SupportMap;
 
 use crate::cell::arm::ARM;
 use crate::cell::ik as robot;
-use crate::cell::reach::{backed_off, grasp_at, tcp_at, tool_body, Face};
+use crate::cell::reach::CellReach;
+use crate::cell::reach::{backed_off, grasp_at, support_frames, takes_support, tcp_at, tool_body, Face};
 use crate::cell::{Cell, Robot};
 use crate::collision::{to_pose, Aabb, Checker};
-use crate::export::MAX_SEGMENT;
+use crate::cost::Reach;
 use crate::geometry::round;
 use crate::kinematics::{crease_axis, poses, Frame};
 use crate::model::{Carton, CreaseId};
 
+/// The widest circular segment of a fold (degrees): RAPID's `MoveC` needs well-conditioned arcs.
+pub const MAX_SEGMENT: f64 = 90.0;
 /// The largest crease angle between two stations of an arc (degrees).
 pub const ARC_STEP: f64 = 1.0;
 /// The largest TCP travel between two stations (mm).
@@ -181,19 +187,51 @@ pub enum Transfer {
 pub const LIFTS: [f64; 3] = [100.0, 200.0, 300.0];
 
 /// A fold the robot can run: one stage, or two when one grasp cannot turn the panel all the way
-/// (the tool lets go and grasps the other face).
+/// (the tool lets go and grasps the other face); then, where the cell takes one
+/// ([`takes_support`]), the L-support pressed into the crease.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FoldMotion {
     /// The stages, in order.
     pub stages: Vec<Stage>,
+    /// The L-support's pick and place.
+    pub support: Option<SupportMotion>,
 }
 
 impl FoldMotion {
     /// The joints the arm ends the fold at.
     #[must_use]
     pub fn end(&self) -> Option<[f64; 6]> {
-        self.stages.last().and_then(|s| s.path.last().copied())
+        match &self.support {
+            Some(s) => s.place.path.last().copied(),
+            None => self.stages.last().and_then(|s| s.path.last().copied()),
+        }
     }
+}
+
+/// A straight-line primitive the arm runs with one branch: a joint move to its first station
+/// (`transfer`), then lines through the rest.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Leg {
+    /// How the arm gets to the first station from where it was.
+    pub transfer: Transfer,
+    /// The joints (degrees) at every station.
+    pub path: Vec<[f64; 6]>,
+    /// The TCP (bench frame) at every station.
+    pub tcps: Vec<Frame>,
+    /// The stations the exporter writes as targets: in front of the work, at it.
+    pub marks: [usize; 2],
+    /// The least clearance met beyond the sampling bound (mm), among bodies within 50 mm.
+    pub clearance: f64,
+}
+
+/// The L-support's two legs: down to the dispenser and back up, then into the folded corner
+/// and back out.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SupportMotion {
+    /// At the dispenser.
+    pub pick: Leg,
+    /// Into the corner.
+    pub place: Leg,
 }
 
 /// Why a fold cannot be run: the attempt that went farthest, said in words.
@@ -596,7 +634,7 @@ impl<'a> Scene<'a> {
         };
         for &grasp in choices {
             match self.stage(Some(&mut *checker), folded, c, None, grasp, a0, a1) {
-                Ok(s) => return Ok(FoldMotion { stages: vec![s] }),
+                Ok(s) => return self.with_support(folded, c, vec![s]),
                 Err(stop) => keep(stop, &mut best),
             }
         }
@@ -614,7 +652,7 @@ impl<'a> Scene<'a> {
                 let Some(end) = first.path.last().copied() else { continue };
                 for &g2 in choices.iter().filter(|g| g.face != g1.face) {
                     match self.stage(None, folded, c, Some(&end), g2, at, a1) {
-                        Ok(second) => return Ok(FoldMotion { stages: vec![first, second] }),
+                        Ok(second) => return self.with_support(folded, c, vec![first, second]),
                         Err((n, why)) => keep(
                             (first.path.len() + n, format!("after turning it to {}°, {why}", mm(at))),
                             &mut best,
@@ -628,6 +666,75 @@ impl<'a> Scene<'a> {
             }
         }
         Err(NotExecutable { reason: best.map_or_else(|| "no grasp was tried".to_owned(), |b| b.1) })
+    }
+
+    /// The fold made of `stages`, with the L-support after it where the cell takes one.
+    fn with_support(
+        &self,
+        folded: u64,
+        c: CreaseId,
+        stages: Vec<Stage>,
+    ) -> Result<FoldMotion, NotExecutable> {
+        let (Some(dispenser), true) = (self.cell.dispenser, takes_support(self.carton, self.cell, c)) else {
+            return Ok(FoldMotion { stages, support: None });
+        };
+        let from = stages.last().and_then(|s| s.path.last().copied()).unwrap_or(self.robot.home);
+        let done = folded | c.bit();
+        let angles = self.carton.angles(done);
+        let placed = self.place(&poses(self.carton, &angles));
+        let (pick, places) = support_frames(self.carton, self.cell, done, c, dispenser, 2.0 * CLEARANCE);
+        let approach = self.cell.motion.approach;
+        let pick = self
+            .leg(&placed, &pick, approach, "the dispenser", &from)
+            .map_err(|why| NotExecutable { reason: format!("picking the L-support: {why}") })?;
+        let after = pick.path.last().copied().unwrap_or(from);
+        let mut why = String::new();
+        for (place, how) in places.iter().zip(["along", "across"]) {
+            match self.leg(&placed, place, approach, "the corner", &after) {
+                Ok(place) => return Ok(FoldMotion { stages, support: Some(SupportMotion { pick, place }) }),
+                Err(w) if why.is_empty() => why = format!("the tool {how} the crease: {w}"),
+                Err(_) => {}
+            }
+        }
+        Err(NotExecutable { reason: format!("pressing the L-support into the corner, {why}") })
+    }
+
+    /// The leg from `approach` mm in front of `at` to it and back, tracked from `from` with
+    /// the obstacles `placed` (nothing held).
+    fn leg(
+        &self,
+        placed: &Placed,
+        at: &Frame,
+        approach: f64,
+        what: &str,
+        from: &[f64; 6],
+    ) -> Result<Leg, String> {
+        let front = backed_off(at, approach);
+        let mut path = Path { stations: Vec::new(), states: vec![placed.clone()], held: 0 };
+        path.stations.push(Station { tcp: front, state: 0, angle: 0.0, at: format!("in front of {what}") });
+        let n = (approach / LINE_STEP).ceil().max(1.0) as usize;
+        for (a, b, name) in [(&front, at, "in"), (at, &front, "out")] {
+            for k in 1..=n {
+                let s = k as f64 / n as f64;
+                path.stations.push(Station {
+                    tcp: Frame {
+                        rotation: a.rotation.slerp(b.rotation, s),
+                        translation: a.translation.lerp(b.translation, s),
+                    },
+                    state: 0,
+                    angle: 0.0,
+                    at: format!("{} mm on the way {name} at {what}", mm(s * approach)),
+                });
+            }
+        }
+        let (path_joints, transfer, clearance, _) = self.track(&path, from, Some(from)).map_err(|s| s.why)?;
+        Ok(Leg {
+            transfer,
+            tcps: path.stations.iter().map(|s| s.tcp).collect(),
+            path: path_joints,
+            marks: [0, n],
+            clearance,
+        })
     }
 
     /// One stage: `grasp` turning the crease from `a` to `b`; given `from`, the joint move from
@@ -876,39 +983,165 @@ pub struct SequenceMotion {
     pub first_failure: Option<(CreaseId, String)>,
 }
 
-/// Judges every fold of `order` with the carton's cell (which must have a robot), in order.
-#[must_use]
-pub fn sequence_motion(carton: &Carton, order: &[CreaseId]) -> Option<SequenceMotion> {
-    let cell = carton.cell.as_ref()?;
-    let robot = cell.robot.as_ref()?;
-    let mut checker = Checker::new(carton, crate::collision::CheckOptions::default()).ok()?;
-    let scene = Scene::new(carton, cell, robot);
-    let mut out = SequenceMotion { executable: 0, folds: order.len(), first_failure: None };
-    let (mut folded, mut from) = (0u64, robot.home);
-    for &c in order {
-        let frames = poses(carton, &carton.angles(folded));
-        let judged = scene.fold(&mut checker, folded, c).map_err(|e| e.reason).and_then(|m| {
-            let start = m.stages[0].path[0];
-            scene
-                .joint_move_from(&from, &start, &frames)
-                .map(|_| m)
-                .map_err(|why| format!("the joint move to its approach is not clear: {why}"))
-        });
-        match judged {
-            Ok(m) => {
-                out.executable += 1;
-                from = m.end().unwrap_or(robot.home);
-            }
-            Err(why) => {
-                from = robot.home;
-                if out.first_failure.is_none() {
-                    out.first_failure = Some((c, why));
+/// Where a fold's motion starts and ends (joints, degrees): all a sequence needs of it to check
+/// the moves between folds.
+pub type Ends = ([f64; 6], [f64; 6]);
+
+/// Verdicts kept by key: the value, or why there is none.
+type Verdicts<K, V> = RefCell<HashMap<K, Result<V, String>>>;
+
+/// Each distinct fold of one carton run as a motion once ([`Scene::fold`]): the verdicts kept by
+/// folded set and crease, and the moves between two folds by the pair.
+pub struct FoldCache<'a> {
+    scene: Scene<'a>,
+    folds: Verdicts<(u64, usize), Ends>,
+    moves: Verdicts<(u64, usize, usize), ()>,
+}
+
+impl<'a> FoldCache<'a> {
+    /// The cache of `carton`'s cell, `None` when the cell has no robot.
+    #[must_use]
+    pub fn new(carton: &'a Carton) -> Option<Self> {
+        let cell = carton.cell.as_ref()?;
+        let robot = cell.robot.as_ref()?;
+        Some(FoldCache {
+            scene: Scene::new(carton, cell, robot),
+            folds: RefCell::default(),
+            moves: RefCell::default(),
+        })
+    }
+
+    /// The verdict on folding `c` from `folded`: the fold's ends, or why it cannot be run.
+    ///
+    /// # Errors
+    /// Why the fold is not executable ([`NotExecutable`]).
+    pub fn fold(&self, checker: &mut Checker<'_>, folded: u64, c: CreaseId) -> Result<Ends, String> {
+        if let Some(v) = self.folds.borrow().get(&(folded, c.index())) {
+            return v.clone();
+        }
+        let home = self.scene.robot.home;
+        let v = self
+            .scene
+            .fold(checker, folded, c)
+            .map(|m| (m.stages[0].path.first().copied().unwrap_or(home), m.end().unwrap_or(home)))
+            .map_err(|e| e.reason);
+        self.folds.borrow_mut().insert((folded, c.index()), v.clone());
+        v
+    }
+
+    /// How many distinct folds have been run.
+    #[must_use]
+    pub fn judged(&self) -> usize {
+        self.folds.borrow().len()
+    }
+
+    /// Judges every fold of `order`, in order, each with the move to it from where the arm ends
+    /// the fold before (home before the first, and after one that is not executable).
+    #[must_use]
+    pub fn sequence(&self, checker: &mut Checker<'_>, order: &[CreaseId]) -> SequenceMotion {
+        let home = self.scene.robot.home;
+        let mut out = SequenceMotion { executable: 0, folds: order.len(), first_failure: None };
+        let (mut folded, mut from, mut before) = (0u64, home, None::<CreaseId>);
+        for &c in order {
+            let judged = self
+                .fold(checker, folded, c)
+                .and_then(|(start, end)| self.transfer(folded, before, c, &from, &start).map(|()| end));
+            match judged {
+                Ok(end) => {
+                    out.executable += 1;
+                    (from, before) = (end, Some(c));
+                }
+                Err(why) => {
+                    (from, before) = (home, None);
+                    if out.first_failure.is_none() {
+                        out.first_failure = Some((c, why));
+                    }
                 }
             }
+            folded |= c.bit();
         }
-        folded |= c.bit();
+        out
     }
-    Some(out)
+
+    /// Whether every fold of `order` runs alone, and whether the sequence runs (the moves
+    /// between folds too), looking no further than the first fold that does not run alone.
+    #[must_use]
+    pub fn runs(&self, checker: &mut Checker<'_>, order: &[CreaseId]) -> (bool, bool) {
+        let mut runs = true;
+        let (mut folded, mut from, mut before) = (0u64, self.scene.robot.home, None::<CreaseId>);
+        for &c in order {
+            let Ok((start, end)) = self.fold(checker, folded, c) else { return (false, false) };
+            runs = runs && self.transfer(folded, before, c, &from, &start).is_ok();
+            (folded, from, before) = (folded | c.bit(), end, Some(c));
+        }
+        (true, runs)
+    }
+
+    /// The move from `from` (where the fold of `before`, or home, left the arm) to `start`, the
+    /// first station of folding `c` from `folded`.
+    fn transfer(
+        &self,
+        folded: u64,
+        before: Option<CreaseId>,
+        c: CreaseId,
+        from: &[f64; 6],
+        start: &[f64; 6],
+    ) -> Result<(), String> {
+        let key = (folded, before.map_or(usize::MAX, CreaseId::index), c.index());
+        if let Some(v) = self.moves.borrow().get(&key) {
+            return v.clone();
+        }
+        let frames = poses(self.scene.carton, &self.scene.carton.angles(folded));
+        let v = self
+            .scene
+            .joint_move_from(from, start, &frames)
+            .map(|_| ())
+            .map_err(|why| format!("the joint move to its approach is not clear: {why}"));
+        self.moves.borrow_mut().insert(key, v.clone());
+        v
+    }
+}
+
+/// The reach of the carton's cell with the motion check: [`CellReach`]'s verdict for
+/// `outOfReach`, and each distinct fold run as a motion once ([`FoldCache`]) for `executable`.
+/// The criterion judges the fold alone (from the branch nearest home); the move to it from the
+/// fold before depends on both, so a sequence's moves are checked by [`FoldCache::sequence`]
+/// (the study, the export).
+pub struct MotionReach<'a> {
+    cell: CellReach<'a>,
+    /// The folds' verdicts, `None` without a robot.
+    pub cache: Option<FoldCache<'a>>,
+}
+
+impl<'a> MotionReach<'a> {
+    /// The reach of `carton`'s cell.
+    #[must_use]
+    pub fn new(carton: &'a Carton) -> Self {
+        MotionReach { cell: CellReach { carton }, cache: FoldCache::new(carton) }
+    }
+}
+
+impl Reach for MotionReach<'_> {
+    fn executable(&self, checker: &mut Checker<'_>, folded: u64, c: CreaseId) -> bool {
+        self.cell.executable(checker, folded, c)
+    }
+
+    fn has_motion(&self) -> bool {
+        true
+    }
+
+    fn runs(&self, checker: &mut Checker<'_>, folded: u64, c: CreaseId) -> bool {
+        self.cache.as_ref().is_none_or(|m| m.fold(checker, folded, c).is_ok())
+    }
+}
+
+/// Judges every fold of `order` with the carton's cell (which must have a robot), in order
+/// ([`FoldCache::sequence`]).
+#[must_use]
+pub fn sequence_motion(carton: &Carton, order: &[CreaseId]) -> Option<SequenceMotion> {
+    let cache = FoldCache::new(carton)?;
+    let mut checker = Checker::new(carton, crate::collision::CheckOptions::default()).ok()?;
+    Some(cache.sequence(&mut checker, order))
 }
 
 /// Each of `placements` with the robot of `template` (a cell spec with a robot) moved there,

@@ -52,6 +52,14 @@ pub fn plan<R: Reach>(
     reach: &R,
     progress: &mut dyn FnMut(Progress) -> bool,
 ) -> Result<Plan, Error> {
+    if options.rank.contains(&Criterion::Executable) && !reach.has_motion() {
+        return Err(Error::new(
+            ErrorCode::BadOption,
+            "rank",
+            "executable runs the arm's motion check, which the planner's WebAssembly module leaves \
+             out: rank by outOfReach here, or by executable in the tools module or on the command line",
+        ));
+    }
     let checker = checker_for(carton, options, Some(Box::new(progress)))?;
     let mut search = Search::new(carton, options, checker, reach);
     // The folded box first: an overlap there explains a count of 0, and is cheap to find.
@@ -142,6 +150,31 @@ fn checker_for<'a>(
             "outOfReach needs a robot: add cell.robot to the carton (or a cell)".to_owned(),
         ));
     }
+    if options.rank.contains(&Criterion::Executable) {
+        let robot = carton.cell.as_ref().and_then(|c| c.robot.as_ref());
+        match robot {
+            None => {
+                return Err(bad(
+                    ErrorCode::BadCell,
+                    "rank",
+                    "executable needs a robot: add cell.robot to the carton (or a cell)".to_owned(),
+                ))
+            }
+            Some(r) if r.variant.name != crate::cell::VARIANTS[0].name => {
+                return Err(bad(
+                    ErrorCode::BadCell,
+                    "rank",
+                    format!(
+                        "executable needs the arm model, which only the {} has: rank the {} by \
+                         outOfReach",
+                        crate::cell::VARIANTS[0].name,
+                        r.variant.name
+                    ),
+                ))
+            }
+            Some(_) => {}
+        }
+    }
     let mut checker = Checker::new(carton, options.check).map_err(|e| e.under("options"))?;
     checker.meter = Meter::new(options.budget, hook);
     if options.relevance {
@@ -213,8 +246,7 @@ struct Graph {
 #[derive(Clone, Copy, Debug)]
 struct Fold {
     crease: CreaseId,
-    aerial: bool,
-    out_of_reach: bool,
+    facts: FoldFacts,
     /// The index of the folded set it leads to.
     next: u32,
 }
@@ -227,7 +259,7 @@ impl Graph {
 
     /// The cost terms of fold `f` out of state `i`.
     fn fold_terms(&self, i: usize, f: Fold) -> Terms {
-        self.terms[i].with_fold(FoldFacts { aerial: f.aerial, out_of_reach: f.out_of_reach })
+        self.terms[i].with_fold(f.facts)
     }
 }
 
@@ -498,9 +530,13 @@ impl<'a, R: Reach + ?Sized> Search<'a, R> {
         (view, terms, aerial)
     }
 
-    /// Whether the cell's robot cannot execute folding `c` from `mask` (false without a robot).
-    fn out_of_reach(&mut self, mask: u64, c: CreaseId) -> bool {
-        !self.reach.executable(&mut self.checker, mask, c)
+    /// The robot's verdicts on folding `c` from `mask` (aerial or not as given): out of reach
+    /// (false without a robot), and not executable as a motion (asked only when ranked by).
+    fn facts(&mut self, mask: u64, c: CreaseId, aerial: bool) -> FoldFacts {
+        let out_of_reach = !self.reach.executable(&mut self.checker, mask, c);
+        let unexecutable = self.options.rank.contains(&Criterion::Executable)
+            && !self.reach.runs(&mut self.checker, mask, c);
+        FoldFacts { aerial, out_of_reach, unexecutable }
     }
 
     fn key(&self, order: &[CreaseId]) -> Vec<u8> {
@@ -547,8 +583,8 @@ impl<'a, R: Reach + ?Sized> Search<'a, R> {
                     states.len() - 1
                 });
                 let aerial = aerial & c.bit() != 0;
-                let out_of_reach = costs && self.out_of_reach(mask, c);
-                folds.push(Fold { crease: c, aerial, out_of_reach, next: id as u32 });
+                let facts = if costs { self.facts(mask, c, aerial) } else { FoldFacts::default() };
+                folds.push(Fold { crease: c, facts, next: id as u32 });
             }
             starts.push(folds.len() as u32);
             terms.push(state_terms);
@@ -874,10 +910,8 @@ impl<'a, R: Reach + ?Sized> Search<'a, R> {
                             states.len() - 1
                         }
                     };
-                    let t = states[e.state].terms.with_fold(FoldFacts {
-                        aerial: states[e.state].aerial & c.bit() != 0,
-                        out_of_reach: self.out_of_reach(mask, c),
-                    });
+                    let aerial = states[e.state].aerial & c.bit() != 0;
+                    let t = states[e.state].terms.with_fold(self.facts(mask, c, aerial));
                     folds.push((c, t, j));
                 }
                 self.checker.recycle(view);
@@ -1211,10 +1245,7 @@ impl<'a, R: Reach + ?Sized> Search<'a, R> {
         self.at(n, n, *count);
         let (view, state_terms, aerial) = self.terms(mask);
         for c in self.valid_folds(&view)? {
-            let t = state_terms.with_fold(FoldFacts {
-                aerial: aerial & c.bit() != 0,
-                out_of_reach: self.out_of_reach(mask, c),
-            });
+            let t = state_terms.with_fold(self.facts(mask, c, aerial & c.bit() != 0));
             order.push(c);
             self.dfs(mask | c.bit(), g.plus(t), order, top, count)?;
             order.pop();
@@ -1260,7 +1291,7 @@ impl<'a, R: Reach + ?Sized> Search<'a, R> {
             .map(|(i, (g, order))| RankedSequence {
                 rank: i + 1,
                 order: order.iter().map(|c| carton.creases[c.index()].id.clone()).collect(),
-                metrics: Metrics::of(g, has_robot),
+                metrics: Metrics::of(g, has_robot, self.options.rank.contains(&Criterion::Executable)),
             })
             .collect();
         // In crease order.

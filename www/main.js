@@ -518,16 +518,21 @@ function exportOptions(row) {
 /** The carton the robot program is made for: with the page's cell when it is on. */
 const exportCarton = () => state.planCarton ?? state.carton;
 
-/** Checks every row's robot program (the export's own checks: tool clear, targets in reach and
- *  above the bench), best ranks first, a few rows per request so the table fills in as it goes. */
+/** How many of the best ranks get their robot program checked on their own (each fold run as a
+ *  motion takes about a second here); any other row is checked when it is selected. */
+const VERDICT_ROWS = 10;
+
+/** Checks the best rows' robot programs (the export's own checks: each fold run as a motion,
+ *  one joint branch, the arm and the tool clear), best ranks first, a few rows per request so
+ *  the table fills in as it goes. */
 async function checkRows() {
   const run = (state.verdicts = new AbortController());
   const plan = state.plan;
   const spec = exportCarton().spec();
-  const rows = [...state.rows].sort((a, b) => a.rank - b.rank);
+  const rows = [...state.rows].sort((a, b) => a.rank - b.rank).slice(0, VERDICT_ROWS);
   document.body.dataset.verdicts = 'checking';
-  for (let i = 0; i < rows.length; i += 25) {
-    const chunk = rows.slice(i, i + 25).filter((r) => r.executable === undefined);
+  for (let i = 0; i < rows.length; i += 5) {
+    const chunk = rows.slice(i, i + 5).filter((r) => r.executable === undefined);
     if (!chunk.length) continue;
     let verdicts;
     try {
@@ -557,8 +562,8 @@ function fillVerdict(td, row) {
   td.classList.toggle('ok', row.executable === true);
   td.classList.toggle('bad', row.executable === false);
   if (row.executable === undefined) {
-    td.textContent = '…';
-    td.title = 'checking the robot program';
+    td.textContent = row.rank <= VERDICT_ROWS ? '…' : '–';
+    td.title = row.rank <= VERDICT_ROWS ? 'checking the robot program' : `not checked yet: the ${VERDICT_ROWS} best ranks are checked, any other row when it is selected`;
   } else if (row.executable) {
     td.textContent = 'yes';
     td.title = 'every check the export makes passes';
@@ -583,7 +588,7 @@ function showVerdict() {
   }
   const unsafe = p.header.unverified ?? [];
   if (!unsafe.length) {
-    $('export-verdict').textContent = `#${row.rank}: executable as far as the export checks (tool clear, every target in reach and above the bench, the arm's links above it at every target), ${p.header.robot.variant}, ${p.header.provenance.cell} cell`;
+    $('export-verdict').textContent = `#${row.rank}: every fold runs as a motion (one joint branch along each primitive, the arm and the tool clear of the bench, the carton and the fixtures), ${p.header.robot.variant}, ${p.header.provenance.cell} cell`;
     $('export-verdict').className = 'small ok';
   } else {
     $('export-verdict').textContent = `#${row.rank}: NOT verified safe, ${unsafe.length} point(s)${draft ? ' — a draft: each is marked in the JSON and heads the RAPID module' : ' — the robot program cannot be downloaded unless Draft is ticked'}`;

@@ -220,3 +220,68 @@ pub(crate) fn cups_off_panel(
     }
     out
 }
+
+/// Whether the cell presses an L-support into crease `c` once it is folded: a cell with a
+/// dispenser does, for a fold that ends 60–120° from flat (a wall the support holds up).
+#[must_use]
+pub fn takes_support(carton: &Carton, cell: &Cell, c: CreaseId) -> bool {
+    cell.dispenser.is_some() && (60.0..=120.0).contains(&carton.creases[c.index()].final_angle.abs())
+}
+
+/// How far the L-support's cup stands off the inner corner it is pressed into, along the
+/// corner's bisector, for a tool whose cups reach `cup_half` mm across the corner at the cup
+/// face and whose body reaches `body_half` mm across `body_back` mm behind it: far enough that
+/// both clear the two inner faces by `clear` mm (the support's legs bridge the rest). `fold` is
+/// the crease's turn from flat (degrees); the faces meet at 180° less it.
+#[must_use]
+pub fn support_standoff(fold: f64, cup_half: f64, body_half: f64, body_back: f64, clear: f64) -> f64 {
+    let half = (fold.abs() * 0.5).to_radians();
+    let (s, c) = (libm::sin(half), libm::cos(half));
+    // A point `r` across at depth `d` along the bisector is d c − r s from either face.
+    let need = |r: f64, back: f64| (r * s + clear) / c - back;
+    need(cup_half, 0.0).max(need(body_half, body_back)).max(0.0)
+}
+
+/// The L-support's pick frame (the tool pointing down at the dispenser, x along the bench's) and
+/// the frames it may be placed into the inner corner of crease `c` with (the carton folded as
+/// `folded`, `c` included), in the order tried: the tool's x along the crease, then across it.
+/// Each points along the corner's bisector and stands off the corner by [`support_standoff`]
+/// with `clear` mm to spare.
+#[must_use]
+pub fn support_frames(
+    carton: &Carton,
+    cell: &Cell,
+    folded: u64,
+    c: CreaseId,
+    dispenser: DVec3,
+    clear: f64,
+) -> (Frame, [Frame; 2]) {
+    let crease = &carton.creases[c.index()];
+    let frames = poses(carton, &carton.angles(folded));
+    let (parent, child) = (frames[crease.parent.index()], frames[crease.child.index()]);
+    let mid = ((crease.start + crease.end) * 0.5).extend(carton.thickness);
+    let corner = parent.point(mid);
+    // Into the corner: against both inner faces' normals (the bisector).
+    let into = -(parent.vector(DVec3::Z) + child.vector(DVec3::Z)).normalize_or(parent.vector(DVec3::Z));
+    let along = parent.vector((crease.end - crease.start).normalize().extend(0.0));
+    let tool = &cell.tool;
+    let cup_r = tool.cup_diameter * 0.5;
+    // The cups' and the body's reach from the tool axis along its x and its y.
+    let cups =
+        |axis: usize| tool.cup_rows.iter().flatten().map(|p| p[axis].abs() + cup_r).fold(0.0, f64::max);
+    let turn = crease.final_angle - crease.initial;
+    let place = |x: DVec3, across: usize| {
+        let d = support_standoff(turn, cups(across), tool.body_size[across] * 0.5, tool.body_standoff, clear);
+        facing(corner - into * d, into, x)
+    };
+    let pick = facing(dispenser, -DVec3::Z, DVec3::X);
+    (pick, [place(along, 1), place(into.cross(along), 0)])
+}
+
+/// A tool frame at `at` with its z axis along `axis` and x as close to `x_hint` as it allows.
+#[must_use]
+pub fn facing(at: DVec3, axis: DVec3, x_hint: DVec3) -> Frame {
+    let z = axis.normalize();
+    let x = (x_hint - z * x_hint.dot(z)).try_normalize().unwrap_or_else(|| z.any_orthonormal_vector());
+    Frame { rotation: DQuat::from_mat3(&DMat3::from_cols(x, z.cross(x), z)), translation: at }
+}

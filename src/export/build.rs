@@ -1,12 +1,14 @@
 //! The builder: a validated order becomes a program, checked fold by fold with the plan's own check
 //! options and reported with its ranking.
 
-use glam::{DMat3, DQuat, DVec3};
+use glam::{DQuat, DVec3};
 
 use super::program::*;
 use crate::cell::ik as robot;
 use crate::cell::reach::cups_off_panel;
-use crate::cell::reach::{backed_off, fold_reach, grasp_local, reaches, tcp_at};
+use crate::cell::reach::{
+    backed_off, fold_reach, grasp_at, grasp_local, reaches, support_frames, takes_support, tcp_at, FoldReach,
+};
 use crate::cell::FixtureSpec;
 use crate::cell::{paper_cell, Cell, CellSpec, Robot};
 use crate::collision::check_mode;
@@ -17,11 +19,9 @@ use crate::geometry::round;
 use crate::json::{At, Fields, Json, JsonError, Read};
 use crate::kinematics::{crease_axis, poses, Frame};
 use crate::model::{Carton, CreaseId};
+use crate::motion::{FoldMotion, Leg, Scene, Transfer, CLEARANCE as MOTION_CLEARANCE, MAX_SEGMENT};
 use crate::order::parse_order;
 use crate::plan::{CheckUsed, Plan};
-
-/// The widest circular segment of a fold (degrees): RAPID's `MoveC` needs well-conditioned arcs.
-pub const MAX_SEGMENT: f64 = 90.0;
 
 /// How a program is made: the plan's own check and ranking, and whether an unsafe program may
 /// come out as a marked draft.
@@ -36,6 +36,9 @@ pub struct ExportOptions {
     /// Export a program that is not verified safe, each unsafe primitive marked, instead of
     /// refusing it.
     pub allow_unsafe: bool,
+    /// Leave out the motion check (a fast draft: every fold is then marked as not run as a
+    /// motion, so only a draft comes out).
+    pub skip_motion: bool,
 }
 
 impl ExportOptions {
@@ -47,6 +50,7 @@ impl ExportOptions {
             rank: Some(rank),
             rank_by: plan.rank_by.iter().map(|s| (*s).to_owned()).collect(),
             allow_unsafe: false,
+            skip_motion: false,
         }
     }
 }
@@ -74,7 +78,7 @@ impl Read for CheckSpec {
 }
 
 /// Export options as passed from JavaScript (every field optional): `{ cell, check, rank,
-/// rankBy, allowUnsafe }`, where `check` is a plan's `check` as the plan reports it.
+/// rankBy, allowUnsafe, skipMotion }`, where `check` is a plan's `check` as the plan reports it.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ExportOptionsSpec {
     /// A cell in place of the carton's.
@@ -87,17 +91,20 @@ pub struct ExportOptionsSpec {
     pub rank_by: Option<Vec<String>>,
     /// Export a marked draft instead of refusing an unsafe program.
     pub allow_unsafe: Option<bool>,
+    /// Leave out the motion check (a draft only).
+    pub skip_motion: Option<bool>,
 }
 
 impl Read for ExportOptionsSpec {
     fn read(v: &Json, at: &At) -> Result<Self, JsonError> {
-        let o = Fields::new(v, at, &["cell", "check", "rank", "rankBy", "allowUnsafe"])?;
+        let o = Fields::new(v, at, &["cell", "check", "rank", "rankBy", "allowUnsafe", "skipMotion"])?;
         Ok(ExportOptionsSpec {
             cell: o.opt("cell")?,
             check: o.opt("check")?,
             rank: o.opt("rank")?,
             rank_by: o.opt("rankBy")?,
             allow_unsafe: o.opt("allowUnsafe")?,
+            skip_motion: o.opt("skipMotion")?,
         })
     }
 }
@@ -114,6 +121,7 @@ impl ExportOptionsSpec {
         let mut o = ExportOptions {
             rank: self.rank,
             allow_unsafe: self.allow_unsafe.unwrap_or(false),
+            skip_motion: self.skip_motion.unwrap_or(false),
             ..ExportOptions::default()
         };
         if let Some(check) = &self.check {
@@ -177,13 +185,6 @@ impl Poser<'_> {
     }
 }
 
-/// A tool frame with its z axis along `axis` and x as close to `x_hint` as it allows.
-fn facing(at: DVec3, axis: DVec3, x_hint: DVec3) -> Frame {
-    let z = axis.normalize();
-    let x = (x_hint - z * x_hint.dot(z)).try_normalize().unwrap_or_else(|| z.any_orthonormal_vector());
-    Frame { rotation: DQuat::from_mat3(&DMat3::from_cols(x, z.cross(x), z)), translation: at }
-}
-
 /// The cell a program is made for, and what provenance calls it: the carton's own when it has
 /// a robot; otherwise the paper's cell placed for this blank ([`paper_cell`]) fills in what the
 /// carton's cell leaves out. The carton's fixtures, stabilizers, dispenser, tool, work object and
@@ -240,6 +241,10 @@ pub fn gofa_program(carton: &Carton, order: &[String], options: &ExportOptions) 
     }
     let mut total = Terms::default();
     let mut folded = 0u64;
+    let modelled = robot.variant.name == crate::cell::VARIANTS[0].name;
+    let scene = (modelled && !options.skip_motion).then(|| Scene::new(carton, cell, robot));
+    // Where the arm is: home, then the end of each fold's motion.
+    let mut at = robot.home;
     for (i, &c) in sequence.iter().enumerate() {
         let crease = &carton.creases[c.index()];
         if let Err(hit) = checker.check_fold(folded, c) {
@@ -257,72 +262,70 @@ pub fn gofa_program(carton: &Carton, order: &[String], options: &ExportOptions) 
         }
         let frames = poses(carton, &carton.angles(folded));
         let verdict = fold_reach(&mut checker, carton, cell, robot, folded, c);
-        let terms = Terms::of_state(carton, &frames)
-            .with_fold(FoldFacts { aerial: is_aerial_in(carton, &frames, c), out_of_reach: !verdict.ok() });
+        // The fold as a motion, and the move to it from where the arm is.
+        let motion = match &scene {
+            None if !modelled => Err(None),
+            None => Err(Some(
+                "it was not run as a motion (the export was asked to skip the motion check)".to_owned(),
+            )),
+            Some(scene) => scene
+                .fold(&mut checker, folded, c)
+                .map_err(|e| format!("it does not run as a motion: {}", e.reason))
+                .and_then(|m| {
+                    let start = m.stages[0].path.first().copied().unwrap_or(robot.home);
+                    scene
+                        .joint_move_from(&at, &start, &frames)
+                        .map(|t| (m, t))
+                        .map_err(|why| format!("no joint move to its approach is clear: {why}"))
+                })
+                .map_err(Some),
+        };
+        let terms = Terms::of_state(carton, &frames).with_fold(FoldFacts {
+            aerial: is_aerial_in(carton, &frames, c),
+            out_of_reach: !verdict.ok(),
+            unexecutable: motion.is_err() && scene.is_some(),
+        });
         total = total.plus(terms);
-        let grasp = grasp_local(carton, c, verdict.face);
-        let (a0, a1) = (crease.initial, crease.final_angle);
-        let parent = frames[crease.parent.index()];
-        let start = tcp_at(carton, &parent, c, &grasp, a0);
-        let id = crease.id.clone();
-        let panel = carton.panels[crease.child.index()].id.clone();
-        primitives.push(Primitive::Approach {
-            crease: id.clone(),
-            pose: poser.pose(&backed_off(&start, m.approach)),
-            unsafe_because: Vec::new(),
-        });
-        primitives.push(Primitive::Grasp {
-            crease: id.clone(),
-            panel: panel.clone(),
-            face: verdict.face,
-            pose: poser.pose(&start),
-            cup_rows: vec![0, 1],
-            cups_off: cups_off_panel(carton, cell, c, &grasp),
-            dwell: m.dwell,
-            unsafe_because: Vec::new(),
-        });
-        let axis = crease_axis(carton, c, if a0 != 0.0 { a0 } else { a1 });
-        let pieces = ((a1 - a0).abs() / MAX_SEGMENT).ceil().max(1.0) as usize;
-        let segments = (0..pieces)
-            .map(|k| {
-                let (s0, s1) = (
-                    a0 + (a1 - a0) * k as f64 / pieces as f64,
-                    a0 + (a1 - a0) * (k + 1) as f64 / pieces as f64,
-                );
-                Segment {
-                    to_angle: round(s1, 6),
-                    sweep: round(s1 - s0, 6),
-                    circle_point: poser.pose(&tcp_at(carton, &parent, c, &grasp, 0.5 * (s0 + s1))),
-                    end: poser.pose(&tcp_at(carton, &parent, c, &grasp, s1)),
+        match motion {
+            Ok((m, first)) => {
+                emit_motion(carton, cell, robot, &frames, c, &m, first, &mut primitives);
+                at = m.end().unwrap_or(robot.home);
+                poser.seed = at;
+                folded |= c.bit();
+            }
+            Err(why) => {
+                let mut fold = target_by_target(carton, cell, &mut poser, &frames, c, &verdict);
+                if let (Some(why), Some(Primitive::Approach { unsafe_because, .. })) = (why, fold.first_mut())
+                {
+                    // The program's lines stay ASCII, as its RAPID comments must.
+                    unsafe_because.push(why.replace('°', " deg"));
                 }
-            })
-            .collect();
-        primitives.push(Primitive::Fold {
-            crease: id.clone(),
-            panel,
-            axis: AxisOut {
-                origin: parent.point(axis.point).to_array().map(|v| round(v, 3)),
-                direction: parent.vector(axis.direction).to_array().map(|v| round(v, 6)),
-            },
-            angle: round(a1 - a0, 6),
-            from_angle: a0,
-            segments,
-            tool_clear: verdict.tool_hit.is_none(),
-            tool_hit: verdict.tool_hit.map(|(b, a)| format!("{} at {:.3}°", b.name(carton), a)),
-            unsafe_because: Vec::new(),
-        });
-        primitives.push(Primitive::Release { crease: id.clone(), dwell: m.dwell });
-        let end = tcp_at(carton, &parent, c, &grasp, a1);
-        primitives.push(Primitive::Retreat {
-            crease: id.clone(),
-            pose: poser.pose(&backed_off(&end, m.approach)),
-            unsafe_because: Vec::new(),
-        });
-        folded |= c.bit();
-        if let Some(dispenser) = cell.dispenser {
-            if (60.0..=120.0).contains(&a1.abs()) {
-                primitives.push(support(carton, cell, &mut poser, folded, c, dispenser));
-                primitives.push(Primitive::Wait { seconds: 0.5 });
+                primitives.append(&mut fold);
+                folded |= c.bit();
+                if let Some(dispenser) = cell.dispenser.filter(|_| takes_support(carton, cell, c)) {
+                    primitives.push(support(carton, cell, &mut poser, folded, c, dispenser));
+                    primitives.push(Primitive::Wait { seconds: 0.5 });
+                }
+                // The next fold's move starts where these targets leave the arm.
+                at = poser.seed;
+            }
+        }
+    }
+    // Home at the end, by a move the check finds clear.
+    if let (Some(scene), Some(last)) = (&scene, sequence.last()) {
+        let frames = poses(carton, &carton.angles(folded));
+        let id = carton.creases[last.index()].id.clone();
+        match scene.joint_move_from(&at, &robot.home, &frames) {
+            Ok(t) => primitives.extend(vias(&id, t, robot)),
+            Err(why) => {
+                let retreat = primitives.iter_mut().rev().find_map(|p| match p {
+                    Primitive::Retreat { unsafe_because, .. }
+                    | Primitive::PlaceSupport { unsafe_because, .. } => Some(unsafe_because),
+                    _ => None,
+                });
+                if let Some(list) = retreat {
+                    list.push(format!("no joint move home is clear: {why}").replace('°', " deg"));
+                }
             }
         }
     }
@@ -377,7 +380,7 @@ pub fn gofa_program(carton: &Carton, order: &[String], options: &ExportOptions) 
             rank: options.rank,
             rank_by: options.rank_by.clone(),
             check: CheckUsed::of(&options.check),
-            metrics: Metrics::of(total, true),
+            metrics: Metrics::of(total, true, scene.is_some()),
             planner: format!("cartonfold {}", env!("CARGO_PKG_VERSION")),
             cell: cell_name.to_owned(),
         },
@@ -413,19 +416,210 @@ pub fn gofa_program(carton: &Carton, order: &[String], options: &ExportOptions) 
                 ),
             ));
         }
-        return Err(Error::new(
-            ErrorCode::Unsafe,
-            "order",
-            format!(
-                "the program is not verified safe: {ARM_UNVERIFIED}; a draft (allowUnsafe, or \
-                 --draft) exports it marked"
-            ),
-        ));
     }
     Ok(program)
 }
 
-/// An L-support into the inner corner of crease `c` (folded in `folded`).
+/// A pose the motion check tracked: the TCP frame `tcp` (bench) with the joints `q` of the branch.
+fn tracked(tcp: &Frame, q: &[f64; 6]) -> Pose {
+    Pose {
+        position: tcp.translation.to_array().map(|v| round(v, 3)),
+        orientation: quat(tcp.rotation),
+        reachable: true,
+        joints: Some(q.map(|a| round(a, 3))),
+        link_below: None,
+    }
+}
+
+/// The joint positions a transfer passes on its way (raised, or home).
+fn vias(crease: &str, t: Transfer, robot: &Robot) -> Vec<Primitive> {
+    let via = |q: [f64; 6]| Primitive::Via { crease: crease.to_owned(), joints: q.map(|a| round(a, 3)) };
+    match t {
+        Transfer::Direct => Vec::new(),
+        Transfer::Lifted([a, b]) => vec![via(a), via(b)],
+        Transfer::ViaHome => vec![via(robot.home)],
+    }
+}
+
+/// The primitives of a fold the motion check ran (`m`, reached by `first` from where the arm
+/// was): each stage's targets with the joints of its branch, then the L-support's.
+#[allow(clippy::too_many_arguments)]
+fn emit_motion(
+    carton: &Carton,
+    cell: &Cell,
+    robot: &Robot,
+    frames: &[Frame],
+    c: CreaseId,
+    m: &FoldMotion,
+    first: Transfer,
+    out: &mut Vec<Primitive>,
+) {
+    let crease = &carton.creases[c.index()];
+    let id = &crease.id;
+    let panel = &carton.panels[crease.child.index()].id;
+    let parent = frames[crease.parent.index()];
+    let (a0, a1) = (crease.initial, crease.final_angle);
+    let axis = crease_axis(carton, c, if a0 != 0.0 { a0 } else { a1 });
+    let dwell = cell.motion.dwell;
+    for (k, stage) in m.stages.iter().enumerate() {
+        out.extend(vias(id, if k == 0 { first } else { stage.transfer }, robot));
+        let pose = |i: usize| tracked(&stage.tcps[i], &stage.path[i]);
+        let marks = &stage.marks;
+        let g = stage.grasp;
+        out.push(Primitive::Approach {
+            crease: id.clone(),
+            pose: pose(marks[0]),
+            unsafe_because: Vec::new(),
+        });
+        let local = grasp_at(carton, c, g.face, g.along, g.edge, g.roll);
+        out.push(Primitive::Grasp {
+            crease: id.clone(),
+            panel: panel.clone(),
+            face: g.face,
+            pose: pose(marks[1]),
+            cup_rows: vec![0, 1],
+            cups_off: cups_off_panel(carton, cell, c, &local),
+            dwell,
+            unsafe_because: Vec::new(),
+        });
+        // Each segment's middle and end, after the grasp and before the retreat.
+        let arc = &marks[2..marks.len() - 1];
+        let mut from = stage.from;
+        let segments = arc
+            .chunks_exact(2)
+            .map(|pair| {
+                let to = stage.angles[pair[1]];
+                let seg = Segment {
+                    to_angle: round(to, 6),
+                    sweep: round(to - from, 6),
+                    circle_point: pose(pair[0]),
+                    end: pose(pair[1]),
+                };
+                from = to;
+                seg
+            })
+            .collect();
+        out.push(Primitive::Fold {
+            crease: id.clone(),
+            panel: panel.clone(),
+            axis: AxisOut {
+                origin: parent.point(axis.point).to_array().map(|v| round(v, 3)),
+                direction: parent.vector(axis.direction).to_array().map(|v| round(v, 6)),
+            },
+            angle: round(stage.to - stage.from, 6),
+            from_angle: stage.from,
+            segments,
+            tool_clear: true,
+            tool_hit: None,
+            unsafe_because: Vec::new(),
+        });
+        out.push(Primitive::Release { crease: id.clone(), dwell });
+        out.push(Primitive::Retreat {
+            crease: id.clone(),
+            pose: pose(marks[marks.len() - 1]),
+            unsafe_because: Vec::new(),
+        });
+    }
+    if let Some(s) = &m.support {
+        out.extend(vias(id, s.pick.transfer, robot));
+        let at = |leg: &Leg, i: usize| tracked(&leg.tcps[leg.marks[i]], &leg.path[leg.marks[i]]);
+        let place_via = vias(id, s.place.transfer, robot)
+            .into_iter()
+            .filter_map(|p| match p {
+                Primitive::Via { joints, .. } => Some(joints),
+                _ => None,
+            })
+            .collect();
+        out.push(Primitive::PlaceSupport {
+            crease: id.clone(),
+            pick_approach: at(&s.pick, 0),
+            pick: at(&s.pick, 1),
+            place_via,
+            place_approach: at(&s.place, 0),
+            place: at(&s.place, 1),
+            cup: [0, 0],
+            unsafe_because: Vec::new(),
+        });
+        out.push(Primitive::Wait { seconds: 0.5 });
+    }
+}
+
+/// A fold's primitives solved target by target (a fold the motion check did not pass, or a
+/// variant without an arm model): the grasp of the reach verdict, the joints of each target
+/// solved from the one before.
+fn target_by_target(
+    carton: &Carton,
+    cell: &Cell,
+    poser: &mut Poser<'_>,
+    frames: &[Frame],
+    c: CreaseId,
+    verdict: &FoldReach,
+) -> Vec<Primitive> {
+    let m = &cell.motion;
+    let crease = &carton.creases[c.index()];
+    let grasp = grasp_local(carton, c, verdict.face);
+    let (a0, a1) = (crease.initial, crease.final_angle);
+    let parent = frames[crease.parent.index()];
+    let start = tcp_at(carton, &parent, c, &grasp, a0);
+    let id = crease.id.clone();
+    let panel = carton.panels[crease.child.index()].id.clone();
+    let mut out = vec![
+        Primitive::Approach {
+            crease: id.clone(),
+            pose: poser.pose(&backed_off(&start, m.approach)),
+            unsafe_because: Vec::new(),
+        },
+        Primitive::Grasp {
+            crease: id.clone(),
+            panel: panel.clone(),
+            face: verdict.face,
+            pose: poser.pose(&start),
+            cup_rows: vec![0, 1],
+            cups_off: cups_off_panel(carton, cell, c, &grasp),
+            dwell: m.dwell,
+            unsafe_because: Vec::new(),
+        },
+    ];
+    let axis = crease_axis(carton, c, if a0 != 0.0 { a0 } else { a1 });
+    let pieces = ((a1 - a0).abs() / MAX_SEGMENT).ceil().max(1.0) as usize;
+    let segments = (0..pieces)
+        .map(|k| {
+            let (s0, s1) =
+                (a0 + (a1 - a0) * k as f64 / pieces as f64, a0 + (a1 - a0) * (k + 1) as f64 / pieces as f64);
+            Segment {
+                to_angle: round(s1, 6),
+                sweep: round(s1 - s0, 6),
+                circle_point: poser.pose(&tcp_at(carton, &parent, c, &grasp, 0.5 * (s0 + s1))),
+                end: poser.pose(&tcp_at(carton, &parent, c, &grasp, s1)),
+            }
+        })
+        .collect();
+    out.push(Primitive::Fold {
+        crease: id.clone(),
+        panel,
+        axis: AxisOut {
+            origin: parent.point(axis.point).to_array().map(|v| round(v, 3)),
+            direction: parent.vector(axis.direction).to_array().map(|v| round(v, 6)),
+        },
+        angle: round(a1 - a0, 6),
+        from_angle: a0,
+        segments,
+        tool_clear: verdict.tool_hit.is_none(),
+        tool_hit: verdict.tool_hit.map(|(b, a)| format!("{} at {:.3}°", b.name(carton), a)),
+        unsafe_because: Vec::new(),
+    });
+    out.push(Primitive::Release { crease: id.clone(), dwell: m.dwell });
+    let end = tcp_at(carton, &parent, c, &grasp, a1);
+    out.push(Primitive::Retreat {
+        crease: id,
+        pose: poser.pose(&backed_off(&end, m.approach)),
+        unsafe_because: Vec::new(),
+    });
+    out
+}
+
+/// An L-support into the inner corner of crease `c` (folded in `folded`), its targets solved one
+/// by one: the first way [`support_frames`] tries.
 fn support(
     carton: &Carton,
     cell: &Cell,
@@ -434,21 +628,13 @@ fn support(
     c: CreaseId,
     dispenser: DVec3,
 ) -> Primitive {
-    let crease = &carton.creases[c.index()];
-    let frames = poses(carton, &carton.angles(folded));
-    let (parent, child) = (frames[crease.parent.index()], frames[crease.child.index()]);
-    let mid = ((crease.start + crease.end) * 0.5).extend(carton.thickness);
-    let corner = parent.point(mid);
-    // Into the corner: against both inner faces' normals (the bisector).
-    let into = -(parent.vector(DVec3::Z) + child.vector(DVec3::Z)).normalize_or(parent.vector(DVec3::Z));
-    let along = parent.vector((crease.end - crease.start).normalize().extend(0.0));
-    let place = facing(corner - into * 10.0, into, along);
-    let pick = facing(dispenser, -DVec3::Z, DVec3::X);
+    let (pick, [place, _]) = support_frames(carton, cell, folded, c, dispenser, 2.0 * MOTION_CLEARANCE);
     let approach = cell.motion.approach;
     Primitive::PlaceSupport {
-        crease: crease.id.clone(),
+        crease: carton.creases[c.index()].id.clone(),
         pick_approach: poser.pose(&backed_off(&pick, approach)),
         pick: poser.pose(&pick),
+        place_via: Vec::new(),
         place_approach: poser.pose(&backed_off(&place, approach)),
         place: poser.pose(&place),
         cup: [0, 0],

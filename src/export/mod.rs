@@ -5,6 +5,6 @@ mod build;
 mod program;
 mod rapid;
 
-pub use build::{export_cell, gofa_program, ExportOptions, ExportOptionsSpec, MAX_SEGMENT};
+pub use build::{export_cell, gofa_program, ExportOptions, ExportOptionsSpec};
 pub use program::*;
 pub use rapid::rapid;

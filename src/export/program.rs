@@ -173,6 +173,10 @@ pub enum Primitive {
         pick_approach: Pose,
         /// At the dispenser.
         pick: Pose,
+        /// The joint positions the move from the dispenser to the corner passes (raised, or
+        /// home), when it does not go straight.
+        #[serde(skip_serializing_if = "Vec::is_empty")]
+        place_via: Vec<[f64; 6]>,
         /// In front of the corner.
         place_approach: Pose,
         /// In the corner.
@@ -188,6 +192,14 @@ pub enum Primitive {
     Wait {
         /// Seconds.
         seconds: f64,
+    },
+    /// A joint move through a position on the way to the crease's next target: up off the work,
+    /// across raised, or home (the move the motion check found clear).
+    Via {
+        /// The crease the move leads to (or leaves, on the way home at the end).
+        crease: String,
+        /// J1..J6 (degrees).
+        joints: [f64; 6],
     },
 }
 
@@ -342,23 +354,15 @@ pub struct Program {
     pub primitives: Vec<Primitive>,
 }
 
-/// What a program for the modelled arm leaves unverified, whatever its primitives: its joints
-/// are solved target by target, each from the one before.
-pub const ARM_UNVERIFIED: &str = "the arm's joints are solved at each target, and its links checked \
-     against the bench there only: not against the carton or the fixtures, and not between targets \
-     (no joint path is verified); `cartonfold suggest` runs the folds as motions";
-
 impl Program {
     /// What the planner could not verify as safe, one line per point, in program order: first
-    /// what the arm model leaves unverified ([`ARM_UNVERIFIED`], or that the variant has none),
-    /// then a fold whose tool body hits something, a target outside the envelope, a target below
+    /// that the variant has no arm model, when it has none; then a fold that does not run as a
+    /// motion (and why), whose tool body hits something, a target outside the envelope or below
     /// the bench surface (each primitive's `unsafe` list, with its crease).
     #[must_use]
     pub fn unverified(&self) -> Vec<String> {
         let mut out = Vec::new();
-        if self.header.robot.arm_model {
-            out.push(ARM_UNVERIFIED.to_owned());
-        } else {
+        if !self.header.robot.arm_model {
             out.push(format!(
                 "the {} has no arm model here: only its wrist-centre envelope was checked, not its \
                  joint solutions nor its links",
@@ -388,7 +392,8 @@ impl Primitive {
             Primitive::Home { .. }
             | Primitive::Stabilizer { .. }
             | Primitive::Release { .. }
-            | Primitive::Wait { .. } => None,
+            | Primitive::Wait { .. }
+            | Primitive::Via { .. } => None,
         }
     }
 
@@ -453,7 +458,8 @@ impl Primitive {
             Primitive::Home { .. }
             | Primitive::Stabilizer { .. }
             | Primitive::Release { .. }
-            | Primitive::Wait { .. } => {}
+            | Primitive::Wait { .. }
+            | Primitive::Via { .. } => {}
         }
         reasons.dedup();
         match &mut self {
@@ -461,11 +467,16 @@ impl Primitive {
             | Primitive::Grasp { unsafe_because, .. }
             | Primitive::Fold { unsafe_because, .. }
             | Primitive::Retreat { unsafe_because, .. }
-            | Primitive::PlaceSupport { unsafe_because, .. } => *unsafe_because = reasons,
+            | Primitive::PlaceSupport { unsafe_because, .. } => {
+                // After what the builder said (a fold that does not run as a motion).
+                unsafe_because.extend(reasons);
+                unsafe_because.dedup();
+            }
             Primitive::Home { .. }
             | Primitive::Stabilizer { .. }
             | Primitive::Release { .. }
-            | Primitive::Wait { .. } => {}
+            | Primitive::Wait { .. }
+            | Primitive::Via { .. } => {}
         }
         self
     }

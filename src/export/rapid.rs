@@ -41,6 +41,13 @@ pub fn rapid(program: &Program) -> String {
         targets.push((name.clone(), format!("{value};{verdict}")));
         name
     };
+    // The joint positions moves pass through (jointtargets).
+    let mut joints: Vec<(String, String)> = Vec::new();
+    let via = |q: &[f64; 6], joints: &mut Vec<(String, String)>| -> String {
+        let name = format!("j{}", joints.len() + 1);
+        joints.push((name.clone(), format!("[[{}],[9E9,9E9,9E9,9E9,9E9,9E9]]", q.map(num).join(","))));
+        name
+    };
     let wobj = "tSuction \\WObj:=wobjBench";
     let s = &h.signals;
     let (tz, fz) = (&h.zones.travel, &h.zones.fold);
@@ -86,7 +93,13 @@ pub fn rapid(program: &Program) -> String {
                 let t = target(pose, &mut targets);
                 let _ = writeln!(body, "    MoveL {t}, vTravel, {tz}, {wobj};");
             }
-            Primitive::PlaceSupport { crease, pick_approach, pick, place_approach, place, .. } => {
+            Primitive::Via { joints: q, .. } => {
+                let j = via(q, &mut joints);
+                let _ = writeln!(body, "    MoveAbsJ {j}, vTravel, {tz}, tSuction;");
+            }
+            Primitive::PlaceSupport {
+                crease, pick_approach, pick, place_via, place_approach, place, ..
+            } => {
                 let (a, b, c, d) = (
                     target(pick_approach, &mut targets),
                     target(pick, &mut targets),
@@ -99,6 +112,10 @@ pub fn rapid(program: &Program) -> String {
                 let _ = writeln!(body, "    SetDO {}, 1;", s.vacuum);
                 let _ = writeln!(body, "    WaitTime 0.3;");
                 let _ = writeln!(body, "    MoveL {a}, vTravel, {tz}, {wobj};");
+                for q in place_via {
+                    let j = via(q, &mut joints);
+                    let _ = writeln!(body, "    MoveAbsJ {j}, vTravel, {tz}, tSuction;");
+                }
                 let _ = writeln!(body, "    MoveJ {c}, vTravel, {tz}, {wobj};");
                 let _ = writeln!(body, "    MoveL {d}, vFold, fine, {wobj};");
                 let _ = writeln!(body, "    SetDO {}, 0;", s.vacuum);
@@ -160,13 +177,21 @@ pub fn rapid(program: &Program) -> String {
     let v = |sp: &Speed| format!("[{},{},5000,1000]", num(sp.tcp), num(sp.orientation));
     let _ = writeln!(out, "  CONST speeddata vTravel := {};", v(&h.speeds.travel));
     let _ = writeln!(out, "  CONST speeddata vFold := {};", v(&h.speeds.fold));
+    for (name, value) in &joints {
+        let _ = writeln!(out, "  CONST jointtarget {name} := {value};");
+    }
     for (name, value) in &targets {
         let _ = writeln!(out, "  CONST robtarget {name} := {value}");
     }
     let _ = writeln!(out);
     let _ = writeln!(out, "  PROC main()");
-    let _ = writeln!(out, "    ConfJ \\Off;");
-    let _ = writeln!(out, "    ConfL \\Off;");
+    // With the arm modelled each target's confdata is the checked branch's, and the controller
+    // is held to it; without, the confdata is unknown and the controller picks. The tracked
+    // paths may pass the offset wrist's J5 = 0, which `SingArea \Wrist` lets the controller cross.
+    let conf = if h.robot.arm_model { "On" } else { "Off" };
+    let _ = writeln!(out, "    ConfJ \\{conf};");
+    let _ = writeln!(out, "    ConfL \\{conf};");
+    let _ = writeln!(out, "    SingArea \\Wrist;");
     out += &body;
     let _ = writeln!(out, "  ENDPROC");
     let _ = writeln!(out, "ENDMODULE");

@@ -50,7 +50,9 @@ export interface FixtureSpec { id: string; min: [number, number, number]; max: [
 /** Crease angles (degrees): one per crease in `carton.creaseIds` order, or by crease id. */
 export type Angles = number[] | Float64Array | Record<string, number>;
 
-export type Criterion = "volume" | "maxDim" | "aerial" | "aerialFolds" | "outOfReach";
+/** `executable` runs the arm's motion check: the tools module and the command line rank by it; this module
+ *  refuses it (code `bad_option`, path `rank`). */
+export type Criterion = "volume" | "maxDim" | "aerial" | "aerialFolds" | "outOfReach" | "executable";
 /** Criteria as one string: up to three names joined by commas (longer lists as an array). */
 export type CriteriaText = Criterion | `${Criterion},${Criterion}` | `${Criterion},${Criterion},${Criterion}`;
 /** The presets (`presets()` lists the first six styles, `presets(true)` the bench's larger cartons). */
@@ -105,8 +107,9 @@ export interface Progress { statesDone: number; statesTotal: number; statesBound
 export type ProgressCallback = (progress: Progress) => boolean | void;
 
 /** Each criterion's sum: mm³ and mm for the box figures, counts of folds for the others (`outOfReach` with a
- *  robot only); open to the criteria a later planner adds. */
-export interface SequenceMetrics { volume: number; maxDim: number; aerialFolds: number; outOfReach?: number; [criterion: string]: number | undefined; }
+ *  robot only, `executable`, the folds that do not run as motions, only when ranked by it); open to the criteria a
+ *  later planner adds. */
+export interface SequenceMetrics { volume: number; maxDim: number; aerialFolds: number; outOfReach?: number; executable?: number; [criterion: string]: number | undefined; }
 export interface RankedSequence { rank: number; order: string[]; metrics: SequenceMetrics; }
 export interface BlockedFold {
   crease: string; states: number; folded: string[];
@@ -180,6 +183,8 @@ export interface ExportOptions {
   rankBy?: string[];
   /** Export a program that is not verified safe, each unsafe primitive marked (`unsafe`). */
   allowUnsafe?: boolean;
+  /** Leave out the motion check (a fast draft: every fold is then marked as not run as a motion). */
+  skipMotion?: boolean;
 }
 export interface ExportVerdict {
   executable: boolean;
@@ -198,8 +203,11 @@ export type GofaPrimitive =
   | { type: "fold"; crease: string; panel: string; axis: { origin: [number, number, number]; direction: [number, number, number] }; angle: number; fromAngle: number;
       segments: { toAngle: number; sweep: number; circlePoint: GofaPose; end: GofaPose }[]; toolClear: boolean; toolHit?: string; unsafe?: string[] }
   | { type: "release"; crease: string; dwell: number }
-  | { type: "place_support"; crease: string; pickApproach: GofaPose; pick: GofaPose; placeApproach: GofaPose; place: GofaPose; cup: [number, number]; unsafe?: string[] }
-  | { type: "wait"; seconds: number };
+  | { type: "place_support"; crease: string; pickApproach: GofaPose; pick: GofaPose; placeVia?: [number, number, number, number, number, number][];
+      placeApproach: GofaPose; place: GofaPose; cup: [number, number]; unsafe?: string[] }
+  | { type: "wait"; seconds: number }
+  /** A joint move (J1..J6, degrees) through a raised position or home, on the way to the crease's next target. */
+  | { type: "via"; crease: string; joints: [number, number, number, number, number, number] };
 /** `cartonfold/gofa-program@1` (schema/gofa-program.schema.json). */
 export interface GofaProgram {
   format: "cartonfold/gofa-program@1";

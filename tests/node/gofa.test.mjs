@@ -157,7 +157,8 @@ test('300 random mutations of a cell return or throw cleanly, never trap', async
 });
 
 test('an unsafe program is refused naming the fold, and a draft marks every unsafe primitive', async () => {
-  const c = new Carton(preset('paper-tray'));
+  // The tray's best-ranked sequence has folds that do not run as motions with the paper's cell.
+  const c = new Carton(preset('tray'));
   const plan = c.plan({ top: 1 });
   const order = plan.sequences[0].order;
   const asPlanned = { check: plan.check, rank: 1, rankBy: plan.rankBy };
@@ -176,9 +177,8 @@ test('an unsafe program is refused naming the fold, and a draft marks every unsa
   // The refusal names the first marked step's fold.
   const at = Number((await c.gofaProgram(order, asPlanned).catch((e) => e)).path.match(/\d+/)[0]);
   assert.equal(order[at], marked[0].crease);
-  // The header: first what the arm model leaves unverified, then each marked step's lines.
-  assert.match(draft.header.unverified[0], /^the arm's joints are solved at each target/);
-  assert.deepEqual([...new Set(marked.flatMap((p) => p.unsafe.map((r) => `crease ${p.crease}: ${r}`)))], [...new Set(draft.header.unverified.slice(1))]);
+  // The header: each marked step's lines, in program order (the modelled arm adds none).
+  assert.deepEqual([...new Set(marked.flatMap((p) => p.unsafe.map((r) => `crease ${p.crease}: ${r}`)))], [...new Set(draft.header.unverified)]);
   assert.deepEqual(draft.header.provenance.check, plan.check);
   const text = await c.rapid(order, { ...asPlanned, allowUnsafe: true });
   assert.match(text.split('\n')[1], /WARNING: NOT VERIFIED SAFE/);

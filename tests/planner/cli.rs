@@ -90,7 +90,8 @@ fn an_unsafe_export_is_refused_without_draft() {
     let dir = std::env::temp_dir().join(format!("cartonfold-cli-draft-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let rapid = dir.join("p.mod");
-    let args = ["plan", "preset:paper-tray", "--top", "1", "--rapid", rapid.to_str().unwrap()];
+    // The tray's best-ranked sequence has folds that do not run as motions with the paper's cell.
+    let args = ["plan", "preset:tray", "--top", "1", "--rapid", rapid.to_str().unwrap()];
     let o = cartonfold(&args);
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(1), "{err}");

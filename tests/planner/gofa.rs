@@ -63,12 +63,12 @@ fn the_papers_ranking_puts_out_of_reach_folds_first_and_ranking_by_reach_avoids_
             >= paper.sequences[0].metrics.get(Criterion::AerialFolds).unwrap()
     );
     assert_eq!(ours.count, paper.count);
-    // Every pose of the sequence the reach ranking puts first has a joint solution; but with the
-    // tool level and low on the walls, the arm's wrist goes below the bench (the link check), so
-    // the export refuses it unless drafted.
+    // Every pose of the sequence the reach ranking puts first has a joint solution; but not
+    // every fold of it runs as a motion (one branch along it, the arm clear), so the export
+    // refuses it unless drafted: reach is not the criterion to rank by (`executable` is).
     let e = gofa_program(&c, &ours.sequences[0].order, &ExportOptions::of_plan(&ours, 1)).unwrap_err();
     assert_eq!(e.code, ErrorCode::Unsafe);
-    assert!(e.message.contains("the arm's link_"), "{e}");
+    assert!(e.message.contains("it does not run as a motion"), "{e}");
     let draft = ExportOptions { allow_unsafe: true, ..ExportOptions::of_plan(&ours, 1) };
     let program = gofa_program(&c, &ours.sequences[0].order, &draft).unwrap();
     let json = serde_json::to_value(&program).unwrap();
@@ -261,20 +261,30 @@ fn without_a_robot_the_export_uses_the_papers_cell_and_says_so() {
 
 #[test]
 fn what_the_export_cannot_verify_heads_the_rapid_module() {
-    // Paper-tray's first row under the paper's ranking: the liner's fold drags the tool through
-    // the front wall, and one retreat ends below the bench.
-    let c = with_paper_cell("paper-tray");
+    // The tray's first row under the paper's ranking: folds that do not run as motions (each
+    // said once, with why), their targets solved one by one.
+    let c = with_paper_cell("tray");
     let program = best_program(&c, vec![Criterion::AerialFolds, Criterion::MaxDim]);
     let unverified = program.unverified();
     let hits =
         program.primitives.iter().filter(|p| matches!(p, Primitive::Fold { tool_clear: false, .. })).count();
-    assert!(hits > 0, "this export has a tool collision to report");
     assert_eq!(
-        unverified.iter().filter(|l| l.contains("the tool body hits")).count(),
+        unverified
+            .iter()
+            .filter(|l| l.contains("the tool body hits") && l.ends_with("during the fold"))
+            .count(),
         hits,
         "{unverified:?}"
     );
-    assert!(unverified.iter().any(|l| l.contains("mm below the bench surface")), "{unverified:?}");
+    let not_run = unverified.iter().filter(|l| l.contains(": it does not run as a motion: ")).count();
+    assert!(not_run > 0, "{unverified:?}");
+    // Once per fold that does not run.
+    let approaches = program
+        .primitives
+        .iter()
+        .filter(|p| matches!(p, Primitive::Approach { unsafe_because, .. } if unsafe_because.iter().any(|r| r.starts_with("it does not run"))))
+        .count();
+    assert_eq!(not_run, approaches);
     let text = rapid(&program);
     let mut lines = text.lines();
     assert_eq!(lines.next(), Some("MODULE CartonFold"));
@@ -367,12 +377,12 @@ fn no_unsafe_primitive_of_any_style_leaves_unmarked() {
     assert!(unsafe_seen > 0);
 }
 
-/// Paper-tray's first row under the paper's ranking is not safe for the tool: the export refuses
-/// it, naming the first unsafe fold, unless a draft is asked for — whose primitives then carry
-/// their own `unsafe` lists, the header's lines in program order.
+/// The tray's first row under the paper's ranking does not run as a motion with the paper's
+/// cell: the export refuses it, naming the first unsafe fold, unless a draft is asked for — whose
+/// primitives then carry their own `unsafe` lists, the header's lines in program order.
 #[test]
 fn an_unsafe_program_is_refused_naming_the_fold_unless_drafted() {
-    let c = with_paper_cell("paper-tray");
+    let c = with_paper_cell("tray");
     let p = plan(&c, &PlanOptions { top: 1, ..PlanOptions::default() }).unwrap();
     let order = &p.sequences[0].order;
     let e = gofa_program(&c, order, &ExportOptions::of_plan(&p, 1)).unwrap_err();
@@ -399,9 +409,8 @@ fn an_unsafe_program_is_refused_naming_the_fold_unless_drafted() {
             }
         }
     }
-    // First what the arm model leaves unverified, then the steps' lines.
-    assert_eq!(program.header.unverified[0], cartonfold::ARM_UNVERIFIED);
-    assert_eq!(lines, program.header.unverified[1..]);
+    // The steps' lines, in program order (the modelled arm adds none of its own).
+    assert_eq!(lines, program.header.unverified);
     assert_eq!(json["header"]["provenance"]["rank"], 1);
     assert_eq!(json["header"]["provenance"]["rankBy"], serde_json::json!(["aerialFolds", "maxDim"]));
     assert!(rapid(&program).lines().nth(1).unwrap().contains("WARNING: NOT VERIFIED SAFE"));
@@ -449,11 +458,17 @@ fn the_export_checks_the_folds_as_the_plan_did() {
             ..PlanOptions::default()
         };
         let p = plan(&c, &options).unwrap();
+        // Drafts without the motion check: this test is about the collision check alone.
+        let quick = ExportOptions { skip_motion: true, ..draft() };
         for s in &p.sequences {
-            let continuous = gofa_program(&c, &s.order, &draft());
+            let continuous = gofa_program(&c, &s.order, &quick);
             if continuous.as_ref().is_err_and(|e| e.code == ErrorCode::Collision) {
                 found += 1;
-                let as_planned = ExportOptions { allow_unsafe: true, ..ExportOptions::of_plan(&p, s.rank) };
+                let as_planned = ExportOptions {
+                    allow_unsafe: true,
+                    skip_motion: true,
+                    ..ExportOptions::of_plan(&p, s.rank)
+                };
                 let program = gofa_program(&c, &s.order, &as_planned).unwrap();
                 assert_eq!(program.header.provenance.check.tolerance_angle, Some(45.0));
                 assert_eq!(program.header.provenance.rank, Some(s.rank));
@@ -680,4 +695,64 @@ fn an_angled_cup_plate_is_in_the_tooldata_and_the_joints() {
         let turn = 2.0 * tcp.rotation.dot(target.rotation).abs().min(1.0).acos();
         assert!(turn < 0.2f64.to_radians(), "{}°: {target:?} vs {tcp:?}", turn.to_degrees());
     }
+}
+
+/// Paper-tray's first-ranked sequence runs as a motion with the paper's cell, so its program
+/// exports without a draft and with nothing unverified: every target carries the joints of the
+/// tracked branch (forward kinematics gives the target back), the moves between folds pass the
+/// raised or home positions the check found clear, each 90° wall gets its L-support, and the
+/// module is ASCII with only predefined zones, holding the controller to each target's confdata.
+#[test]
+fn paper_tray_rank_1_exports_its_verified_motion() {
+    let c = with_paper_cell("paper-tray");
+    let p = plan(&c, &PlanOptions { top: 1, ..PlanOptions::default() }).unwrap();
+    let program = gofa_program(&c, &p.sequences[0].order, &ExportOptions::of_plan(&p, 1)).unwrap();
+    assert!(program.header.unverified.is_empty(), "{:?}", program.header.unverified);
+    let cell = c.cell().unwrap();
+    let robot = cell.robot.as_ref().unwrap();
+    let plate = cartonfold::Frame {
+        rotation: glam::DQuat::from_axis_angle(glam::DVec3::X, cell.tool.plate_tilt.to_radians()),
+        translation: glam::DVec3::ZERO,
+    };
+    let json = serde_json::to_value(&program).unwrap();
+    let mut poses = 0;
+    let mut check = |pose: &serde_json::Value| {
+        let q: [f64; 6] = serde_json::from_value(pose["joints"].clone()).expect("joints at every target");
+        let at: [f64; 3] = serde_json::from_value(pose["position"].clone()).unwrap();
+        let tcp =
+            robot.base.then_local(&cartonfold::arm_forward(&q, cell.tool.tcp_length)).then_local(&plate);
+        // Joints to 0.001° (up to 0.02 mm at the TCP) and positions to 0.001 mm.
+        assert!((tcp.translation - glam::DVec3::from(at)).length() < 0.1, "{pose}");
+        poses += 1;
+    };
+    let (mut supports, mut vias) = (0, 0);
+    for step in json["primitives"].as_array().unwrap() {
+        assert!(step.get("unsafe").is_none(), "{step}");
+        match step["type"].as_str().unwrap() {
+            "approach" | "grasp" | "retreat" => check(&step["pose"]),
+            "fold" => {
+                for seg in step["segments"].as_array().unwrap() {
+                    check(&seg["circlePoint"]);
+                    check(&seg["end"]);
+                }
+            }
+            "place_support" => {
+                supports += 1;
+                vias += step["placeVia"].as_array().map_or(0, Vec::len);
+                for k in ["pickApproach", "pick", "placeApproach", "place"] {
+                    check(&step[k]);
+                }
+            }
+            "via" => vias += 1,
+            _ => {}
+        }
+    }
+    // The six walls and flaps end at 90°; the liner's 180° takes no support.
+    assert_eq!(supports, 6);
+    println!("{poses} targets checked, {vias} via positions, {} primitives", program.primitives.len());
+    let text = rapid(&program);
+    assert!(cartonfold::study::rapid_is_clean(&text));
+    assert!(!text.contains("WARNING"));
+    assert!(text.contains("    ConfL \\On;") && text.contains("    SingArea \\Wrist;"));
+    assert_eq!(text.matches("MoveAbsJ j").count() - text.matches("MoveAbsJ jHome").count(), vias);
 }

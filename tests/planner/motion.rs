@@ -133,6 +133,32 @@ fn verify(c: &Carton, shapes: &Shapes, folded: u64, crease: usize, m: &Stage) {
     println!("{} stations; least link clearance to the carton {least:.1} mm", m.path.len());
 }
 
+/// Checks a straight leg (the L-support's) independently: forward kinematics gives each
+/// station's TCP, the joints stay in their limits and step at most what the module may halve,
+/// and the arm is clear with the panels at `angles`.
+fn verify_leg(c: &Carton, shapes: &Shapes, angles: &[f64], leg: &cartonfold::Leg, what: &str) {
+    let cell = c.cell().unwrap();
+    let robot = cell.robot.as_ref().unwrap();
+    let plate = Frame {
+        rotation: glam::DQuat::from_axis_angle(glam::DVec3::X, cell.tool.plate_tilt.to_radians()),
+        translation: glam::DVec3::ZERO,
+    };
+    for (k, q) in leg.path.iter().enumerate() {
+        let tcp = robot.base.then_local(&cartonfold::arm_forward(q, cell.tool.tcp_length)).then_local(&plate);
+        assert!((tcp.translation - leg.tcps[k].translation).length() < 0.1, "{what} station {k}: TCP off");
+        for (j, l) in LIMITS.iter().enumerate() {
+            assert!(q[j] >= l[0] - 1e-9 && q[j] <= l[1] + 1e-9, "{what} station {k}: J{} {}", j + 1, q[j]);
+        }
+        if k > 0 {
+            let step = q.iter().zip(&leg.path[k - 1]).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+            assert!(step <= MAX_JUMP * f64::from(1u32 << REFINE_DEPTH), "{what} station {k}: {step}°");
+        }
+        shapes.assert_clear(c, angles, q, &format!("{what} station {k}"));
+    }
+    // In front of the work, at it, and back out.
+    assert_eq!(leg.tcps[leg.marks[0]].translation, leg.tcps.last().unwrap().translation);
+}
+
 /// Asserts each leg of `transfer` from `a` to `b` clear (panels at `angles`).
 fn assert_transfer(s: &Shapes, c: &Carton, angles: &[f64], a: &[f64; 6], b: &[f64; 6], transfer: Transfer) {
     let home = c.cell().unwrap().robot.as_ref().unwrap().home;
@@ -179,6 +205,18 @@ fn paper_tray_rank_1_runs_as_a_motion() {
                 assert_transfer(&shapes, &c, &angles, &end, &stage.path[0], stage.transfer);
             }
             verify(&c, &shapes, folded, k.index(), stage);
+        }
+        if let Some(support) = &fold.support {
+            // The L-support's legs: from the fold's end to the dispenser, then to the corner,
+            // with the crease folded.
+            let mut angles = c.angles(folded | k.bit());
+            angles[k.index()] = c.creases()[k.index()].final_angle;
+            let mut from = *fold.stages.last().unwrap().path.last().unwrap();
+            for (what, leg) in [("pick", &support.pick), ("place", &support.place)] {
+                assert_transfer(&shapes, &c, &angles, &from, &leg.path[0], leg.transfer);
+                verify_leg(&c, &shapes, &angles, leg, what);
+                from = *leg.path.last().unwrap();
+            }
         }
         println!(
             "fold {}: {} stage(s), moved there {transfer:?}",
@@ -255,4 +293,67 @@ fn a_fold_only_the_outside_face_can_make() {
     assert_eq!(m.stages.len(), 1);
     assert_eq!(m.stages[0].grasp.face, Face::Outside);
     verify(&c, &Shapes::new(&c), 0, 0, &m.stages[0]);
+}
+
+/// Ranked by `executable`, the search runs each distinct fold as a motion once, and each listed
+/// sequence's count is the number of its folds that do not run (recounted fold by fold from the
+/// verdicts). Paper-tray with only its four walls folding keeps the test short (32 folds).
+#[test]
+fn ranking_by_executable_runs_each_distinct_fold_once() {
+    use cartonfold::{Criterion, FoldCache, MotionReach};
+    let mut spec = preset("paper-tray", &PresetParams::default()).unwrap();
+    for crease in &mut spec.creases {
+        if !["1", "2", "3", "4"].contains(&crease.id.as_str()) {
+            crease.final_angle = crease.initial;
+        }
+    }
+    let c = with_paper_cell(Carton::from_spec(spec).unwrap());
+    let rank = vec![Criterion::Executable, Criterion::AerialFolds, Criterion::MaxDim];
+    let options = PlanOptions { rank, top: 100, ..PlanOptions::default() };
+    let reach = MotionReach::new(&c);
+    let p = cartonfold::plan_with_reach(&c, &options, &reach, &mut |_| true).unwrap();
+    assert_eq!(p.sequences.len(), 24);
+    // Every (folded set, crease) pair once: 4 creases × 2³ sets each.
+    let cache = reach.cache.as_ref().unwrap();
+    assert_eq!(cache.judged(), 32);
+    let fresh = FoldCache::new(&c).unwrap();
+    let mut checker = Checker::new(&c, CheckOptions::default()).unwrap();
+    let mut last = 0.0;
+    for s in &p.sequences {
+        let order = cartonfold::parse_order(&c, &s.order).unwrap();
+        let mut folded = 0u64;
+        let mut failing = 0;
+        for &k in &order {
+            failing += usize::from(fresh.fold(&mut checker, folded, k).is_err());
+            folded |= k.bit();
+        }
+        let counted = s.metrics.get(Criterion::Executable).unwrap();
+        assert_eq!(counted, failing as f64, "{:?}", s.order);
+        assert!(counted >= last, "fewest first");
+        last = counted;
+    }
+    println!("rank 1 {:?}: {last} at the last rank", p.sequences[0].order);
+    // The planner's own reach has no motion check: ranking by executable is refused there.
+    let e = cartonfold::plan_with_reach(&c, &options, &cartonfold::CellReach { carton: &c }, &mut |_| true)
+        .unwrap_err();
+    assert_eq!((e.path.as_str(), e.code), ("rank", cartonfold::ErrorCode::BadOption), "{e}");
+}
+
+/// The study on one carton: paper-tray at its own size runs its first-ranked sequence under
+/// either ranking, and our first-ranked sequence exports with nothing left unverified.
+#[test]
+fn the_study_of_paper_tray_finds_its_first_sequence_runs() {
+    use cartonfold::study::{rapid_is_clean, study};
+    let s = study(&[("paper-tray".to_owned(), PresetParams::default())], 20, &|_| {}).unwrap();
+    let r = &s.rows[0];
+    assert_eq!((r.paper_attempts, r.our_attempts), (Some(1), Some(1)), "{r:?}");
+    assert_eq!(r.runs.as_deref(), Some(&["7", "2", "5", "1", "4", "6", "3"].map(String::from)[..]));
+    assert!(r.export.starts_with("ok: ") && r.export.ends_with("0 unverified"), "{}", r.export);
+    assert!(r.rapid_clean);
+    assert_eq!((s.totals[0].first_try, s.totals[1].first_try, s.totals[1].none), (1, 1, 0));
+    assert!(!rapid_is_clean("    MoveL p1, v100, z7, tool0;\n"));
+    assert!(!rapid_is_clean("    ! 90°\n"));
+    assert!(rapid_is_clean(
+        "    MoveC p1, p2, vFold, z10, tSuction;\n    MoveAbsJ j1, vTravel, fine, tSuction;\n"
+    ));
 }

@@ -63,6 +63,11 @@ enum Command {
     /// the best-ranked sequences the arm can run as motions (one joint branch, the whole arm
     /// clear); the best placement first. --write-cell writes it as a cell file for --cell.
     Suggest(Box<SuggestArgs>),
+    /// The paper's future work: over every style at five sizes (board 0.5–5 mm), with the
+    /// paper's cell, how many sequences each ranking has the robot try before one runs as a
+    /// motion (the paper's aerial, maxDim against ours, executable first); our first-ranked
+    /// sequence of each exported. Prints the table and the totals.
+    Study(StudyArgs),
     /// Measures the planner (native and wasm side by side) and prints the tables.
     Bench {
         /// Fewer repetitions.
@@ -138,6 +143,26 @@ struct SuggestArgs {
     /// Writes the best placement's cell (cartonfold/cell@1) to this file.
     #[arg(long, value_name = "out.json")]
     write_cell: Option<String>,
+}
+
+/// `cartonfold study`.
+#[derive(Args)]
+struct StudyArgs {
+    /// Only these styles (comma-separated preset names; default every one).
+    #[arg(long, value_name = "tray,...")]
+    styles: Option<String>,
+    /// How many of the paper's ranked sequences are tried per carton.
+    #[arg(long, value_name = "N", default_value_t = cartonfold::study::TRIED)]
+    tried: usize,
+    /// Writes the rows as CSV.
+    #[arg(long, value_name = "out.csv")]
+    csv: Option<String>,
+    /// Writes the study (rows and totals) as JSON.
+    #[arg(long, value_name = "out.json")]
+    json: Option<String>,
+    /// Writes the chart of attempts per carton as SVG.
+    #[arg(long, value_name = "out.svg")]
+    svg: Option<String>,
 }
 
 /// A preset's sizes (mm), over its defaults.
@@ -366,9 +391,81 @@ fn run(command: Command) -> Result<String, Fail> {
             Ok(if table { render_table(&plan) } else { plan.to_json() + "\n" })
         }
         Command::Suggest(args) => suggest(*args),
+        Command::Study(args) => study(&args),
         // A bench that cannot run (no wasm build, no node) is not bad input.
         Command::Bench { quick, scale } => bench::run(quick, scale).map_err(Fail::Other),
     }
+}
+
+/// `cartonfold study`: the table, one row per carton, and the totals under each ranking.
+fn study(args: &StudyArgs) -> Result<String, Fail> {
+    use cartonfold::study;
+    let mut cartons = study::sweep();
+    if let Some(list) = &args.styles {
+        let wanted: Vec<&str> = list.split(',').map(str::trim).collect();
+        for w in &wanted {
+            if !cartons.iter().any(|(s, _)| s == w) {
+                return Err(Fail::Input(format!("--styles: no preset style \"{w}\"")));
+            }
+        }
+        cartons.retain(|(s, _)| wanted.contains(&s.as_str()));
+    }
+    if args.tried == 0 {
+        return Err(Fail::Input("--tried: at least one sequence must be tried".to_owned()));
+    }
+    let line = |r: &study::StudyRow| {
+        let a = |v: Option<usize>| v.map_or_else(|| "none".to_owned(), |v| v.to_string());
+        format!(
+            "{:<15} {:>4}x{:<4}x{:>4} t{:<4} {:>9} {:>6} {:>6} {:>7} {:>5}  {}",
+            r.style,
+            r.l,
+            r.w,
+            r.h,
+            r.t,
+            r.sequences,
+            r.listed,
+            r.folds_run,
+            a(r.paper_attempts),
+            a(r.our_attempts),
+            // The refusal's place only (the CSV and JSON have its reason).
+            r.export.split(": ").next().unwrap_or_default()
+        )
+    };
+    eprintln!("studying {} cartons, up to {} sequences each ...", cartons.len(), args.tried);
+    let result = study::study(&cartons, args.tried, &|r| eprintln!("  {}", line(r))).map_err(Fail::Input)?;
+    let write = |path: &Option<String>, text: String| -> Result<(), Fail> {
+        match path {
+            Some(p) => std::fs::write(p, text).map_err(|e| Fail::Other(format!("{p}: {e}"))),
+            None => Ok(()),
+        }
+    };
+    write(&args.csv, study::csv(&result))?;
+    write(&args.json, serde_json::to_string_pretty(&result).map_err(|e| Fail::Other(e.to_string()))? + "\n")?;
+    write(&args.svg, study::svg(&result))?;
+    let mut out = format!(
+        "{:<15} {:>14} {:<5} {:>9} {:>6} {:>6} {:>7} {:>5}  {}\n",
+        "style",
+        "L x W x H",
+        "t",
+        "sequences",
+        "tried",
+        "folds",
+        "paper",
+        "ours",
+        "our first-ranked, exported"
+    );
+    for r in &result.rows {
+        out += &line(r);
+        out.push('\n');
+    }
+    out += "\nranking                                  first try  runnable  mean attempts  most  none\n";
+    for t in &result.totals {
+        out += &format!(
+            "{:<40} {:>9} {:>9} {:>14} {:>5} {:>5}\n",
+            t.ranking, t.first_try, t.runnable, t.mean_attempts, t.most_attempts, t.none
+        );
+    }
+    Ok(out)
 }
 
 /// `cartonfold suggest`: the placements' table, best first (most sequences every fold of which
