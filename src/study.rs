@@ -107,10 +107,7 @@ pub fn sweep() -> Vec<(String, PresetParams)> {
         for (scale, t) in SIZES {
             let [l, w, h, _] = info.defaults;
             let at = |v: f64| Some(crate::geometry::round(v * scale, 0));
-            out.push((
-                info.name.to_owned(),
-                PresetParams { l: at(l), w: at(w), h: at(h), t: Some(t) },
-            ));
+            out.push((info.name.to_owned(), PresetParams { l: at(l), w: at(w), h: at(h), t: Some(t) }));
         }
     }
     out

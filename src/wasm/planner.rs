@@ -51,7 +51,7 @@ export interface FixtureSpec { id: string; min: [number, number, number]; max: [
 export type Angles = number[] | Float64Array | Record<string, number>;
 
 /** `executable` runs the arm's motion check: the tools module and the command line rank by it; this module
- *  refuses it (code `bad_option`, path `rank`). */
+ *  refuses it (code `bad-option`, path `rank`). */
 export type Criterion = "volume" | "maxDim" | "aerial" | "aerialFolds" | "outOfReach" | "executable";
 /** Criteria as one string: up to three names joined by commas (longer lists as an array). */
 export type CriteriaText = Criterion | `${Criterion},${Criterion}` | `${Criterion},${Criterion},${Criterion}`;

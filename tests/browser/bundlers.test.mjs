@@ -56,6 +56,7 @@ function checkReport(r, bundler) {
   assert.match(r.queued[0], /^[1-9][0-9]*$/);
   assert.equal(r.queued[1], 'AbortError');
   assert.deepEqual(r.error, [true, 'syntax', 'options.top']);
+  assert.match(r.exported, /^ {2}! cartonfold /, 'no warning block: every fold runs as a motion');
   assert.equal(r.refused, 'unsafe');
   assert.match(r.rapid, /^MODULE CartonFold\n {2}! WARNING: NOT VERIFIED SAFE/);
   console.log(`# ${bundler}: cancel answered ${r.cancelMs - 500} ms after the abort; the next plan, on a new worker (one more instantiation), took ${r.againMs} ms`);

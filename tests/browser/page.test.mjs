@@ -83,19 +83,20 @@ test('the default carton renders, plans with more than 100 rows, plays and expor
   core.free();
   await shot(page, 'folded');
 
-  // Every row gets its export verdict; without a cell of its own paper-tray's rows are not safe
-  // for the tool, so the robot program cannot be downloaded until Draft is ticked.
-  await page.waitForSelector('body[data-verdicts="done"]', { timeout: 60000 });
+  // The ten best rows get their export verdicts, the others when selected. Without a cell of its
+  // own paper-tray exports with the paper's cell, where its best rows run as motions: the
+  // robot program downloads without a draft, nothing unverified.
+  await page.waitForSelector('body[data-verdicts="done"]', { timeout: 120000 });
   const verdicts = await page.$$eval('#table tbody td.verdict', (tds) => tds.map((td) => td.textContent));
   assert.equal(verdicts.length, rows);
-  assert.ok(verdicts.every((v) => /^(yes|no \(\d+\))$/.test(v)), verdicts.slice(0, 5).join());
-  assert.match(await page.textContent('#table tbody tr.selected td.verdict'), /^no \(\d+\)$/);
-  assert.match(await page.textContent('#export-verdict'), /NOT verified safe/);
-  assert.ok(await page.isDisabled('#dl-gofa') && await page.isDisabled('#dl-rapid'), 'an unsafe row cannot be downloaded');
-  await shot(page, 'unsafe-row');
-  await page.check('#draft');
-  // Downloads: the draft GoFa program validates against the schema and carries the plan's rank,
-  // criteria and check; its RAPID module opens with the warning block; the plan comes too.
+  const ranks = await page.$$eval('#table tbody tr td:first-child', (tds) => tds.map((td) => Number(td.textContent)));
+  verdicts.forEach((v, i) => assert.match(v, ranks[i] <= 10 ? /^(yes|no \(\d+\))$/ : /^–$/, `rank ${ranks[i]}`));
+  assert.equal(await page.textContent('#table tbody tr.selected td.verdict'), 'yes');
+  assert.match(await page.textContent('#export-verdict'), /every fold runs as a motion/);
+  assert.ok(!(await page.isDisabled('#dl-gofa')) && !(await page.isDisabled('#dl-rapid')), 'a verified row downloads');
+  await shot(page, 'verified-row');
+  // Downloads: the GoFa program validates against the schema and carries the plan's rank,
+  // criteria and check; its RAPID module has no warning block; the plan comes too.
   const [gofa] = await Promise.all([page.waitForEvent('download'), page.click('#dl-gofa')]);
   const program = JSON.parse(readFileSync(await gofa.path(), 'utf8'));
   assert.ok(validate(program), JSON.stringify(validate.errors?.slice(0, 3)));
@@ -103,12 +104,13 @@ test('the default carton renders, plans with more than 100 rows, plays and expor
   assert.equal(program.header.provenance.rank, 6);
   assert.deepEqual(program.header.provenance.rankBy, ['aerialFolds', 'maxDim']);
   assert.equal(program.header.provenance.check.mode, 'continuous');
-  assert.ok(program.header.unverified.length > 0);
-  assert.ok(program.primitives.some((p) => p.unsafe?.length), 'the draft marks its unsafe steps');
+  assert.equal(program.header.unverified, undefined);
+  assert.ok(!program.primitives.some((p) => p.unsafe), 'nothing is marked');
   const [mod] = await Promise.all([page.waitForEvent('download'), page.click('#dl-rapid')]);
   const rapidText = readFileSync(await mod.path(), 'utf8');
-  assert.match(rapidText, /^MODULE CartonFold\n {2}! WARNING: NOT VERIFIED SAFE/);
-  await shot(page, 'draft');
+  assert.match(rapidText, /^MODULE CartonFold\n {2}! cartonfold /);
+  assert.match(rapidText, /\n {4}ConfL \\On;\n/);
+  await shot(page, 'exported');
   const [planFile] = await Promise.all([page.waitForEvent('download'), page.click('#dl-plan')]);
   assert.equal(JSON.parse(readFileSync(await planFile.path(), 'utf8')).count, '2352');
 

@@ -184,3 +184,30 @@ test('an unsafe program is refused naming the fold, and a draft marks every unsa
   assert.match(text.split('\n')[1], /WARNING: NOT VERIFIED SAFE/);
   c.free();
 });
+
+test('paper-tray rank 1 exports strictly from JS as from the CLI, and the planner module refuses to rank by executable', async () => {
+  const c = new Carton(preset('paper-tray'));
+  const plan = c.plan({ top: 1 });
+  const order = plan.sequences[0].order;
+  // Every fold runs as a motion with the paper's cell: no draft needed, nothing unverified.
+  const program = await c.gofaProgram(order, { check: plan.check, rank: 1, rankBy: plan.rankBy });
+  assertValid(program, 'paper-tray rank 1');
+  assert.equal(program.header.unverified, undefined);
+  assert.ok(program.primitives.some((p) => p.type === 'via'));
+  const dir = mkdtempSync(join(tmpdir(), 'cartonfold-'));
+  try {
+    const out = join(dir, 'p.json');
+    cli('plan', 'preset:paper-tray', '--top', '1', '--gofa', out);
+    assert.equal(canonical(program), canonical(JSON.parse(readFileSync(out, 'utf8'))));
+  } finally {
+    rmSync(dir, { recursive: true, force: true });
+  }
+  assert.throws(() => c.plan({ rank: ['executable', 'aerial'] }), (e) => {
+    assert.ok(isCartonfoldError(e), String(e));
+    assert.equal(e.code, 'bad-option');
+    assert.equal(e.path, 'rank');
+    assert.match(e.message, /motion check/);
+    return true;
+  });
+  c.free();
+});

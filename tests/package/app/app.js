@@ -37,10 +37,15 @@ try {
   } catch (e) {
     out.error = [isCartonfoldError(e), e.code, e.path];
   }
-  // The first row is not safe for the tool: refused, then exported as a draft.
+  // Paper-tray's first row runs as a motion with the paper's cell: exported as it is.
   const asPlanned = { check: plan.check, rank: 1, rankBy: plan.rankBy };
-  out.refused = await worker.rapid(tray, plan.sequences[0].order, asPlanned).then(() => 'exported', (e) => e.code);
-  out.rapid = (await worker.rapid(tray, plan.sequences[0].order, { ...asPlanned, allowUnsafe: true })).split('\n').slice(0, 2).join('\n');
+  out.exported = await worker.rapid(tray, plan.sequences[0].order, asPlanned).then((t) => t.split('\n')[1], (e) => e.code);
+  // The tray's first row does not: refused, then exported as a draft.
+  const box = await worker.preset('tray');
+  const boxPlan = await worker.plan(box, { options: { top: 1 } });
+  const boxPlanned = { check: boxPlan.check, rank: 1, rankBy: boxPlan.rankBy };
+  out.refused = await worker.rapid(box, boxPlan.sequences[0].order, boxPlanned).then(() => 'exported', (e) => e.code);
+  out.rapid = (await worker.rapid(box, boxPlan.sequences[0].order, { ...boxPlanned, allowUnsafe: true })).split('\n').slice(0, 2).join('\n');
 } catch (e) {
   out.failed = `${e.name}: ${e.message}`;
 }
