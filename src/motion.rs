@@ -103,6 +103,9 @@ struct Part {
     on_bench: bool,
 }
 
+/// A figure per part of the arm and tool (mm): [`ARM`]'s links in order, then the tool.
+type Bounds = [f64; 8];
+
 /// Each obstacle's frame and box in one state of the carton.
 type Placed = Vec<(Frame, Aabb)>;
 
@@ -335,24 +338,29 @@ impl<'a> Scene<'a> {
         out
     }
 
-    /// How far any point of the arm and tool can move between joints `a` and `b` (mm), the
-    /// joints moving together: the farthest a hull vertex moves (a body's farthest-moving point is
-    /// a vertex, the move being affine in the point), plus what a rounding turns through, plus
-    /// the bow of a turn off its chord (r θ² / 8 for r up to [`SPAN`]).
-    fn motion_bound(&self, a: &[f64; 6], b: &[f64; 6]) -> f64 {
+    /// How far any point of each part of the arm and tool can move between joints `a` and `b`
+    /// (mm), the joints moving together: the farthest one of its hull vertices moves (a body's
+    /// farthest-moving point is a vertex, the move being affine in the point), plus what its
+    /// rounding turns through, plus the bow of a turn off its chord (r θ² / 8 for r up to
+    /// [`SPAN`]), θ summing the joints that carry the part (none for the base, all six for the
+    /// tool).
+    fn motion_bound(&self, a: &[f64; 6], b: &[f64; 6]) -> Bounds {
         self.motion_bound_posed(a, b, &self.part_frames(a), &self.part_frames(b))
     }
 
     /// [`motion_bound`](Self::motion_bound) with the parts already posed at `a` and `b`.
-    fn motion_bound_posed(&self, a: &[f64; 6], b: &[f64; 6], fa: &[Frame; 8], fb: &[Frame; 8]) -> f64 {
-        let turn: f64 = a.iter().zip(b).map(|(x, y)| (x - y).abs().to_radians()).sum();
-        let mut far = 0.0f64;
-        for ((p, x), y) in self.parts.iter().zip(fa).zip(fb) {
+    fn motion_bound_posed(&self, a: &[f64; 6], b: &[f64; 6], fa: &[Frame; 8], fb: &[Frame; 8]) -> Bounds {
+        let mut out = [0.0; 8];
+        for (k, ((p, x), y)) in self.parts.iter().zip(fa).zip(fb).enumerate() {
+            // Link k rides on joints 1..k; the tool (the last part) on all six.
+            let turn: f64 = a.iter().zip(b).take(k.min(6)).map(|(x, y)| (x - y).abs().to_radians()).sum();
+            let mut far = 0.0f64;
             for v in &p.points {
                 far = far.max((x.point(*v) - y.point(*v)).length() + p.rounding * turn);
             }
+            out[k] = far + SPAN * turn * turn / 8.0;
         }
-        far + SPAN * turn * turn / 8.0
+        out
     }
 
     /// Every obstacle placed with the panels at `frames`: its frame and its box.
@@ -369,7 +377,7 @@ impl<'a> Scene<'a> {
     /// The first body that comes closer than `need` (mm) at joints `q` with the obstacles
     /// `placed`: the part, what it meets and how close it comes (negative: into it); else the
     /// least clearance beyond `need`.
-    fn clearance(&self, q: &[f64; 6], placed: &Placed, need: f64, held: u128) -> Result<f64, String> {
+    fn clearance(&self, q: &[f64; 6], placed: &Placed, need: &Bounds, held: u128) -> Result<f64, String> {
         self.clearance_posed(&self.part_frames(q), placed, need, held)
     }
 
@@ -378,11 +386,11 @@ impl<'a> Scene<'a> {
         &self,
         posed: &[Frame; 8],
         placed: &Placed,
-        need: f64,
+        need: &Bounds,
         held: u128,
     ) -> Result<f64, String> {
         let mut least = f64::INFINITY;
-        for (part, pf) in self.parts.iter().zip(posed) {
+        for ((part, pf), &need) in self.parts.iter().zip(posed).zip(need) {
             let pb = Aabb::of(part.points.iter().map(|v| pf.point(*v)));
             if part.on_bench {
                 let z = pb.min.z - part.rounding;
@@ -456,9 +464,10 @@ impl<'a> Scene<'a> {
         let n = (max_step(a, b) / JOINT_STEP).ceil().max(1.0) as usize;
         let at =
             |k: usize| -> [f64; 6] { std::array::from_fn(|j| a[j] + (b[j] - a[j]) * k as f64 / n as f64) };
-        let step = self.motion_bound(a, &at(1)).max(self.motion_bound(b, &at(n - 1)));
+        let (s0, s1) = (self.motion_bound(a, &at(1)), self.motion_bound(b, &at(n - 1)));
+        let need: Bounds = std::array::from_fn(|k| CLEARANCE + 0.5 * s0[k].max(s1[k]));
         for k in 0..=n {
-            self.clearance(&at(k), placed, CLEARANCE + 0.5 * step, 0)?;
+            self.clearance(&at(k), placed, &need, 0)?;
         }
         Ok(())
     }
@@ -515,7 +524,7 @@ impl<'a> Scene<'a> {
         for q0 in self.solutions(&path.stations[0].tcp, near) {
             // A first look at the approach pose alone (the full test, with the sampling bound,
             // comes once the next station is solved).
-            if let Err(why) = self.clearance(&q0, &path.states[0], CLEARANCE, path.held) {
+            if let Err(why) = self.clearance(&q0, &path.states[0], &[CLEARANCE; 8], path.held) {
                 if best.reached == 0 {
                     best.why = format!("at {} {why}", path.stations[0].at);
                 }
@@ -526,21 +535,19 @@ impl<'a> Scene<'a> {
             let failed = (|| -> Result<(), Stop> {
                 // Station k's clearance is checked once k + 1 is solved: the sampling bound
                 // takes the larger step on either side.
-                let mut before = 0.0;
+                let mut before: Bounds = [0.0; 8];
                 // The parts posed at each station, posed once.
                 let mut posed = vec![self.part_frames(&joints[0])];
-                let check = |k: usize,
-                             bound: f64,
-                             least: &mut f64,
-                             posed: &[[Frame; 8]]|
-                 -> Result<(), Stop> {
-                    let s = &path.stations[k];
-                    let c = self
-                        .clearance_posed(&posed[k], &path.states[s.state], CLEARANCE + 0.5 * bound, path.held)
-                        .map_err(|why| Stop { reached: k, why: format!("at {} {why}", s.at) })?;
-                    *least = least.min(c);
-                    Ok(())
-                };
+                let check =
+                    |k: usize, bound: Bounds, least: &mut f64, posed: &[[Frame; 8]]| -> Result<(), Stop> {
+                        let s = &path.stations[k];
+                        let need: Bounds = std::array::from_fn(|p| CLEARANCE + 0.5 * bound[p]);
+                        let c = self
+                            .clearance_posed(&posed[k], &path.states[s.state], &need, path.held)
+                            .map_err(|why| Stop { reached: k, why: format!("at {} {why}", s.at) })?;
+                        *least = least.min(c);
+                        Ok(())
+                    };
                 for k in 1..path.stations.len() {
                     let s = &path.stations[k];
                     let prev = joints[k - 1];
@@ -573,7 +580,7 @@ impl<'a> Scene<'a> {
                     joints.push(q);
                     posed.push(self.part_frames(&q));
                     let after = self.motion_bound_posed(&prev, &q, &posed[k - 1], &posed[k]);
-                    check(k - 1, f64::max(before, after), &mut least, &posed)?;
+                    check(k - 1, std::array::from_fn(|p| before[p].max(after[p])), &mut least, &posed)?;
                     before = after;
                 }
                 check(joints.len() - 1, before, &mut least, &posed)

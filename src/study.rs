@@ -298,7 +298,7 @@ pub fn csv(study: &Study) -> String {
 pub fn svg(study: &Study) -> String {
     let n = study.rows.len().max(1);
     let (left, top, bar, height) = (60.0, 30.0, 18.0, 240.0);
-    let width = left + n as f64 * bar * 2.5 + 20.0;
+    let width = left + n as f64 * bar * 2.5 + 110.0;
     let most =
         study.rows.iter().filter_map(|r| r.paper_attempts.max(r.our_attempts)).max().unwrap_or(1).max(10);
     let decades = (most as f64).log10().ceil().max(1.0);
@@ -306,7 +306,7 @@ pub fn svg(study: &Study) -> String {
     let mut s = format!(
         "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{width:.0}\" height=\"{:.0}\" \
          font-family=\"sans-serif\" font-size=\"10\">\n",
-        top + height + 110.0
+        top + height + 150.0
     );
     s += "<text x=\"10\" y=\"16\" font-size=\"12\">Attempts to the first sequence that runs \
           (log scale): grey the paper's ranking, blue ours; x: none runs</text>\n";

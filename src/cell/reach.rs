@@ -162,6 +162,16 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_support_stands_off_a_corner_so_both_faces_clear() {
+        // A 90° corner: a point r across at depth d clears each face by (d - r) / √2.
+        let d = support_standoff(90.0, 26.0, 30.0, 15.0, 4.0);
+        assert!((d - (26.0 + 4.0 * 2f64.sqrt())).abs() < 1e-9, "{d}");
+        // The body, 30 mm across 15 mm behind the cups, needs less here; nearly flat needs none.
+        assert!(support_standoff(90.0, 0.0, 30.0, 15.0, 4.0) < d);
+        assert_eq!(support_standoff(2.0, 0.0, 0.0, 15.0, 0.0), 0.0);
+    }
+
+    #[test]
     fn arcs_are_sampled_at_most_two_degrees_apart() {
         let a = arc_angles(0.0, 90.0);
         assert_eq!(a.len(), 46);
