@@ -31,7 +31,7 @@ pub enum Criterion {
     OutOfReach,
     /// Ours: the number of folds the cell's robot cannot run as a motion (`crate::motion`: one
     /// joint branch along the whole primitive, every link and the tool clear), each distinct
-    /// fold judged once. Only the native build and the tools module have the motion check.
+    /// fold judged once. The planner's WebAssembly module has no motion check and refuses it.
     Executable,
 }
 

@@ -57,7 +57,8 @@ pub fn plan<R: Reach>(
             ErrorCode::BadOption,
             "rank",
             "executable runs the arm's motion check, which the planner's WebAssembly module leaves \
-             out: rank by outOfReach here, or by executable in the tools module or on the command line",
+             out: rank by outOfReach here, or by executable on the command line (cartonfold plan \
+             --rank executable,aerial,maxDim)",
         ));
     }
     let checker = checker_for(carton, options, Some(Box::new(progress)))?;

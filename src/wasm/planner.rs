@@ -50,7 +50,7 @@ export interface FixtureSpec { id: string; min: [number, number, number]; max: [
 /** Crease angles (degrees): one per crease in `carton.creaseIds` order, or by crease id. */
 export type Angles = number[] | Float64Array | Record<string, number>;
 
-/** `executable` runs the arm's motion check: the tools module and the command line rank by it; this module
+/** `executable` runs the arm's motion check: the command line and the Rust library rank by it; this module
  *  refuses it (code `bad-option`, path `rank`). */
 export type Criterion = "volume" | "maxDim" | "aerial" | "aerialFolds" | "outOfReach" | "executable";
 /** Criteria as one string: up to three names joined by commas (longer lists as an array). */
