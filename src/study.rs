@@ -25,7 +25,7 @@ use crate::export::{export_cell, gofa_program, rapid, ExportOptions};
 use crate::model::{Carton, CreaseId};
 use crate::motion::FoldCache;
 use crate::order::parse_order;
-use crate::plan::PlanOptions;
+use crate::plan::{Plan, PlanOptions};
 use crate::presets::{preset, presets, PresetParams};
 
 /// The sizes of the sweep, as shares of each style's default L, W and H, each with its board
@@ -65,7 +65,8 @@ pub struct StudyRow {
     pub our_attempts: Option<usize>,
     /// The first sequence that runs.
     pub runs: Option<Vec<String>>,
-    /// Our first-ranked sequence's export: `ok` with its sizes, or why it was refused.
+    /// Our first-ranked sequence's export (the paper's first where no listed sequence has all
+    /// its folds run alone): `ok` with its sizes, or why it was refused.
     pub export: String,
     /// Whether the export's RAPID module is ASCII with only predefined zones (true when none).
     pub rapid_clean: bool,
@@ -183,22 +184,42 @@ pub fn study_carton(style: &str, params: &PresetParams) -> Result<Carton, String
     }
 }
 
-/// One carton's row.
-fn study_one(style: &str, params: &PresetParams, tried: usize) -> Result<StudyRow, String> {
-    let carton = study_carton(style, params)?;
+/// How the two rankings fare on one carton (see the module's docs).
+#[derive(Clone, Debug)]
+pub struct Attempts {
+    /// The plan under the paper's ranking, listing the sequences tried.
+    pub plan: Plan,
+    /// The place of the first sequence that runs in the paper's list.
+    pub paper: Option<usize>,
+    /// The place it has under ours.
+    pub ours: Option<usize>,
+    /// Our first-ranked sequence when it is one whose folds all run alone (the paper's first
+    /// such); `None` when no listed sequence has one.
+    pub ours_first: Option<Vec<String>>,
+    /// The first sequence that runs.
+    pub runs: Option<Vec<String>>,
+    /// The distinct folds run as motions.
+    pub folds_run: usize,
+}
+
+/// Tries `carton`'s sequences (its cell must have a robot) in the paper's order, at most
+/// `tried` of them, until one runs as a motion.
+///
+/// # Errors
+/// The plan refuses the carton, or its cell has no robot.
+pub fn attempts(carton: &Carton, tried: usize) -> Result<Attempts, String> {
     let options = PlanOptions { top: tried, budget: crate::plan::MAX_BUDGET, ..PlanOptions::default() };
-    let reach = CellReach { carton: &carton };
-    let plan =
-        crate::search::plan(&carton, &options, &reach, &mut |_| true).map_err(|e| format!("{style}: {e}"))?;
-    let cache = FoldCache::new(&carton).ok_or_else(|| format!("{style}: the cell has no robot"))?;
-    let mut checker = Checker::new(&carton, plan.check.options()).map_err(|e| e.to_string())?;
-    let (mut paper, mut ours, mut alone_before, mut first_alone) = (None, None, 0, None);
-    let mut runs = None;
+    let reach = CellReach { carton };
+    let plan = crate::search::plan(carton, &options, &reach, &mut |_| true).map_err(|e| e.to_string())?;
+    let cache = FoldCache::new(carton).ok_or("the cell has no robot")?;
+    let mut checker = Checker::new(carton, plan.check.options()).map_err(|e| e.to_string())?;
+    let (mut paper, mut ours, mut ours_first, mut runs) = (None, None, None, None);
+    let mut alone_before = 0;
     for (i, s) in plan.sequences.iter().enumerate() {
-        let order: Vec<CreaseId> = parse_order(&carton, &s.order).map_err(|e| e.to_string())?;
+        let order: Vec<CreaseId> = parse_order(carton, &s.order).map_err(|e| e.to_string())?;
         let (alone, whole) = cache.runs(&mut checker, &order);
-        if alone && first_alone.is_none() {
-            first_alone = Some(s.order.clone());
+        if alone && ours_first.is_none() {
+            ours_first = Some(s.order.clone());
         }
         if whole {
             (paper, ours, runs) = (Some(i + 1), Some(alone_before + 1), Some(s.order.clone()));
@@ -208,9 +229,18 @@ fn study_one(style: &str, params: &PresetParams, tried: usize) -> Result<StudyRo
             alone_before += 1;
         }
     }
-    // Our first-ranked sequence: the first whose folds all run alone (else the paper's first:
-    // every sequence then has a fold that does not).
-    let ours_first = first_alone.or_else(|| plan.sequences.first().map(|s| s.order.clone()));
+    Ok(Attempts { folds_run: cache.judged(), plan, paper, ours, ours_first, runs })
+}
+
+/// One carton's row.
+fn study_one(style: &str, params: &PresetParams, tried: usize) -> Result<StudyRow, String> {
+    let carton = study_carton(style, params)?;
+    let Attempts { plan, paper, ours, ours_first, runs, folds_run } =
+        attempts(&carton, tried).map_err(|e| format!("{style}: {e}"))?;
+    // Our first-ranked sequence, or the paper's first when no listed sequence has all its folds
+    // run alone (ours is then one with the fewest that do not, which only the full criterion
+    // finds; the export refuses either).
+    let ours_first = ours_first.or_else(|| plan.sequences.first().map(|s| s.order.clone()));
     let (export, rapid_clean) = match ours_first {
         None => ("no sequence".to_owned(), true),
         Some(order) => {
@@ -244,7 +274,7 @@ fn study_one(style: &str, params: &PresetParams, tried: usize) -> Result<StudyRo
         t: params.t.unwrap_or(0.0),
         sequences: plan.count.clone().unwrap_or_else(|| "unknown".to_owned()),
         listed: plan.sequences.len(),
-        folds_run: cache.judged(),
+        folds_run,
         paper_attempts: paper,
         our_attempts: ours,
         runs,

@@ -297,7 +297,8 @@ fn a_fold_only_the_outside_face_can_make() {
 
 /// Ranked by `executable`, the search runs each distinct fold as a motion once, and each listed
 /// sequence's count is the number of its folds that do not run (recounted fold by fold from the
-/// verdicts). Paper-tray with only its four walls folding keeps the test short (32 folds).
+/// verdicts); the study's shortcut finds the same first sequence, which the paper's ranking
+/// lists third. Paper-tray with only its four walls folding keeps the test short (32 folds).
 #[test]
 fn ranking_by_executable_runs_each_distinct_fold_once() {
     use cartonfold::{Criterion, FoldCache, MotionReach};
@@ -333,6 +334,15 @@ fn ranking_by_executable_runs_each_distinct_fold_once() {
         last = counted;
     }
     println!("rank 1 {:?}: {last} at the last rank", p.sequences[0].order);
+    // The study's shortcut gives the same first sequence: the paper's first whose folds all run
+    // alone is the executable ranking's first (ties broken alike), and it runs.
+    let a = cartonfold::study::attempts(&c, 100).unwrap();
+    assert_eq!(p.sequences[0].metrics.get(Criterion::Executable), Some(0.0));
+    assert_eq!(a.ours_first.as_ref(), Some(&p.sequences[0].order));
+    assert_eq!(a.ours, Some(1));
+    // Here the paper's ranking puts sequences that do not run first (its first runnable is third).
+    assert!(a.paper.unwrap() > 1, "{:?}", a.paper);
+    println!("paper's list: the first that runs is at {:?}; {} folds run", a.paper, a.folds_run);
     // The planner's own reach has no motion check: ranking by executable is refused there.
     let e = cartonfold::plan_with_reach(&c, &options, &cartonfold::CellReach { carton: &c }, &mut |_| true)
         .unwrap_err();
