@@ -519,7 +519,7 @@ function exportOptions(row) {
 const exportCarton = () => state.planCarton ?? state.carton;
 
 /** How many of the best ranks get their robot program checked on their own (each fold run as a
- *  motion takes about a second here); any other row is checked when it is selected. */
+ *  motion: about half a second a row for paper-tray); any other row is checked when it is selected. */
 const VERDICT_ROWS = 10;
 
 /** Checks the best rows' robot programs (the export's own checks: each fold run as a motion,
