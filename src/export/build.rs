@@ -420,6 +420,17 @@ pub fn gofa_program(carton: &Carton, order: &[String], options: &ExportOptions) 
     Ok(program)
 }
 
+/// Crease `c`'s axis in the bench frame, its parent posed at `parent`, at the fold's start.
+fn axis_out(carton: &Carton, c: CreaseId, parent: &Frame) -> AxisOut {
+    let crease = &carton.creases[c.index()];
+    let (a0, a1) = (crease.initial, crease.final_angle);
+    let axis = crease_axis(carton, c, if a0 != 0.0 { a0 } else { a1 });
+    AxisOut {
+        origin: parent.point(axis.point).to_array().map(|v| round(v, 3)),
+        direction: parent.vector(axis.direction).to_array().map(|v| round(v, 6)),
+    }
+}
+
 /// A pose the motion check tracked: the TCP frame `tcp` (bench) with the joints `q` of the branch.
 fn tracked(tcp: &Frame, q: &[f64; 6]) -> Pose {
     Pose {
@@ -458,8 +469,6 @@ fn emit_motion(
     let id = &crease.id;
     let panel = &carton.panels[crease.child.index()].id;
     let parent = frames[crease.parent.index()];
-    let (a0, a1) = (crease.initial, crease.final_angle);
-    let axis = crease_axis(carton, c, if a0 != 0.0 { a0 } else { a1 });
     let dwell = cell.motion.dwell;
     for (k, stage) in m.stages.iter().enumerate() {
         out.extend(vias(id, if k == 0 { first } else { stage.transfer }, robot));
@@ -502,10 +511,7 @@ fn emit_motion(
         out.push(Primitive::Fold {
             crease: id.clone(),
             panel: panel.clone(),
-            axis: AxisOut {
-                origin: parent.point(axis.point).to_array().map(|v| round(v, 3)),
-                direction: parent.vector(axis.direction).to_array().map(|v| round(v, 6)),
-            },
+            axis: axis_out(carton, c, &parent),
             angle: round(stage.to - stage.from, 6),
             from_angle: stage.from,
             segments,
@@ -580,7 +586,6 @@ fn target_by_target(
             unsafe_because: Vec::new(),
         },
     ];
-    let axis = crease_axis(carton, c, if a0 != 0.0 { a0 } else { a1 });
     let pieces = ((a1 - a0).abs() / MAX_SEGMENT).ceil().max(1.0) as usize;
     let segments = (0..pieces)
         .map(|k| {
@@ -597,10 +602,7 @@ fn target_by_target(
     out.push(Primitive::Fold {
         crease: id.clone(),
         panel,
-        axis: AxisOut {
-            origin: parent.point(axis.point).to_array().map(|v| round(v, 3)),
-            direction: parent.vector(axis.direction).to_array().map(|v| round(v, 6)),
-        },
+        axis: axis_out(carton, c, &parent),
         angle: round(a1 - a0, 6),
         from_angle: a0,
         segments,
