@@ -313,6 +313,15 @@ impl Outcome {
 /// The most path creases a child may have for [`Search::aerial_cases`] to keep its answers.
 const AERIAL_KEPT_DEPTH: usize = 6;
 
+/// A cover of the bound's that no folds make (some chosen panel cannot move): more than any real
+/// one (at most 64 folds) and, summed over 65 panels, far within a `u64`.
+const NEVER: u32 = u32::MAX / 4;
+
+/// A cover from the sum of shares [`Search::share`] keeps: `NEVER` where any share is.
+fn cover_of(sum: u64) -> u32 {
+    u32::try_from(sum).map_or(NEVER, |s| s.min(NEVER))
+}
+
 /// Whether a fold is aerial, over the states in which it can happen.
 #[derive(Clone, Copy)]
 enum Aerial {
@@ -397,7 +406,7 @@ struct Search<'a, R: Reach + ?Sized> {
     blocked_sets: Option<&'static str>,
     /// The bound's lists, kept between calls: the panels that may move with their figures,
     /// the covers, each panel's cover below it.
-    scratch: (Vec<(i128, usize)>, Vec<u32>, Vec<u32>),
+    scratch: (Vec<(i128, usize)>, Vec<u32>, Vec<u64>),
     /// Per panel at most [`AERIAL_KEPT_DEPTH`] creases deep, by the folded states of its path
     /// creases: [`Self::aerial_cases`]'s answer for the crease above it, once known.
     aerial_kept: Vec<[Option<Aerial>; 1 << AERIAL_KEPT_DEPTH]>,
@@ -1095,26 +1104,35 @@ impl<'a, R: Reach + ?Sized> Search<'a, R> {
                     j -= 1;
                 }
             }
-            // A cover is a pass over the crease tree, one per unmoved panel.
-            self.checker.meter.spend((unmoved.len() * (carton.creases.len() + 1) * 6) as u64);
             // The folds to move the first j panels, for j = 1, 2, ...
             let below = self.tight_below(tight_here);
-            let mut chosen = 0u128;
             covers.clear();
-            // Each panel's cover of its subtree: choosing a panel changes only those of the
-            // panels above it, recomputed from their children's.
+            // Each panel's cover of its subtree, as the sum of its child creases' shares (see
+            // [`Self::share`]; at least `NEVER` means none): choosing a panel changes its own
+            // share and, while they change, those of the panels above it, one step each.
             under.clear();
             under.resize(carton.panels.len(), 0);
+            let mut chosen = 0u128;
+            let mut steps = 0u64;
             for &(_, p) in &unmoved {
+                let mut x = p;
+                let before = self.share(x, chosen, open, &below, &under);
                 chosen |= bit(p);
-                let mut at = carton.panels[p].parent_crease;
-                while let Some(y) = at {
-                    let q = carton.creases[y.index()].parent;
-                    under[q.index()] = self.cover(q, chosen, open, &below, &under);
-                    at = carton.panels[q.index()].parent_crease;
+                let mut after = self.share(x, chosen, open, &below, &under);
+                let mut was = before;
+                while was != after {
+                    let Some(y) = carton.panels[x].parent_crease else { break };
+                    steps += 1;
+                    let q = carton.creases[y.index()].parent.index();
+                    let old = self.share(q, chosen, open, &below, &under);
+                    under[q] = under[q] - u64::from(was) + u64::from(after);
+                    let new = self.share(q, chosen, open, &below, &under);
+                    (x, was, after) = (q, old, new);
                 }
-                covers.push(under[carton.base.index()]);
+                covers.push(cover_of(under[carton.base.index()]));
             }
+            // A step is one panel's share recomputed.
+            self.checker.meter.spend(6 * (steps + unmoved.len() as u64));
             let mut j = 0;
             for m in 1..rest {
                 while j < covers.len() && covers[j] <= m {
@@ -1143,20 +1161,15 @@ impl<'a, R: Reach + ?Sized> Search<'a, R> {
         below
     }
 
-    /// The fewest folds that move every panel in `chosen` below panel `q`: each needs a folded
-    /// crease on its path, and folding crease x takes `below[x]` folds before it. `under` holds
-    /// the same figure for each child panel not chosen.
-    fn cover(&self, q: PanelId, chosen: u128, open: u64, below: &[u32], under: &[u32]) -> u32 {
-        const NEVER: u32 = u32::MAX / 4;
-        let carton = self.carton;
-        let mut total = 0u32;
-        for &y in &self.children[q.index()] {
-            let child = carton.creases[y.index()].child.index();
-            let deeper = if has(chosen, child) { NEVER } else { under[child] };
-            let here = if open & y.bit() != 0 { 1 + below[y.index()] } else { NEVER };
-            total = total.saturating_add(deeper.min(here)).min(NEVER);
-        }
-        total
+    /// The share of panel `x` in its parent's cover: the fewest folds that move every panel in
+    /// `chosen` in `x`'s subtree, by folding the crease above `x` (which takes `below` of it
+    /// first) or, where `x` is not chosen itself, by what its own cover takes (`under[x]`, the
+    /// sum of its children's shares). Never more than [`NEVER`]: no fold can.
+    fn share(&self, x: usize, chosen: u128, open: u64, below: &[u32], under: &[u64]) -> u32 {
+        let Some(y) = self.carton.panels[x].parent_crease else { return cover_of(under[x]) };
+        let deeper = if has(chosen, x) { NEVER } else { cover_of(under[x]) };
+        let here = if open & y.bit() != 0 { 1 + below[y.index()] } else { NEVER };
+        deeper.min(here)
     }
 
     /// How the fold of the crease above `child` is, over every state that folds some of
