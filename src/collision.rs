@@ -1371,6 +1371,7 @@ pub(crate) fn bit(p: usize) -> u128 {
 }
 
 /// The extent of `points` along unit `d`.
+#[cfg(not(target_arch = "wasm32"))]
 fn extent(points: &[DVec3], d: DVec3) -> (f64, f64) {
     // Plain comparisons: f64::min/max are libm calls on wasm32 (NaN rules), and these run hot.
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
@@ -1384,6 +1385,23 @@ fn extent(points: &[DVec3], d: DVec3) -> (f64, f64) {
         }
     }
     (lo, hi)
+}
+
+/// [`extent`] on wasm32, with the same comparisons: V8 compiles a float `select` to a branch on
+/// x64, and the branches of this loop (once per corner and axis, the separating-axis test's inner
+/// loop) mispredict; SIMD's `pmin` and `pmax` are those comparisons (`b < a ? b : a` and
+/// `a < b ? b : a`, NaNs and signed zeros alike) as one instruction each, used here on one lane.
+#[cfg(target_arch = "wasm32")]
+#[target_feature(enable = "simd128")]
+fn extent(points: &[DVec3], d: DVec3) -> (f64, f64) {
+    use core::arch::wasm32::{f64x2_extract_lane, f64x2_pmax, f64x2_pmin, f64x2_splat};
+    let (mut lo, mut hi) = (f64x2_splat(f64::INFINITY), f64x2_splat(f64::NEG_INFINITY));
+    for p in points {
+        let x = f64x2_splat(p.dot(d));
+        lo = f64x2_pmin(lo, x);
+        hi = f64x2_pmax(hi, x);
+    }
+    (f64x2_extract_lane::<0>(lo), f64x2_extract_lane::<0>(hi))
 }
 
 /// A corner's height above a fixed plane while it turns about an axis: K + A cos φ + B sin φ.
