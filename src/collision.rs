@@ -290,14 +290,8 @@ impl View {
     /// The box around the panels `include` picks (by index): its low and high corners.
     #[must_use]
     pub fn hull(&self, include: impl Fn(usize) -> bool) -> (DVec3, DVec3) {
-        let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
-        for (i, b) in self.panel_boxes.iter().enumerate() {
-            if include(i) {
-                lo = lo.min(b.min);
-                hi = hi.max(b.max);
-            }
-        }
-        (lo, hi)
+        let h = Aabb::hull(&self.panel_boxes, include);
+        (h.min, h.max)
     }
 
     /// Panel `p`'s prism box: its low and high corners.
@@ -1329,6 +1323,8 @@ impl<'a> Checker<'a> {
 /// ones) with a solid whose box
 /// in `view` meets one of the moving solids' swept `cylinders`, as a bit mask over panels. No
 /// other panel can be touched.
+// On wasm32 with SIMD, so that the box tests inline (see `Aabb::overlaps`).
+#[cfg_attr(target_arch = "wasm32", target_feature(enable = "simd128"))]
 fn candidates(
     panel_solids: &[std::ops::Range<usize>],
     skip: u128,

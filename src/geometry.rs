@@ -214,18 +214,76 @@ pub struct Aabb {
 }
 
 impl Aabb {
+    /// The box holding nothing: its union with any box is that box.
+    pub(crate) const EMPTY: Aabb =
+        Aabb { min: DVec3::splat(f64::INFINITY), max: DVec3::splat(f64::NEG_INFINITY) };
+
     /// The box of `points`.
     pub(crate) fn of(points: impl Iterator<Item = DVec3>) -> Self {
-        let mut a = Aabb { min: DVec3::splat(f64::INFINITY), max: DVec3::splat(f64::NEG_INFINITY) };
+        let mut a = Self::EMPTY;
         for p in points {
             a.min = DVec3::select(p.cmplt(a.min), p, a.min);
             a.max = DVec3::select(p.cmpgt(a.max), p, a.max);
         }
         a
     }
+
+    /// The union of the boxes `include` takes (by index), componentwise `b < a ? b : a` for the
+    /// low corner and `a < b ? b : a` for the high one.
+    #[cfg(not(target_arch = "wasm32"))]
+    pub(crate) fn hull(boxes: &[Aabb], include: impl Fn(usize) -> bool) -> Aabb {
+        let mut h = Self::EMPTY;
+        for (i, b) in boxes.iter().enumerate() {
+            if include(i) {
+                h.min = DVec3::select(b.min.cmplt(h.min), b.min, h.min);
+                h.max = DVec3::select(h.max.cmplt(b.max), b.max, h.max);
+            }
+        }
+        h
+    }
+
+    /// [`Self::hull`] on wasm32, in SIMD lanes: the same comparisons as SIMD's `pmin`
+    /// (`b < a ? b : a`) and `pmax` (`a < b ? b : a`), one instruction each, where scalar
+    /// compare-and-select code ran at 4× native in V8 (measured: the state figures of
+    /// fefco-0427's search). The boxes are bit for bit the native ones.
+    #[cfg(target_arch = "wasm32")]
+    #[target_feature(enable = "simd128")]
+    pub(crate) fn hull(boxes: &[Aabb], include: impl Fn(usize) -> bool) -> Aabb {
+        use core::arch::wasm32::{f64x2, f64x2_extract_lane, f64x2_pmax, f64x2_pmin, f64x2_splat};
+        let (mut lo_xy, mut lo_z) = (f64x2_splat(f64::INFINITY), f64x2_splat(f64::INFINITY));
+        let (mut hi_xy, mut hi_z) = (f64x2_splat(f64::NEG_INFINITY), f64x2_splat(f64::NEG_INFINITY));
+        for (i, b) in boxes.iter().enumerate() {
+            if include(i) {
+                lo_xy = f64x2_pmin(lo_xy, f64x2(b.min.x, b.min.y));
+                lo_z = f64x2_pmin(lo_z, f64x2_splat(b.min.z));
+                hi_xy = f64x2_pmax(hi_xy, f64x2(b.max.x, b.max.y));
+                hi_z = f64x2_pmax(hi_z, f64x2_splat(b.max.z));
+            }
+        }
+        let lane = |xy, z| {
+            DVec3::new(f64x2_extract_lane::<0>(xy), f64x2_extract_lane::<1>(xy), f64x2_extract_lane::<0>(z))
+        };
+        Aabb { min: lane(lo_xy, lo_z), max: lane(hi_xy, hi_z) }
+    }
     /// Whether the boxes come within `margin` of each other.
+    #[cfg(not(target_arch = "wasm32"))]
     pub(crate) fn overlaps(&self, o: &Aabb, margin: f64) -> bool {
         (self.min - margin).cmple(o.max).all() && (o.min - margin).cmple(self.max).all()
+    }
+
+    /// [`Self::overlaps`] on wasm32: the same six subtractions and comparisons in three SIMD
+    /// ones (x and y of either box, then both z), and no branch between them. The broad phase
+    /// runs it for every candidate pair of every fold check (a quarter of fefco-0427's plan).
+    #[cfg(target_arch = "wasm32")]
+    #[target_feature(enable = "simd128")]
+    #[inline]
+    pub(crate) fn overlaps(&self, o: &Aabb, margin: f64) -> bool {
+        use core::arch::wasm32::{f64x2, f64x2_le, f64x2_splat, f64x2_sub, i64x2_all_true, v128_and};
+        let m = f64x2_splat(margin);
+        let xy = f64x2_le(f64x2_sub(f64x2(self.min.x, self.min.y), m), f64x2(o.max.x, o.max.y));
+        let yx = f64x2_le(f64x2_sub(f64x2(o.min.x, o.min.y), m), f64x2(self.max.x, self.max.y));
+        let z = f64x2_le(f64x2_sub(f64x2(self.min.z, o.min.z), m), f64x2(o.max.z, self.max.z));
+        i64x2_all_true(v128_and(v128_and(xy, yx), z))
     }
 }
 
