@@ -1383,10 +1383,11 @@ fn extent(points: &[DVec3], d: DVec3) -> (f64, f64) {
     (lo, hi)
 }
 
-/// [`extent`] on wasm32, with the same comparisons: V8 compiles a float `select` to a branch on
-/// x64, and the branches of this loop (once per corner and axis, the separating-axis test's inner
-/// loop) mispredict; SIMD's `pmin` and `pmax` are those comparisons (`b < a ? b : a` and
-/// `a < b ? b : a`, NaNs and signed zeros alike) as one instruction each, used here on one lane.
+/// [`extent`] on wasm32, with the same comparisons. The scalar loop (once per corner and axis:
+/// the separating-axis test's inner loop) took about twice its native time in V8; SIMD's
+/// `pmin` and `pmax` are its comparisons (`b < a ? b : a` and `a < b ? b : a`, NaNs and signed
+/// zeros alike) as one instruction each, used on one lane. Measured in node: the corpus hex box
+/// (its overlaps' depths) plans in 0.43 ms instead of 0.64.
 #[cfg(target_arch = "wasm32")]
 #[target_feature(enable = "simd128")]
 fn extent(points: &[DVec3], d: DVec3) -> (f64, f64) {

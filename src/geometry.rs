@@ -243,9 +243,9 @@ impl Aabb {
     }
 
     /// [`Self::hull`] on wasm32, in SIMD lanes: the same comparisons as SIMD's `pmin`
-    /// (`b < a ? b : a`) and `pmax` (`a < b ? b : a`), one instruction each, where scalar
-    /// compare-and-select code ran at 4× native in V8 (measured: the state figures of
-    /// fefco-0427's search). The boxes are bit for bit the native ones.
+    /// (`b < a ? b : a`) and `pmax` (`a < b ? b : a`), one instruction each, so the boxes are
+    /// bit for bit the native ones. (With `f64::min`, a libm call on wasm32, the state figures
+    /// of fefco-0427's search took four times their native time in V8.)
     #[cfg(target_arch = "wasm32")]
     #[target_feature(enable = "simd128")]
     pub(crate) fn hull(boxes: &[Aabb], include: impl Fn(usize) -> bool) -> Aabb {

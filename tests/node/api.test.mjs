@@ -108,6 +108,10 @@ test('plan equals the native CLI JSON', () => {
     ['pentagon-box', { top: 10 }, ['--top', '10']],
     ['lidded-tray', { maxStates: 4000, top: 5 }, ['--max-states', '4000', '--top', '5']],
     ['lidded-tray', { maxStates: 4000, live: false, top: 5, budget: 3e9 }, ['--max-states', '4000', '--no-live', '--top', '5', '--budget', '3000000000']],
+    // Independent groups and the bound's covers; every box, extent and box test of these runs
+    // in the wasm32 SIMD lanes.
+    ['shelf-display', { top: 10 }, ['--top', '10']],
+    ['header-display', { top: 10, rank: 'maxDim,aerial' }, ['--top', '10', '--rank', 'maxDim,aerial']],
   ]) {
     const c = new Carton(preset(name));
     const plan = c.plan(options);

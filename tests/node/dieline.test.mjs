@@ -45,6 +45,16 @@ test('files other tools wrote import in wasm exactly as natively, warnings inclu
     assert.ok(carton.importWarnings.length > 0, file);
     carton.free();
   }
+  // A file whose folded state overlaps plans the same too: its overlaps and their depths (the
+  // separating-axis extents, in SIMD lanes on wasm32) to the last bit.
+  const hex = fileURLToPath(new URL('fold/rabbitear_hex-box-new.fold', corpus));
+  const box = await importCarton(readFileSync(hex, 'utf8'), 'fold', { scale: 0.5, thickness: 0.5 });
+  const planned = box.plan({ top: 10 });
+  assert.equal(planned.finalOverlaps.length, 24);
+  const cliPlan = JSON.parse(cli('plan', hex, '--scale', '0.5', '--thickness', '0.5', '--top', '10'));
+  // (The command line names the carton after its file; an imported text has no file name.)
+  assert.equal(JSON.stringify({ ...planned, carton: 'hex' }), JSON.stringify({ ...cliPlan, carton: 'hex' }));
+  box.free();
   // Without a unit, a unitless FOLD file is refused with the code the page asks on.
   await assert.rejects(() => importCarton(readFileSync(new URL('fold/edemaine_cube-cp.fold', corpus), 'utf8'), 'fold'), (e) => e.code === 'unit');
 });
