@@ -23,6 +23,11 @@ pub struct Subtree {
     table: Vec<[u8; 4]>,
     /// How many of its sets its own search reached.
     reached: usize,
+    /// `creases` as runs of consecutive bits, for [`Subtree::place`]: each run's first bit, its
+    /// bits shifted down to bit 0, and where in the place they go. A subtree's creases are
+    /// usually one or two runs (a flap's creases are listed together), so a place takes a step
+    /// per run, not per crease.
+    runs: Vec<(u32, u64, u32)>,
 }
 
 /// A set the subtree's own search never reached.
@@ -57,21 +62,35 @@ impl Subtree {
 
     /// The subtree's creases folded in `mask`, packed into the low bits in crease order.
     fn place(&self, mask: u64) -> usize {
-        let (mut rest, mut out, mut bit) = (self.creases, 0, 1);
+        let packed = self.runs.iter().fold(0, |out, &(first, bits, at)| out | (mask >> first & bits) << at);
+        // At most MAX_SUBTREE_CREASES bits.
+        packed as usize
+    }
+
+    /// `creases` as runs of consecutive bits (see [`Subtree::runs`]).
+    fn runs(creases: u64) -> Vec<(u32, u64, u32)> {
+        let (mut runs, mut rest, mut at) = (Vec::new(), creases, 0);
         while rest != 0 {
-            if mask & rest & rest.wrapping_neg() != 0 {
-                out |= bit;
-            }
-            (rest, bit) = (rest & (rest - 1), bit << 1);
+            let first = rest.trailing_zeros();
+            let len = (!(rest >> first)).trailing_zeros();
+            let bits = u64::MAX >> (64 - len);
+            runs.push((first, bits, at));
+            rest &= !(bits << first);
+            at += len;
         }
-        out
+        runs
     }
 
     /// The subtree of `creases` whose reachable sets complete as `to_go` says.
     fn new(roots: Vec<CreaseId>, creases: u64, to_go: Vec<(u64, ToGo)>) -> Subtree {
         let n = creases.count_ones();
-        let mut out =
-            Subtree { roots, creases, table: vec![[UNREACHED, 0, 0, 0]; 1 << n], reached: to_go.len() };
+        let mut out = Subtree {
+            roots,
+            creases,
+            table: vec![[UNREACHED, 0, 0, 0]; 1 << n],
+            reached: to_go.len(),
+            runs: Self::runs(creases),
+        };
         for (mask, v) in to_go {
             // At most MAX_SUBTREE_CREASES folds to go: each figure fits a byte.
             let entry = match v {
@@ -209,4 +228,50 @@ fn fewest_aerial(carton: &Carton, checker: &mut Checker<'_>, creases: u64, side:
         };
     }
     states.into_iter().zip(best).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Subtree;
+
+    /// The places by runs are the creases' bits of the mask packed one by one, in crease order.
+    #[test]
+    fn a_place_by_runs_packs_the_creases_bits_in_order() {
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed
+        };
+        for round in 0..2000 {
+            // Up to MAX_SUBTREE_CREASES creases anywhere in 64 bits, in runs or scattered; the
+            // top and bottom bits too.
+            let mut creases = match round % 4 {
+                0 => next() & next() & next(),
+                1 => (next() & 0xfff) << (next() % 52),
+                2 => 1 << 63 | 1 | (next() & 0x0f0f << 8),
+                _ => next() & next(),
+            };
+            while creases.count_ones() > super::MAX_SUBTREE_CREASES {
+                creases &= creases - 1;
+            }
+            let subtree = Subtree {
+                roots: Vec::new(),
+                creases,
+                table: Vec::new(),
+                reached: 0,
+                runs: Subtree::runs(creases),
+            };
+            let mask = next();
+            let (mut rest, mut one_by_one, mut bit) = (creases, 0usize, 1usize);
+            while rest != 0 {
+                if mask & rest & rest.wrapping_neg() != 0 {
+                    one_by_one |= bit;
+                }
+                (rest, bit) = (rest & (rest - 1), bit << 1);
+            }
+            assert_eq!(subtree.place(mask), one_by_one, "creases {creases:#x}, mask {mask:#x}");
+        }
+    }
 }
