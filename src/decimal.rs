@@ -83,13 +83,7 @@ mod tests {
 
     #[test]
     fn num_writes_what_display_writes() {
-        let mut state = 0x9e37_79b9_7f4a_7c15u64;
-        let mut next = || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            state
-        };
+        let mut next = crate::testing::xorshift(0x9e37_79b9_7f4a_7c15);
         let special = [0.0, -0.0, 1.0, 300.0, 0.1, 1e21, 1e22, 1.5e-7, 123456.789, 1e-300, 5e-324, f64::MAX];
         for x in special {
             assert_eq!(Num(x).to_string(), format!("{x}"));

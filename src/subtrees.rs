@@ -237,13 +237,7 @@ mod tests {
     /// The places by runs are the creases' bits of the mask packed one by one, in crease order.
     #[test]
     fn a_place_by_runs_packs_the_creases_bits_in_order() {
-        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
-        let mut next = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            seed
-        };
+        let mut next = crate::testing::xorshift(0x9e37_79b9_7f4a_7c15);
         for round in 0..2000 {
             // Up to MAX_SUBTREE_CREASES creases anywhere in 64 bits, in runs or scattered; the
             // top and bottom bits too.
