@@ -43,20 +43,6 @@ mod subtrees;
 mod wasm;
 mod work;
 
-/// What the unit tests share.
-#[cfg(test)]
-mod testing {
-    /// A xorshift generator from `seed` (not 0): the same numbers on every run and target.
-    pub(crate) fn xorshift(mut seed: u64) -> impl FnMut() -> u64 {
-        move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            seed
-        }
-    }
-}
-
 pub use bodies::{Body, FoldCollision};
 pub use cell::arm::{Hull, ARM, FLANGE_TO_WRIST, LIMITS as JOINT_LIMITS};
 pub use cell::ik::{
@@ -158,4 +144,18 @@ pub fn plan_with_reach<R: Reach>(
     progress: &mut dyn FnMut(Progress) -> bool,
 ) -> Result<Plan, Error> {
     search::plan(carton, options, reach, progress)
+}
+
+/// What the unit tests share.
+#[cfg(test)]
+mod testing {
+    /// A xorshift generator from `seed` (not 0): the same numbers on every run and target.
+    pub(crate) fn xorshift(mut seed: u64) -> impl FnMut() -> u64 {
+        move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed
+        }
+    }
 }
