@@ -265,6 +265,7 @@ impl Aabb {
         };
         Aabb { min: lane(lo_xy, lo_z), max: lane(hi_xy, hi_z) }
     }
+
     /// Whether the boxes come within `margin` of each other.
     #[cfg(not(target_arch = "wasm32"))]
     pub(crate) fn overlaps(&self, o: &Aabb, margin: f64) -> bool {
