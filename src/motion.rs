@@ -106,6 +106,17 @@ struct Part {
 /// A figure per part of the arm and tool (mm): [`ARM`]'s links in order, then the tool.
 type Bounds = [f64; 8];
 
+/// The clearance each part needs where its sampled poses are up to `step` apart (mm): the
+/// [`CLEARANCE`] plus half the step, the farthest a point between two samples is from both.
+fn need(step: &Bounds) -> Bounds {
+    std::array::from_fn(|k| CLEARANCE + 0.5 * step[k])
+}
+
+/// The larger step of each part, on either side of a sample.
+fn larger(a: &Bounds, b: &Bounds) -> Bounds {
+    std::array::from_fn(|k| a[k].max(b[k]))
+}
+
 /// Each obstacle's frame and box in one state of the carton.
 type Placed = Vec<(Frame, Aabb)>;
 
@@ -465,7 +476,7 @@ impl<'a> Scene<'a> {
         let at =
             |k: usize| -> [f64; 6] { std::array::from_fn(|j| a[j] + (b[j] - a[j]) * k as f64 / n as f64) };
         let (s0, s1) = (self.motion_bound(a, &at(1)), self.motion_bound(b, &at(n - 1)));
-        let need: Bounds = std::array::from_fn(|k| CLEARANCE + 0.5 * s0[k].max(s1[k]));
+        let need = need(&larger(&s0, &s1));
         for k in 0..=n {
             self.clearance(&at(k), placed, &need, 0)?;
         }
@@ -541,9 +552,8 @@ impl<'a> Scene<'a> {
                 let check =
                     |k: usize, bound: Bounds, least: &mut f64, posed: &[[Frame; 8]]| -> Result<(), Stop> {
                         let s = &path.stations[k];
-                        let need: Bounds = std::array::from_fn(|p| CLEARANCE + 0.5 * bound[p]);
                         let c = self
-                            .clearance_posed(&posed[k], &path.states[s.state], &need, path.held)
+                            .clearance_posed(&posed[k], &path.states[s.state], &need(&bound), path.held)
                             .map_err(|why| Stop { reached: k, why: format!("at {} {why}", s.at) })?;
                         *least = least.min(c);
                         Ok(())
@@ -580,7 +590,7 @@ impl<'a> Scene<'a> {
                     joints.push(q);
                     posed.push(self.part_frames(&q));
                     let after = self.motion_bound_posed(&prev, &q, &posed[k - 1], &posed[k]);
-                    check(k - 1, std::array::from_fn(|p| before[p].max(after[p])), &mut least, &posed)?;
+                    check(k - 1, larger(&before, &after), &mut least, &posed)?;
                     before = after;
                 }
                 check(joints.len() - 1, before, &mut least, &posed)
