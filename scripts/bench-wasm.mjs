@@ -3,7 +3,8 @@
 // cases it plans the presets paper-tray, tray and lidded-tray; each case is { name, spec,
 // options } (a carton spec and JS plan options), and `memory` is the instance's linear memory
 // after its plans (it only grows: with one case per process, that plan's peak). Prints one JSON
-// object on stdout. `warm: false` skips the warm-up plan (for plans timed once).
+// object on stdout, with the version of the node that ran it (`node`). `warm: false` skips the
+// warm-up plan (for plans timed once).
 import { readFileSync } from 'node:fs';
 import { gzipSync } from 'node:zlib';
 import { initSync, Carton, preset } from '../www/pkg/cartonfold.js';
@@ -47,7 +48,7 @@ if (!request.cases) {
     plans.push({ name, ms: time(carton, undefined) });
     carton.free();
   }
-  console.log(JSON.stringify({ wasmBytes: bytes.length, gzipBytes: gzipSync(bytes, { level: 9 }).length, plans }));
+  console.log(JSON.stringify({ node: process.version, wasmBytes: bytes.length, gzipBytes: gzipSync(bytes, { level: 9 }).length, plans }));
 } else {
   const wasm = initSync({ module: bytes });
   const cases = [];
@@ -60,5 +61,5 @@ if (!request.cases) {
     }
     carton.free();
   }
-  console.log(JSON.stringify({ cases }));
+  console.log(JSON.stringify({ node: process.version, cases }));
 }

@@ -225,11 +225,12 @@ fn same_angles(original: &Carton, imported: &cartonfold::CartonSpec) -> cartonfo
 /// The same plans in WebAssembly under node (`scripts/bench-wasm.mjs`), beside the native times
 /// measured moments before, and the module's size.
 fn wasm_table(native: &[(&str, Duration)], reps: usize) -> String {
-    let mut out = String::from("\nthe same memo plans in WebAssembly under node vs native\n");
     let Some(v) = run_wasm(&serde_json::json!({ "reps": reps })) else {
-        return out
-            + "  (skipped: build the package with scripts/build-wasm and run from the repository root)\n";
+        return "\nthe same memo plans in WebAssembly vs native\n\
+                \x20 (skipped: build the package with scripts/build-wasm and run from the repository root)\n"
+            .to_owned();
     };
+    let mut out = format!("\nthe same memo plans in WebAssembly {} vs native\n", under(&v));
     out += "preset        native      wasm (node)  wasm/native\n";
     for (name, t) in native {
         let wasm_ms = v["plans"]
@@ -340,6 +341,8 @@ fn scale_table(reps: usize) -> Result<String, String> {
          carton           creases  count          sets   fold checks  fold checks        cache hits  queries   queries   native      today's     time     wasm (node)  wasm/    wasm\n\
          \x20                                                      (today's memo, ×)             (now)     (memo)    (now)       memo       ratio                 native   memory\n",
     );
+    // The node that ran the wasm side, as the last run named it.
+    let mut engine = None;
     for case in &scale_cases()? {
         // One node process per carton: wasm memory only grows, so the instance's memory after
         // the plan is that plan's peak.
@@ -359,6 +362,7 @@ fn scale_table(reps: usize) -> Result<String, String> {
                 planned = p;
             }
             wasm = run_wasm(&serde_json::json!({ "reps": 1, "warm": !long, "cases": [spec.clone()] }));
+            engine = wasm.as_ref().map(under).or(engine);
             let ms = wasm.as_ref().and_then(|v| v["cases"][0]["ms"].as_f64());
             wasm_runs.extend(ms);
         }
@@ -440,19 +444,40 @@ fn scale_table(reps: usize) -> Result<String, String> {
             memory
         );
     }
+    if let Some(engine) = engine {
+        out += &format!("wasm {engine} (CARTONFOLD_NODE names another node binary)\n");
+    }
+    let rounds = match reps.min(5) {
+        1 => "one round each".to_owned(),
+        n => format!("the fastest of {n} alternating rounds each (one, for a plan over two seconds)"),
+    };
     Ok(out
         + "'today's memo' is the memo search with the relevance caches, broad phase, groups and live sets off:\n\
            every reachable folded set visited, each fold swept. Its fold checks are counted exactly where its\n\
            lattice has at most 2^19 sets, and it is timed where they are at most 200,000. 'count unknown': the\n\
            live sets outnumber maxStates (the bounded best-first search); a refusal names the option that\n\
-           stopped it. A carton whose folded state overlaps counts 0 at once. Native and wasm times: the\n\
-           fastest of five alternating rounds each (one, for a plan over two seconds), each a plan and its\n\
-           hand-over (native: the JSON text; wasm: the JS object), repeated for 20 ms when shorter.\n")
+           stopped it. A carton whose folded state overlaps counts 0 at once. Native and wasm times: "
+        + &rounds
+        + ",\n\
+           each a plan and its hand-over (native: the JSON text; wasm: the JS object), repeated for 20 ms\n\
+           when shorter.\n")
+}
+
+/// The node that runs the wasm side: `CARTONFOLD_NODE` (a path) when set, else `node` on the
+/// path. The ratio depends on the engine (node 24's V8 runs these plans 8–13 % faster than node
+/// 20's), so every wasm table names the version it measured.
+fn node() -> std::ffi::OsString {
+    std::env::var_os("CARTONFOLD_NODE").unwrap_or_else(|| "node".into())
+}
+
+/// `under node vX` for a table's title, from what `scripts/bench-wasm.mjs` printed.
+fn under(v: &serde_json::Value) -> String {
+    format!("under node {}", v["node"].as_str().unwrap_or("(unknown version)"))
 }
 
 /// Runs `scripts/bench-wasm.mjs` with `request` (JSON) and returns what it prints, if it ran.
 fn run_wasm(request: &serde_json::Value) -> Option<serde_json::Value> {
-    let run = std::process::Command::new("node")
+    let run = std::process::Command::new(node())
         .arg("scripts/bench-wasm.mjs")
         .arg(request.to_string())
         .output()

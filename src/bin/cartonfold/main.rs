@@ -69,6 +69,9 @@ enum Command {
     /// sequence of each exported. Prints the table and the totals.
     Study(StudyArgs),
     /// Measures the planner (native and wasm side by side) and prints the tables.
+    ///
+    /// The wasm side runs the built package (scripts/build-wasm) under `node`, or under the node
+    /// binary that the environment variable CARTONFOLD_NODE names; the tables name its version.
     Bench {
         /// Fewer repetitions.
         #[arg(long)]
