@@ -1369,7 +1369,8 @@ pub(crate) fn bit(p: usize) -> u128 {
 /// The extent of `points` along unit `d`.
 #[cfg(not(target_arch = "wasm32"))]
 fn extent(points: &[DVec3], d: DVec3) -> (f64, f64) {
-    // Plain comparisons: f64::min/max are libm calls on wasm32 (NaN rules), and these run hot.
+    // The wasm32 version's comparisons (`pmin`, `pmax`), so that both builds find the same
+    // extents, NaNs and signed zeros alike.
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for p in points {
         let x = p.dot(d);

@@ -1116,10 +1116,9 @@ impl<'a, R: Reach + ?Sized> Search<'a, R> {
             let mut steps = 0u64;
             for &(_, p) in &unmoved {
                 let mut x = p;
-                let before = self.share(x, chosen, open, &below, &under);
+                let mut was = self.share(x, chosen, open, &below, &under);
                 chosen |= bit(p);
                 let mut after = self.share(x, chosen, open, &below, &under);
-                let mut was = before;
                 while was != after {
                     let Some(y) = carton.panels[x].parent_crease else { break };
                     steps += 1;
